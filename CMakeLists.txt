@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.18)
+project(slurry VERSION 0.1.0 LANGUAGES C CXX)
+
+# slurry: SPH with rigid bodies made of SPH particles, driven by Lua studies.
+# Layout (fixed by the design): core/ (SPH + rigid bodies), reference/ (theory),
+# lua/ (embedding, the `slurry` executable), tests/, studies/, reports/.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SLURRY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SLURRY_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(SLURRY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SLURRY_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+include(cmake/Dependencies.cmake)
+include(cmake/GitRevision.cmake)
+
+add_subdirectory(core)
+add_subdirectory(reference)
+add_subdirectory(lua)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,1 @@
+// SPH scene (filled in by the fluid core)

@@ -1,0 +1,5 @@
+#include "study.hpp"
+
+namespace slurry::lua {
+void open_scene_api(lua_State*) {}
+}  // namespace slurry::lua

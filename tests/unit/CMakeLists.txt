@@ -1,0 +1,1 @@
+# Boost.Test unit tests
