@@ -1,5 +1,385 @@
+// slurry.scene{...}: the SPH scene as a Lua object (API in docs/lua-api.md).
+#include <iostream>
+#include <memory>
+#include <variant>
+
+#include "luax.hpp"
+#include "slurry/scene.hpp"
 #include "study.hpp"
 
 namespace slurry::lua {
-void open_scene_api(lua_State*) {}
+
+namespace {
+const char* kSceneMeta = "slurry.scene";
+
+struct LuaScene {
+  std::variant<std::unique_ptr<Scene<2>>, std::unique_ptr<Scene<3>>> scene;
+  int dim = 2;
+};
+
+LuaScene& check_scene(lua_State* L, int index = 1) {
+  auto* s = static_cast<LuaScene**>(luaL_checkudata(L, index, kSceneMeta));
+  if (!*s) throw ScriptError("scene used after it was released");
+  return **s;
+}
+
+template <class F>
+auto visit_scene(lua_State* L, F&& f) {
+  return std::visit([&](auto& ptr) { return f(*ptr); }, check_scene(L).scene);
+}
+
+const std::vector<std::string> kSceneKeys = {"dim", "box", "dx", "h", "kernel", "fluid", "shear_rate",
+                                             "initial_velocity", "viscosity_model", "stabilisation", "dt_safety", "jitter", "seed"};
+const std::vector<std::string> kFluidKeys = {"viscosity", "density", "sound_speed", "background_pressure",
+                                             "eos", "tait_gamma"};
+
+template <int D>
+SceneConfig<D> read_config(lua_State* L, int t) {
+  SceneConfig<D> c;
+  auto box = get_number_array(L, t, "box", "scene", D);
+  for (int k = 0; k < D; ++k) {
+    require_positive(box[k], "scene.box[" + std::to_string(k + 1) + "]");
+    c.box[k] = box[k];
+  }
+  c.dx = get_number(L, t, "dx", "scene");
+  require_positive(c.dx, "scene.dx");
+  c.h = get_number(L, t, "h", "scene", c.dx);
+  require_positive(c.h, "scene.h");
+  if (c.h < 0.5 * c.dx || c.h > 3.0 * c.dx) {
+    throw ScriptError("scene.h = " + std::to_string(c.h) + " m: h/dx = " + std::to_string(c.h / c.dx) +
+                      " lies outside [0.5, 3] (too few or too many neighbours)");
+  }
+  c.kernel = get_enum(L, t, "kernel", "scene", {"cubic_spline", "wendland_c2"}, "cubic_spline") == "cubic_spline"
+                 ? KernelType::cubic_spline
+                 : KernelType::wendland_c2;
+  std::string model = get_enum(L, t, "viscosity_model", "scene",
+                               {"stabilised", "stress_tensor", "central", "morris"}, "stabilised");
+  c.fluid.viscosity_model = model == "central"         ? ViscosityModel::central
+                            : model == "stress_tensor" ? ViscosityModel::stress_tensor
+                            : model == "stabilised"    ? ViscosityModel::stabilised
+                                                       : ViscosityModel::morris;
+  c.fluid.stabilisation = get_number(L, t, "stabilisation", "scene", 1.0);
+  require_range(c.fluid.stabilisation, 0.0, 10.0, "scene.stabilisation");
+  if (has_field(L, t, "stabilisation") && model != "stabilised") {
+    throw ScriptError("scene.stabilisation applies only to viscosity_model = \"stabilised\"");
+  }
+  lua_getfield(L, t, "fluid");
+  if (!lua_istable(L, -1)) throw ScriptError("scene.fluid: expected a table {viscosity = ..., density = ...}");
+  const int f = lua_gettop(L);
+  check_keys(L, f, "scene.fluid", kFluidKeys);
+  c.fluid.viscosity = get_number(L, f, "viscosity", "scene.fluid");
+  if (c.fluid.viscosity < 0) throw ScriptError("scene.fluid.viscosity must be >= 0");
+  c.fluid.density = get_number(L, f, "density", "scene.fluid", 1000.0);
+  require_positive(c.fluid.density, "scene.fluid.density");
+  if (has_field(L, f, "sound_speed")) {
+    c.fluid.sound_speed = get_number(L, f, "sound_speed", "scene.fluid");
+    require_positive(*c.fluid.sound_speed, "scene.fluid.sound_speed");
+  }
+  c.fluid.background_pressure = get_number(L, f, "background_pressure", "scene.fluid", 0.0);
+  if (c.fluid.background_pressure < 0) throw ScriptError("scene.fluid.background_pressure must be >= 0");
+  c.fluid.eos = get_enum(L, f, "eos", "scene.fluid", {"linear", "tait"}, "linear") == "linear"
+                    ? EquationOfState::linear
+                    : EquationOfState::tait;
+  c.fluid.tait_gamma = get_number(L, f, "tait_gamma", "scene.fluid", 7.0);
+  require_range(c.fluid.tait_gamma, 1.0, 10.0, "scene.fluid.tait_gamma");
+  lua_pop(L, 1);
+  c.shear_rate = get_number(L, t, "shear_rate", "scene", 0.0);
+  c.dt_safety = get_number(L, t, "dt_safety", "scene", 0.9);
+  require_range(c.dt_safety, 1e-6, 1.0, "scene.dt_safety");
+  c.jitter = get_number(L, t, "jitter", "scene", 0.0);
+  require_range(c.jitter, 0.0, 0.5, "scene.jitter");
+  c.seed = static_cast<unsigned long>(get_integer(L, t, "seed", "scene", 1));
+
+  using Start = typename SceneConfig<D>::Start;
+  lua_getfield(L, t, "initial_velocity");
+  if (lua_isnil(L, -1)) {
+    c.start = c.shear_rate != 0 ? Start::shear : Start::rest;
+  } else if (lua_type(L, -1) == LUA_TSTRING) {
+    std::string s = get_enum(L, t, "initial_velocity", "scene", {"shear", "rest"});
+    c.start = s == "shear" ? Start::shear : Start::rest;
+  } else if (lua_isfunction(L, -1)) {
+    c.start = Start::function;
+    // Called once per particle while the scene is built; errors keep their location.
+    c.initial_velocity = [L, fn = lua_gettop(L)](const Vec<D>& x) {
+      lua_pushvalue(L, fn);
+      for (int k = 0; k < D; ++k) lua_pushnumber(L, x[k]);
+      if (lua_pcall(L, D, D, 0) != LUA_OK) {
+        std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "error in initial_velocity";
+        lua_pop(L, 1);
+        throw LocatedError(msg);
+      }
+      Vec<D> v;
+      for (int k = 0; k < D; ++k) {
+        if (lua_type(L, -D + k) != LUA_TNUMBER) {
+          lua_pop(L, D);
+          throw ScriptError("scene.initial_velocity must return " + std::to_string(D) + " numbers");
+        }
+        v[k] = lua_tonumber(L, -D + k);
+      }
+      lua_pop(L, D);
+      return v;
+    };
+    // Keep the function on the stack until the scene is built (the caller pops).
+    return c;
+  } else {
+    throw ScriptError("scene.initial_velocity: expected \"shear\", \"rest\" or function(x, y[, z]) -> vx, vy[, vz]");
+  }
+  lua_pop(L, 1);
+  if (c.start == Start::shear && c.shear_rate == 0) {
+    throw ScriptError("scene.initial_velocity = \"shear\" needs a non-zero shear_rate");
+  }
+  return c;
+}
+
+int scene_new(lua_State* L) {
+  study_of(L).enter_compute(L);
+  luaL_checktype(L, 1, LUA_TTABLE);
+  lua_settop(L, 1);
+  check_keys(L, 1, "scene", kSceneKeys);
+  const long long dim = get_integer(L, 1, "dim", "scene", 2);
+  if (dim != 2 && dim != 3) throw ScriptError("scene.dim must be 2 or 3, got " + std::to_string(dim));
+  auto holder = std::make_unique<LuaScene>();
+  holder->dim = static_cast<int>(dim);
+  try {
+    if (dim == 2) {
+      holder->scene = std::make_unique<Scene<2>>(read_config<2>(L, 1));
+    } else {
+      holder->scene = std::make_unique<Scene<3>>(read_config<3>(L, 1));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ScriptError(std::string("scene: ") + e.what());
+  } catch (const SimulationError& e) {
+    throw ScriptError(std::string("scene: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const LocatedError*>(&e) || dynamic_cast<const ScriptError*>(&e)) throw;
+    throw ScriptError(std::string("scene: ") + e.what());
+  }
+  lua_settop(L, 1);
+  auto** ud = static_cast<LuaScene**>(lua_newuserdatauv(L, sizeof(LuaScene*), 0));
+  *ud = holder.release();
+  luaL_setmetatable(L, kSceneMeta);
+  return 1;
+}
+
+int scene_gc(lua_State* L) {
+  auto** s = static_cast<LuaScene**>(luaL_checkudata(L, 1, kSceneMeta));
+  delete *s;
+  *s = nullptr;
+  return 0;
+}
+
+// sim:run{ t_end =, dt =, sample_every =, on_sample = function(s) end }
+int scene_run(lua_State* L) {
+  check_scene(L);
+  study_of(L).enter_compute(L);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  lua_settop(L, 2);
+  check_keys(L, 2, "run", {"t_end", "dt", "sample_every", "on_sample"});
+  const double t_end = get_number(L, 2, "t_end", "run");
+  std::optional<double> dt;
+  if (has_field(L, 2, "dt")) {
+    dt = get_number(L, 2, "dt", "run");
+    require_positive(*dt, "run.dt");
+  }
+  const double every = get_number(L, 2, "sample_every", "run", 0.0);
+  if (every < 0) throw ScriptError("run.sample_every must be >= 0");
+  lua_getfield(L, 2, "on_sample");
+  const bool has_cb = !lua_isnil(L, -1);
+  if (has_cb && !lua_isfunction(L, -1)) throw ScriptError("run.on_sample: expected a function(scene)");
+  const int cb = lua_gettop(L);
+  if (has_cb && every <= 0) throw ScriptError("run.on_sample needs run.sample_every > 0");
+  const double now = visit_scene(L, [](auto& s) { return s.time(); });
+  if (!(t_end > now)) {
+    throw ScriptError("run.t_end = " + std::to_string(t_end) + " s is not after the scene's time " +
+                      std::to_string(now) + " s");
+  }
+  std::function<void()> on_sample;
+  if (has_cb) {
+    on_sample = [L, cb] {
+      lua_pushvalue(L, cb);
+      lua_pushvalue(L, 1);
+      if (lua_pcall(L, 1, 0, 0) != LUA_OK) {
+        std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "error in on_sample";
+        lua_pop(L, 1);
+        throw LocatedError(msg);
+      }
+    };
+  }
+  std::vector<std::string> warnings;
+  RunStats stats;
+  try {
+    stats = visit_scene(L, [&](auto& s) { return s.run(t_end, dt, every, on_sample, &warnings); });
+  } catch (const SimulationError& e) {
+    throw ScriptError(e.what());
+  }
+  const bool quiet = study_of(L).quiet();
+  for (const auto& w : warnings) {
+    if (!quiet) std::cerr << script_where(L) << "warning: " << w << "\n";
+  }
+  visit_scene(L, [&](auto& s) {
+    push_record(L, {{"steps", static_cast<double>(stats.steps)},
+                    {"wall_time_s", stats.wall_time_s},
+                    {"dt_min", stats.dt_min},
+                    {"dt_max", stats.dt_max},
+                    {"rho_min", stats.rho_min_ratio},
+                    {"rho_max", stats.rho_max_ratio},
+                    {"Mach", stats.max_speed / s.sound_speed()},
+                    {"Re", s.reynolds()},
+                    {"particle_steps_per_s", stats.wall_time_s > 0 ? stats.steps * double(s.size()) / stats.wall_time_s : 0.0}});
+    return 0;
+  });
+  lua_createtable(L, static_cast<int>(warnings.size()), 0);
+  for (size_t k = 0; k < warnings.size(); ++k) {
+    lua_pushstring(L, warnings[k].c_str());
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  lua_setfield(L, -2, "warnings");
+  return 1;
+}
+
+int scene_time(lua_State* L) {
+  lua_pushnumber(L, visit_scene(L, [](auto& s) { return s.time(); }));
+  return 1;
+}
+int scene_steps(lua_State* L) {
+  lua_pushinteger(L, visit_scene(L, [](auto& s) { return s.steps(); }));
+  return 1;
+}
+int scene_dt(lua_State* L) {
+  lua_pushnumber(L, visit_scene(L, [](auto& s) { return s.last_dt() > 0 ? s.last_dt() : s.config().dt_safety * s.limits().chosen(); }));
+  return 1;
+}
+int scene_particle_count(lua_State* L) {
+  lua_pushinteger(L, static_cast<lua_Integer>(visit_scene(L, [](auto& s) { return s.size(); })));
+  return 1;
+}
+int scene_kinetic_energy(lua_State* L) {
+  lua_pushnumber(L, visit_scene(L, [](auto& s) { return s.kinetic_energy(); }));
+  return 1;
+}
+int scene_peculiar_kinetic_energy(lua_State* L) {
+  lua_pushnumber(L, visit_scene(L, [](auto& s) { return s.peculiar_kinetic_energy(); }));
+  return 1;
+}
+
+template <int D>
+void push_tensor(lua_State* L, const Mat<D>& m) {
+  static const char* names[] = {"x", "y", "z"};
+  lua_createtable(L, 0, D * D);
+  for (int a = 0; a < D; ++a) {
+    for (int b = 0; b < D; ++b) {
+      std::string key = std::string(names[a]) + names[b];
+      lua_pushnumber(L, m(a, b));
+      lua_setfield(L, -2, key.c_str());
+    }
+  }
+}
+
+int scene_stress(lua_State* L) {
+  visit_scene(L, [&](auto& s) {
+    push_tensor(L, s.stress().total());
+    return 0;
+  });
+  return 1;
+}
+
+int scene_stress_parts(lua_State* L) {
+  visit_scene(L, [&](auto& s) {
+    auto parts = s.stress();
+    lua_createtable(L, 0, 4);
+    push_tensor(L, parts.kinetic);
+    lua_setfield(L, -2, "kinetic");
+    push_tensor(L, parts.pressure);
+    lua_setfield(L, -2, "pressure");
+    push_tensor(L, parts.viscous);
+    lua_setfield(L, -2, "viscous");
+    push_tensor(L, parts.total());
+    lua_setfield(L, -2, "total");
+    return 0;
+  });
+  return 1;
+}
+
+int scene_velocity_profile(lua_State* L) {
+  lua_Integer nbins = luaL_checkinteger(L, 2);
+  if (nbins < 1 || nbins > 1'000'000) throw ScriptError("velocity_profile(nbins): nbins must be in [1, 1e6]");
+  auto prof = visit_scene(L, [&](auto& s) { return s.velocity_profile(static_cast<int>(nbins)); });
+  lua_createtable(L, static_cast<int>(prof.size()), 0);
+  for (size_t k = 0; k < prof.size(); ++k) {
+    push_record(L, {{"y", prof[k].first}, {"vx", prof[k].second}});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
+}
+
+int scene_momentum(lua_State* L) {
+  visit_scene(L, [&](auto& s) {
+    auto p = s.total_momentum();
+    push_vector(L, p.data(), static_cast<int>(p.size()));
+    return 0;
+  });
+  return 1;
+}
+
+// Everything a report needs to state about the run conditions.
+int scene_info(lua_State* L) {
+  visit_scene(L, [&](auto& s) {
+    const auto l = s.limits();
+    auto [lo, hi] = s.density_range();
+    const auto& c = s.config();
+    push_record(L, {{"dim", static_cast<double>(c.box.size())},
+                    {"particles", static_cast<double>(s.size())},
+                    {"dx", c.dx},
+                    {"h", c.h},
+                    {"mass", s.particle_mass()},
+                    {"sound_speed", s.sound_speed()},
+                    {"reference_speed", s.reference_speed()},
+                    {"Mach", s.reference_speed() / s.sound_speed()},
+                    {"Re", s.reynolds()},
+                    {"dt_acoustic", l.acoustic},
+                    {"dt_viscous", l.viscous},
+                    {"dt_force", l.force},
+                    {"dt", c.dt_safety * l.chosen()},
+                    {"rho_min", lo},
+                    {"rho_max", hi},
+                    {"neighbours", s.mean_neighbours()},
+                    {"min_pair_distance", s.min_pair_distance()},
+                    {"velocity_noise", s.velocity_noise()},
+                    {"viscosity", c.fluid.viscosity},
+                    {"density", c.fluid.density},
+                    {"shear_rate", c.shear_rate}});
+    lua_pushstring(L, to_string(c.kernel));
+    lua_setfield(L, -2, "kernel");
+    lua_pushstring(L, to_string(c.fluid.viscosity_model));
+    lua_setfield(L, -2, "viscosity_model");
+    return 0;
+  });
+  return 1;
+}
+
+}  // namespace
+
+void open_scene_api(lua_State* L) {
+  luaL_newmetatable(L, kSceneMeta);
+  lua_newtable(L);
+  set_functions(L, {{"run", protect<scene_run>},
+                    {"time", protect<scene_time>},
+                    {"steps", protect<scene_steps>},
+                    {"dt", protect<scene_dt>},
+                    {"particle_count", protect<scene_particle_count>},
+                    {"stress", protect<scene_stress>},
+                    {"stress_parts", protect<scene_stress_parts>},
+                    {"velocity_profile", protect<scene_velocity_profile>},
+                    {"kinetic_energy", protect<scene_kinetic_energy>},
+                    {"peculiar_kinetic_energy", protect<scene_peculiar_kinetic_energy>},
+                    {"momentum", protect<scene_momentum>},
+                    {"info", protect<scene_info>}});
+  lua_setfield(L, -2, "__index");
+  lua_pushcfunction(L, scene_gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pop(L, 1);
+  lua_pushcfunction(L, protect<scene_new>);
+  lua_setfield(L, -2, "scene");
+}
+
 }  // namespace slurry::lua

@@ -310,7 +310,7 @@ int Study::declare_parameter(lua_State* L) {
         throw ScriptError(where + ": not a number (parameter '" + name + "' is a " + p.type + ")");
       }
       if (p.type == "integer") {
-        if (v != std::floor(v) || std::fabs(v) > 9e15) throw ScriptError(where + ": not an integer");
+        if (v != std::floor(v) || std::fabs(v) > 9e15) throw ScriptError(where + ": not an integer (the script declares " + name + " with the integer default " + p.default_text + "; write the default as " + p.default_text + ".0 to accept any number)");
         lua_pushinteger(L, static_cast<lua_Integer>(v));
       } else {
         lua_pushnumber(L, v);

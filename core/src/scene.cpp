@@ -1,1 +1,605 @@
-// SPH scene (filled in by the fluid core)
+#include "slurry/scene.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+
+namespace slurry {
+
+const char* to_string(KernelType k) {
+  return k == KernelType::cubic_spline ? "cubic_spline" : "wendland_c2";
+}
+const char* to_string(ViscosityModel m) {
+  switch (m) {
+    case ViscosityModel::stabilised: return "stabilised";
+    case ViscosityModel::stress_tensor: return "stress_tensor";
+    case ViscosityModel::morris: return "morris";
+    case ViscosityModel::central: return "central";
+  }
+  return "?";
+}
+const char* to_string(EquationOfState e) { return e == EquationOfState::linear ? "linear" : "tait"; }
+
+double TimeStepLimits::chosen() const { return std::min({acoustic, viscous, force}); }
+
+namespace {
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+template <int D>
+Scene<D>::Scene(SceneConfig<D> config)
+    : config_(std::move(config)),
+      kernel_(CubicSpline<D>(1.0)) {
+  const auto& f = config_.fluid;
+  if (!(config_.dx > 0)) throw std::invalid_argument("dx must be > 0");
+  if (!(config_.h > 0)) throw std::invalid_argument("h must be > 0");
+  if (!(f.viscosity >= 0)) throw std::invalid_argument("fluid.viscosity must be >= 0");
+  if (!(f.density > 0)) throw std::invalid_argument("fluid.density must be > 0");
+  for (int k = 0; k < D; ++k) {
+    if (!(config_.box[k] > 0)) throw std::invalid_argument("box edges must be > 0");
+  }
+  if (config_.kernel == KernelType::cubic_spline) {
+    kernel_ = CubicSpline<D>(config_.h);
+  } else {
+    kernel_ = WendlandC2<D>(config_.h);
+  }
+  cell_.L = config_.box;
+  cell_.shear_rate = config_.shear_rate;
+  place_lattice();
+  set_masses();
+  choose_sound_speed();
+  evaluate(false);
+}
+
+template <int D>
+void Scene<D>::place_lattice() {
+  std::array<int, D> n;
+  size_t total = 1;
+  for (int k = 0; k < D; ++k) {
+    n[k] = static_cast<int>(std::lround(config_.box[k] / config_.dx));
+    if (n[k] < 1) throw std::invalid_argument("box edge smaller than dx");
+    const double spacing = config_.box[k] / n[k];
+    if (std::fabs(spacing - config_.dx) > 1e-6 * config_.dx) {
+      throw std::invalid_argument("box edge " + fmt(config_.box[k]) + " m is not a whole multiple of dx = " +
+                                  fmt(config_.dx) + " m (" + fmt(config_.box[k] / config_.dx) +
+                                  " spacings); choose dx = " + fmt(spacing) + " or another box");
+    }
+    total *= static_cast<size_t>(n[k]);
+  }
+  if (total > 200'000'000) throw std::invalid_argument("scene would need " + std::to_string(total) + " particles");
+  x_.resize(total);
+  v_.assign(total, Vec<D>::Zero());
+  size_t idx = 0;
+  if constexpr (D == 2) {
+    for (int iy = 0; iy < n[1]; ++iy)
+      for (int ix = 0; ix < n[0]; ++ix) x_[idx++] = Vec<D>((ix + 0.5) * config_.dx, (iy + 0.5) * config_.dx);
+  } else {
+    for (int iz = 0; iz < n[2]; ++iz)
+      for (int iy = 0; iy < n[1]; ++iy)
+        for (int ix = 0; ix < n[0]; ++ix)
+          x_[idx++] = Vec<D>((ix + 0.5) * config_.dx, (iy + 0.5) * config_.dx, (iz + 0.5) * config_.dx);
+  }
+  if (config_.jitter > 0) {
+    std::mt19937_64 rng(config_.seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (auto& p : x_) {
+      for (int k = 0; k < D; ++k) p[k] += config_.jitter * config_.dx * u(rng);
+      Vec<D> dummy = Vec<D>::Zero();
+      cell_.wrap(p, dummy);
+    }
+  }
+  using Start = typename SceneConfig<D>::Start;
+  for (size_t i = 0; i < total; ++i) {
+    if (config_.start == Start::shear) {
+      v_[i][0] = cell_.shear_velocity(x_[i][1]);
+    } else if (config_.start == Start::function) {
+      v_[i] = config_.initial_velocity(x_[i]);
+      for (int k = 0; k < D; ++k) {
+        if (!std::isfinite(v_[i][k])) throw std::invalid_argument("initial_velocity returned a non-finite value");
+      }
+    }
+  }
+  v_est_ = v_;
+  a_.assign(total, Vec<D>::Zero());
+  rho_.assign(total, config_.fluid.density);
+  p_.assign(total, 0.0);
+  if (config_.fluid.viscosity_model == ViscosityModel::central) viscous_pressure_.assign(total, 0.0);
+  const auto model = config_.fluid.viscosity_model;
+  if (model == ViscosityModel::stress_tensor || model == ViscosityModel::stabilised) S_.assign(total, Mat<D>::Zero());
+  if (model == ViscosityModel::stabilised) G_.assign(total, Mat<D>::Zero());
+}
+
+// Masses such that density summation on the unperturbed lattice gives rho0
+// exactly (the kernel sum on a lattice is not exactly 1/dx^D): the lattice
+// sum around a site, independent of any jitter applied to the positions.
+template <int D>
+void Scene<D>::set_masses() {
+  const double dx = config_.dx;
+  const double sum = std::visit(
+      [&](const auto& k) {
+        const int n = static_cast<int>(std::ceil(k.support() / dx)) + 1;
+        const int nz = D == 3 ? n : 0;
+        double s = 0;
+        for (int a = -n; a <= n; ++a)
+          for (int b = -n; b <= n; ++b)
+            for (int c = -nz; c <= nz; ++c) {
+              const double r2 = (a * a + b * b + c * c) * dx * dx;
+              s += k.W(std::sqrt(r2));
+            }
+        return s;
+      },
+      kernel_);
+  m_.assign(x_.size(), config_.fluid.density / sum);
+}
+
+// c0: the larger of 10 v_ref (density variations ~1%) and the viscous
+// criterion eta gdot / (rho0 c0^2) <= 1e-3 (physics.md section 1).
+template <int D>
+void Scene<D>::choose_sound_speed() {
+  double vmax = 0;
+  for (const auto& v : v_) vmax = std::max(vmax, v.norm());
+  if (cell_.sheared()) vmax = std::max(vmax, std::fabs(config_.shear_rate) * 0.5 * cell_.L[1]);
+  v_ref_ = vmax;
+  if (config_.fluid.sound_speed) {
+    c0_ = *config_.fluid.sound_speed;
+    if (!(c0_ > 0)) throw std::invalid_argument("fluid.sound_speed must be > 0");
+    return;
+  }
+  if (vmax == 0) {
+    throw std::invalid_argument(
+        "the sound speed cannot be chosen automatically for a fluid at rest without shear: "
+        "give fluid.sound_speed");
+  }
+  double rate = cell_.sheared() ? std::fabs(config_.shear_rate) : 2 * std::numbers::pi * vmax / cell_.L.minCoeff();
+  c0_ = std::max(10.0 * vmax, std::sqrt(1e3 * config_.fluid.viscosity * rate / config_.fluid.density));
+}
+
+template <int D>
+TimeStepLimits Scene<D>::limits() const {
+  const double h = config_.h;
+  TimeStepLimits l;
+  l.acoustic = 0.25 * h / c0_;
+  // The central operator's longitudinal damping at the grid scale is up to
+  // (d + 2)/2 times Morris's (its pair force carries the (d + 2) factor along
+  // r_ij), so its explicit diffusion limit is that much smaller.
+  double eta_eff = config_.fluid.viscosity;
+  if (config_.fluid.viscosity_model == ViscosityModel::central) eta_eff *= 0.5 * (D + 2);
+  if (config_.fluid.viscosity_model == ViscosityModel::stabilised) {
+    eta_eff *= 1.0 + 0.5 * (D + 2) * config_.fluid.stabilisation;
+  }
+  l.viscous = eta_eff > 0 ? 0.125 * h * h * config_.fluid.density / eta_eff
+                          : std::numeric_limits<double>::infinity();
+  l.force = a_max_ > 0 ? 0.25 * std::sqrt(h / a_max_) : std::numeric_limits<double>::infinity();
+  return l;
+}
+
+template <int D>
+template <class K>
+void Scene<D>::density_summation(const K& kernel) {
+  const int n = static_cast<int>(x_.size());
+  const bool div = config_.fluid.viscosity_model == ViscosityModel::central;
+  const double jump = cell_.velocity_jump();
+  const double w0 = kernel.W(0.0);
+  const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
+  const auto& nl = neighbours_;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    double rho = m_[i] * w0;
+    double mdiv = 0;  // sum_j m_j (v_j - v_i) . grad_i W_ij  = rho_i div v_i
+    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      const int j = nl.index[s];
+      rho += m_[j] * nl.w[s];
+      if (div) {
+        Vec<D> vji = v_est_[j] - v_est_[i];
+        vji[0] += nl.image[s] * jump;
+        mdiv += m_[j] * nl.f[s] * vji.dot(nl.d[s]);
+      }
+    }
+    rho_[i] = rho;
+    if (div) viscous_pressure_[i] = bulk * mdiv / rho;
+  }
+}
+
+template <int D>
+void Scene<D>::equation_of_state() {
+  const auto& f = config_.fluid;
+  const int n = static_cast<int>(x_.size());
+  const double c2 = c0_ * c0_;
+  if (f.eos == EquationOfState::linear) {
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) p_[i] = c2 * (rho_[i] - f.density) + f.background_pressure;
+  } else {
+    const double B = f.density * c2 / f.tait_gamma;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      p_[i] = B * (std::pow(rho_[i] / f.density, f.tait_gamma) - 1.0) + f.background_pressure;
+    }
+  }
+}
+
+// T_i = eta (G + G^T - 2/d tr G I), G = A M^-1 with
+// A = sum_j V_j (v_j - v_i) (x) grad_i W_ij and M = sum_j V_j (x_j - x_i) (x) grad_i W_ij:
+// the renormalised gradient, exact for linear velocity fields, so a rigid
+// rotation has T = 0 exactly. The force pass uses S_i = T_i M_i^-T / rho_i^2:
+// with the renormalised kernel gradient the pair virial of the viscous forces
+// equals T (the lattice's M differs from I by ~2% at h = dx).
+template <int D>
+template <class K>
+void Scene<D>::viscous_stress(const K& kernel) {
+  const int n = static_cast<int>(x_.size());
+  const double jump = cell_.velocity_jump();
+  const double eta = config_.fluid.viscosity;
+  const bool keep_gradient = !G_.empty();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    Mat<D> A = Mat<D>::Zero(), M = Mat<D>::Zero();
+    const auto& nl = neighbours_;
+    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      const int j = nl.index[s];
+      const Vec<D>& d = nl.d[s];
+      const Vec<D> gradW = nl.f[s] * d;
+      const double Vj = m_[j] / rho_[j];
+      Vec<D> vji = v_est_[j] - v_est_[i];
+      vji[0] += nl.image[s] * jump;
+      A.noalias() += Vj * vji * gradW.transpose();
+      M.noalias() -= Vj * d * gradW.transpose();
+    }
+    const Mat<D> Minv = M.inverse();
+    const Mat<D> G = A * Minv;
+    const Mat<D> T = eta * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
+    S_[i] = T * Minv.transpose() / (rho_[i] * rho_[i]);
+    if (keep_gradient) G_[i] = G;
+  }
+}
+
+template <int D>
+template <class K, ViscosityModel Model, bool Virial>
+void Scene<D>::forces(const K& kernel) {
+  const int n = static_cast<int>(x_.size());
+  const double jump = cell_.velocity_jump();
+  const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
+  const double eps2 = 0.01 * config_.h * config_.h;
+  const double alpha = config_.fluid.stabilisation;
+  double amax2 = 0;
+  Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
+#pragma omp parallel
+  {
+    Mat<D> local_p = Mat<D>::Zero(), local_v = Mat<D>::Zero();
+#pragma omp for schedule(static) reduction(max : amax2)
+    for (int i = 0; i < n; ++i) {
+      const double pi = p_[i] / (rho_[i] * rho_[i]);
+      double qi = 0;
+      if constexpr (Model == ViscosityModel::central) qi = viscous_pressure_[i] / (rho_[i] * rho_[i]);
+      Vec<D> ap = Vec<D>::Zero(), av = Vec<D>::Zero();
+      const auto& nl = neighbours_;
+      for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+        const int j = nl.index[s];
+        const int image = nl.image[s];
+        const Vec<D>& d = nl.d[s];
+        const double r2 = d.squaredNorm();
+        const Vec<D> gradW = nl.f[s] * d;
+        const double pj = p_[j] / (rho_[j] * rho_[j]);
+        const Vec<D> fp = -m_[j] * (pi + pj) * gradW;
+        Vec<D> vij = v_est_[i] - v_est_[j];
+        vij[0] -= image * jump;
+        Vec<D> fv;
+        if constexpr (Model == ViscosityModel::morris) {
+          // r_ij . grad_i W_ij = r dW/dr = F r^2
+          fv = (m_[j] * eta2 / (rho_[i] * rho_[j]) * nl.f[s] * r2 / (r2 + eps2)) * vij;
+        } else if constexpr (Model == ViscosityModel::central) {
+          const double qj = viscous_pressure_[j] / (rho_[j] * rho_[j]);
+          fv = (m_[j] * ((D + 2) * eta2 / (rho_[i] * rho_[j]) * vij.dot(d) / (r2 + eps2) - (qi + qj))) * gradW;
+        } else {
+          fv = m_[j] * (S_[i] + S_[j]) * gradW;
+          if constexpr (Model == ViscosityModel::stabilised) {
+            const Vec<D> dv = vij - 0.5 * (G_[i] + G_[j]) * d;
+            fv += (alpha * m_[j] * (D + 2) * eta2 / (rho_[i] * rho_[j]) * dv.dot(d) / (r2 + eps2)) * gradW;
+          }
+        }
+        ap += fp;
+        av += fv;
+        if constexpr (Virial) {
+          // sigma_ab = -(1/V) sum f_a r_b: for a non-symmetric stress (Morris)
+          // xy is then the x-force per area across planes normal to y.
+          local_p.noalias() += (0.5 * m_[i]) * fp * d.transpose();
+          local_v.noalias() += (0.5 * m_[i]) * fv * d.transpose();
+        }
+      }
+      a_[i] = ap + av;
+      amax2 = std::max(amax2, a_[i].squaredNorm());
+    }
+    if constexpr (Virial) {
+#pragma omp critical
+      {
+        vir_p += local_p;
+        vir_v += local_v;
+      }
+    }
+  }
+  a_max_ = std::sqrt(amax2);
+  if constexpr (Virial) {
+    // sigma = -(1/V) sum_pairs r_ij (x) f_ij (the pair virial)
+    virial_.pressure = -vir_p / cell_.volume();
+    virial_.viscous = -vir_v / cell_.volume();
+  }
+}
+
+template <int D>
+void Scene<D>::evaluate(bool virial) {
+  std::visit(
+      [&](const auto& kernel) {
+        neighbours_.build(x_, cell_, kernel);
+        density_summation(kernel);
+        equation_of_state();
+        auto run_forces = [&]<ViscosityModel M>() {
+          if (virial) {
+            forces<std::decay_t<decltype(kernel)>, M, true>(kernel);
+          } else {
+            forces<std::decay_t<decltype(kernel)>, M, false>(kernel);
+          }
+        };
+        switch (config_.fluid.viscosity_model) {
+          case ViscosityModel::stabilised:
+            viscous_stress(kernel);
+            run_forces.template operator()<ViscosityModel::stabilised>();
+            break;
+          case ViscosityModel::stress_tensor:
+            viscous_stress(kernel);
+            run_forces.template operator()<ViscosityModel::stress_tensor>();
+            break;
+          case ViscosityModel::morris: run_forces.template operator()<ViscosityModel::morris>(); break;
+          case ViscosityModel::central: run_forces.template operator()<ViscosityModel::central>(); break;
+        }
+      },
+      kernel_);
+}
+
+template <int D>
+void Scene<D>::reevaluate() {
+  for (size_t i = 0; i < x_.size(); ++i) cell_.wrap(x_[i], v_[i]);
+  v_est_ = v_;
+  evaluate(false);
+}
+
+template <int D>
+void Scene<D>::step(double dt) {
+  const int n = static_cast<int>(x_.size());
+  const double half = 0.5 * dt;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    v_[i] += half * a_[i];
+    x_[i] += dt * v_[i];
+  }
+  t_ += dt;
+  cell_.set_time(t_);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    cell_.wrap(x_[i], v_[i]);
+    v_est_[i] = v_[i] + half * a_[i];
+  }
+  evaluate(false);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) v_[i] += half * a_[i];
+  ++steps_;
+  last_dt_ = dt;
+  check_state(dt);
+}
+
+template <int D>
+std::string Scene<D>::worst_particle() const {
+  size_t worst = 0;
+  double worst_a = -1;
+  for (size_t i = 0; i < x_.size(); ++i) {
+    double a = a_[i].squaredNorm();
+    if (!std::isfinite(a) || !std::isfinite(rho_[i])) {
+      worst = i;
+      break;
+    }
+    if (a > worst_a) {
+      worst_a = a;
+      worst = i;
+    }
+  }
+  std::ostringstream s;
+  s << "particle " << worst << " at (" << x_[worst].transpose() << ") m, v = (" << v_[worst].transpose()
+    << ") m/s, |a| = " << a_[worst].norm() << " m/s^2, rho/rho0 = " << rho_[worst] / config_.fluid.density;
+  return s.str();
+}
+
+template <int D>
+void Scene<D>::check_state(double dt) const {
+  std::string problem;
+  if (!std::isfinite(a_max_)) problem = "non-finite acceleration";
+  if (problem.empty()) {
+    auto [lo, hi] = density_range();
+    if (!(lo > 0.5 && hi < 1.5)) {
+      problem = "density left [0.5, 1.5] rho0 (range " + fmt(lo) + " .. " + fmt(hi) +
+                "): the fluid is too compressible (raise fluid.sound_speed) or the step too large";
+    }
+  }
+  if (problem.empty() && steps_ % 16 == 0) {
+    const double ref = 0.5 * m_[0] * static_cast<double>(x_.size()) * std::max(v_ref_ * v_ref_, 1e-300);
+    const double ke = peculiar_kinetic_energy();
+    if (!std::isfinite(ke) || ke > config_.runaway_factor * ref) {
+      problem = "runaway kinetic energy: " + fmt(ke) + " J against the reference " + fmt(ref) + " J";
+    }
+  }
+  if (problem.empty()) return;
+  const auto l = limits();
+  std::ostringstream s;
+  s << "simulation unstable at step " << steps_ << ", t = " << t_ << " s, dt = " << dt << " s: " << problem
+    << ". Limits: acoustic " << l.acoustic << " s, viscous " << l.viscous << " s, force " << l.force
+    << " s (c0 = " << c0_ << " m/s). Worst " << worst_particle();
+  throw SimulationError(s.str());
+}
+
+template <int D>
+std::pair<double, double> Scene<D>::density_range() const {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double r : rho_) {
+    if (!std::isfinite(r)) return {std::nan(""), std::nan("")};
+    lo = std::min(lo, r);
+    hi = std::max(hi, r);
+  }
+  return {lo / config_.fluid.density, hi / config_.fluid.density};
+}
+
+template <int D>
+RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sample_every,
+                       const std::function<void()>& on_sample, std::vector<std::string>* warnings) {
+  RunStats stats;
+  const auto start = std::chrono::steady_clock::now();
+  stats.dt_min = std::numeric_limits<double>::infinity();
+  auto [lo0, hi0] = density_range();
+  stats.rho_min_ratio = lo0;
+  stats.rho_max_ratio = hi0;
+  if (dt_user) {
+    const double limit = limits().chosen();
+    if (*dt_user > limit && warnings) {
+      warnings->push_back("dt = " + fmt(*dt_user) + " s exceeds the stable limit " + fmt(limit) +
+                          " s (acoustic " + fmt(limits().acoustic) + ", viscous " + fmt(limits().viscous) +
+                          ", force " + fmt(limits().force) + ")");
+    }
+  }
+  const double t0 = t_;
+  long sample_index = 0;
+  double next_sample = t0;
+  const double tol = 1e-12 * std::max(1.0, std::fabs(t_end));
+  auto sample_if_due = [&] {
+    if (sample_every > 0 && on_sample && t_ >= next_sample - tol) {
+      on_sample();
+      ++sample_index;
+      next_sample = t0 + sample_index * sample_every;
+    }
+  };
+  sample_if_due();
+  while (t_ < t_end - tol) {
+    double dt = dt_user ? *dt_user : config_.dt_safety * limits().chosen();
+    double stop = t_end;
+    if (sample_every > 0) stop = std::min(stop, next_sample);
+    if (t_ + dt > stop - tol) dt = stop - t_;
+    if (!(dt > 0)) dt = std::max(stop - t_, tol);
+    step(dt);
+    stats.dt_min = std::min(stats.dt_min, dt);
+    stats.dt_max = std::max(stats.dt_max, dt);
+    ++stats.steps;
+    if (stats.steps % 8 == 0) {
+      auto [lo, hi] = density_range();
+      stats.rho_min_ratio = std::min(stats.rho_min_ratio, lo);
+      stats.rho_max_ratio = std::max(stats.rho_max_ratio, hi);
+    }
+    sample_if_due();
+  }
+  double vmax = 0;
+  for (const auto& v : v_) vmax = std::max(vmax, v.norm());
+  stats.max_speed = std::max(vmax, v_ref_);
+  stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (stats.steps == 0) stats.dt_min = 0;
+  return stats;
+}
+
+template <int D>
+StressParts<D> Scene<D>::stress() {
+  evaluate(true);
+  StressParts<D> s = virial_;
+  Mat<D> kin = Mat<D>::Zero();
+  for (size_t i = 0; i < x_.size(); ++i) {
+    Vec<D> u = v_[i];
+    u[0] -= cell_.shear_velocity(x_[i][1]) * (cell_.sheared() ? 1.0 : 0.0);
+    kin.noalias() += m_[i] * u * u.transpose();
+  }
+  s.kinetic = -kin / cell_.volume();
+  return s;
+}
+
+template <int D>
+std::vector<std::pair<double, double>> Scene<D>::velocity_profile(int nbins) const {
+  if (nbins < 1) throw std::invalid_argument("velocity_profile needs at least one bin");
+  std::vector<double> sum(nbins, 0.0), count(nbins, 0.0);
+  const double Ly = cell_.L[1];
+  for (size_t i = 0; i < x_.size(); ++i) {
+    int b = std::clamp(static_cast<int>(x_[i][1] / Ly * nbins), 0, nbins - 1);
+    sum[b] += v_[i][0];
+    count[b] += 1;
+  }
+  std::vector<std::pair<double, double>> out;
+  for (int b = 0; b < nbins; ++b) {
+    out.emplace_back((b + 0.5) * Ly / nbins, count[b] > 0 ? sum[b] / count[b] : std::nan(""));
+  }
+  return out;
+}
+
+template <int D>
+double Scene<D>::peculiar_kinetic_energy() const {
+  double e = 0;
+  for (size_t i = 0; i < x_.size(); ++i) {
+    Vec<D> u = v_[i];
+    if (cell_.sheared()) u[0] -= cell_.shear_velocity(x_[i][1]);
+    e += 0.5 * m_[i] * u.squaredNorm();
+  }
+  return e;
+}
+
+template <int D>
+double Scene<D>::kinetic_energy() const {
+  double e = 0;
+  for (size_t i = 0; i < x_.size(); ++i) e += 0.5 * m_[i] * v_[i].squaredNorm();
+  return e;
+}
+
+template <int D>
+Vec<D> Scene<D>::total_momentum() const {
+  Vec<D> p = Vec<D>::Zero();
+  for (size_t i = 0; i < x_.size(); ++i) p += m_[i] * v_[i];
+  return p;
+}
+
+template <int D>
+double Scene<D>::reynolds() const {
+  if (config_.fluid.viscosity == 0) return std::numeric_limits<double>::infinity();
+  return config_.fluid.density * v_ref_ * cell_.L.minCoeff() / config_.fluid.viscosity;
+}
+
+template <int D>
+double Scene<D>::mean_neighbours() const {
+  return x_.empty() ? 0.0 : static_cast<double>(neighbours_.pairs()) / static_cast<double>(x_.size());
+}
+
+template <int D>
+double Scene<D>::min_pair_distance() const {
+  double dmin2 = std::numeric_limits<double>::infinity();
+  const int n = static_cast<int>(x_.size());
+#pragma omp parallel for schedule(static) reduction(min : dmin2)
+  for (int i = 0; i < n; ++i) {
+    for (int s = neighbours_.start[i]; s < neighbours_.start[i + 1]; ++s) {
+      dmin2 = std::min(dmin2, neighbours_.d[s].squaredNorm());
+    }
+  }
+  return std::sqrt(dmin2) / config_.dx;
+}
+
+template <int D>
+double Scene<D>::velocity_noise() const {
+  double sum = 0;
+  for (size_t i = 0; i < x_.size(); ++i) {
+    Vec<D> u = v_[i];
+    if (cell_.sheared()) u[0] -= cell_.shear_velocity(x_[i][1]);
+    sum += u.squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(std::max<size_t>(1, x_.size())));
+}
+
+template class Scene<2>;
+template class Scene<3>;
+
+}  // namespace slurry

@@ -1,1 +1,3 @@
 # Boost.Test unit tests
+slurry_unit_test(test_kernels test_kernels.cpp LIBS slurry_core)
+slurry_unit_test(test_neighbours test_neighbours.cpp LIBS slurry_core)

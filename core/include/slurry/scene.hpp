@@ -1,0 +1,208 @@
+// A weakly compressible SPH scene in D dimensions: fluid particles on a
+// lattice in a periodic or Lees-Edwards cell (physics.md sections 1, 2, 5).
+//
+// One time step (kick-drift-kick; keep this list true):
+//   1. kick      v += a dt/2               (a from the previous evaluation)
+//   2. drift     x += v dt; t += dt; Lees-Edwards offset(t); wrap x (remap v_x)
+//   3. estimate  v_est = v + a dt/2         (velocity the viscous forces see)
+//   4. neighbour search                      (cell lists, once per step)
+//   5. density summation (+ div v for the central viscosity), equation of state
+//   6. velocity gradient and viscous stress  (stress_tensor model only)
+//   7. forces: pressure + viscous            (+ virial when stress is sampled)
+//   8. kick      v += a dt/2
+//   9. checks (non-finite, density range, runaway energy); Lua callbacks at
+//      sample times happen in run(), between steps.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "cell.hpp"
+#include "kernels.hpp"
+#include "neighbours.hpp"
+#include "vec.hpp"
+
+namespace slurry {
+
+enum class KernelType { cubic_spline, wendland_c2 };
+enum class EquationOfState { linear, tait };
+
+// Viscous operators (physics.md sections 1 and 7).
+//  stress_tensor: the paper's eq. (1), T = eta (G + G^T - 2/d tr G I) from the
+//                 renormalised SPH velocity gradient G (exact for linear
+//                 fields, so T = 0 for a rigid rotation); the kernel gradient
+//                 in the force is renormalised too, so the stress the forces
+//                 transmit is T itself. Its two-pass second derivative leaves
+//                 grid-scale (zig-zag) modes undamped: unstable in pure shear
+//                 at h = dx (physics.md section 7).
+//  stabilised:    stress_tensor plus a central pair damping of the part of
+//                 v_ij that the gradient does not explain,
+//                 dv_ij = v_ij - (G_i + G_j)/2 r_ij (hourglass control in the
+//                 manner of Ganzenmueller 2015). dv_ij vanishes for every
+//                 linear and, to leading order, every quadratic velocity field,
+//                 so it changes neither the viscosity nor the zero force and
+//                 stress of a rigid rotation; it damps only the modes the
+//                 stress form cannot see. The default.
+//  morris:        Morris et al. (1997); its pair force along v_ij is the
+//                 stress eta grad v, which is not symmetric: a rigid rotation
+//                 is not stress-free, so it is refused in scenes with bodies.
+//  central:       Monaghan (2005) / Espanol & Revenga (2003) central pair
+//                 force along r_ij, proportional to v_ij . r_ij, which models
+//                 eta (lap v + 2 grad div v); the extra 2 grad div v is taken
+//                 back through a viscous pressure (1 + 2/d) eta div v, so the
+//                 total is div T of the traceless Newtonian stress. Every pair
+//                 force is central (angular momentum conserved) and vanishes
+//                 exactly for a rigid rotation.
+enum class ViscosityModel { stabilised, stress_tensor, morris, central };
+
+const char* to_string(KernelType k);
+const char* to_string(ViscosityModel m);
+const char* to_string(EquationOfState e);
+
+// A run that went unstable or could not go on; the message is the diagnosis.
+struct SimulationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct FluidConfig {
+  double viscosity = 1.0;               // dynamic viscosity eta [Pa s]
+  double density = 1000.0;              // rest density rho0 [kg/m^3]
+  std::optional<double> sound_speed;    // c0 [m/s]; automatic when empty
+  double background_pressure = 0.0;     // p_b [Pa]
+  EquationOfState eos = EquationOfState::linear;
+  double tait_gamma = 7.0;
+  ViscosityModel viscosity_model = ViscosityModel::stabilised;
+  // Strength of the stabilised model's residual damping, relative to the
+  // central operator's viscosity (0: the plain stress_tensor form).
+  double stabilisation = 1.0;
+};
+
+template <int D>
+struct SceneConfig {
+  Vec<D> box = Vec<D>::Ones();
+  double dx = 0.1;
+  double h = 0.1;
+  KernelType kernel = KernelType::cubic_spline;
+  FluidConfig fluid;
+  double shear_rate = 0.0;                          // Lees-Edwards when non-zero
+  enum class Start { shear, rest, function } start = Start::shear;
+  std::function<Vec<D>(const Vec<D>&)> initial_velocity;  // Start::function
+  double dt_safety = 0.9;                           // dt = safety * min(limits)
+  double jitter = 0.0;          // random displacement of the lattice, fraction of dx
+  unsigned long seed = 1;       // for the jitter
+  // Runaway detection: peculiar kinetic energy above this multiple of the
+  // reference energy (1/2 M v_ref^2) stops the run.
+  double runaway_factor = 100.0;
+};
+
+template <int D>
+struct StressParts {
+  Mat<D> kinetic = Mat<D>::Zero();
+  Mat<D> pressure = Mat<D>::Zero();
+  Mat<D> viscous = Mat<D>::Zero();
+  Mat<D> total() const { return kinetic + pressure + viscous; }
+};
+
+struct TimeStepLimits {
+  double acoustic = 0, viscous = 0, force = 0;
+  double chosen() const;
+};
+
+struct RunStats {
+  long steps = 0;
+  double wall_time_s = 0;
+  double dt_min = 0, dt_max = 0;
+  double rho_min_ratio = 1, rho_max_ratio = 1;  // density range over the run, / rho0
+  double max_speed = 0;                         // peculiar + imposed, over the run
+};
+
+template <int D>
+class Scene {
+ public:
+  explicit Scene(SceneConfig<D> config);
+
+  // One time step of size dt (see the step order above).
+  void step(double dt);
+  // Runs to t_end. dt: fixed step (a warning is returned when it exceeds the
+  // stable limit) or automatic when empty. on_sample is called at the start
+  // and every sample_every of simulated time (0: never).
+  RunStats run(double t_end, std::optional<double> dt, double sample_every,
+               const std::function<void()>& on_sample, std::vector<std::string>* warnings = nullptr);
+
+  // Cell-averaged stress [Pa], computed on demand at the current state.
+  StressParts<D> stress();
+  // Mean v_x of particles in nbins slabs across y: {y_centre, vx}.
+  std::vector<std::pair<double, double>> velocity_profile(int nbins) const;
+  // Kinetic energy of the velocity relative to the imposed shear [J].
+  double peculiar_kinetic_energy() const;
+  double kinetic_energy() const;
+  Vec<D> total_momentum() const;
+
+  TimeStepLimits limits() const;
+  double time() const { return t_; }
+  long steps() const { return steps_; }
+  double last_dt() const { return last_dt_; }
+  size_t size() const { return x_.size(); }
+  double sound_speed() const { return c0_; }
+  double reference_speed() const { return v_ref_; }
+  double reynolds() const;  // rho0 v_ref L_min / eta
+  double mean_neighbours() const;
+  // Smallest distance between neighbouring particles, / dx.
+  double min_pair_distance() const;
+  // RMS of the particle velocity relative to the imposed shear [m/s].
+  double velocity_noise() const;
+  double particle_mass() const { return m_.empty() ? 0.0 : m_[0]; }
+  const SceneConfig<D>& config() const { return config_; }
+  const Cell<D>& cell() const { return cell_; }
+  std::pair<double, double> density_range() const;  // current min, max / rho0
+
+  // Particle data (structure of arrays).
+  const std::vector<Vec<D>>& positions() const { return x_; }
+  const std::vector<Vec<D>>& velocities() const { return v_; }
+  const std::vector<Vec<D>>& accelerations() const { return a_; }
+  const std::vector<double>& densities() const { return rho_; }
+  const std::vector<double>& pressures() const { return p_; }
+  // For tests and set-up: replace positions/velocities, then re-evaluate.
+  std::vector<Vec<D>>& mutable_positions() { return x_; }
+  std::vector<Vec<D>>& mutable_velocities() { return v_; }
+  void reevaluate();
+
+ private:
+  SceneConfig<D> config_;
+  Cell<D> cell_;
+  NeighbourList<D> neighbours_;
+  std::variant<CubicSpline<D>, WendlandC2<D>> kernel_;
+  double c0_ = 0, v_ref_ = 0, t_ = 0, last_dt_ = 0;
+  long steps_ = 0;
+  double a_max_ = 0;
+  StressParts<D> virial_;
+
+  std::vector<Vec<D>> x_, v_, v_est_, a_;
+  std::vector<double> m_, rho_, p_;
+  std::vector<double> viscous_pressure_;  // central model: (1 + 2/d) eta div v
+  std::vector<Mat<D>> S_;                 // stress models: T M^-T / rho^2
+  std::vector<Mat<D>> G_;                 // stabilised model: velocity gradient
+
+  void place_lattice();
+  void set_masses();
+  void choose_sound_speed();
+  void evaluate(bool virial);
+  template <class K>
+  void density_summation(const K& kernel);
+  void equation_of_state();
+  template <class K>
+  void viscous_stress(const K& kernel);
+  template <class K, ViscosityModel M, bool Virial>
+  void forces(const K& kernel);
+  void check_state(double dt) const;
+  std::string worst_particle() const;
+};
+
+extern template class Scene<2>;
+extern template class Scene<3>;
+
+}  // namespace slurry

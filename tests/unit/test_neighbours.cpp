@@ -1,0 +1,102 @@
+// Cell-list neighbour search against brute force over explicit images, on
+// random particles in a Lees-Edwards cell with a non-zero shear offset, 2D and 3D.
+#define BOOST_TEST_MODULE neighbours
+#include <boost/test/unit_test.hpp>
+
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "slurry/kernels.hpp"
+#include "slurry/neighbours.hpp"
+
+using namespace slurry;
+
+template <int D>
+void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> L, int n, unsigned seed) {
+  Cell<D> cell;
+  cell.L = L;
+  cell.shear_rate = shear_rate;
+  cell.offset = offset_fraction * L[0];
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec<D>> x(n);
+  for (auto& p : x)
+    for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
+  CubicSpline<D> kernel(0.11);
+  const double rc = kernel.support();
+  NeighbourList<D> nl;
+  nl.build(x, cell, kernel);
+
+  // Brute force: every image of j, written out explicitly (not via displacement()).
+  std::set<std::tuple<int, int, int>> brute;  // i, j, Lees-Edwards image
+  const int nz = D == 3 ? 1 : 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      for (int iy = -1; iy <= 1; ++iy)
+        for (int ix = -2; ix <= 2; ++ix)
+          for (int iz = -nz; iz <= nz; ++iz) {
+            Vec<D> xj = x[j];
+            xj[1] += iy * L[1];
+            if (shear_rate != 0) xj[0] += iy * cell.offset;
+            xj[0] += ix * L[0];
+            if constexpr (D == 3) xj[2] += iz * L[2];
+            if ((x[i] - xj).squaredNorm() < rc * rc) brute.insert({i, j, shear_rate != 0 ? iy : 0});
+          }
+    }
+  std::set<std::tuple<int, int, int>> listed;
+  for (int i = 0; i < n; ++i)
+    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      listed.insert({i, nl.index[s], nl.image[s]});
+      // The stored displacement is the one to that image.
+      BOOST_TEST(nl.d[s].norm() < rc);
+      BOOST_TEST(std::abs(nl.w[s] - kernel.W(nl.d[s].norm())) < 1e-12 * kernel.W(0));
+    }
+  BOOST_TEST(listed.size() == nl.pairs());  // no duplicates
+  BOOST_TEST(brute.size() > static_cast<size_t>(n));  // the test has pairs to compare
+  BOOST_TEST((listed == brute));
+}
+
+BOOST_AUTO_TEST_CASE(lees_edwards_2d) {
+  for (double off : {0.0, 0.137, 0.5, 0.93}) {
+    compare_with_brute_force<2>(off, 3.0, Vec<2>(1.0, 0.9), 400, 7);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(periodic_2d_small_cell) {
+  // Only two or three cells per direction: the stencil must not list a cell twice.
+  compare_with_brute_force<2>(0.0, 0.0, Vec<2>(0.47, 0.66), 150, 3);
+  compare_with_brute_force<2>(0.31, 1.0, Vec<2>(0.47, 0.66), 150, 4);
+}
+
+BOOST_AUTO_TEST_CASE(lees_edwards_3d) {
+  for (double off : {0.0, 0.29, 0.71}) {
+    compare_with_brute_force<3>(off, -2.0, Vec<3>(0.8, 0.7, 0.6), 600, 11);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(too_small_cell_is_an_error) {
+  Cell<2> cell;
+  cell.L = Vec<2>(0.3, 1.0);
+  NeighbourList<2> nl;
+  std::vector<Vec<2>> x(3, Vec<2>(0.1, 0.1));
+  BOOST_CHECK_THROW(nl.build(x, cell, CubicSpline<2>(0.1)), std::runtime_error);
+}
+
+BOOST_AUTO_TEST_CASE(wrap_remaps_velocity_across_lees_edwards) {
+  Cell<2> cell;
+  cell.L = Vec<2>(1.0, 2.0);
+  cell.shear_rate = 0.5;
+  cell.set_time(0.3);  // offset = 0.5 * 2 * 0.3 = 0.3
+  BOOST_TEST(std::abs(cell.offset - 0.3) < 1e-15);
+  Vec<2> x(0.2, 2.05), v(0.7, 0.0);
+  cell.wrap(x, v);
+  BOOST_TEST(std::abs(x[1] - 0.05) < 1e-12);
+  BOOST_TEST(std::abs(x[0] - 0.9) < 1e-12);  // 0.2 - 0.3 + 1
+  BOOST_TEST(std::abs(v[0] - (0.7 - 1.0)) < 1e-12);  // v_x - shear_rate * Ly
+  Vec<2> y(0.95, -0.01), w(0.0, 0.0);
+  cell.wrap(y, w);
+  BOOST_TEST(std::abs(y[0] - 0.25) < 1e-12);  // 0.95 + 0.3 - 1
+  BOOST_TEST(std::abs(w[0] - 1.0) < 1e-12);
+}
