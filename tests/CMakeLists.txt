@@ -14,6 +14,7 @@ function(slurry_unit_test name)
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
+set(SLURRY_LUA_TEST_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/lua/run_lua_test.cmake)
 # Lua scripts run by `slurry run` in batch mode, judged by exit code.
 # slurry_lua_test(NAME SCRIPT [ARGS args...] [EXPECT_ERROR regex] [LABELS labels...])
 function(slurry_lua_test name script)
@@ -29,7 +30,7 @@ function(slurry_lua_test name script)
       "-DEXPECT_ERROR=${T_EXPECT_ERROR}"
       "-DCHECK_SUMMARY=${T_CHECK_SUMMARY}"
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/lua_out/${name}
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/lua/run_lua_test.cmake
+      -P ${SLURRY_LUA_TEST_RUNNER}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
 endfunction()

@@ -184,12 +184,10 @@ TimeStepLimits Scene<D>::limits() const {
 }
 
 template <int D>
-template <class K>
-void Scene<D>::density_summation(const K& kernel) {
+void Scene<D>::density_summation(double w0) {
   const int n = static_cast<int>(x_.size());
   const bool div = config_.fluid.viscosity_model == ViscosityModel::central;
   const double jump = cell_.velocity_jump();
-  const double w0 = kernel.W(0.0);
   const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
   const auto& nl = neighbours_;
 #pragma omp parallel for schedule(static)
@@ -234,8 +232,7 @@ void Scene<D>::equation_of_state() {
 // with the renormalised kernel gradient the pair virial of the viscous forces
 // equals T (the lattice's M differs from I by ~2% at h = dx).
 template <int D>
-template <class K>
-void Scene<D>::viscous_stress(const K& kernel) {
+void Scene<D>::viscous_stress() {
   const int n = static_cast<int>(x_.size());
   const double jump = cell_.velocity_jump();
   const double eta = config_.fluid.viscosity;
@@ -263,24 +260,29 @@ void Scene<D>::viscous_stress(const K& kernel) {
 }
 
 template <int D>
-template <class K, ViscosityModel Model, bool Virial>
-void Scene<D>::forces(const K& kernel) {
+template <ViscosityModel Model, bool Virial>
+void Scene<D>::forces() {
   const int n = static_cast<int>(x_.size());
   const double jump = cell_.velocity_jump();
   const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
   const double eps2 = 0.01 * config_.h * config_.h;
   const double alpha = config_.fluid.stabilisation;
   double amax2 = 0;
-  Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
+  // Per-particle virials, summed afterwards in particle order: the stress
+  // does not depend on the thread count.
+  if constexpr (Virial) {
+    particle_virial_.resize(x_.size());
+    pressure_virial_.resize(x_.size());
+  }
 #pragma omp parallel
   {
-    Mat<D> local_p = Mat<D>::Zero(), local_v = Mat<D>::Zero();
 #pragma omp for schedule(static) reduction(max : amax2)
     for (int i = 0; i < n; ++i) {
       const double pi = p_[i] / (rho_[i] * rho_[i]);
       double qi = 0;
       if constexpr (Model == ViscosityModel::central) qi = viscous_pressure_[i] / (rho_[i] * rho_[i]);
       Vec<D> ap = Vec<D>::Zero(), av = Vec<D>::Zero();
+      [[maybe_unused]] Mat<D> local_vi = Mat<D>::Zero(), local_pi = Mat<D>::Zero();
       const auto& nl = neighbours_;
       for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
         const int j = nl.index[s];
@@ -311,24 +313,26 @@ void Scene<D>::forces(const K& kernel) {
         if constexpr (Virial) {
           // sigma_ab = -(1/V) sum f_a r_b: for a non-symmetric stress (Morris)
           // xy is then the x-force per area across planes normal to y.
-          local_p.noalias() += (0.5 * m_[i]) * fp * d.transpose();
-          local_v.noalias() += (0.5 * m_[i]) * fv * d.transpose();
+          local_pi.noalias() += (0.5 * m_[i]) * fp * d.transpose();
+          local_vi.noalias() += (0.5 * m_[i]) * fv * d.transpose();
         }
       }
       a_[i] = ap + av;
-      amax2 = std::max(amax2, a_[i].squaredNorm());
-    }
-    if constexpr (Virial) {
-#pragma omp critical
-      {
-        vir_p += local_p;
-        vir_v += local_v;
+      if constexpr (Virial) {
+        particle_virial_[i] = local_vi;
+        pressure_virial_[i] = local_pi;
       }
+      amax2 = std::max(amax2, a_[i].squaredNorm());
     }
   }
   a_max_ = std::sqrt(amax2);
   if constexpr (Virial) {
-    // sigma = -(1/V) sum_pairs r_ij (x) f_ij (the pair virial)
+    // sigma = -(1/V) sum_pairs f_ij (x) r_ij (the pair virial)
+    Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
+    for (int i = 0; i < n; ++i) {
+      vir_p += pressure_virial_[i];
+      vir_v += particle_virial_[i];
+    }
     virial_.pressure = -vir_p / cell_.volume();
     virial_.viscous = -vir_v / cell_.volume();
   }
@@ -336,32 +340,33 @@ void Scene<D>::forces(const K& kernel) {
 
 template <int D>
 void Scene<D>::evaluate(bool virial) {
-  std::visit(
+  const double w0 = std::visit(
       [&](const auto& kernel) {
         neighbours_.build(x_, cell_, kernel);
-        density_summation(kernel);
-        equation_of_state();
-        auto run_forces = [&]<ViscosityModel M>() {
-          if (virial) {
-            forces<std::decay_t<decltype(kernel)>, M, true>(kernel);
-          } else {
-            forces<std::decay_t<decltype(kernel)>, M, false>(kernel);
-          }
-        };
-        switch (config_.fluid.viscosity_model) {
-          case ViscosityModel::stabilised:
-            viscous_stress(kernel);
-            run_forces.template operator()<ViscosityModel::stabilised>();
-            break;
-          case ViscosityModel::stress_tensor:
-            viscous_stress(kernel);
-            run_forces.template operator()<ViscosityModel::stress_tensor>();
-            break;
-          case ViscosityModel::morris: run_forces.template operator()<ViscosityModel::morris>(); break;
-          case ViscosityModel::central: run_forces.template operator()<ViscosityModel::central>(); break;
-        }
+        return kernel.W(0.0);
       },
       kernel_);
+  density_summation(w0);
+  equation_of_state();
+  auto run_forces = [&]<ViscosityModel M>() {
+    if (virial) {
+      forces<M, true>();
+    } else {
+      forces<M, false>();
+    }
+  };
+  switch (config_.fluid.viscosity_model) {
+    case ViscosityModel::stabilised:
+      viscous_stress();
+      run_forces.template operator()<ViscosityModel::stabilised>();
+      break;
+    case ViscosityModel::stress_tensor:
+      viscous_stress();
+      run_forces.template operator()<ViscosityModel::stress_tensor>();
+      break;
+    case ViscosityModel::morris: run_forces.template operator()<ViscosityModel::morris>(); break;
+    case ViscosityModel::central: run_forces.template operator()<ViscosityModel::central>(); break;
+  }
 }
 
 template <int D>

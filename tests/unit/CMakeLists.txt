@@ -1,3 +1,5 @@
 # Boost.Test unit tests
 slurry_unit_test(test_kernels test_kernels.cpp LIBS slurry_core)
 slurry_unit_test(test_neighbours test_neighbours.cpp LIBS slurry_core)
+slurry_unit_test(test_operators test_operators.cpp LIBS slurry_core)
+slurry_unit_test(test_fluid test_fluid.cpp LIBS slurry_core)

@@ -166,6 +166,8 @@ class Scene {
   const std::vector<Vec<D>>& accelerations() const { return a_; }
   const std::vector<double>& densities() const { return rho_; }
   const std::vector<double>& pressures() const { return p_; }
+  // Per-particle viscous pair virial sum_j 1/2 m_i f_ij (x) r_ij [N m], filled by stress().
+  const std::vector<Mat<D>>& particle_viscous_virial() const { return particle_virial_; }
   // For tests and set-up: replace positions/velocities, then re-evaluate.
   std::vector<Vec<D>>& mutable_positions() { return x_; }
   std::vector<Vec<D>>& mutable_velocities() { return v_; }
@@ -180,6 +182,7 @@ class Scene {
   long steps_ = 0;
   double a_max_ = 0;
   StressParts<D> virial_;
+  std::vector<Mat<D>> particle_virial_, pressure_virial_;
 
   std::vector<Vec<D>> x_, v_, v_est_, a_;
   std::vector<double> m_, rho_, p_;
@@ -191,13 +194,11 @@ class Scene {
   void set_masses();
   void choose_sound_speed();
   void evaluate(bool virial);
-  template <class K>
-  void density_summation(const K& kernel);
+  void density_summation(double w0);
   void equation_of_state();
-  template <class K>
-  void viscous_stress(const K& kernel);
-  template <class K, ViscosityModel M, bool Virial>
-  void forces(const K& kernel);
+  void viscous_stress();
+  template <ViscosityModel M, bool Virial>
+  void forces();
   void check_state(double dt) const;
   std::string worst_particle() const;
 };

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# README command 2: install what is missing, build, run the CI test suite
+# (CTest label "ci"). Long verification runs have the label "long":
+#   (cd build && ctest -L long)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+build=${SLURRY_BUILD_DIR:-build}
+cd "$build"
+ctest -L ci -j "$(nproc)" --output-on-failure --timeout 900

@@ -1,0 +1,195 @@
+// Fluid physics checks against exact shear flows (issue 3, verification 1, 2,
+// 4, 6). Linear shear, the start-up of shear and the Taylor-Green vortex are
+// exact Navier-Stokes solutions at any Reynolds number, so these checks use
+// Re ~ 1 to stay cheap; the low-Re regime of the studies is covered by the
+// viscous-operator tests and the studies themselves.
+#define BOOST_TEST_MODULE fluid
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "slurry/scene.hpp"
+
+using namespace slurry;
+
+namespace {
+constexpr double kL = 1e-3, kRate = 10.0, kEta = 1e-3, kRho = 1000.0;
+
+template <int D>
+SceneConfig<D> shear_config(int n, ViscosityModel model) {
+  SceneConfig<D> c;
+  c.box = Vec<D>::Constant(kL);
+  c.dx = kL / n;
+  c.h = c.dx;
+  c.fluid.viscosity = kEta;
+  c.fluid.density = kRho;
+  c.fluid.viscosity_model = model;
+  c.shear_rate = kRate;
+  return c;
+}
+
+// Mean sigma_xy / rate over exactly one strain unit: on a lattice in shear
+// adjacent rows realign every unit of strain, which modulates the stress by
+// ~3% with that period (measured), so the window must be whole periods.
+template <int D>
+double mean_viscosity(Scene<D>& s, int samples) {
+  double sum = 0;
+  const double t0 = s.time(), T = 1.0 / kRate;
+  s.run(t0 + T, std::nullopt, T / samples, [&] {
+    if (s.time() < t0 + T - 1e-12 * T) sum += s.stress().viscous(0, 1) + s.stress().pressure(0, 1);
+  });
+  return sum / samples / kRate;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(steady_shear_viscosity) {
+  // <sigma_xy>/rate = eta within 1% (the issue's target). Measured at 20
+  // particles across (2D) and 10 (3D), h = dx: stabilised +0.07% (2D), -0.05%
+  // (3D); stress_tensor +0.07%; Morris -1.07% (2D), +0.29% (3D). Morris
+  // misses the 1% target in 2D at this resolution: its bound is 1.5%.
+  struct Case { ViscosityModel model; int dim; };
+  for (auto c : {Case{ViscosityModel::stabilised, 2}, Case{ViscosityModel::stress_tensor, 2},
+                 Case{ViscosityModel::morris, 2}, Case{ViscosityModel::stabilised, 3},
+                 Case{ViscosityModel::morris, 3}}) {
+    double eta;
+    if (c.dim == 2) {
+      Scene<2> s(shear_config<2>(20, c.model));
+      eta = mean_viscosity(s, 40);
+    } else {
+      Scene<3> s(shear_config<3>(10, c.model));
+      eta = mean_viscosity(s, 40);
+    }
+    BOOST_TEST_MESSAGE(to_string(c.model) << " " << c.dim << "D: eta/eta0 = " << eta / kEta);
+    BOOST_TEST(std::fabs(eta / kEta - 1.0) < (c.model == ViscosityModel::morris ? 0.015 : 0.01));
+  }
+}
+
+// Start-up of shear from rest in the Lees-Edwards cell against the sine
+// series of physics.md section 2: w = u - rate (y - Ly/2) starts as the
+// sawtooth and decays mode by mode, b_n = rate Ly (-1)^n / (pi n).
+template <int D>
+double startup_error(ViscosityModel model, int n, double t_over_tau) {
+  auto c = shear_config<D>(n, model);
+  c.start = SceneConfig<D>::Start::rest;
+  Scene<D> s(c);
+  const double nu = kEta / kRho, Ly = kL;
+  const double tau = Ly * Ly / (4 * std::numbers::pi * std::numbers::pi * nu);
+  s.run(t_over_tau * tau, std::nullopt, 0, nullptr);
+  double err = 0;
+  for (auto [y, vx] : s.velocity_profile(n)) {
+    double w = 0;
+    for (int m = 1; m < 2000; ++m) {
+      const double k = 2 * std::numbers::pi * m / Ly;
+      w += kRate * Ly * ((m % 2) ? -1.0 : 1.0) / (std::numbers::pi * m) * std::sin(k * (y - Ly / 2)) *
+           std::exp(-nu * k * k * s.time());
+    }
+    err = std::max(err, std::fabs(vx - (kRate * (y - Ly / 2) + w)));
+  }
+  return err / (kRate * Ly / 2);
+}
+
+BOOST_AUTO_TEST_CASE(startup_of_shear) {
+  // Error relative to the wall speed rate Ly/2 at three times (tau = Ly^2/(4 pi^2 nu),
+  // the slowest mode's decay time). The sawtooth's corner at the boundary is a
+  // jump the lattice resolves over ~2h, so the error is largest early and
+  // falls as the corner diffuses: measured at 20 particles across (2D) 6.4%,
+  // 1.7%, 0.46% at 0.1, 0.3, 1 tau; 3D (10 across) 2.0% at 1 tau. Bounds
+  // ~1.3-2x the measured values.
+  const double e1 = startup_error<2>(ViscosityModel::stabilised, 20, 0.1);
+  const double e2 = startup_error<2>(ViscosityModel::stabilised, 20, 0.3);
+  const double e3 = startup_error<2>(ViscosityModel::stabilised, 20, 1.0);
+  const double e3d = startup_error<3>(ViscosityModel::stabilised, 10, 1.0);
+  BOOST_TEST_MESSAGE("start-up errors 2D: " << e1 << " " << e2 << " " << e3 << ", 3D: " << e3d);
+  BOOST_TEST(e1 < 0.08);
+  BOOST_TEST(e2 < 0.025);
+  BOOST_TEST(e3 < 0.008);
+  BOOST_TEST(e3d < 0.03);
+}
+
+// Taylor-Green vortex (2D): velocity decays as exp(-2 nu k^2 t).
+struct TaylorGreen {
+  double rate_error;       // measured decay rate / exact - 1
+  double momentum_drift;   // |P(t) - P(0)| / (M U)
+};
+
+TaylorGreen taylor_green(int n, double background_pressure, ViscosityModel model = ViscosityModel::stabilised) {
+  SceneConfig<2> c;
+  c.box = Vec<2>::Constant(kL);
+  c.dx = kL / n;
+  c.h = c.dx;
+  c.fluid.viscosity = kEta;
+  c.fluid.density = kRho;
+  c.fluid.viscosity_model = model;
+  c.fluid.background_pressure = background_pressure;
+  const double U = 1e-3, k = 2 * std::numbers::pi / kL;
+  c.start = SceneConfig<2>::Start::function;
+  c.initial_velocity = [&](const Vec<2>& x) {
+    return Vec<2>(U * std::sin(k * x[0]) * std::cos(k * x[1]), -U * std::cos(k * x[0]) * std::sin(k * x[1]));
+  };
+  Scene<2> s(c);
+  const double nu = kEta / kRho, t_end = 0.5 / (2 * nu * k * k);
+  const double ke0 = s.kinetic_energy();
+  const Vec<2> p0 = s.total_momentum();
+  s.run(t_end, std::nullopt, 0, nullptr);
+  const double rate = -std::log(s.kinetic_energy() / ke0) / (2 * s.time());
+  const double mass = s.particle_mass() * static_cast<double>(s.size());
+  return {rate / (2 * nu * k * k) - 1, (s.total_momentum() - p0).norm() / (mass * U)};
+}
+
+BOOST_AUTO_TEST_CASE(taylor_green_decay_and_momentum) {
+  // Decay-rate error at 32 particles per wavelength: measured -0.39%, bound 2%
+  // (the convergence study in reports/taylor_green.md shows second order).
+  // Momentum in the periodic box is conserved to round-off: every pair force
+  // is antisymmetric.
+  const auto tg = taylor_green(32, 0.0);
+  BOOST_TEST_MESSAGE("Taylor-Green: decay-rate error " << tg.rate_error << ", momentum drift " << tg.momentum_drift);
+  BOOST_TEST(std::fabs(tg.rate_error) < 0.02);
+  BOOST_TEST(tg.momentum_drift < 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(background_pressure_changes_nothing) {
+  // A background pressure p_b = 1% of rho0 c0^2 (c0 = 0.1 m/s here, so
+  // 0.1 Pa, 100 times the vortex's dynamic pressure rho U^2). On the lattice a
+  // uniform p_b exerts no force, but once the vortex has disordered the
+  // particles the kernel's first-moment error turns p_b into spurious forces:
+  // measured, the decay-rate error moves from -0.39% to +0.52%. Both stay
+  // within the 2% tolerance above, which is what the check asks.
+  const auto a = taylor_green(32, 0.0);
+  const auto b = taylor_green(32, 0.1);
+  BOOST_TEST_MESSAGE("Taylor-Green decay error without p_b " << a.rate_error << ", with " << b.rate_error);
+  BOOST_TEST(std::fabs(b.rate_error) < 0.02);
+  BOOST_TEST(std::fabs(a.rate_error - b.rate_error) < 0.015);
+  BOOST_TEST(b.momentum_drift < 1e-12);
+  // Steady shear with and without p_b.
+  auto c = shear_config<2>(20, ViscosityModel::stabilised);
+  Scene<2> s0(c);
+  c.fluid.background_pressure = 0.1;
+  Scene<2> s1(c);
+  const double e0 = mean_viscosity(s0, 20), e1 = mean_viscosity(s1, 20);
+  BOOST_TEST_MESSAGE("steady shear eta without p_b " << e0 / kEta << ", with " << e1 / kEta);
+  BOOST_TEST(std::fabs(e0 - e1) / kEta < 1e-3);
+}
+
+BOOST_AUTO_TEST_CASE(jittered_lees_edwards_cell_stays_quiet) {
+  // Started from a lattice jittered by 5% of dx, 20 strain units at Re 5.
+  // The particles rearrange as they shear past each other; the RMS velocity
+  // relative to the imposed shear settles at 4.4% of the wall speed
+  // (measured; 5% at Re 0.5), about a third of the relative speed of
+  // adjacent rows (rate dx): the cogging of discrete rows, not a growing
+  // mode. Bounds: 7%, and no pair closer than 0.5 dx (measured 0.65 dx; the
+  // paper's stress form reached 0.25 dx on a lattice, physics.md section 7).
+  auto c = shear_config<2>(20, ViscosityModel::stabilised);
+  c.jitter = 0.05;
+  Scene<2> s(c);
+  double worst_noise = 0, closest = 1;
+  const double T = 1.0 / kRate;
+  s.run(20 * T, std::nullopt, T, [&] {
+    if (s.time() > 2 * T) worst_noise = std::max(worst_noise, s.velocity_noise() / s.reference_speed());
+    closest = std::min(closest, s.min_pair_distance());
+  });
+  BOOST_TEST_MESSAGE("jittered LE cell: worst noise " << worst_noise << " of the wall speed, closest pair "
+                                                      << closest << " dx");
+  BOOST_TEST(worst_noise < 0.07);
+  BOOST_TEST(closest > 0.5);
+}
