@@ -13,3 +13,35 @@ slurry_lua_test(lua_bad_parameter_value ${D}/params.lua ARGS n=abc
   EXPECT_ERROR "params.lua:3: command-line parameter n=abc: not a number")
 slurry_lua_test(lua_param_overrides ${D}/params.lua ARGS h=2.5e-4 n=7 label=abc flag=true
   CHECK_SUMMARY ${D}/check_params_summary.lua)
+# slurry.reference (issue 4): theory the simulations are judged by.
+slurry_lua_test(reference_closed_form ${CMAKE_CURRENT_SOURCE_DIR}/reference_closed_form.lua)
+slurry_lua_test(reference_orbit ${CMAKE_CURRENT_SOURCE_DIR}/reference_orbit.lua)
+slurry_lua_test(reference_ensemble ${CMAKE_CURRENT_SOURCE_DIR}/reference_ensemble.lua)
+slurry_lua_test(reference_fit ${CMAKE_CURRENT_SOURCE_DIR}/reference_fit.lua)
+slurry_lua_test(reference_bad_lengths ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_lengths.lua
+  EXPECT_ERROR "reference_bad_lengths\\.lua:2: fit_shear_rate: t and phi_deg have different lengths \\(3 and 2\\)")
+slurry_lua_test(reference_bad_time ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_time.lua
+  EXPECT_ERROR "reference_bad_time\\.lua:2: fit_shear_rate: t must increase strictly, but t\\[3\\] = 0\\.1 follows 0\\.2")
+slurry_lua_test(reference_bad_aspect ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_aspect.lua
+  EXPECT_ERROR "reference_bad_aspect\\.lua:2: fit_shear_rate: aspect must be > 0, got -1\\.44")
+slurry_lua_test(reference_bad_empty ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_empty.lua
+  EXPECT_ERROR "reference_bad_empty\\.lua:2: fit_period: t is empty")
+slurry_lua_test(reference_bad_nonfinite ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_nonfinite.lua
+  EXPECT_ERROR "reference_bad_nonfinite\\.lua:2: fit_aspect: phi_deg\\[2\\] is not finite")
+slurry_lua_test(reference_bad_key ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_key.lua
+  EXPECT_ERROR "reference_bad_key\\.lua:2: unknown key 'windw' in jeffery_ensemble \\(did you mean 'window'\\?\\)")
+slurry_lua_test(reference_bad_window ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_window.lua
+  EXPECT_ERROR "reference_bad_window\\.lua:2: jeffery_ensemble: window \\{1, 8\\} must satisfy 0 <= start < end <= strain = 5")
+slurry_lua_test(reference_bad_angle ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_angle.lua
+  EXPECT_ERROR "reference_bad_angle\\.lua:2: jeffery_angle: aspect must be > 0, got 0")
+slurry_lua_test(reference_bad_orbit ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_orbit.lua
+  EXPECT_ERROR "reference_bad_orbit\\.lua:2: jeffery_orbit: p0 must not be the zero vector")
+slurry_lua_test(reference_bad_type ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_type.lua
+  EXPECT_ERROR "reference_bad_type\\.lua:2: jeffery_angle: t\\[2\\] must be a number, got string")
+# The Table 3 study at a small size (the committed report comes from its defaults).
+slurry_lua_test(reference_table3_small ${CMAKE_SOURCE_DIR}/studies/table3_theory.lua
+  ARGS n=100 strain=40 report=${CMAKE_CURRENT_BINARY_DIR}/lua_out/reference_table3_small/table3.md
+       data=${CMAKE_CURRENT_BINARY_DIR}/lua_out/reference_table3_small/table3_theory.csv
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/reference_table3_check.lua)
+# Long: Table 3 at 2000 x 500 and at doubled n and strain.
+slurry_lua_test(reference_table3_long ${CMAKE_CURRENT_SOURCE_DIR}/reference_table3_long.lua LABELS long)

@@ -86,7 +86,7 @@ struct EnsembleOptions {
   unsigned long seed = 1;     // for random_orientations
   std::vector<Vec3> p0;       // explicit initial axes (optional)
   int samples = 0;            // output intervals over [0, strain]; 0: 10 per unit strain
-  // Table 3's averages change by < 1e-4 deg between rtol 1e-6 and 1e-8
+  // Table 3's averages change by ~1e-5 deg between rtol 1e-6 and 1e-8
   // (docs/reference.md); 1e-7 keeps a margin at 1.4x the cost of 1e-6.
   OdeTolerances tol{1e-7, 1e-9};
   double window_start = 0.0;  // averaging window in strain; window_end < 0: the whole run

@@ -1,0 +1,2 @@
+-- Bad input must fail with a message naming the argument, at this line.
+slurry.reference.fit_shear_rate({0, 0.1, 0.2}, {0, 10, 20}, -1.44)
