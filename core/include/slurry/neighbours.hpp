@@ -59,36 +59,56 @@ class NeighbourList {
       std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
       for (int i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = i;
     }
+    // Positions in cell order, so the candidates of a cell are contiguous in memory.
+    xs_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (int s = 0; s < n; ++s) xs_[s] = x[sorted_[s]];
+    // Each cell's stencil, once per step (the Lees-Edwards rows move with the offset).
+    stencil_start_.assign(ncells + 1, 0);
+    stencil_cells_.clear();
+    {
+      std::vector<int> cells;
+      for (int c = 0; c < ncells; ++c) {
+        stencil(c, cell, cutoff, cells);
+        stencil_cells_.insert(stencil_cells_.end(), cells.begin(), cells.end());
+        stencil_start_[c + 1] = static_cast<int>(stencil_cells_.size());
+      }
+    }
     // One pass: each thread lists a contiguous block of particles into its own
-    // buffers, then copies them into place. The order of each particle's list
-    // is set by the cell structure alone, so it is the same for any thread count.
+    // (persistent) buffers, then copies them into place. The order of each
+    // particle's list is set by the cell structure alone, so it is the same
+    // for any thread count.
     const double rc2 = cutoff * cutoff;
     start.assign(n + 1, 0);
+    buffers_.resize(static_cast<size_t>(omp_get_max_threads()));
 #pragma omp parallel
     {
       const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
       const int lo = static_cast<int>(static_cast<long long>(n) * tid / nt);
       const int hi = static_cast<int>(static_cast<long long>(n) * (tid + 1) / nt);
-      std::vector<int> cells, lj;
-      std::vector<signed char> limg;
-      std::vector<Vec<D>> ld;
+      Buffer& buf = buffers_[static_cast<size_t>(tid)];
+      buf.j.clear();
+      buf.image.clear();
+      buf.d.clear();
       for (int i = lo; i < hi; ++i) {
-        stencil(cell_of_[i], cell, cutoff, cells);
-        const size_t before = lj.size();
-        for (int c : cells) {
-          for (int s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-            const int j = sorted_[s];
-            if (j == i) continue;
+        const int c = cell_of_[i];
+        const Vec<D> xi = x[i];
+        const size_t before = buf.j.size();
+        for (int k = stencil_start_[c]; k < stencil_start_[c + 1]; ++k) {
+          const int cc = stencil_cells_[k];
+          for (int s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
             int img;
-            const Vec<D> dij = cell.displacement(x[i], x[j], img);
+            const Vec<D> dij = cell.displacement(xi, xs_[s], img);
             if (dij.squaredNorm() < rc2) {
-              lj.push_back(j);
-              limg.push_back(static_cast<signed char>(img));
-              ld.push_back(dij);
+              const int j = sorted_[s];
+              if (j == i) continue;
+              buf.j.push_back(j);
+              buf.image.push_back(static_cast<signed char>(img));
+              buf.d.push_back(dij);
             }
           }
         }
-        start[i + 1] = static_cast<int>(lj.size() - before);
+        start[i + 1] = static_cast<int>(buf.j.size() - before);
       }
 #pragma omp barrier
 #pragma omp single
@@ -100,14 +120,14 @@ class NeighbourList {
         w.resize(start[n]);
         f.resize(start[n]);
       }
-      const int at = start[lo];
-      for (size_t k = 0; k < lj.size(); ++k) {
-        index[at + k] = lj[k];
-        image[at + k] = limg[k];
-        d[at + k] = ld[k];
-        const double r = ld[k].norm();
-        w[at + k] = kernel.W(r);
-        f[at + k] = kernel.dWdr(r) / r;
+      const size_t at = static_cast<size_t>(start[lo]);
+      std::copy(buf.j.begin(), buf.j.end(), index.begin() + at);
+      std::copy(buf.image.begin(), buf.image.end(), image.begin() + at);
+      std::copy(buf.d.begin(), buf.d.end(), d.begin() + at);
+      for (size_t k = at; k < at + buf.j.size(); ++k) {
+        const double r = d[k].norm();
+        w[k] = kernel.W(r);
+        f[k] = kernel.dWdr(r) / r;
       }
     }
   }
@@ -161,6 +181,14 @@ class NeighbourList {
   std::array<int, D> nc_{};
   std::array<double, D> cs_{};
   std::vector<int> cell_of_, cell_start_, sorted_;
+  std::vector<Vec<D>> xs_;
+  std::vector<int> stencil_start_, stencil_cells_;
+  struct Buffer {
+    std::vector<int> j;
+    std::vector<signed char> image;
+    std::vector<Vec<D>> d;
+  };
+  std::vector<Buffer> buffers_;
 
   int cell_index(const Vec<D>& p) const {
     int id = 0, stride = 1;

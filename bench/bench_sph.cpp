@@ -1,0 +1,118 @@
+// Throughput benchmark (issue 3): particle-steps per second per core for the
+// LAMMPS peer's cases (../shared/peers/lammps/): periodic box, lattice
+// spacing dx, cubic spline with h = 1.3 dx (support 2.6 dx: 20 neighbours in
+// 2D, 80 in 3D), Tait equation of state, density summation, Morris
+// viscosity; 2D Taylor-Green vortex and 3D shear wave at Re 20, Mach 0.1.
+// The kinetic-energy decay is printed next to the analytic one so a fast
+// wrong answer cannot pass as a win.
+//
+//   bench_sph            the 2D 100^2 and 3D 40^3 cases, 1 and 2 threads
+//   bench_sph --large    also 2D 1000^2 and 3D 100^3 (cache effects)
+//   bench_sph --model stabilised   another viscous operator
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <numbers>
+#include <string>
+
+#include "slurry/scene.hpp"
+
+using namespace slurry;
+
+namespace {
+
+struct Result {
+  double mps = 0;  // million particle-steps per second
+  double neighbours = 0;
+  double ke_ratio = 0, ke_analytic = 0;
+  size_t n = 0;
+};
+
+template <int D>
+Result run_case(int n, int steps, int threads, ViscosityModel model) {
+  omp_set_num_threads(threads);
+  // Reduced units as in the LAMMPS deck: dx = 1, rho0 = 1, U = 1, c0 = 10, Re = 20.
+  const double L = n, U = 1.0, Re = 20.0, nu = U * L / Re, k = 2 * std::numbers::pi / L;
+  SceneConfig<D> c;
+  c.box = Vec<D>::Constant(L);
+  c.dx = 1.0;
+  c.h = 1.3;
+  c.fluid.viscosity = nu;
+  c.fluid.density = 1.0;
+  c.fluid.sound_speed = 10.0;
+  c.fluid.eos = EquationOfState::tait;
+  c.fluid.background_pressure = 0.0355 * 10.0 * 10.0 / 7.0;  // as the LAMMPS deck's rho0/1.005
+  c.fluid.viscosity_model = model;
+  c.start = SceneConfig<D>::Start::function;
+  c.initial_velocity = [&](const Vec<D>& x) {
+    Vec<D> v = Vec<D>::Zero();
+    if constexpr (D == 2) {
+      v[0] = U * std::sin(k * x[0]) * std::cos(k * x[1]);
+      v[1] = -U * std::cos(k * x[0]) * std::sin(k * x[1]);
+    } else {
+      v[0] = U * std::sin(k * x[2]);
+    }
+    return v;
+  };
+  Scene<D> s(c);
+  const double ke0 = s.kinetic_energy();
+  const double dt = 0.01;  // the LAMMPS deck's step
+  for (int w = 0; w < 5; ++w) s.step(dt);  // warm-up
+  const double ke_w = s.kinetic_energy(), t_w = s.time();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) s.step(dt);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Result r;
+  r.n = s.size();
+  r.mps = static_cast<double>(steps) * static_cast<double>(s.size()) / wall / 1e6;
+  r.neighbours = s.mean_neighbours();
+  r.ke_ratio = s.kinetic_energy() / ke_w;
+  // Taylor-Green: KE ~ exp(-4 nu k^2 t); shear wave: KE ~ exp(-2 nu k^2 t).
+  r.ke_analytic = std::exp(-(D == 2 ? 4.0 : 2.0) * nu * k * k * (s.time() - t_w));
+  (void)ke0;
+  return r;
+}
+
+template <int D>
+void report(int n, int steps, ViscosityModel model, double lammps_per_core) {
+  Result r1 = run_case<D>(n, steps, 1, model);
+  Result r2 = run_case<D>(n, steps, 2, model);
+  std::printf("%dD  %8zu  %5.1f  %8.3f  %8.3f  %8.3f  %6.2fx  %8.5f  %8.5f  %6.2fx\n", D, r1.n, r1.neighbours,
+              r1.mps, r2.mps, r2.mps / 2, r2.mps / r1.mps, r1.ke_ratio, r1.ke_analytic,
+              lammps_per_core > 0 ? r1.mps / lammps_per_core : 0.0);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool large = false;
+  ViscosityModel model = ViscosityModel::morris;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--large")) {
+      large = true;
+    } else if (!std::strcmp(argv[i], "--model") && i + 1 < argc) {
+      std::string m = argv[++i];
+      model = m == "stabilised" ? ViscosityModel::stabilised
+              : m == "stress_tensor" ? ViscosityModel::stress_tensor
+              : m == "central" ? ViscosityModel::central
+                               : ViscosityModel::morris;
+    } else {
+      std::fprintf(stderr, "usage: bench_sph [--large] [--model morris|stabilised|stress_tensor|central]\n");
+      return 2;
+    }
+  }
+  std::printf("viscosity model: %s; LAMMPS 1-rank figures from ../shared/peers/lammps (same machine class)\n",
+              to_string(model));
+  std::printf("dim N         nbrs  Mps/s(1t) Mps/s(2t) per-core  speedup  KE/KE0    analytic  vs LAMMPS/core\n");
+  report<2>(100, 500, model, 2.83);
+  report<3>(40, 100, model, 1.12);
+  if (large) {
+    report<2>(1000, 20, model, 0);
+    report<3>(100, 10, model, 0);
+  }
+  return 0;
+}
