@@ -27,11 +27,12 @@ local paper = {  -- the paper's Table 3
 local aspects = { 1.0, 1.25, 1.5 }
 
 -- Ensembles ------------------------------------------------------------------
-local variants = { { name = "main", n = n, strain = strain } }
+local variants = { { name = "main", n = n, strain = strain, seed = seed } }
 if sens then
-  variants[#variants + 1] = { name = "half_n", n = math.max(2, n // 2), strain = strain }
-  variants[#variants + 1] = { name = "half_strain", n = n, strain = strain / 2 }
-  variants[#variants + 1] = { name = "strain_50", n = n, strain = 50.0 }
+  -- half_n draws an independent ensemble (seed + 1), not a subset of the main one.
+  variants[#variants + 1] = { name = "half_n", n = math.max(2, n // 2), strain = strain, seed = seed + 1 }
+  variants[#variants + 1] = { name = "half_strain", n = n, strain = strain / 2, seed = seed }
+  variants[#variants + 1] = { name = "strain_50", n = n, strain = 50.0, seed = seed }
 end
 
 local columns = { "aspect", "variant", "n", "strain", "window_start", "window_end", "seed", "samples",
@@ -42,7 +43,7 @@ local clock0, time0 = os.clock(), os.time()
 for _, r in ipairs(aspects) do
   for _, v in ipairs(variants) do
     local ws = math.min(w_start, 0.5 * v.strain)  -- a variant shorter than the window keeps its second half
-    local e = R.jeffery_ensemble{ aspect = r, n = v.n, strain = v.strain, seed = seed, rtol = rtol, atol = atol,
+    local e = R.jeffery_ensemble{ aspect = r, n = v.n, strain = v.strain, seed = v.seed, rtol = rtol, atol = atol,
                                   samples = math.ceil(per_unit * v.strain), window = { ws, v.strain } }
     rows[#rows + 1] = { aspect = r, variant = v.name, n = e.n, strain = e.strain, window_start = e.window[1],
                         window_end = e.window[2], seed = e.seed, samples = e.samples, rtol = e.rtol, atol = e.atol,
@@ -124,12 +125,13 @@ add(string.format("Ensemble: %d axes uniform on the sphere (GSL mt19937, seed %d
                   main1.n, main1.seed, R.method, main1.rtol, main1.atol, main1.strain, main1.window_start,
                   main1.window_end, main1.samples + 1, main1.n))
 add("")
-add("| r_e | theory (ours) | ensemble | long-time limit (closed form) | paper theory | paper simulation | our simulation |")
-add("| --- | --- | --- | --- | --- | --- | --- |")
+add("| r_e | theory (ours) | ensemble | long-time limit (closed form) | paper theory | ours − paper | paper simulation | our simulation |")
+add("| --- | --- | --- | --- | --- | --- | --- | --- |")
 for _, r in ipairs(aspects) do
   local m = by[r].main
-  add(string.format("| %.2f | %.3f ± %.3f° | n = %d, strain %g | %.3f° | %.2f° | %.2f° | pending: studies/anisotropy.lua |",
-                    r, m.mean_deg, m.stderr_deg, m.n, m.strain, m.long_time_deg, m.paper_theory_deg, m.paper_sim_deg))
+  add(string.format("| %.2f | %.3f ± %.3f° | n = %d, strain %g | %.3f° | %.2f° | %+.3f° | %.2f° | pending: studies/anisotropy.lua |",
+                    r, m.mean_deg, m.stderr_deg, m.n, m.strain, m.long_time_deg, m.paper_theory_deg,
+                    m.mean_deg - m.paper_theory_deg, m.paper_sim_deg))
 end
 add("")
 add("Long-time limit: every orbit's azimuth obeys dphi/dt = gdot/2 (1 + lambda cos 2phi) whatever its orbit " ..
@@ -140,8 +142,11 @@ if sens then
   add("## Sensitivity")
   add("")
   add("The per-particle averages over [0, S] differ from the long-time value by O(1/S) (a partial half period), " ..
-      "and for an ensemble that starts isotropic this does not average out: the bias is systematic, not " ..
-      "covered by the standard error. Halving n shows the sampling error, halving the strain the window bias.")
+      "and for an ensemble that starts isotropic this does not average out: the bias is systematic, oscillates " ..
+      "in sign with S and is not covered by the standard error. half_n is an independent ensemble (seed + 1) " ..
+      "of half the size (sampling error); half_strain and strain_50 show the window bias. The paper's theory " ..
+      "values lie within the spread a window of strain ~50-100 gives (docs/reference.md: strain 70 gives " ..
+      "49.10 and 52.23); the paper does not state its window.")
   add("")
   add("| r_e | variant | n | strain | mean | − main | − long-time limit |")
   add("| --- | --- | --- | --- | --- | --- | --- |")
