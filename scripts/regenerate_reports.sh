@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Reruns the studies behind reports/, copies their data into reports/data/ and
+# regenerates the reports. Long: see each study for its run time.
+#   scripts/regenerate_reports.sh [taylor_green ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh --reports
+scripts/build.sh
+build=${SLURRY_BUILD_DIR:-build}
+mkdir -p reports/data
+run_study() {  # name script [params...]
+  local name=$1 script=$2
+  shift 2
+  "$build"/slurry run "$script" --out "out/report_$name" "$@"
+  cp "out/report_$name/$name.csv" "reports/data/$name.csv"
+  cp "out/report_$name/summary.json" "reports/data/${name}_summary.json"
+}
+for r in "${@:-taylor_green}"; do
+  case $r in
+    taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
+    *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
+  esac
+  scripts/make_reports.py "$r"
+done
