@@ -15,9 +15,11 @@ run_study() {  # name script [params...]
   cp "out/report_$name/$name.csv" "reports/data/$name.csv"
   cp "out/report_$name/summary.json" "reports/data/${name}_summary.json"
 }
-for r in "${@:-taylor_green}"; do
+if [ $# -eq 0 ]; then set -- taylor_green stability; fi
+for r in "$@"; do
   case $r in
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
+    stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac
   scripts/make_reports.py "$r"
