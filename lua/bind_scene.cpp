@@ -1,6 +1,8 @@
 // slurry.scene{...}: the SPH scene as a Lua object (API in docs/lua-api.md).
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <variant>
 
 #include "luax.hpp"
@@ -357,6 +359,329 @@ int scene_info(lua_State* L) {
   return 1;
 }
 
+
+// ---- Rigid bodies: slurry.shape.* and sim:add_body (docs/lua-api.md) ----
+
+const char* kShapeMeta = "slurry.shape";
+const char* kBodyMeta = "slurry.body";
+
+// A shape as the script described it; made concrete for the scene's dimension
+// by add_body. The implicit shape's function is held in the registry.
+struct ShapeSpec {
+  std::string kind;
+  int dim = 0;
+  std::vector<double> center, axes, axis, second_axis, lo, hi;
+  int fn_ref = LUA_NOREF;
+};
+
+ShapeSpec& check_shape(lua_State* L, int index) {
+  auto* p = static_cast<ShapeSpec**>(luaL_testudata(L, index, kShapeMeta));
+  if (!p || !*p) {
+    throw ScriptError(std::string("add_body: expected a shape from slurry.shape.*, got ") + luaL_typename(L, index));
+  }
+  return **p;
+}
+
+int shape_gc(lua_State* L) {
+  auto** p = static_cast<ShapeSpec**>(luaL_checkudata(L, 1, kShapeMeta));
+  if (*p) {
+    if ((*p)->fn_ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, (*p)->fn_ref);
+    delete *p;
+    *p = nullptr;
+  }
+  return 0;
+}
+
+void push_shape(lua_State* L, std::unique_ptr<ShapeSpec> spec) {
+  auto** ud = static_cast<ShapeSpec**>(lua_newuserdatauv(L, sizeof(ShapeSpec*), 0));
+  *ud = spec.release();
+  luaL_setmetatable(L, kShapeMeta);
+}
+
+// disk / sphere{ d =, center = }
+template <int Dim>
+int shape_round(lua_State* L) {
+  const std::string what = std::string("slurry.shape.") + (Dim == 2 ? "disk" : "sphere");
+  luaL_checktype(L, 1, LUA_TTABLE);
+  lua_settop(L, 1);
+  check_keys(L, 1, what, {"d", "center"});
+  auto spec = std::make_unique<ShapeSpec>();
+  spec->kind = Dim == 2 ? "disk" : "sphere";
+  spec->dim = Dim;
+  const double d = get_number(L, 1, "d", what);
+  require_positive(d, what + ".d");
+  spec->axes.assign(Dim, d);
+  spec->center = get_number_array(L, 1, "center", what, Dim);
+  spec->axis.assign(Dim, 0.0);
+  spec->axis[1] = 1.0;
+  push_shape(L, std::move(spec));
+  return 1;
+}
+
+// ellipse / ellipsoid{ axes =, center =, axis =, second_axis = } and
+// rectangle / box{ size =, center =, axis =, second_axis = }
+template <int Dim, bool Box>
+int shape_oriented(lua_State* L) {
+  const std::string name = Box ? (Dim == 2 ? "rectangle" : "box") : (Dim == 2 ? "ellipse" : "ellipsoid");
+  const std::string what = "slurry.shape." + name;
+  const char* size_key = Box ? "size" : "axes";
+  luaL_checktype(L, 1, LUA_TTABLE);
+  lua_settop(L, 1);
+  std::vector<std::string> keys = {size_key, "center", "axis"};
+  if (Dim == 3) keys.push_back("second_axis");
+  check_keys(L, 1, what, keys);
+  auto spec = std::make_unique<ShapeSpec>();
+  spec->kind = name;
+  spec->dim = Dim;
+  spec->axes = get_number_array(L, 1, size_key, what, Dim);
+  for (int k = 0; k < Dim; ++k) require_positive(spec->axes[k], what + "." + size_key + "[" + std::to_string(k + 1) + "]");
+  spec->center = get_number_array(L, 1, "center", what, Dim);
+  if (has_field(L, 1, "axis")) {
+    spec->axis = get_number_array(L, 1, "axis", what, Dim);
+    double n = 0;
+    for (double a : spec->axis) n += a * a;
+    if (!(n > 0)) throw ScriptError(what + ".axis must be a non-zero direction");
+  } else {
+    spec->axis.assign(Dim, 0.0);
+    spec->axis[0] = 1.0;
+  }
+  if (Dim == 3 && has_field(L, 1, "second_axis")) {
+    spec->second_axis = get_number_array(L, 1, "second_axis", what, Dim);
+    const auto& a = spec->axis;
+    const auto& b = spec->second_axis;
+    const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    const double nb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+    if (!(std::sqrt(cx * cx + cy * cy + cz * cz) > 1e-9 * na * nb)) {
+      throw ScriptError(what + ".second_axis must be a non-zero direction not parallel to axis");
+    }
+  }
+  push_shape(L, std::move(spec));
+  return 1;
+}
+
+// implicit{ inside = function(x, y[, z]) return bool end, bounds = { {xmin, ymin[, zmin]}, {xmax, ymax[, zmax]} } }
+int shape_implicit(lua_State* L) {
+  const std::string what = "slurry.shape.implicit";
+  luaL_checktype(L, 1, LUA_TTABLE);
+  lua_settop(L, 1);
+  check_keys(L, 1, what, {"inside", "bounds"});
+  auto spec = std::make_unique<ShapeSpec>();
+  spec->kind = "implicit";
+  lua_getfield(L, 1, "bounds");
+  if (!lua_istable(L, -1) || luaL_len(L, -1) != 2) {
+    throw ScriptError(what + ".bounds: expected { {xmin, ymin[, zmin]}, {xmax, ymax[, zmax]} }");
+  }
+  lua_geti(L, -1, 1);
+  spec->lo = to_number_array(L, -1, what + ".bounds[1]", -1);
+  lua_pop(L, 1);
+  lua_geti(L, -1, 2);
+  spec->hi = to_number_array(L, -1, what + ".bounds[2]", -1);
+  lua_pop(L, 2);
+  if ((spec->lo.size() != 2 && spec->lo.size() != 3) || spec->hi.size() != spec->lo.size()) {
+    throw ScriptError(what + ".bounds: the two corners must both have 2 (2D) or 3 (3D) coordinates");
+  }
+  spec->dim = static_cast<int>(spec->lo.size());
+  for (int k = 0; k < spec->dim; ++k) {
+    if (!(spec->hi[k] > spec->lo[k])) {
+      throw ScriptError(what + ".bounds: max must exceed min in coordinate " + std::to_string(k + 1));
+    }
+  }
+  lua_getfield(L, 1, "inside");
+  if (!lua_isfunction(L, -1)) throw ScriptError(what + ".inside: expected a function(x, y[, z]) returning true inside");
+  spec->fn_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  push_shape(L, std::move(spec));
+  return 1;
+}
+
+template <int D>
+Vec<D> to_vec(const std::vector<double>& v) {
+  Vec<D> out;
+  for (int k = 0; k < D; ++k) out[k] = v[k];
+  return out;
+}
+
+template <int D>
+Shape<D> make_shape(lua_State* L, const ShapeSpec& spec) {
+  if (spec.dim != D) {
+    std::string hint;
+    if (spec.kind == "disk") hint = " (use slurry.shape.sphere)";
+    if (spec.kind == "sphere") hint = " (use slurry.shape.disk)";
+    if (spec.kind == "ellipse") hint = " (use slurry.shape.ellipsoid)";
+    if (spec.kind == "ellipsoid") hint = " (use slurry.shape.ellipse)";
+    if (spec.kind == "rectangle") hint = " (use slurry.shape.box)";
+    if (spec.kind == "box") hint = " (use slurry.shape.rectangle)";
+    throw ScriptError("add_body: slurry.shape." + spec.kind + " is a " + std::to_string(spec.dim) +
+                      "D shape; this scene is " + std::to_string(D) + "D" + hint);
+  }
+  std::optional<Vec<D>> second;
+  if (!spec.second_axis.empty()) second = to_vec<D>(spec.second_axis);
+  try {
+    if (spec.kind == "implicit") {
+      const int ref = spec.fn_ref;
+      auto inside = [L, ref](const Vec<D>& x) {
+        lua_rawgeti(L, LUA_REGISTRYINDEX, ref);
+        for (int k = 0; k < D; ++k) lua_pushnumber(L, x[k]);
+        if (lua_pcall(L, D, 1, 0) != LUA_OK) {
+          std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "error in slurry.shape.implicit inside";
+          lua_pop(L, 1);
+          throw LocatedError(msg);
+        }
+        const bool in = lua_toboolean(L, -1);
+        lua_pop(L, 1);
+        return in;
+      };
+      return make_implicit<D>(inside, to_vec<D>(spec.lo), to_vec<D>(spec.hi));
+    }
+    Shape<D> s = (spec.kind == "rectangle" || spec.kind == "box")
+                     ? make_box<D>(to_vec<D>(spec.center), to_vec<D>(spec.axes), to_vec<D>(spec.axis), second)
+                     : make_ellipsoid<D>(to_vec<D>(spec.center), to_vec<D>(spec.axes), to_vec<D>(spec.axis), second);
+    s.kind = spec.kind;
+    return s;
+  } catch (const std::invalid_argument& e) {
+    throw ScriptError(std::string("slurry.shape.") + spec.kind + ": " + e.what());
+  }
+}
+
+// sim:add_body(shape [, { density = }]) -> body
+int scene_add_body(lua_State* L) {
+  check_scene(L);
+  study_of(L).enter_compute(L);
+  ShapeSpec& spec = check_shape(L, 2);
+  std::optional<double> density;
+  if (!lua_isnoneornil(L, 3)) {
+    if (!lua_istable(L, 3)) throw ScriptError("add_body: options must be a table { density = ... }");
+    check_keys(L, 3, "add_body options", {"density"});
+    if (has_field(L, 3, "density")) {
+      density = get_number(L, 3, "density", "add_body options");
+      require_positive(*density, "add_body options.density");
+    }
+  }
+  lua_settop(L, 3);
+  std::vector<std::string> warnings;
+  size_t index = 0;
+  try {
+    index = visit_scene(L, [&](auto& s) {
+      constexpr int D = std::remove_reference_t<decltype(s)>::dimension;
+      if (s.steps() > 0) {
+        throw ScriptError("add_body: bodies must be added before the first run (the scene has run " +
+                          std::to_string(s.steps()) + " steps)");
+      }
+      return s.add_body(make_shape<D>(L, spec), density, &warnings);
+    });
+  } catch (const std::invalid_argument& e) {
+    throw ScriptError(std::string("add_body: ") + e.what());
+  }
+  if (!study_of(L).quiet()) {
+    for (const auto& w : warnings) std::cerr << script_where(L) << "warning: " << w << "\n";
+  }
+  auto* ud = static_cast<lua_Integer*>(lua_newuserdatauv(L, sizeof(lua_Integer), 1));
+  *ud = static_cast<lua_Integer>(index);
+  lua_pushvalue(L, 1);
+  lua_setiuservalue(L, -2, 1);  // the body keeps its scene alive
+  luaL_setmetatable(L, kBodyMeta);
+  return 1;
+}
+
+// Calls f(scene, body index) for the body at stack index 1.
+template <class F>
+auto visit_body(lua_State* L, F&& f) {
+  auto* ud = static_cast<lua_Integer*>(luaL_checkudata(L, 1, kBodyMeta));
+  const size_t index = static_cast<size_t>(*ud);
+  lua_getiuservalue(L, 1, 1);
+  LuaScene& holder = check_scene(L, lua_gettop(L));
+  lua_pop(L, 1);
+  return std::visit([&](auto& ptr) { return f(*ptr, index); }, holder.scene);
+}
+
+template <int D>
+void push_angular(lua_State* L, const Angular<D>& w) {
+  if constexpr (D == 2) {
+    lua_pushnumber(L, w);
+  } else {
+    push_vector(L, w.data(), 3);
+  }
+}
+
+int body_position(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    const auto X = s.body(b).centre();
+    push_vector(L, X.data(), static_cast<int>(X.size()));
+    return 0;
+  });
+  return 1;
+}
+int body_velocity(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    const auto V = s.body(b).velocity();
+    push_vector(L, V.data(), static_cast<int>(V.size()));
+    return 0;
+  });
+  return 1;
+}
+int body_angular_velocity(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    constexpr int D = std::remove_reference_t<decltype(s)>::dimension;
+    push_angular<D>(L, s.body(b).angular_velocity());
+    return 0;
+  });
+  return 1;
+}
+int body_orientation_angle(lua_State* L) {
+  lua_pushnumber(L, visit_body(L, [](auto& s, size_t b) { return s.body(b).orientation_angle() * 180.0 / std::numbers::pi; }));
+  return 1;
+}
+int body_axis(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    const auto a = s.body(b).axis();
+    push_vector(L, a.data(), static_cast<int>(a.size()));
+    return 0;
+  });
+  return 1;
+}
+int body_quaternion(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    const auto q = s.body(b).quaternion();
+    const double v[4] = {q.w(), q.x(), q.y(), q.z()};
+    static const char* names[] = {"w", "x", "y", "z"};
+    lua_createtable(L, 4, 4);
+    for (int k = 0; k < 4; ++k) {
+      lua_pushnumber(L, v[k]);
+      lua_pushvalue(L, -1);
+      lua_rawseti(L, -3, k + 1);
+      lua_setfield(L, -2, names[k]);
+    }
+    return 0;
+  });
+  return 1;
+}
+int body_force(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    s.prepare_bodies();
+    const auto F = s.body_force(b);
+    push_vector(L, F.data(), static_cast<int>(F.size()));
+    return 0;
+  });
+  return 1;
+}
+int body_torque(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    constexpr int D = std::remove_reference_t<decltype(s)>::dimension;
+    s.prepare_bodies();
+    push_angular<D>(L, s.body_torque(b));
+    return 0;
+  });
+  return 1;
+}
+int body_particle_count(lua_State* L) {
+  lua_pushinteger(L, static_cast<lua_Integer>(visit_body(L, [](auto& s, size_t b) { return s.body(b).size(); })));
+  return 1;
+}
+int body_mass(lua_State* L) {
+  lua_pushnumber(L, visit_body(L, [](auto& s, size_t b) { return s.body(b).mass(); }));
+  return 1;
+}
+
 }  // namespace
 
 void open_scene_api(lua_State* L) {
@@ -373,13 +698,42 @@ void open_scene_api(lua_State* L) {
                     {"kinetic_energy", protect<scene_kinetic_energy>},
                     {"peculiar_kinetic_energy", protect<scene_peculiar_kinetic_energy>},
                     {"momentum", protect<scene_momentum>},
-                    {"info", protect<scene_info>}});
+                    {"info", protect<scene_info>},
+                    {"add_body", protect<scene_add_body>}});
   lua_setfield(L, -2, "__index");
   lua_pushcfunction(L, scene_gc);
   lua_setfield(L, -2, "__gc");
   lua_pop(L, 1);
   lua_pushcfunction(L, protect<scene_new>);
   lua_setfield(L, -2, "scene");
+
+  luaL_newmetatable(L, kShapeMeta);
+  lua_pushcfunction(L, shape_gc);
+  lua_setfield(L, -2, "__gc");
+  lua_pop(L, 1);
+  luaL_newmetatable(L, kBodyMeta);
+  lua_newtable(L);
+  set_functions(L, {{"position", protect<body_position>},
+                    {"velocity", protect<body_velocity>},
+                    {"angular_velocity", protect<body_angular_velocity>},
+                    {"orientation_angle", protect<body_orientation_angle>},
+                    {"axis", protect<body_axis>},
+                    {"quaternion", protect<body_quaternion>},
+                    {"force", protect<body_force>},
+                    {"torque", protect<body_torque>},
+                    {"particle_count", protect<body_particle_count>},
+                    {"mass", protect<body_mass>}});
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+  lua_newtable(L);
+  set_functions(L, {{"disk", protect<shape_round<2>>},
+                    {"sphere", protect<shape_round<3>>},
+                    {"ellipse", protect<shape_oriented<2, false>>},
+                    {"ellipsoid", protect<shape_oriented<3, false>>},
+                    {"rectangle", protect<shape_oriented<2, true>>},
+                    {"box", protect<shape_oriented<3, true>>},
+                    {"implicit", protect<shape_implicit>}});
+  lua_setfield(L, -2, "shape");
 }
 
 }  // namespace slurry::lua

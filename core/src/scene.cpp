@@ -380,11 +380,14 @@ template <int D>
 void Scene<D>::step(double dt) {
   const int n = static_cast<int>(x_.size());
   const double half = 0.5 * dt;
+  const bool bodies = !bodies_.empty();
+  if (bodies) prepare_bodies();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     v_[i] += half * a_[i];
     x_[i] += dt * v_[i];
   }
+  if (bodies) bodies_kick_drift(half, dt);
   t_ += dt;
   cell_.set_time(t_);
 #pragma omp parallel for schedule(static)
@@ -392,9 +395,11 @@ void Scene<D>::step(double dt) {
     cell_.wrap(x_[i], v_[i]);
     v_est_[i] = v_[i] + half * a_[i];
   }
+  if (bodies) bodies_place(half);
   evaluate(false);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) v_[i] += half * a_[i];
+  if (bodies) bodies_finish(half);
   ++steps_;
   last_dt_ = dt;
   check_state(dt);
@@ -515,6 +520,7 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
 
 template <int D>
 StressParts<D> Scene<D>::stress() {
+  if (!bodies_.empty()) prepare_bodies();
   evaluate(true);
   StressParts<D> s = virial_;
   Mat<D> kin = Mat<D>::Zero();

@@ -45,3 +45,18 @@ slurry_lua_test(reference_table3_small ${CMAKE_SOURCE_DIR}/studies/table3_theory
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/reference_table3_check.lua)
 # Long: Table 3 at 2000 x 500 and at doubled n and strain.
 slurry_lua_test(reference_table3_long ${CMAKE_CURRENT_SOURCE_DIR}/reference_table3_long.lua LABELS long)
+# Rigid bodies (issue 5)
+slurry_lua_test(lua_body_api ${D}/body_api.lua)
+slurry_lua_test(lua_body_morris ${D}/body_morris.lua
+  EXPECT_ERROR "body_morris.lua:4: add_body: viscosity_model \"morris\" cannot be used with rigid bodies")
+slurry_lua_test(lua_body_overlap ${D}/body_overlap.lua EXPECT_ERROR "body_overlap.lua:4: add_body: bodies overlap at set-up")
+slurry_lua_test(lua_body_unknown_key ${D}/body_unknown_key.lua
+  EXPECT_ERROR "body_unknown_key.lua:3: unknown key 'densty' in add_body options \\(did you mean 'density'\\?\\)")
+slurry_lua_test(lua_body_shape_key ${D}/body_shape_key.lua
+  EXPECT_ERROR "body_shape_key.lua:2: unknown key 'centre' in slurry.shape.ellipse \\(did you mean 'center'\\?\\)")
+slurry_lua_test(lua_body_after_run ${D}/body_after_run.lua
+  EXPECT_ERROR "body_after_run.lua:4: add_body: bodies must be added before the first run")
+slurry_lua_test(lua_body_wrong_dim ${D}/body_wrong_dim.lua
+  EXPECT_ERROR "body_wrong_dim.lua:3: add_body: slurry.shape.sphere is a 3D shape; this scene is 2D \\(use slurry.shape.disk\\)")
+slurry_lua_test(lua_body_implicit_error ${D}/body_implicit_error.lua
+  EXPECT_ERROR "body_implicit_error.lua:4: deliberate failure in inside")

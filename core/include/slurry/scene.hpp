@@ -10,6 +10,17 @@
 //   6. velocity gradient and viscous stress  (stress_tensor model only)
 //   7. forces: pressure + viscous            (+ virial when stress is sampled)
 //   8. kick      v += a dt/2
+//   With rigid bodies (body.hpp; skipped entirely when there are none):
+//   1b. after 1-2: each body is kicked with its force and torque from the
+//       previous evaluation (P += F dt/2, L += tau dt/2) and drifted (X += V dt,
+//       free rotation over dt);
+//   2b. after the wrap: the centre is wrapped into the cell (Lees-Edwards remap
+//       of V); members are rebuilt from the body frame, x_i = X + R r_i (a
+//       wrapped copy, v_x remapped by the image), v_i = V + omega x R r_i, and
+//       v_est_i from the rigid momenta estimated at the end of the step;
+//   8b. after 8: F = sum m_i a_i, tau = sum (x_i - X) x m_i a_i over members,
+//       P += F dt/2, L += tau dt/2, member velocities from the rigid motion,
+//       constraint forces f_i^c = m_i a_i^rigid - m_i a_i^SPH.
 //   9. checks (non-finite, density range, runaway energy); Lua callbacks at
 //      sample times happen in run(), between steps.
 #pragma once
@@ -21,6 +32,7 @@
 #include <variant>
 #include <vector>
 
+#include "body.hpp"
 #include "cell.hpp"
 #include "kernels.hpp"
 #include "neighbours.hpp"
@@ -123,6 +135,7 @@ struct RunStats {
 template <int D>
 class Scene {
  public:
+  static constexpr int dimension = D;
   explicit Scene(SceneConfig<D> config);
 
   // One time step of size dt (see the step order above).
@@ -173,7 +186,53 @@ class Scene {
   std::vector<Vec<D>>& mutable_velocities() { return v_; }
   void reevaluate();
 
+  // Rigid bodies (issue 5; physics.md section 3). A body is the set of
+  // lattice particles inside `shape` (found across periodic images); added
+  // before the first step. density: the body's density [kg/m^3] (default the
+  // fluid's: neutrally buoyant); the members' inertial masses are their SPH
+  // masses times density / rho0, while their SPH masses (the sums) stay.
+  // Errors (std::invalid_argument): after the first step, with the "morris"
+  // viscosity, overlapping an existing body, no particle inside. A body less
+  // than 3 particles across its smallest axis draws a warning. Returns its index.
+  size_t add_body(const Shape<D>& shape, std::optional<double> density = std::nullopt,
+                  std::vector<std::string>* warnings = nullptr);
+  size_t body_count() const { return bodies_.size(); }
+  // Bodies' state; call prepare_bodies() after adding bodies to get their
+  // initial forces before the first step (step() does it itself).
+  const RigidBody<D>& body(size_t b) const { return bodies_.at(b).rigid; }
+  const std::vector<int>& body_members(size_t b) const { return bodies_.at(b).members; }
+  const std::string& body_kind(size_t b) const { return bodies_.at(b).kind; }
+  // Total SPH force and torque on the members at the last evaluation.
+  const Vec<D>& body_force(size_t b) const { return bodies_.at(b).F; }
+  const Angular<D>& body_torque(size_t b) const { return bodies_.at(b).tau; }
+  // Per-particle constraint force f_i^c = m_i a_i^rigid - m_i a_i^SPH [N]
+  // (zero for fluid particles; empty in a scene without bodies).
+  const std::vector<Vec<D>>& constraint_forces() const { return fc_; }
+  // Body index of each particle (-1: fluid); empty in a scene without bodies.
+  const std::vector<int>& body_of() const { return body_of_; }
+  // Sets the members on their rigid motion and evaluates the forces.
+  void prepare_bodies();
+  // For tests and set-up, before the first step: the body's velocity and
+  // angular velocity (replacing those taken from the fluid at add_body).
+  void set_body_velocity(size_t b, const Vec<D>& V, const Angular<D>& omega);
+
  private:
+  struct BodyState {
+    RigidBody<D> rigid;
+    std::vector<int> members;
+    std::string kind;
+    Vec<D> F = Vec<D>::Zero();
+    Angular<D> tau{};
+  };
+  std::vector<BodyState> bodies_;
+  std::vector<int> body_of_;
+  std::vector<Vec<D>> fc_;
+  bool bodies_ready_ = true;
+  void bodies_kick_drift(double half, double dt);
+  void bodies_place(double half);
+  void bodies_finish(double half);
+  void body_sums();
+
   SceneConfig<D> config_;
   Cell<D> cell_;
   NeighbourList<D> neighbours_;

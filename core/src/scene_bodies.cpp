@@ -1,0 +1,243 @@
+// The rigid-body part of Scene (step order in scene.hpp, integrator in body.hpp).
+// Nothing here runs in a scene without bodies: step() calls these only when
+// the body list is non-empty, and the per-particle arrays (body_of_, fc_) are
+// allocated by the first add_body.
+#include <omp.h>
+
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "slurry/scene.hpp"
+
+namespace slurry {
+
+namespace {
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+template <int D>
+std::string fmt(const Vec<D>& v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "(";
+  for (int k = 0; k < D; ++k) s << (k ? ", " : "") << v[k];
+  s << ")";
+  return s.str();
+}
+}  // namespace
+
+template <int D>
+size_t Scene<D>::add_body(const Shape<D>& shape, std::optional<double> density, std::vector<std::string>* warnings) {
+  const std::string name = "body " + std::to_string(bodies_.size() + 1) + " (" + shape.kind + ")";
+  if (steps_ > 0) {
+    throw std::invalid_argument("bodies must be added before the first step (this scene has run " +
+                                std::to_string(steps_) + " steps)");
+  }
+  if (config_.fluid.viscosity_model == ViscosityModel::morris) {
+    throw std::invalid_argument(
+        "viscosity_model \"morris\" cannot be used with rigid bodies: its viscous stress eta grad v is not "
+        "symmetric, so a rigidly rotating body feels a spurious torque (physics.md section 7); use "
+        "\"stabilised\" (the default), \"stress_tensor\" or \"central\"");
+  }
+  const double rho_body = density.value_or(config_.fluid.density);
+  if (!(rho_body > 0) || !std::isfinite(rho_body)) throw std::invalid_argument(name + ": density must be > 0");
+  for (int k = 0; k < D; ++k) {
+    if (!(shape.hi[k] - shape.lo[k] < cell_.L[k])) {
+      throw std::invalid_argument(name + ": its extent " + fmt(shape.hi[k] - shape.lo[k]) + " m along axis " +
+                                  std::to_string(k + 1) + " is not smaller than the cell (" + fmt(cell_.L[k]) +
+                                  " m)");
+    }
+  }
+  // Members: particles with an image (shifted by whole cells; at t = 0 the
+  // Lees-Edwards offset is zero) inside the shape. The unwrapped position is
+  // that image; its velocity gains the Lees-Edwards jump per y cell crossed.
+  const int n = static_cast<int>(x_.size());
+  std::vector<int> members;
+  std::vector<Vec<D>> xu, vu;
+  constexpr int kImages = D == 2 ? 9 : 27;
+  for (int i = 0; i < n; ++i) {
+    int found = 0;
+    Vec<D> xi_u = Vec<D>::Zero(), vi_u = Vec<D>::Zero();
+    for (int c = 0; c < kImages; ++c) {
+      Vec<D> p = x_[i];
+      int rest = c, ny = 0;
+      for (int k = 0; k < D; ++k) {
+        const int s = rest % 3 - 1;
+        rest /= 3;
+        p[k] += s * cell_.L[k];
+        if (k == 1) ny = s;
+      }
+      bool in_box = true;
+      for (int k = 0; k < D; ++k) in_box = in_box && p[k] >= shape.lo[k] && p[k] <= shape.hi[k];
+      if (!in_box || !shape.inside(p)) continue;
+      ++found;
+      xi_u = p;
+      vi_u = v_[i];
+      if (cell_.sheared()) vi_u[0] += ny * cell_.velocity_jump();
+    }
+    if (found == 0) continue;
+    if (found > 1) throw std::invalid_argument(name + " overlaps its own periodic image");
+    if (!body_of_.empty() && body_of_[i] >= 0) {
+      throw std::invalid_argument("bodies overlap at set-up: particle " + std::to_string(i) + " at " +
+                                  fmt<D>(x_[i]) + " m is inside " + name + " and body " +
+                                  std::to_string(body_of_[i] + 1) + " (" + bodies_[body_of_[i]].kind + ")");
+    }
+    members.push_back(i);
+    xu.push_back(xi_u);
+    vu.push_back(vi_u);
+  }
+  if (members.size() < 2) {
+    throw std::invalid_argument(name + " contains " + std::to_string(members.size()) +
+                                " particle(s) (at least 2 needed): enlarge it or refine dx");
+  }
+  Vec<D> lo = xu[0], hi = xu[0];
+  for (const auto& p : xu) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double across = shape.smallest_size > 0 ? shape.smallest_size / config_.dx
+                                                : (hi - lo).minCoeff() / config_.dx + 1.0;
+  if (across < 3.0 && warnings) {
+    warnings->push_back(name + " is only " + fmt(across) +
+                        " particles across its smallest axis (fewer than 3): its shape is poorly resolved");
+  }
+  BodyState b;
+  b.kind = shape.kind;
+  b.members = members;
+  std::vector<double> mb(members.size());
+  for (size_t k = 0; k < members.size(); ++k) mb[k] = m_[members[k]] * rho_body / config_.fluid.density;
+  b.rigid.init(xu, mb, shape.axis);
+  b.rigid.set_momenta_from(vu);
+  if constexpr (D == 3) b.tau = Vec<3>::Zero();
+  if (body_of_.empty()) {
+    body_of_.assign(x_.size(), -1);
+    fc_.assign(x_.size(), Vec<D>::Zero());
+  }
+  const int index = static_cast<int>(bodies_.size());
+  for (int i : members) body_of_[i] = index;
+  bodies_.push_back(std::move(b));
+  bodies_ready_ = false;
+  return bodies_.size() - 1;
+}
+
+template <int D>
+void Scene<D>::set_body_velocity(size_t b, const Vec<D>& V, const Angular<D>& omega) {
+  if (steps_ > 0) throw std::invalid_argument("a body's velocity can be set only before the first step");
+  auto& body = bodies_.at(b);
+  body.rigid.set_velocity(V);
+  body.rigid.set_angular_velocity(omega);
+  bodies_ready_ = false;
+}
+
+// Members from the rigid motion: positions (wrapped copies), velocities for
+// the momenta (P, L) and v_est from the momenta kicked by the last F, tau over
+// `half` (the end-of-step estimate, as v_est = v + a dt/2 for the fluid).
+template <int D>
+void Scene<D>::bodies_place(double half) {
+  const int nb = static_cast<int>(bodies_.size());
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    auto& body = bodies_[b];
+    auto& r = body.rigid;
+    Vec<D> X = r.centre(), V = r.velocity();
+    cell_.wrap(X, V);
+    r.set_centre(X, V);
+    const Angular<D> w = r.angular_velocity();
+    const Vec<D> Ve = V + (half / r.mass()) * body.F;
+    const Angular<D> we = r.angular_velocity_for(r.angular_momentum() + half * body.tau);
+    for (size_t k = 0; k < body.members.size(); ++k) {
+      const int i = body.members[k];
+      const Vec<D> off = r.offset(k);
+      Vec<D> x = X + off, xe = x;
+      Vec<D> v = V + cross<D>(w, off), ve = Ve + cross<D>(we, off);
+      cell_.wrap(x, v);
+      cell_.wrap(xe, ve);
+      x_[i] = x;
+      v_[i] = v;
+      v_est_[i] = ve;
+    }
+  }
+}
+
+template <int D>
+void Scene<D>::body_sums() {
+  const int nb = static_cast<int>(bodies_.size());
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    auto& body = bodies_[b];
+    Vec<D> F = Vec<D>::Zero();
+    Angular<D> tau{};
+    if constexpr (D == 3) tau = Vec<3>::Zero();
+    for (size_t k = 0; k < body.members.size(); ++k) {
+      const int i = body.members[k];
+      const Vec<D> f = m_[i] * a_[i];
+      F += f;
+      tau += cross<D>(body.rigid.offset(k), f);
+    }
+    body.F = F;
+    body.tau = tau;
+  }
+}
+
+template <int D>
+void Scene<D>::prepare_bodies() {
+  if (bodies_ready_) return;
+  bodies_place(0.0);
+  evaluate(false);
+  body_sums();
+  bodies_finish(0.0);
+  bodies_ready_ = true;
+}
+
+template <int D>
+void Scene<D>::bodies_kick_drift(double half, double dt) {
+  const int nb = static_cast<int>(bodies_.size());
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    auto& body = bodies_[b];
+    body.rigid.kick(body.F, body.tau, half);
+    body.rigid.drift(dt);
+  }
+}
+
+// After the evaluation: the second half kick with the new F, tau, member
+// velocities from the rigid motion, constraint forces.
+template <int D>
+void Scene<D>::bodies_finish(double half) {
+  if (half > 0) body_sums();
+  const int nb = static_cast<int>(bodies_.size());
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    auto& body = bodies_[b];
+    auto& r = body.rigid;
+    r.kick(body.F, body.tau, half);
+    const Vec<D> V = r.velocity();
+    const Angular<D> w = r.angular_velocity();
+    for (size_t k = 0; k < body.members.size(); ++k) {
+      const int i = body.members[k];
+      const Vec<D> off = r.offset(k);
+      Vec<D> x = r.centre() + off;
+      Vec<D> v = V + cross<D>(w, off);
+      cell_.wrap(x, v);
+      v_[i] = v;
+      fc_[i] = r.member_mass(k) * r.rigid_acceleration(k, body.F, body.tau) - m_[i] * a_[i];
+    }
+  }
+}
+
+#define SLURRY_BODY_INSTANTIATE(D)                                                                     \
+  template size_t Scene<D>::add_body(const Shape<D>&, std::optional<double>, std::vector<std::string>*); \
+  template void Scene<D>::set_body_velocity(size_t, const Vec<D>&, const Angular<D>&);                 \
+  template void Scene<D>::bodies_place(double);                                                        \
+  template void Scene<D>::body_sums();                                                                 \
+  template void Scene<D>::prepare_bodies();                                                            \
+  template void Scene<D>::bodies_kick_drift(double, double);                                           \
+  template void Scene<D>::bodies_finish(double);
+SLURRY_BODY_INSTANTIATE(2)
+SLURRY_BODY_INSTANTIATE(3)
+
+}  // namespace slurry

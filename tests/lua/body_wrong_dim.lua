@@ -1,0 +1,3 @@
+-- A 3D shape in a 2D scene names the right constructor.
+local sim = slurry.scene{ dim = 2, box = { 2e-3, 2e-3 }, dx = 1e-4, fluid = { viscosity = 1, density = 1000 }, shear_rate = 10 }
+sim:add_body(slurry.shape.sphere{ d = 0.6e-3, center = { 1e-3, 1e-3, 1e-3 } })

@@ -1,0 +1,380 @@
+// Rigid bodies made of SPH particles (issue 5): the rigid integrator alone
+// (torque-free rotation), a torque-free disk in a Lees-Edwards shear cell,
+// a body carried by a uniform flow, a body crossing the Lees-Edwards boundary,
+// constraint forces, determinism across thread counts and the set-up errors.
+#define BOOST_TEST_MODULE bodies
+#include <boost/test/unit_test.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "slurry/scene.hpp"
+
+using namespace slurry;
+
+namespace {
+// Euler's equations for the body-frame angular momentum, dLb/dt = Lb x (Lb / I).
+Vec<3> euler_rhs(const Vec<3>& Lb, const Vec<3>& I) { return Lb.cross(Lb.cwiseQuotient(I)); }
+
+Vec<3> euler_rk4(Vec<3> Lb, const Vec<3>& I, double t, int n) {
+  const double h = t / n;
+  for (int k = 0; k < n; ++k) {
+    const Vec<3> k1 = euler_rhs(Lb, I), k2 = euler_rhs(Lb + 0.5 * h * k1, I);
+    const Vec<3> k3 = euler_rhs(Lb + 0.5 * h * k2, I), k4 = euler_rhs(Lb + h * k3, I);
+    Lb += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return Lb;
+}
+
+// An asymmetric brick of 3 x 5 x 9 unit-mass points, edges along x, y, z:
+// principal moments I_z < I_y < I_x, so y is the intermediate axis.
+RigidBody<3> brick() {
+  std::vector<Vec<3>> x;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 9; ++k) x.emplace_back(i, j, k);
+  RigidBody<3> b;
+  b.init(x, std::vector<double>(x.size(), 1.0), Vec<3>(0, 0, 1));
+  return b;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(torque_free_rotation) {
+  // Spin about the intermediate axis (y) with a 1e-3 perturbation: the
+  // tennis-racket instability flips the body-frame L_y. dt = 0.01 / omega.
+  RigidBody<3> b = brick();
+  const auto I = b.principal_moments();
+  BOOST_TEST(I[0] < I[1]);
+  BOOST_TEST(I[1] < I[2]);
+  b.set_angular_velocity(Vec<3>(1e-3, 1.0, 1e-3));
+  const Vec<3> L0 = b.angular_momentum();
+  const double E0 = b.rotational_energy();
+  const Vec<3> Lb0 = b.body_angular_momentum();
+  const double dt = 0.01;
+  double min_ly = 1, max_energy_error = 0, max_l_error = 0, max_q_error = 0;
+  double max_shape_error = 0;
+  const double r0 = b.offset(0).norm();
+  for (int s = 1; s <= 20000; ++s) {
+    b.drift(dt);
+    max_energy_error = std::max(max_energy_error, std::fabs(b.rotational_energy() / E0 - 1));
+    max_l_error = std::max(max_l_error, (b.angular_momentum() - L0).norm() / L0.norm());
+    max_q_error = std::max(max_q_error, std::fabs(b.quaternion().norm() - 1));
+    max_shape_error = std::max(max_shape_error, std::fabs(b.offset(0).norm() / r0 - 1));
+    min_ly = std::min(min_ly, b.body_angular_momentum()[1] / L0.norm());
+    if (s == 500) {
+      // Against RK4 of Euler's equations over t = 5 (before the flip): the
+      // splitting is second order, measured 2.6e-5 |L| at dt = 0.01.
+      const Vec<3> ref = euler_rk4(Lb0, Vec<3>(I[0], I[1], I[2]), 5.0, 50000);
+      const double err = (b.body_angular_momentum() - ref).norm() / L0.norm();
+      BOOST_TEST_MESSAGE("free rotor vs RK4 at t = 5: " << err);
+      BOOST_TEST(err < 1e-4);
+    }
+  }
+  BOOST_TEST_MESSAGE("free rotor over t = 200: energy error " << max_energy_error << ", |L| error " << max_l_error
+                                                              << ", |q| - 1 " << max_q_error << ", min Lb_y/|L| "
+                                                              << min_ly);
+  // Energy: the splitting's error is bounded, O(dt^2) (measured 1.1e-5).
+  BOOST_TEST(max_energy_error < 5e-5);
+  // World L: conserved by each exact sub-rotation, round-off only (measured ~1e-15).
+  BOOST_TEST(max_l_error < 1e-12);
+  BOOST_TEST(max_q_error < 1e-12);
+  BOOST_TEST(max_shape_error < 1e-12);
+  // The flip: L_y reverses (to -|L| up to the perturbation).
+  BOOST_TEST(min_ly < -0.99);
+
+  // Spin about the axes of least and largest inertia is stable.
+  for (int axis : {0, 2}) {
+    RigidBody<3> c = brick();
+    Vec<3> w = Vec<3>::Constant(1e-3);
+    w[2 - axis] = 1.0;  // principal axis 0 is z (least inertia), 2 is x
+    c.set_angular_velocity(w);
+    const double Ln = c.angular_momentum().norm();
+    double min_along = 1;
+    for (int s = 0; s < 20000; ++s) {
+      c.drift(dt);
+      min_along = std::min(min_along, std::fabs(c.body_angular_momentum()[axis]) / Ln);
+    }
+    BOOST_TEST_MESSAGE("stable spin about principal axis " << axis << ": min |Lb_k|/|L| = " << min_along);
+    BOOST_TEST(min_along > 0.999);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(rigid_body_2d_kinematics) {
+  // 2D: rotation by a constant omega, orientation angle continuous (phi from
+  // +y towards +x decreases for a counter-clockwise omega), shape rebuilt.
+  std::vector<Vec<2>> x = {Vec<2>(0, -1), Vec<2>(0, 1), Vec<2>(0.3, 0)};
+  RigidBody<2> b;
+  b.init(x, {1, 1, 1}, Vec<2>(0, 1));
+  b.set_angular_velocity(2.0);
+  for (int s = 0; s < 1000; ++s) b.drift(0.01);
+  BOOST_TEST(std::fabs(b.orientation_angle() + 20.0) < 1e-12);
+  BOOST_TEST(std::fabs(b.angular_velocity() - 2.0) < 1e-14);
+  BOOST_TEST(std::fabs((b.offset(1) - b.offset(0)).norm() - 2.0) < 1e-12);
+}
+
+namespace {
+constexpr double kD = 1e-3, kRate = 10.0, kRho = 1000.0;
+
+// A Lees-Edwards cell of (box_over_d * d)^2 with a disk of n particles across
+// at the centre; eta sets Re_p = rate (d/2)^2 rho / eta.
+SceneConfig<2> disk_cell(int n, double box_over_d, double re_p) {
+  SceneConfig<2> c;
+  c.dx = kD / n;
+  c.h = c.dx;
+  c.box = Vec<2>::Constant(std::round(box_over_d * n) * c.dx);
+  c.fluid.density = kRho;
+  c.fluid.viscosity = kRate * 0.25 * kD * kD * kRho / re_p;
+  c.shear_rate = kRate;
+  return c;
+}
+
+struct Spin {
+  double omega_ratio;  // <omega> / (-rate/2)
+  double fc_force, fc_torque;  // |sum f^c| / sum |f^c|, |sum r x f^c| / sum |r| |f^c|
+  long steps;
+};
+
+// Disk started at rest (omega = 0) in the shear; omega averaged over the last
+// of `strain` units of strain.
+Spin disk_spin(int n, double box_over_d, double re_p, double strain, double average) {
+  Scene<2> s(disk_cell(n, box_over_d, re_p));
+  const Vec<2> centre = 0.5 * s.cell().L;
+  s.add_body(make_ellipsoid<2>(centre, Vec<2>::Constant(kD), Vec<2>(0, 1)));
+  s.set_body_velocity(0, Vec<2>::Zero(), 0.0);
+  const double T = strain / kRate, t_avg = T - average / kRate;
+  double sum = 0;
+  long count = 0;
+  const double every = T / 400;
+  s.run(T, std::nullopt, every, [&] {
+    if (s.time() > t_avg) {
+      sum += s.body(0).angular_velocity();
+      ++count;
+    }
+  });
+  Spin out;
+  out.omega_ratio = sum / count / (-0.5 * kRate);
+  Vec<2> F = Vec<2>::Zero();
+  double T_sum = 0, f_abs = 0, t_abs = 0;
+  const auto& members = s.body_members(0);
+  for (size_t k = 0; k < members.size(); ++k) {
+    const Vec<2>& f = s.constraint_forces()[members[k]];
+    const Vec<2> r = s.body(0).offset(k);
+    F += f;
+    T_sum += cross<2>(r, f);
+    f_abs += f.norm();
+    t_abs += r.norm() * f.norm();
+  }
+  out.fc_force = F.norm() / f_abs;
+  out.fc_torque = std::fabs(T_sum) / t_abs;
+  out.steps = s.steps();
+  return out;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(disk_spins_at_half_the_vorticity) {
+  // u = rate (y - Ly/2) e_x has vorticity -rate: a torque-free disk spins at
+  // omega_z = -rate/2. 10 particles across, cell 4 d, Re_p = 1, disk started
+  // at rest; omega averaged over strain 0.3 .. 1.2 (after the spin-up, which
+  // takes ~0.3). Measured: mean 0.995 of -rate/2 here, but omega oscillates
+  // +-8% about it (lattice rows passing the body) and later falls: means over
+  // strain 1.5 .. 3 of 0.84 (10 across), 0.87 (10 across, jittered lattice),
+  // 0.82 (16 across), 0.88 (Re_p = 0.1, c0 lowered to 0.16 m/s); the same with
+  // the stress_tensor and central operators and h = 1.3 dx, while the fluid's
+  // velocity noise grows from 3% to 8% of the wall speed (the fluid lattice
+  // becoming disordered around the body; see docs/bodies.md). The bound is
+  // for the early window: 3% (measured 0.5%).
+  const Spin s = disk_spin(10, 4.0, 1.0, 1.2, 0.9);
+  BOOST_TEST_MESSAGE("disk 10 across: omega / (-rate/2) = " << s.omega_ratio << " (" << s.steps
+                                                            << " steps); constraint sums " << s.fc_force << ", "
+                                                            << s.fc_torque);
+  BOOST_TEST(std::fabs(s.omega_ratio - 1.0) < 0.03);
+  // The constraint forces hold the members on the rigid motion without a net
+  // force or torque: round-off (measured 2e-17, 9e-18).
+  BOOST_TEST(s.fc_force < 1e-10);
+  BOOST_TEST(s.fc_torque < 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(body_moves_with_a_uniform_flow) {
+  // Periodic box, fluid in uniform motion: a neutrally buoyant ellipse and a
+  // heavier disk (density 3 rho0) move with it and do not turn. A uniform
+  // translation of the lattice gives no SPH force at all, so the errors are
+  // round-off (measured |V - U| / |U| ~ 1e-16, omega ~ 1e-14 1/s).
+  SceneConfig<2> c;
+  c.dx = 1e-4;
+  c.h = c.dx;
+  c.box = Vec<2>(2e-3, 2e-3);
+  c.fluid.viscosity = 0.01;
+  c.fluid.density = kRho;
+  const Vec<2> U(0.01, 0.004);
+  c.start = SceneConfig<2>::Start::function;
+  c.initial_velocity = [&](const Vec<2>&) { return U; };
+  Scene<2> s(c);
+  s.add_body(make_ellipsoid<2>(Vec<2>(1e-3, 1e-3), Vec<2>(0.9e-3, 0.5e-3), Vec<2>(1, 1)));
+  s.add_body(make_ellipsoid<2>(Vec<2>(0.4e-3, 1.7e-3), Vec<2>(0.4e-3, 0.4e-3), Vec<2>(0, 1)), 3.0 * kRho);
+  const Vec<2> X0 = s.body(0).centre();
+  s.run(0.05, std::nullopt, 0, nullptr);
+  for (size_t b = 0; b < 2; ++b) {
+    const double ev = (s.body(b).velocity() - U).norm() / U.norm();
+    const double w = std::fabs(s.body(b).angular_velocity());
+    BOOST_TEST_MESSAGE("uniform flow, body " << b << ": |V - U|/|U| = " << ev << ", |omega| = " << w << " 1/s");
+    BOOST_TEST(ev < 1e-10);
+    BOOST_TEST(w < 1e-8);
+  }
+  // The centre travelled U t (wrapped: 0.05 s * 0.01 m/s = 0.5 mm, inside the cell).
+  BOOST_TEST((s.body(0).centre() - (X0 + s.time() * U)).norm() < 1e-12);
+}
+
+namespace {
+// Lees-Edwards cell with a fluid moving up through the y boundary:
+// u = rate (y - Ly/2 - U t) e_x + U e_y is an exact solution (the shear
+// profile carried upwards; the x momentum lost through the boundary is the
+// uniform -rate U t). The ellipse starts just below y = Ly.
+struct Crossing {
+  double shape_error = 0;     // max | |x_k - x_l| - |r_k - r_l| | / dx over member pairs
+  double member_velocity_error = 0;  // wrapped member velocities against the rigid motion, / (rate Ly)
+  double peculiar_jump = 0;   // max step change of V_x - u(Y), / (rate Ly)
+  double peculiar_error = 0;  // |V_x - u(Y) + rate U t| / (rate Ly), max
+  double vy_error = 0;        // |V_y - U| / U, max
+  double crossed_y = 0;       // final centre y / Ly (wrapped)
+  double fc_force = 0;
+  std::vector<double> state;  // final body state, for the determinism check
+};
+
+Crossing le_crossing(int threads, double t_end) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  SceneConfig<2> c;
+  const int n = 10;
+  c.dx = kD / n;
+  c.h = c.dx;
+  c.box = Vec<2>::Constant(4 * kD);
+  c.fluid.density = kRho;
+  c.fluid.viscosity = kRate * 0.25 * kD * kD * kRho / 1.0;  // Re_p = 1
+  c.shear_rate = kRate;
+  const double U = 0.02, Ly = c.box[1];
+  c.start = SceneConfig<2>::Start::function;
+  c.initial_velocity = [&](const Vec<2>& x) { return Vec<2>(kRate * (x[1] - Ly / 2), U); };
+  Scene<2> s(c);
+  s.add_body(make_ellipsoid<2>(Vec<2>(1.3 * kD, Ly - 0.15 * kD), Vec<2>(kD, 0.6 * kD), Vec<2>(1, 1)));
+  s.prepare_bodies();
+  const auto& members = s.body_members(0);
+  std::vector<Vec<2>> ref;
+  for (size_t k = 0; k < members.size(); ++k) ref.push_back(s.body(0).offset(k));
+  const double jump = kRate * Ly;
+  Crossing out;
+  double last = std::nan("");
+  auto check = [&] {
+    const auto& b = s.body(0);
+    const auto& x = s.positions();
+    const auto& v = s.velocities();
+    for (size_t k = 0; k < members.size(); ++k) {
+      for (size_t l = k + 1; l < members.size(); ++l) {
+        int img;
+        const double dist = s.cell().displacement(x[members[k]], x[members[l]], img).norm();
+        out.shape_error = std::max(out.shape_error, std::fabs(dist - (ref[k] - ref[l]).norm()) / c.dx);
+      }
+      // v_k - u(y_k) = V - u(Y) + omega x r_k - rate r_y e_x, whatever image k is in.
+      const Vec<2> r = b.offset(k);
+      Vec<2> expect = b.velocity() + cross<2>(b.angular_velocity(), r);
+      expect[0] += -s.cell().shear_velocity(b.centre()[1]) - kRate * r[1];
+      Vec<2> got = v[members[k]];
+      got[0] -= s.cell().shear_velocity(x[members[k]][1]);
+      out.member_velocity_error = std::max(out.member_velocity_error, (got - expect).norm() / jump);
+    }
+    const double pec = b.velocity()[0] - s.cell().shear_velocity(b.centre()[1]);
+    if (!std::isnan(last)) out.peculiar_jump = std::max(out.peculiar_jump, std::fabs(pec - last) / jump);
+    last = pec;
+    out.peculiar_error = std::max(out.peculiar_error, std::fabs(pec + kRate * U * s.time()) / jump);
+    out.vy_error = std::max(out.vy_error, std::fabs(b.velocity()[1] - U) / U);
+  };
+  s.run(t_end, std::nullopt, t_end / 200, check);
+  out.crossed_y = s.body(0).centre()[1] / Ly;
+  Vec<2> F = Vec<2>::Zero();
+  double fa = 0;
+  for (int i : members) {
+    F += s.constraint_forces()[i];
+    fa += s.constraint_forces()[i].norm();
+  }
+  out.fc_force = F.norm() / fa;
+  const auto& b = s.body(0);
+  out.state = {b.centre()[0], b.centre()[1], b.velocity()[0], b.velocity()[1], b.angle(), b.angular_velocity()};
+  omp_set_num_threads(saved);
+  return out;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(body_crosses_the_lees_edwards_boundary) {
+  // The centre starts 0.15 d below y = Ly and moves up at U = 0.02 m/s; by
+  // t = 0.015 s it has crossed (0.3 d) and re-entered at the bottom; the
+  // ellipse (d x 0.6 d) straddles the boundary throughout.
+  const Crossing r = le_crossing(omp_get_max_threads(), 0.015);
+  BOOST_TEST_MESSAGE("LE crossing: final y/Ly = " << r.crossed_y << ", shape " << r.shape_error << " dx, member v "
+                                                  << r.member_velocity_error << ", peculiar jump "
+                                                  << r.peculiar_jump << ", peculiar error " << r.peculiar_error
+                                                  << ", V_y error " << r.vy_error);
+  BOOST_TEST(r.crossed_y < 0.5);  // re-entered at the bottom
+  // Shape: members rebuilt from the body frame, so pair distances hold to round-off.
+  BOOST_TEST(r.shape_error < 1e-9);
+  // Member velocities across the boundary: the remap is exact (round-off).
+  BOOST_TEST(r.member_velocity_error < 1e-12);
+  // Momentum: the peculiar velocity does not jump by rate Ly at the crossing
+  // (a missing remap would give 1); between samples it changes by the exact
+  // solution's rate U dt_sample / (rate Ly) = 3.75e-4 (measured 3.75e-4).
+  BOOST_TEST(r.peculiar_jump < 1e-3);
+  // The flow is linear, so the SPH forces vanish and the body follows the
+  // exact -rate U t and V_y = U to round-off (measured 1e-14, 1e-13).
+  BOOST_TEST(r.peculiar_error < 1e-10);
+  BOOST_TEST(r.vy_error < 1e-10);
+  BOOST_TEST(r.fc_force < 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(bodies_deterministic_across_thread_counts) {
+  // Fixed-order sums: one and two threads give bit-identical bodies.
+  const Crossing a = le_crossing(1, 2e-3), b = le_crossing(2, 2e-3);
+  for (size_t k = 0; k < a.state.size(); ++k) BOOST_TEST(a.state[k] == b.state[k]);
+}
+
+BOOST_AUTO_TEST_CASE(body_setup_errors) {
+  auto cfg = [](ViscosityModel m) {
+    SceneConfig<2> c;
+    c.dx = 1e-4;
+    c.h = c.dx;
+    c.box = Vec<2>(2e-3, 2e-3);
+    c.fluid.viscosity = 1;
+    c.fluid.viscosity_model = m;
+    c.shear_rate = 10;
+    return c;
+  };
+  const auto disk = make_ellipsoid<2>(Vec<2>(1e-3, 1e-3), Vec<2>(6e-4, 6e-4), Vec<2>(0, 1));
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  {
+    Scene<2> s(cfg(ViscosityModel::morris));
+    BOOST_TEST(message([&] { s.add_body(disk); }).find("\"morris\" cannot be used with rigid bodies") !=
+               std::string::npos);
+  }
+  {
+    Scene<2> s(cfg(ViscosityModel::stabilised));
+    BOOST_TEST(s.constraint_forces().empty());  // no body arrays without bodies
+    BOOST_TEST(s.body_of().empty());
+    s.add_body(disk);
+    const auto other = make_ellipsoid<2>(Vec<2>(1.4e-3, 1e-3), Vec<2>(8e-4, 4e-4), Vec<2>(1, 0));
+    BOOST_TEST(message([&] { s.add_body(other); }).find("bodies overlap at set-up") != std::string::npos);
+    BOOST_TEST(s.body_count() == 1u);
+    std::vector<std::string> warnings;
+    s.add_body(make_ellipsoid<2>(Vec<2>(0.3e-3, 0.3e-3), Vec<2>(2.5e-4, 2.5e-4), Vec<2>(0, 1)), std::nullopt,
+               &warnings);
+    BOOST_TEST(warnings.size() == 1u);
+    s.step(1e-7);
+    BOOST_TEST(message([&] { s.add_body(make_ellipsoid<2>(Vec<2>(1.6e-3, 1.6e-3), Vec<2>(3e-4, 3e-4), Vec<2>(0, 1))); })
+                   .find("before the first step") != std::string::npos);
+  }
+}
