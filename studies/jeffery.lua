@@ -1,0 +1,96 @@
+-- Jeffery orbit of a rigid ellipse in a Lees-Edwards shear cell (paper
+-- section 3.1, issue 5): the orientation phi(t) of the major axis, measured
+-- from the gradient direction y towards the flow x, against Jeffery's
+-- phi(t) = atan(r tan(rate t / (r + 1/r))) (physics.md section 4).
+-- Writes orientation.csv (t, phi_sim, phi_ref) and the period, the times to
+-- 90 and 180 degrees and the angle errors as results.
+local dim      = param("dim", 2, "dimension (2: elliptic cylinder)", { choices = { 2 } })
+local h        = param("h", 0.2e-3, "smoothing length [m]")
+local dx       = param("dx", h, "lattice spacing [m] (default h)")
+local a        = param("a", 1.3e-3, "major axis, full length [m]")
+local b        = param("b", 0.9e-3, "minor axis, full length [m]")
+local L        = param("box", 5e-3, "cell edge [m]")
+local rate     = param("rate", 30.0, "shear rate [1/s]", { min = 0 })
+local eta      = param("viscosity", 3.0, "dynamic viscosity [Pa s]")
+local Re       = param("Re", 0.1, "particle Reynolds number rate (a/2)^2 rho / eta (sets the density)")
+local periods  = param("periods", 1.0, "simulated time in Jeffery periods")
+local kernel   = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_spline", "wendland_c2" } })
+local model    = param("viscosity_model", "stabilised", "viscous operator",
+                       { choices = { "stabilised", "stress_tensor", "central" } })
+local samples  = param("samples", 400, "orientation samples per period")
+
+local r = a / b
+local rho = Re * eta / (rate * (a / 2)^2)
+local T_ref = 2 * math.pi * (r + 1 / r) / rate
+
+local reference = slurry.reference
+local function jeffery_deg(t)
+  if reference and reference.jeffery_angle then return reference.jeffery_angle(t, r, rate) end
+  -- Closed form, unwrapped: the branch of atan follows the phase.
+  local s = rate * t / (r + 1 / r)
+  local k = math.floor(s / math.pi + 0.5)
+  return math.deg(math.atan(r * math.tan(s - k * math.pi)) + k * math.pi)
+end
+
+local sim = slurry.scene{
+  dim = dim, box = { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
+  fluid = { viscosity = eta, density = rho },
+  shear_rate = rate,
+}
+-- Major axis along y: phi(0) = 0. The body starts with the rigid motion
+-- closest to the imposed shear (for an ellipse that is Jeffery's initial rate).
+local body = sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
+local info = sim:info()
+slurry.log(string.format("jeffery: %d particles (%d in the body), r = %.3f, rho = %.4g kg/m^3, c0 = %.3g m/s, dt = %.3g s, T_ref = %.4g s",
+                         sim:particle_count(), body:particle_count(), r, rho, info.sound_speed, info.dt, T_ref))
+
+local csv = slurry.csv("orientation.csv", { "t", "phi_sim", "phi_ref" })
+local ts, phis = {}, {}
+local max_err, sum2, n = 0, 0, 0
+local t_end = periods * T_ref * 1.02  -- a little past the period, to see 360 degrees
+local stats = sim:run{ t_end = t_end, sample_every = T_ref / samples, on_sample = function(s)
+  local t, phi = s:time(), body:orientation_angle()
+  local ref = jeffery_deg(t)
+  csv:row(t, phi, ref)
+  ts[#ts + 1], phis[#phis + 1] = t, phi
+  local e = math.abs(phi - ref)
+  max_err = math.max(max_err, e)
+  sum2, n = sum2 + e * e, n + 1
+end }
+csv:close()
+
+-- First time phi reaches `deg` (linear interpolation between samples).
+local function time_to(deg)
+  for k = 2, #ts do
+    if phis[k - 1] < deg and phis[k] >= deg then
+      return ts[k - 1] + (deg - phis[k - 1]) / (phis[k] - phis[k - 1]) * (ts[k] - ts[k - 1])
+    end
+  end
+  return nil
+end
+local t90, t180, t360 = time_to(90), time_to(180), time_to(360)
+local period_sim = t360 or (t180 and 2 * t180)
+local function rel(x, ref) return x and (x / ref - 1) or nil end
+
+local results = {
+  period_sim = period_sim, period_ref = T_ref, period_error = rel(period_sim, T_ref),
+  period_from = t360 and "t360" or (t180 and "2 t180" or "none"),
+  t90 = t90, t90_ref = T_ref / 4, t90_error = rel(t90, T_ref / 4),
+  t180 = t180, t180_ref = T_ref / 2, t180_error = rel(t180, T_ref / 2),
+  max_angle_error_deg = max_err, rms_angle_error_deg = math.sqrt(sum2 / math.max(n, 1)),
+  particles = sim:particle_count(), body_particles = body:particle_count(),
+  steps = stats.steps, wall_time_s = stats.wall_time_s, Re = Re, Re_cell = stats.Re, Mach = stats.Mach,
+  density = rho, aspect = r, rho_min = stats.rho_min, rho_max = stats.rho_max,
+}
+if reference and reference.fit_shear_rate and #ts > 3 then
+  local ok, fit = pcall(reference.fit_shear_rate, ts, phis, r)
+  if ok then results.fitted_rate = fit.rate end
+  local ok2, fa = pcall(reference.fit_aspect, ts, phis, rate)
+  if ok2 then results.fitted_aspect = fa.aspect end
+end
+slurry.result(results)
+slurry.log(string.format("jeffery: period %.4g s (ref %.4g, %+.2f%%), t90 %s, t180 %s, max |dphi| %.2f deg, %d steps in %.1f s",
+                         period_sim or 0 / 0, T_ref, 100 * (results.period_error or 0 / 0),
+                         t90 and string.format("%+.2f%%", 100 * results.t90_error) or "-",
+                         t180 and string.format("%+.2f%%", 100 * results.t180_error) or "-",
+                         max_err, stats.steps, stats.wall_time_s))
