@@ -9,12 +9,16 @@
 //   bench_sph            the 2D 100^2 and 3D 40^3 cases, 1 and 2 threads
 //   bench_sph --large    also 2D 1000^2 and 3D 100^3 (cache effects)
 //   bench_sph --model stabilised   another viscous operator
+//   bench_sph --steps-scale 0.02   fewer steps (for callgrind instruction counts)
+//   bench_sph --only 2             one dimension
 #include <omp.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <numbers>
 #include <string>
 
@@ -90,10 +94,16 @@ void report(int n, int steps, ViscosityModel model, double lammps_per_core) {
 
 int main(int argc, char** argv) {
   bool large = false;
+  double scale = 1.0;
+  int only = 0;
   ViscosityModel model = ViscosityModel::morris;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--large")) {
       large = true;
+    } else if (!std::strcmp(argv[i], "--steps-scale") && i + 1 < argc) {
+      scale = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
+      only = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--model") && i + 1 < argc) {
       std::string m = argv[++i];
       model = m == "stabilised" ? ViscosityModel::stabilised
@@ -101,18 +111,19 @@ int main(int argc, char** argv) {
               : m == "central" ? ViscosityModel::central
                                : ViscosityModel::morris;
     } else {
-      std::fprintf(stderr, "usage: bench_sph [--large] [--model morris|stabilised|stress_tensor|central]\n");
+      std::fprintf(stderr, "usage: bench_sph [--large] [--only 2|3] [--steps-scale S] [--model morris|stabilised|stress_tensor|central]\n");
       return 2;
     }
   }
   std::printf("viscosity model: %s; LAMMPS 1-rank figures from ../shared/peers/lammps (same machine class)\n",
               to_string(model));
   std::printf("dim N         nbrs  Mps/s(1t) Mps/s(2t) per-core  speedup  KE/KE0    analytic  vs LAMMPS/core\n");
-  report<2>(100, 500, model, 2.83);
-  report<3>(40, 100, model, 1.12);
+  auto steps = [&](int n) { return std::max(1, static_cast<int>(n * scale)); };
+  if (only != 3) report<2>(100, steps(500), model, 2.83);
+  if (only != 2) report<3>(40, steps(100), model, 1.12);
   if (large) {
-    report<2>(1000, 20, model, 0);
-    report<3>(100, 10, model, 0);
+    if (only != 3) report<2>(1000, steps(20), model, 0);
+    if (only != 2) report<3>(100, steps(10), model, 0);
   }
   return 0;
 }

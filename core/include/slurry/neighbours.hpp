@@ -63,15 +63,17 @@ class NeighbourList {
     xs_.resize(n);
 #pragma omp parallel for schedule(static)
     for (int s = 0; s < n; ++s) xs_[s] = x[sorted_[s]];
-    // Each cell's stencil, once per step (the Lees-Edwards rows move with the offset).
+    // Each cell's stencil, once per step (the Lees-Edwards rows move with the
+    // offset): neighbour cells with the image shift that applies to every
+    // particle in them, so the pair loop needs no minimum-image branches.
     stencil_start_.assign(ncells + 1, 0);
-    stencil_cells_.clear();
+    stencil_.clear();
     {
-      std::vector<int> cells;
+      std::vector<StencilEntry> entries;
       for (int c = 0; c < ncells; ++c) {
-        stencil(c, cell, cutoff, cells);
-        stencil_cells_.insert(stencil_cells_.end(), cells.begin(), cells.end());
-        stencil_start_[c + 1] = static_cast<int>(stencil_cells_.size());
+        stencil(c, cell, cutoff, entries);
+        stencil_.insert(stencil_.end(), entries.begin(), entries.end());
+        stencil_start_[c + 1] = static_cast<int>(stencil_.size());
       }
     }
     // One pass: each thread lists a contiguous block of particles into its own
@@ -95,15 +97,15 @@ class NeighbourList {
         const Vec<D> xi = x[i];
         const size_t before = buf.j.size();
         for (int k = stencil_start_[c]; k < stencil_start_[c + 1]; ++k) {
-          const int cc = stencil_cells_[k];
-          for (int s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
-            int img;
-            const Vec<D> dij = cell.displacement(xi, xs_[s], img);
+          const StencilEntry& e = stencil_[k];
+          const Vec<D> xi_shifted = xi - e.shift;  // x_i - (x_j + shift) = xi_shifted - x_j
+          for (int s = cell_start_[e.cell]; s < cell_start_[e.cell + 1]; ++s) {
+            const Vec<D> dij = xi_shifted - xs_[s];
             if (dij.squaredNorm() < rc2) {
               const int j = sorted_[s];
               if (j == i) continue;
               buf.j.push_back(j);
-              buf.image.push_back(static_cast<signed char>(img));
+              buf.image.push_back(e.image);
               buf.d.push_back(dij);
             }
           }
@@ -132,9 +134,19 @@ class NeighbourList {
     }
   }
 
+  // One neighbour cell of a stencil: the images of its particles sit at
+  // x_j + shift; `image` is the Lees-Edwards image index (velocity jump).
+  struct StencilEntry {
+    int cell;
+    signed char image;
+    Vec<D> shift;
+  };
+
   // Cells holding all particles within `cutoff` of any point in cell c,
-  // including the Lees-Edwards shifted row across the y boundaries.
-  void stencil(int c, const Cell<D>& cell, double cutoff, std::vector<int>& out) const {
+  // including the Lees-Edwards shifted row across the y boundaries. Since
+  // every edge is at least twice the cutoff, at most one image of a particle
+  // lies within the cutoff, so an entry listed with two shifts is harmless.
+  void stencil(int c, const Cell<D>& cell, double cutoff, std::vector<StencilEntry>& out) const {
     out.clear();
     std::array<int, D> ci;
     int rest = c;
@@ -142,20 +154,18 @@ class NeighbourList {
       ci[k] = rest % nc_[k];
       rest /= nc_[k];
     }
+    auto wrap = [](int raw, int n, int& k) {
+      k = raw >= 0 ? raw / n : -((-raw + n - 1) / n);
+      return raw - k * n;
+    };
     const int zr = (D == 3) ? 1 : 0;
     for (int dz = -zr; dz <= zr; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {
-        int cy = ci[1] + dy;
-        int image = 0;
-        if (cy < 0) {
-          cy += nc_[1];
-          image = -1;
-        } else if (cy >= nc_[1]) {
-          cy -= nc_[1];
-          image = 1;
-        }
+        int ky;
+        const int cy = wrap(ci[1] + dy, nc_[1], ky);
+        const int image = cell.sheared() ? ky : 0;
         int xlo = ci[0] - 1, xhi = ci[0] + 1;
-        if (image != 0 && cell.sheared()) {
+        if (image != 0) {
           // j's image is displaced by image*offset: x_j in [x_i - image*offset +- cutoff].
           const double lo = ci[0] * cs_[0] - image * cell.offset - cutoff;
           const double hi = (ci[0] + 1) * cs_[0] - image * cell.offset + cutoff;
@@ -163,18 +173,24 @@ class NeighbourList {
           xhi = static_cast<int>(std::floor(hi / cs_[0]));
         }
         for (int cx = xlo; cx <= xhi; ++cx) {
-          int wx = ((cx % nc_[0]) + nc_[0]) % nc_[0];
-          int id = wx + nc_[0] * cy;
+          int kx;
+          const int wx = wrap(cx, nc_[0], kx);
+          StencilEntry e;
+          e.cell = wx + nc_[0] * cy;
+          e.image = static_cast<signed char>(image);
+          e.shift = Vec<D>::Zero();
+          e.shift[0] = kx * cell.L[0] + image * cell.offset;
+          e.shift[1] = ky * cell.L[1];
           if constexpr (D == 3) {
-            int cz = ((ci[2] + dz) % nc_[2] + nc_[2]) % nc_[2];
-            id += nc_[0] * nc_[1] * cz;
+            int kz;
+            const int cz = wrap(ci[2] + dz, nc_[2], kz);
+            e.cell += nc_[0] * nc_[1] * cz;
+            e.shift[2] = kz * cell.L[2];
           }
-          out.push_back(id);
+          out.push_back(e);
         }
       }
     }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
   }
 
  private:
@@ -182,7 +198,8 @@ class NeighbourList {
   std::array<double, D> cs_{};
   std::vector<int> cell_of_, cell_start_, sorted_;
   std::vector<Vec<D>> xs_;
-  std::vector<int> stencil_start_, stencil_cells_;
+  std::vector<int> stencil_start_;
+  std::vector<StencilEntry> stencil_;
   struct Buffer {
     std::vector<int> j;
     std::vector<signed char> image;
