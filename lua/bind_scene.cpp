@@ -31,7 +31,8 @@ auto visit_scene(lua_State* L, F&& f) {
 }
 
 const std::vector<std::string> kSceneKeys = {"dim", "box", "dx", "h", "kernel", "fluid", "shear_rate",
-                                             "initial_velocity", "viscosity_model", "stabilisation", "dt_safety", "jitter", "seed"};
+                                             "initial_velocity", "viscosity_model", "stabilisation", "dt_safety", "jitter", "seed",
+                                             "shifting"};
 const std::vector<std::string> kFluidKeys = {"viscosity", "density", "sound_speed", "background_pressure",
                                              "eos", "tait_gamma"};
 
@@ -85,6 +86,8 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.fluid.tait_gamma = get_number(L, f, "tait_gamma", "scene.fluid", 7.0);
   require_range(c.fluid.tait_gamma, 1.0, 10.0, "scene.fluid.tait_gamma");
   lua_pop(L, 1);
+  c.fluid.shifting = get_number(L, t, "shifting", "scene", 0.0);
+  require_range(c.fluid.shifting, 0.0, 10.0, "scene.shifting");
   c.shear_rate = get_number(L, t, "shear_rate", "scene", 0.0);
   c.dt_safety = get_number(L, t, "dt_safety", "scene", 0.9);
   require_range(c.dt_safety, 1e-6, 1.0, "scene.dt_safety");

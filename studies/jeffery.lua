@@ -18,6 +18,7 @@ local kernel   = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_
 local model    = param("viscosity_model", "stabilised", "viscous operator",
                        { choices = { "stabilised", "stress_tensor", "central" } })
 local samples  = param("samples", 400, "orientation samples per period")
+local shifting = param("shifting", 0.0, "fluid particle shifting strength A (0: off; experimental)", { min = 0 })
 
 local r = a / b
 local rho = Re * eta / (rate * (a / 2)^2)
@@ -35,7 +36,7 @@ end
 local sim = slurry.scene{
   dim = dim, box = { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho },
-  shear_rate = rate,
+  shear_rate = rate, shifting = shifting,
 }
 -- Major axis along y: phi(0) = 0. The body starts with the rigid motion
 -- closest to the imposed shear (for an ellipse that is Jeffery's initial rate).
@@ -80,7 +81,7 @@ local results = {
   max_angle_error_deg = max_err, rms_angle_error_deg = math.sqrt(sum2 / math.max(n, 1)),
   particles = sim:particle_count(), body_particles = body:particle_count(),
   steps = stats.steps, wall_time_s = stats.wall_time_s, Re = Re, Re_cell = stats.Re, Mach = stats.Mach,
-  density = rho, aspect = r, rho_min = stats.rho_min, rho_max = stats.rho_max,
+  density = rho, aspect = r, shifting = shifting, rho_min = stats.rho_min, rho_max = stats.rho_max,
 }
 if reference and reference.fit_shear_rate and #ts > 3 then
   local ok, fit = pcall(reference.fit_shear_rate, ts, phis, r)

@@ -44,6 +44,7 @@ Scene<D>::Scene(SceneConfig<D> config)
   if (!(config_.dx > 0)) throw std::invalid_argument("dx must be > 0");
   if (!(config_.h > 0)) throw std::invalid_argument("h must be > 0");
   if (!(f.viscosity >= 0)) throw std::invalid_argument("fluid.viscosity must be >= 0");
+  if (!(f.shifting >= 0)) throw std::invalid_argument("fluid.shifting must be >= 0");
   if (!(f.density > 0)) throw std::invalid_argument("fluid.density must be > 0");
   for (int k = 0; k < D; ++k) {
     if (!(config_.box[k] > 0)) throw std::invalid_argument("box edges must be > 0");
@@ -396,6 +397,7 @@ void Scene<D>::step(double dt) {
     v_est_[i] = v_[i] + half * a_[i];
   }
   if (bodies) bodies_place(half);
+  if (config_.fluid.shifting > 0) shift_particles(dt);
   evaluate(false);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) v_[i] += half * a_[i];
@@ -403,6 +405,46 @@ void Scene<D>::step(double dt) {
   ++steps_;
   last_dt_ = dt;
   check_state(dt);
+}
+
+// Particle shifting (FluidConfig::shifting): shifts computed for all fluid
+// particles from the previous pair data, then applied; members are not moved.
+template <int D>
+void Scene<D>::shift_particles(double dt) {
+  const int n = static_cast<int>(x_.size());
+  const double w_dx = std::visit([&](const auto& k) { return k.W(config_.dx); }, kernel_);
+  const double coef = config_.fluid.shifting * config_.h * v_ref_ * dt;
+  const double cap = 0.05 * config_.dx;
+  std::vector<Vec<D>> shift(n, Vec<D>::Zero());
+  const auto& nl = neighbours_;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    if (!body_of_.empty() && body_of_[i] >= 0) continue;
+    Vec<D> s = Vec<D>::Zero();
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const int j = nl.index[k];
+      const double q = nl.w[k] / w_dx;
+      s += (m_[j] / rho_[j]) * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
+    }
+    Vec<D> dr = -coef * s;
+    const double len = dr.norm();
+    if (len > cap) dr *= cap / len;
+    shift[i] = dr;
+  }
+  const bool grad = !G_.empty();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    if (shift[i].isZero(0)) continue;
+    x_[i] += shift[i];
+    if (grad) {
+      const Vec<D> dv = G_[i] * shift[i];
+      v_[i] += dv;
+      v_est_[i] += dv;
+    }
+    Vec<D> x2 = x_[i];
+    cell_.wrap(x_[i], v_[i]);
+    cell_.wrap(x2, v_est_[i]);  // the same image for v_est
+  }
 }
 
 template <int D>

@@ -131,6 +131,7 @@ SceneConfig<2> disk_cell(int n, double box_over_d, double re_p) {
 }
 
 struct Spin {
+  double late_ratio = 0;  // <omega> / (-rate/2) over the late window
   double omega_ratio;  // <omega> / (-rate/2)
   double fc_force, fc_torque;  // |sum f^c| / sum |f^c|, |sum r x f^c| / sum |r| |f^c|
   long steps;
@@ -138,23 +139,31 @@ struct Spin {
 
 // Disk started at rest (omega = 0) in the shear; omega averaged over the last
 // of `strain` units of strain.
-Spin disk_spin(int n, double box_over_d, double re_p, double strain, double average) {
-  Scene<2> s(disk_cell(n, box_over_d, re_p));
+Spin disk_spin(int n, double box_over_d, double re_p, double strain, double average, double shifting = 0,
+               double late_from = -1) {
+  auto cfg = disk_cell(n, box_over_d, re_p);
+  cfg.fluid.shifting = shifting;
+  Scene<2> s(cfg);
   const Vec<2> centre = 0.5 * s.cell().L;
   s.add_body(make_ellipsoid<2>(centre, Vec<2>::Constant(kD), Vec<2>(0, 1)));
   s.set_body_velocity(0, Vec<2>::Zero(), 0.0);
   const double T = strain / kRate, t_avg = T - average / kRate;
-  double sum = 0;
-  long count = 0;
+  double sum = 0, late = 0;
+  long count = 0, late_count = 0;
   const double every = T / 400;
   s.run(T, std::nullopt, every, [&] {
     if (s.time() > t_avg) {
       sum += s.body(0).angular_velocity();
       ++count;
     }
+    if (late_from >= 0 && s.time() * kRate >= late_from) {
+      late += s.body(0).angular_velocity();
+      ++late_count;
+    }
   });
   Spin out;
   out.omega_ratio = sum / count / (-0.5 * kRate);
+  if (late_count > 0) out.late_ratio = late / late_count / (-0.5 * kRate);
   Vec<2> F = Vec<2>::Zero();
   double T_sum = 0, f_abs = 0, t_abs = 0;
   const auto& members = s.body_members(0);
@@ -194,6 +203,40 @@ BOOST_AUTO_TEST_CASE(disk_spins_at_half_the_vorticity) {
   // force or torque: round-off (measured 2e-17, 9e-18).
   BOOST_TEST(s.fc_force < 1e-10);
   BOOST_TEST(s.fc_torque < 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(disk_spin_with_particle_shifting) {
+  // The late-time spin deficit above (0.80 of -rate/2 over strain 1.5 .. 3
+  // without shifting, this configuration) is mostly the fluid lattice
+  // disordering around the body: with particle shifting A = 0.5 the mean
+  // over strain 1.5 .. 3 is 0.973 (measured; A = 2 gave 0.90). Bound: 6%.
+  const Spin s = disk_spin(10, 4.0, 1.0, 3.0, 0.1, 0.5, 1.5);
+  BOOST_TEST_MESSAGE("disk 10 across, shifting 0.5: late omega / (-rate/2) = " << s.late_ratio << " (" << s.steps
+                                                                               << " steps)");
+  BOOST_TEST(std::fabs(s.late_ratio - 1.0) < 0.06);
+}
+
+BOOST_AUTO_TEST_CASE(shifting_leaves_a_sheared_lattice_alone) {
+  // On the perfect lattice in a Lees-Edwards cell the shifting vector
+  // vanishes by symmetry: the run is the same as without it to round-off
+  // (measured 3e-14 dx after 50 steps at A = 2).
+  auto run = [](double A) {
+    auto c = disk_cell(10, 2.0, 1.0);
+    c.fluid.shifting = A;
+    Scene<2> s(c);
+    for (int k = 0; k < 50; ++k) s.step(0.9 * s.limits().chosen());
+    return s.positions();
+  };
+  const auto a = run(0.0), b = run(2.0);
+  double err = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    int img;
+    Cell<2> cell;
+    cell.L = Vec<2>::Constant(2e-3);
+    err = std::max(err, cell.displacement(a[i], b[i], img).norm());
+  }
+  BOOST_TEST_MESSAGE("shifting on the sheared lattice: max position difference " << err / 1e-4 << " dx");
+  BOOST_TEST(err < 1e-12 * 1e-4);
 }
 
 BOOST_AUTO_TEST_CASE(body_moves_with_a_uniform_flow) {

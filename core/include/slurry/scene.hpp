@@ -10,6 +10,7 @@
 //   6. velocity gradient and viscous stress  (stress_tensor model only)
 //   7. forces: pressure + viscous            (+ virial when stress is sampled)
 //   8. kick      v += a dt/2
+//   (3a. with fluid.shifting > 0: fluid particles shifted, after 2b below)
 //   With rigid bodies (body.hpp; skipped entirely when there are none):
 //   1b. after 1-2: each body is kicked with its force and torque from the
 //       previous evaluation (P += F dt/2, L += tau dt/2) and drifted (X += V dt,
@@ -91,6 +92,14 @@ struct FluidConfig {
   // Strength of the stabilised model's residual damping, relative to the
   // central operator's viscosity (0: the plain stress_tensor form).
   double stabilisation = 1.0;
+  // Particle shifting of the fluid (Lind et al. 2012), experimental, for
+  // scenes with bodies: after the drift each fluid particle moves by
+  // dr = -A h v_ref dt sum_j V_j (1 + 0.2 (W_ij / W(dx))^4) grad_i W_ij
+  // (at most 0.05 dx per step; pair data from the previous evaluation), its
+  // velocity corrected by G dr (stabilised model). Zero on any lattice with
+  // inversion symmetry, so a sheared perfect lattice is untouched. A = this
+  // value; 0 (the default): off.
+  double shifting = 0.0;
 };
 
 template <int D>
@@ -232,6 +241,7 @@ class Scene {
   void bodies_place(double half);
   void bodies_finish(double half);
   void body_sums();
+  void shift_particles(double dt);
 
   SceneConfig<D> config_;
   Cell<D> cell_;
