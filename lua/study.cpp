@@ -233,6 +233,7 @@ Study::Study(StudyOptions options) : options_(std::move(options)) {
   lua_setfield(L_, -2, "revision");
   open_scene_api(L_);
   open_reference_api(L_);
+  open_placement_api(L_);
   lua_setglobal(L_, "slurry");
 
   // require() finds modules beside the script and slurry's own Lua library.

@@ -74,5 +74,6 @@ Study& study_of(lua_State* L);
 // Registration of the API parts, each adding to the `slurry` table on top of the stack.
 void open_scene_api(lua_State* L);
 void open_reference_api(lua_State* L);
+void open_placement_api(lua_State* L);
 
 }  // namespace slurry::lua

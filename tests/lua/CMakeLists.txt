@@ -60,3 +60,6 @@ slurry_lua_test(lua_body_wrong_dim ${D}/body_wrong_dim.lua
   EXPECT_ERROR "body_wrong_dim.lua:3: add_body: slurry.shape.sphere is a 3D shape; this scene is 2D \\(use slurry.shape.disk\\)")
 slurry_lua_test(lua_body_implicit_error ${D}/body_implicit_error.lua
   EXPECT_ERROR "body_implicit_error.lua:4: deliberate failure in inside")
+slurry_lua_test(lua_placement_api ${CMAKE_CURRENT_SOURCE_DIR}/placement_api.lua)
+slurry_lua_test(lua_placement_impossible ${CMAKE_CURRENT_SOURCE_DIR}/placement_impossible.lua
+  EXPECT_ERROR "placement_impossible.lua:3: placement: could not place body")
