@@ -1,6 +1,7 @@
 // slurry.scene{...}: the SPH scene as a Lua object (API in docs/lua-api.md).
 #include <cmath>
 #include <iostream>
+#include <sstream>
 #include <memory>
 #include <numbers>
 #include <variant>
@@ -179,7 +180,7 @@ int scene_run(lua_State* L) {
   study_of(L).enter_compute(L);
   luaL_checktype(L, 2, LUA_TTABLE);
   lua_settop(L, 2);
-  check_keys(L, 2, "run", {"t_end", "dt", "sample_every", "on_sample"});
+  check_keys(L, 2, "run", {"t_end", "dt", "sample_every", "on_sample", "max_steps"});
   const double t_end = get_number(L, 2, "t_end", "run");
   std::optional<double> dt;
   if (has_field(L, 2, "dt")) {
@@ -197,6 +198,25 @@ int scene_run(lua_State* L) {
   if (!(t_end > now)) {
     throw ScriptError("run.t_end = " + std::to_string(t_end) + " s is not after the scene's time " +
                       std::to_string(now) + " s");
+  }
+  // Never a hang: a run that would need more steps (or samples) than the
+  // user allows stops before it starts, with the estimate.
+  const double max_steps = get_number(L, 2, "max_steps", "run", 1e9);
+  require_positive(max_steps, "run.max_steps");
+  const double dt_estimate =
+      dt ? *dt : visit_scene(L, [](auto& s) { return s.config().dt_safety * s.limits().chosen(); });
+  const double steps_needed = (t_end - now) / dt_estimate;
+  if (!(steps_needed <= max_steps)) {
+    const auto l = visit_scene(L, [](auto& s) { return s.limits(); });
+    std::ostringstream m;
+    m << "run would need about " << steps_needed << " steps of dt = " << dt_estimate << " s to reach t_end = "
+      << t_end << " s (limits: acoustic " << l.acoustic << " s, viscous " << l.viscous << " s, force " << l.force
+      << " s), more than run.max_steps = " << max_steps
+      << "; shorten the run, raise max_steps, or lower the viscous limit (density scaling, a coarser h)";
+    throw ScriptError(m.str());
+  }
+  if (every > 0 && (t_end - now) / every > 1e8) {
+    throw ScriptError("run.sample_every = " + std::to_string(every) + " s would call on_sample more than 1e8 times");
   }
   std::function<void()> on_sample;
   if (has_cb) {

@@ -63,3 +63,4 @@ slurry_lua_test(lua_body_implicit_error ${D}/body_implicit_error.lua
 slurry_lua_test(lua_placement_api ${CMAKE_CURRENT_SOURCE_DIR}/placement_api.lua)
 slurry_lua_test(lua_placement_impossible ${CMAKE_CURRENT_SOURCE_DIR}/placement_impossible.lua
   EXPECT_ERROR "placement_impossible.lua:3: placement: could not place body")
+slurry_lua_test(lua_fuzz_options ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_options.lua)
