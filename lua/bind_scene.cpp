@@ -87,7 +87,7 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.fluid.tait_gamma = get_number(L, f, "tait_gamma", "scene.fluid", 7.0);
   require_range(c.fluid.tait_gamma, 1.0, 10.0, "scene.fluid.tait_gamma");
   lua_pop(L, 1);
-  c.fluid.shifting = get_number(L, t, "shifting", "scene", 0.0);
+  c.fluid.shifting = get_number(L, t, "shifting", "scene", FluidConfig{}.shifting);
   require_range(c.fluid.shifting, 0.0, 10.0, "scene.shifting");
   c.shear_rate = get_number(L, t, "shear_rate", "scene", 0.0);
   c.dt_safety = get_number(L, t, "dt_safety", "scene", 0.9);

@@ -8,4 +8,8 @@ scripts/install-deps.sh
 scripts/build.sh
 build=${SLURRY_BUILD_DIR:-build}
 cd "$build"
+# Tests run side by side, one OpenMP thread each: oversubscribed OpenMP
+# barriers slow a test by 5-40x (measured). Tests that check thread-count
+# independence set their own thread counts.
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 ctest -L ci -j "$(nproc)" --output-on-failure --timeout 900

@@ -173,23 +173,42 @@ BOOST_AUTO_TEST_CASE(background_pressure_changes_nothing) {
 
 BOOST_AUTO_TEST_CASE(jittered_lees_edwards_cell_stays_quiet) {
   // Started from a lattice jittered by 5% of dx, 20 strain units at Re 5.
-  // The particles rearrange as they shear past each other; the RMS velocity
-  // relative to the imposed shear settles at 4.4% of the wall speed
-  // (measured; 5% at Re 0.5), about a third of the relative speed of
-  // adjacent rows (rate dx): the cogging of discrete rows, not a growing
-  // mode. Bounds: 7%, and no pair closer than 0.5 dx (measured 0.65 dx; the
-  // paper's stress form reached 0.25 dx on a lattice, physics.md section 7).
+  // Without particle shifting the particles disorder as they shear past each
+  // other: RMS velocity relative to the imposed shear 4.4% of the wall speed,
+  // closest pair 0.65 dx, and the apparent viscosity drifting up to +38% by
+  // strain 20 (the dissipation of that noise; measured). With the default
+  // shifting (A = 0.5) the cell re-orders. Bounds are the measured values with
+  // headroom: noise (after the first strain unit) below 0.5% of the wall speed
+  // (measured 0.14%), no pair closer than 0.9 dx (measured 0.905 at the start,
+  // 1.0 after), eta over the last strain unit within 1% (measured -0.31%).
   auto c = shear_config<2>(20, ViscosityModel::stabilised);
   c.jitter = 0.05;
   Scene<2> s(c);
   double worst_noise = 0, closest = 1;
   const double T = 1.0 / kRate;
-  s.run(20 * T, std::nullopt, T, [&] {
-    if (s.time() > 2 * T) worst_noise = std::max(worst_noise, s.velocity_noise() / s.reference_speed());
+  s.run(19 * T, std::nullopt, T, [&] {
+    if (s.time() > 1.5 * T) worst_noise = std::max(worst_noise, s.velocity_noise() / s.reference_speed());
     closest = std::min(closest, s.min_pair_distance());
   });
+  const double eta = mean_viscosity(s, 20);
   BOOST_TEST_MESSAGE("jittered LE cell: worst noise " << worst_noise << " of the wall speed, closest pair "
-                                                      << closest << " dx");
-  BOOST_TEST(worst_noise < 0.07);
-  BOOST_TEST(closest > 0.5);
+                                                      << closest << " dx, eta/eta0 over strain 19..20 " << eta / kEta);
+  BOOST_TEST(worst_noise < 0.005);
+  BOOST_TEST(closest > 0.9);
+  BOOST_TEST(std::fabs(eta / kEta - 1) < 0.01);
+}
+
+BOOST_AUTO_TEST_CASE(shifting_off_reproduces_the_disorder) {
+  // The same cell without shifting, 10 strain units: the noise exceeds 1% of
+  // the wall speed (measured 3.4% at strain 10), which is why
+  // shifting is on by default. Guards against the test above passing for a
+  // reason other than the shifting.
+  auto c = shear_config<2>(20, ViscosityModel::stabilised);
+  c.jitter = 0.05;
+  c.fluid.shifting = 0.0;
+  Scene<2> s(c);
+  const double T = 1.0 / kRate;
+  s.run(10 * T, std::nullopt, 0, nullptr);
+  BOOST_TEST_MESSAGE("without shifting: noise " << s.velocity_noise() / s.reference_speed());
+  BOOST_TEST(s.velocity_noise() / s.reference_speed() > 0.01);
 }

@@ -92,14 +92,18 @@ struct FluidConfig {
   // Strength of the stabilised model's residual damping, relative to the
   // central operator's viscosity (0: the plain stress_tensor form).
   double stabilisation = 1.0;
-  // Particle shifting of the fluid (Lind et al. 2012), experimental, for
-  // scenes with bodies: after the drift each fluid particle moves by
+  // Particle shifting of the fluid (Lind et al. 2012): after the drift each
+  // fluid particle moves by
   // dr = -A h v_ref dt sum_j V_j (1 + 0.2 (W_ij / W(dx))^4) grad_i W_ij
   // (at most 0.05 dx per step; pair data from the previous evaluation), its
   // velocity corrected by G dr (stabilised model). Zero on any lattice with
   // inversion symmetry, so a sheared perfect lattice is untouched. A = this
-  // value; 0 (the default): off.
-  double shifting = 0.0;
+  // value; 0: off. Default 0.5: without it a sheared cell disorders (a 5%
+  // jittered cell's apparent viscosity drifts +38% over 20 strain units, the
+  // fluid around a spinning disk slows it 10-20%); with it the jittered cell
+  // re-orders (eta within 0.1%) and the disk keeps 0.97 of its spin
+  // (tests/unit/test_fluid.cpp, test_bodies.cpp, docs/bodies.md).
+  double shifting = 0.5;
 };
 
 template <int D>
