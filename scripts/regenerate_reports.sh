@@ -16,9 +16,20 @@ run_study() {  # name script [params...]
   cp "out/report_$name/summary.json" "reports/data/${name}_summary.json"
 }
 if [ $# -eq 0 ]; then set -- taylor_green stability; fi
+# The Jeffery report: one run of studies/jeffery.lua per resolution (h = dx),
+# JEFFERY_H lists them (the paper's 0.2 0.1 0.05 mm; 0.05 takes hours).
+jeffery() {
+  mkdir -p reports/data/jeffery
+  for h in ${JEFFERY_H:-0.2e-3 0.1e-3}; do
+    "$build"/slurry run studies/jeffery.lua h="$h" --threads 1 --out "out/report_jeffery/h$h" --quiet
+    cp "out/report_jeffery/h$h/orientation.csv" "reports/data/jeffery/orientation_h$h.csv"
+    cp "out/report_jeffery/h$h/summary.json" "reports/data/jeffery/summary_h$h.json"
+  done
+}
 for r in "$@"; do
   case $r in
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
+    jeffery) jeffery ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac

@@ -18,7 +18,7 @@ local kernel   = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_
 local model    = param("viscosity_model", "stabilised", "viscous operator",
                        { choices = { "stabilised", "stress_tensor", "central" } })
 local samples  = param("samples", 400, "orientation samples per period")
-local shifting = param("shifting", 0.0, "fluid particle shifting strength A (0: off; experimental)", { min = 0 })
+local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
 
 local r = a / b
 local rho = Re * eta / (rate * (a / 2)^2)

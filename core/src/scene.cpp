@@ -141,6 +141,27 @@ void Scene<D>::set_masses() {
       },
       kernel_);
   m_.assign(x_.size(), config_.fluid.density / sum);
+  // The explicit diffusion limit scales with the diagonal of the discrete
+  // viscous operator, ~ nu sum_j V_j |dW/dr| / r on the lattice. Relative to
+  // the cubic spline at h = dx (where the textbook 0.125 h^2 rho/eta was
+  // derived) it is larger for wider kernels and h > dx: the stability map
+  // (reports/stability.md) found Wendland C2 at h = 1.3 dx stable only below
+  // half the limit that holds for the cubic spline at h = dx.
+  auto stiffness = [&](const auto& k) {
+    const int n = static_cast<int>(std::ceil(k.support() / dx)) + 1;
+    const int nz = D == 3 ? n : 0;
+    double s = 0;
+    for (int a = -n; a <= n; ++a)
+      for (int b = -n; b <= n; ++b)
+        for (int c = -nz; c <= nz; ++c) {
+          const double r = std::sqrt(static_cast<double>(a * a + b * b + c * c)) * dx;
+          if (r > 0) s += std::pow(dx, D) * std::fabs(k.dWdr(r)) / r;
+        }
+    return s * k.h * k.h;
+  };
+  const double here = std::visit(stiffness, kernel_);
+  const double reference = stiffness(CubicSpline<D>(dx));
+  viscous_stiffness_ = here / reference;
 }
 
 // c0: the larger of 10 v_ref (density variations ~1%) and the viscous
@@ -178,7 +199,7 @@ TimeStepLimits Scene<D>::limits() const {
   if (config_.fluid.viscosity_model == ViscosityModel::stabilised) {
     eta_eff *= 1.0 + 0.5 * (D + 2) * config_.fluid.stabilisation;
   }
-  l.viscous = eta_eff > 0 ? 0.125 * h * h * config_.fluid.density / eta_eff
+  l.viscous = eta_eff > 0 ? 0.125 * h * h * config_.fluid.density / (eta_eff * viscous_stiffness_)
                           : std::numeric_limits<double>::infinity();
   l.force = a_max_ > 0 ? 0.25 * std::sqrt(h / a_max_) : std::numeric_limits<double>::infinity();
   return l;

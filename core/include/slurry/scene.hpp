@@ -254,6 +254,7 @@ class Scene {
   double c0_ = 0, v_ref_ = 0, t_ = 0, last_dt_ = 0;
   long steps_ = 0;
   double a_max_ = 0;
+  double viscous_stiffness_ = 1;  // operator diagonal relative to the cubic spline at h = dx
   StressParts<D> virial_;
   std::vector<Mat<D>> particle_virial_, pressure_virial_;
 
