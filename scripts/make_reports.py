@@ -246,8 +246,14 @@ def jeffery():
         (h1, s1, _), (h2, s2, _) = runs[-2], runs[-1]
         e1, e2 = abs(s1["results"]["t180_error"]), abs(s2["results"]["t180_error"])
         if e1 > 0 and e2 > 0:
+            order = math.log(e1 / e2) / math.log(h1 / h2)
             lines += ["", "Observed order of the half-period error between h = %.2g and %.2g mm: %.2f."
-                      % (h1 * 1e3, h2 * 1e3, math.log(e1 / e2) / math.log(h1 / h2))]
+                      % (h1 * 1e3, h2 * 1e3, order)]
+            if order < 0.5:
+                lines += ["The error does not fall with h here, so at these resolutions it is not resolution",
+                          "error. Candidates, to be separated by the sweeps still missing: the periodic images",
+                          "(the cell is only 3.85 major axes wide; the paper blamed its 1.7% on that), the",
+                          "particle shifting near the body, and the fluid's compressibility at this sound speed."]
     lines += [
         "",
         "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
