@@ -50,6 +50,7 @@ Result run_case(int n, int steps, int threads, ViscosityModel model) {
   c.fluid.eos = EquationOfState::tait;
   c.fluid.background_pressure = 0.0355 * 10.0 * 10.0 / 7.0;  // as the LAMMPS deck's rho0/1.005
   c.fluid.viscosity_model = model;
+  c.fluid.shifting = 0.0;  // the peer runs without particle shifting
   c.start = SceneConfig<D>::Start::function;
   c.initial_velocity = [&](const Vec<D>& x) {
     Vec<D> v = Vec<D>::Zero();
