@@ -64,3 +64,6 @@ slurry_lua_test(lua_placement_api ${CMAKE_CURRENT_SOURCE_DIR}/placement_api.lua)
 slurry_lua_test(lua_placement_impossible ${CMAKE_CURRENT_SOURCE_DIR}/placement_impossible.lua
   EXPECT_ERROR "placement_impossible.lua:3: placement: could not place body")
 slurry_lua_test(lua_fuzz_options ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_options.lua)
+# The coarse Jeffery orbit (h = 0.2 mm, ~20 s on one thread), judged against the report's numbers.
+slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_coarse.lua)
