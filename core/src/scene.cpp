@@ -120,26 +120,29 @@ void Scene<D>::place_lattice() {
   if (model == ViscosityModel::stabilised) G_.assign(total, Mat<D>::Zero());
 }
 
+namespace {
+// sum over the sites of a lattice of spacing dx around the origin (the origin
+// included) of f(r), r the site's distance, out to the kernel's support.
+template <int D, class K, class F>
+double lattice_sum(const K& k, double dx, F&& f) {
+  const int n = static_cast<int>(std::ceil(k.support() / dx)) + 1;
+  const int nz = D == 3 ? n : 0;
+  double s = 0;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b)
+      for (int c = -nz; c <= nz; ++c) s += f(std::sqrt(static_cast<double>(a * a + b * b + c * c)) * dx);
+  return s;
+}
+}  // namespace
+
 // Masses such that density summation on the unperturbed lattice gives rho0
 // exactly (the kernel sum on a lattice is not exactly 1/dx^D): the lattice
 // sum around a site, independent of any jitter applied to the positions.
 template <int D>
 void Scene<D>::set_masses() {
   const double dx = config_.dx;
-  const double sum = std::visit(
-      [&](const auto& k) {
-        const int n = static_cast<int>(std::ceil(k.support() / dx)) + 1;
-        const int nz = D == 3 ? n : 0;
-        double s = 0;
-        for (int a = -n; a <= n; ++a)
-          for (int b = -n; b <= n; ++b)
-            for (int c = -nz; c <= nz; ++c) {
-              const double r2 = (a * a + b * b + c * c) * dx * dx;
-              s += k.W(std::sqrt(r2));
-            }
-        return s;
-      },
-      kernel_);
+  const double sum =
+      std::visit([&](const auto& k) { return lattice_sum<D>(k, dx, [&](double r) { return k.W(r); }); }, kernel_);
   m_.assign(x_.size(), config_.fluid.density / sum);
   // The explicit diffusion limit scales with the diagonal of the discrete
   // viscous operator, ~ nu sum_j V_j |dW/dr| / r on the lattice. Relative to
@@ -148,20 +151,11 @@ void Scene<D>::set_masses() {
   // (reports/stability.md) found Wendland C2 at h = 1.3 dx stable only below
   // half the limit that holds for the cubic spline at h = dx.
   auto stiffness = [&](const auto& k) {
-    const int n = static_cast<int>(std::ceil(k.support() / dx)) + 1;
-    const int nz = D == 3 ? n : 0;
-    double s = 0;
-    for (int a = -n; a <= n; ++a)
-      for (int b = -n; b <= n; ++b)
-        for (int c = -nz; c <= nz; ++c) {
-          const double r = std::sqrt(static_cast<double>(a * a + b * b + c * c)) * dx;
-          if (r > 0) s += std::pow(dx, D) * std::fabs(k.dWdr(r)) / r;
-        }
-    return s * k.h * k.h;
+    return k.h * k.h * lattice_sum<D>(k, dx, [&](double r) {
+             return r > 0 ? std::pow(dx, D) * std::fabs(k.dWdr(r)) / r : 0.0;
+           });
   };
-  const double here = std::visit(stiffness, kernel_);
-  const double reference = stiffness(CubicSpline<D>(dx));
-  viscous_stiffness_ = here / reference;
+  viscous_stiffness_ = std::visit(stiffness, kernel_) / stiffness(CubicSpline<D>(dx));
 }
 
 // c0: the larger of 10 v_ref (density variations ~1%) and the viscous
