@@ -4,10 +4,10 @@
 local dim       = param("dim", 2, "dimension (2 or 3)", { choices = { 2, 3 } })
 local L         = param("box", 1e-3, "cell edge [m]")
 local n         = param("n", 20, "particles across the cell")
-local eta       = param("viscosity", 0.1, "dynamic viscosity [Pa s]")
+local eta       = param("viscosity", 0.02, "dynamic viscosity [Pa s]")
 local rho       = param("density", 1000.0, "density [kg/m^3]")
 local rate      = param("rate", 10.0, "shear rate [1/s]")
-local strain    = param("strain", 0.5, "total strain")
+local strain    = param("strain", 2.0, "total strain (>= 1)", { min = 1 })
 local model     = param("viscosity_model", "stabilised", "viscous operator",
                         { choices = { "stabilised", "stress_tensor", "central", "morris" } })
 local kernel    = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_spline", "wendland_c2" } })
@@ -24,14 +24,19 @@ local info = sim:info()
 slurry.log(string.format("shear_cell: %d particles, c0 = %.3g m/s, dt = %.3g s, Re = %.3g",
                          sim:particle_count(), info.sound_speed, info.dt, info.Re))
 
--- Sample the stress over the second half of the run.
+-- Sample the stress over the last whole strain unit: on a lattice, adjacent
+-- rows realign every unit of strain, which modulates the stress by a few %
+-- with that period, so the average must cover whole periods.
 local t_end = strain / rate
+local t_avg = (strain - 1) / rate
 local sum, count = 0, 0
 local stress_csv = slurry.csv("stress.csv", { "t", "sigma_xy", "eta_apparent" })
-local stats = sim:run{ t_end = t_end, sample_every = t_end / 20, on_sample = function(s)
+local samples_per_strain = 20
+local stats = sim:run{ t_end = t_end, sample_every = 1 / (rate * samples_per_strain), on_sample = function(s)
   local sxy = s:stress().xy
   stress_csv:row(s:time(), sxy, sxy / rate)
-  if s:time() >= 0.5 * t_end then sum, count = sum + sxy, count + 1 end
+  -- samples at strain in [strain - 1, strain): one full period, each phase once
+  if s:time() >= t_avg - 1e-9 / rate and s:time() < t_end - 1e-9 / rate then sum, count = sum + sxy, count + 1 end
 end }
 stress_csv:close()
 
