@@ -113,6 +113,15 @@ int csv_close(lua_State* L) {
   return 0;
 }
 
+// The userdata's destructor: a placement-new'd C++ object (its path string)
+// must be destroyed explicitly when Lua collects it.
+int csv_gc(lua_State* L) {
+  auto* w = static_cast<CsvWriter*>(luaL_checkudata(L, 1, kCsvMeta));
+  if (w->file) std::fclose(w->file);
+  w->~CsvWriter();
+  return 0;
+}
+
 // slurry.csv(name, {"t", "phi_sim", ...}) -> writer with :row(...) and :close()
 int lua_csv(lua_State* L) {
   std::string name = luaL_checkstring(L, 1);
@@ -213,7 +222,7 @@ Study::Study(StudyOptions options) : options_(std::move(options)) {
   lua_newtable(L_);
   set_functions(L_, {{"row", protect<csv_row>}, {"close", protect<csv_close>}});
   lua_setfield(L_, -2, "__index");
-  lua_pushcfunction(L_, csv_close);
+  lua_pushcfunction(L_, csv_gc);
   lua_setfield(L_, -2, "__gc");
   lua_pop(L_, 1);
 
