@@ -101,7 +101,7 @@ struct FluidConfig {
   // value; 0: off. Default 0.5: without it a sheared cell disorders (a 5%
   // jittered cell's apparent viscosity drifts +38% over 20 strain units, the
   // fluid around a spinning disk slows it 10-20%); with it the jittered cell
-  // re-orders (eta within 0.1%) and the disk keeps 0.97 of its spin
+  // re-orders (eta -0.31% after 20 strain units) and the disk keeps 0.97 of its spin
   // (tests/unit/test_fluid.cpp, test_bodies.cpp, docs/bodies.md).
   double shifting = 0.5;
 };
