@@ -1,3 +1,4 @@
+#include "format.hpp"
 #include "slurry/scene.hpp"
 
 #include <omp.h>
@@ -28,12 +29,7 @@ const char* to_string(EquationOfState e) { return e == EquationOfState::linear ?
 double TimeStepLimits::chosen() const { return std::min({acoustic, viscous, force}); }
 
 namespace {
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
+using detail::fmt;
 }  // namespace
 
 template <int D>

@@ -8,17 +8,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "format.hpp"
 #include "slurry/scene.hpp"
 
 namespace slurry {
 
 namespace {
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
+using detail::fmt;
 template <int D>
 std::string fmt(const Vec<D>& v) {
   std::ostringstream s;
