@@ -9,6 +9,7 @@
 #include "slurry/reference/fit.hpp"
 #include "slurry/reference/jeffery.hpp"
 #include "slurry/reference/orbit.hpp"
+#include "slurry/reference/statistics.hpp"
 #include "slurry/reference/viscosity.hpp"
 #include "study.hpp"
 
@@ -382,6 +383,48 @@ int l_fit_period(lua_State* L) {
   return 1;
 }
 
+int l_block_average(lua_State* L) {
+  const char* fn = "block_average";
+  check_nargs(L, fn, 1, 2, "(series [, min_blocks])");
+  const auto x = arg_numbers(L, 1, "block_average: series");
+  const double mb = lua_gettop(L) >= 2 && !lua_isnil(L, 2) ? arg_number(L, 2, fn, "min_blocks") : 4.0;
+  if (mb != std::floor(mb) || mb < 2 || mb > 1e9) {
+    throw ScriptError("block_average: min_blocks must be an integer >= 2, got " + std::to_string(mb));
+  }
+  study_of(L).enter_compute(L);
+  const auto r = ref::block_average(x, static_cast<int>(mb));
+  lua_createtable(L, 0, 7);
+  set_number(L, "mean", r.mean);
+  set_number(L, "error", r.error);
+  set_number(L, "naive_error", r.naive_error);
+  set_integer(L, "block_size", r.block_size);
+  set_integer(L, "blocks", r.blocks);
+  set_integer(L, "n", r.n);
+  lua_pushboolean(L, r.converged);
+  lua_setfield(L, -2, "converged");
+  return 1;
+}
+
+int l_fit_intrinsic_viscosity(lua_State* L) {
+  const char* fn = "fit_intrinsic_viscosity";
+  check_nargs(L, fn, 3, 4, "(phi, eta_rel, err [, c2])");
+  const auto phi = arg_numbers(L, 1, "fit_intrinsic_viscosity: phi");
+  const auto eta = arg_numbers(L, 2, "fit_intrinsic_viscosity: eta_rel");
+  const auto err = arg_numbers(L, 3, "fit_intrinsic_viscosity: err");
+  const double c2 = lua_gettop(L) >= 4 && !lua_isnil(L, 4) ? arg_number(L, 4, fn, "c2") : 6.2;
+  study_of(L).enter_compute(L);
+  const auto f = ref::fit_intrinsic_viscosity(phi, eta, err, c2);
+  lua_createtable(L, 0, 7);
+  set_number(L, "k", f.k);
+  set_number(L, "error", f.error);
+  set_number(L, "scaled_error", f.scaled_error);
+  set_number(L, "chi2", f.chi2);
+  set_integer(L, "dof", f.dof);
+  set_integer(L, "n", f.n);
+  set_number(L, "c2", c2);
+  return 1;
+}
+
 }  // namespace
 
 void open_reference_api(lua_State* L) {
@@ -400,7 +443,9 @@ void open_reference_api(lua_State* L) {
                     {"einstein_2d", protect<l_einstein_2d>},
                     {"fit_shear_rate", protect<l_fit_shear_rate>},
                     {"fit_aspect", protect<l_fit_aspect>},
-                    {"fit_period", protect<l_fit_period>}});
+                    {"fit_period", protect<l_fit_period>},
+                    {"block_average", protect<l_block_average>},
+                    {"fit_intrinsic_viscosity", protect<l_fit_intrinsic_viscosity>}});
   lua_pushstring(L, ref::kOrbitMethod);
   lua_setfield(L, -2, "method");
   lua_setfield(L, -2, "reference");

@@ -311,13 +311,15 @@ int scene_stress(lua_State* L) {
 int scene_stress_parts(lua_State* L) {
   visit_scene(L, [&](auto& s) {
     auto parts = s.stress();
-    lua_createtable(L, 0, 4);
+    lua_createtable(L, 0, 5);
     push_tensor(L, parts.kinetic);
     lua_setfield(L, -2, "kinetic");
     push_tensor(L, parts.pressure);
     lua_setfield(L, -2, "pressure");
     push_tensor(L, parts.viscous);
     lua_setfield(L, -2, "viscous");
+    push_tensor(L, parts.bodies);
+    lua_setfield(L, -2, "bodies");
     push_tensor(L, parts.total());
     lua_setfield(L, -2, "total");
     return 0;
@@ -700,6 +702,14 @@ int body_particle_count(lua_State* L) {
   lua_pushinteger(L, static_cast<lua_Integer>(visit_body(L, [](auto& s, size_t b) { return s.body(b).size(); })));
   return 1;
 }
+int body_stresslet(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    s.prepare_bodies();
+    push_tensor(L, s.body_stresslet(b));
+    return 0;
+  });
+  return 1;
+}
 int body_mass(lua_State* L) {
   lua_pushnumber(L, visit_body(L, [](auto& s, size_t b) { return s.body(b).mass(); }));
   return 1;
@@ -745,7 +755,8 @@ void open_scene_api(lua_State* L) {
                     {"force", protect<body_force>},
                     {"torque", protect<body_torque>},
                     {"particle_count", protect<body_particle_count>},
-                    {"mass", protect<body_mass>}});
+                    {"mass", protect<body_mass>},
+                    {"stresslet", protect<body_stresslet>}});
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
   lua_newtable(L);

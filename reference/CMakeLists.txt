@@ -5,7 +5,8 @@ add_library(slurry_reference STATIC
   src/jeffery.cpp
   src/orbit.cpp
   src/fit.cpp
-  src/viscosity.cpp)
+  src/viscosity.cpp
+  src/statistics.cpp)
 target_include_directories(slurry_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slurry_reference
   PUBLIC SUNDIALS::cvode SUNDIALS::nvecserial GSL::gsl

@@ -583,6 +583,8 @@ StressParts<D> Scene<D>::stress() {
     kin.noalias() += m_[i] * u * u.transpose();
   }
   s.kinetic = -kin / cell_.volume();
+  for (size_t b = 0; b < bodies_.size(); ++b) s.bodies += body_stresslet(b);
+  s.bodies /= cell_.volume();
   return s;
 }
 

@@ -225,6 +225,20 @@ void Scene<D>::bodies_finish(double half) {
   }
 }
 
+// The members' constraint forces sum to zero force and torque (f^c = m a^rigid
+// - m a^SPH with F, tau the sums of m a^SPH), so this is independent of the
+// reference point and symmetric; the members' unwrapped offsets are used, so
+// a body straddling a boundary counts whole.
+template <int D>
+Mat<D> Scene<D>::body_stresslet(size_t b) const {
+  const auto& body = bodies_.at(b);
+  Mat<D> S = Mat<D>::Zero();
+  for (size_t k = 0; k < body.members.size(); ++k) {
+    S.noalias() -= fc_[body.members[k]] * body.rigid.offset(k).transpose();
+  }
+  return S;
+}
+
 #define SLURRY_BODY_INSTANTIATE(D)                                                                     \
   template size_t Scene<D>::add_body(const Shape<D>&, std::optional<double>, std::vector<std::string>*); \
   template void Scene<D>::set_body_velocity(size_t, const Vec<D>&, const Angular<D>&);                 \
@@ -232,7 +246,8 @@ void Scene<D>::bodies_finish(double half) {
   template void Scene<D>::body_sums();                                                                 \
   template void Scene<D>::prepare_bodies();                                                            \
   template void Scene<D>::bodies_kick_drift(double, double);                                           \
-  template void Scene<D>::bodies_finish(double);
+  template void Scene<D>::bodies_finish(double);                                                       \
+  template Mat<D> Scene<D>::body_stresslet(size_t) const;
 SLURRY_BODY_INSTANTIATE(2)
 SLURRY_BODY_INSTANTIATE(3)
 

@@ -129,7 +129,11 @@ struct StressParts {
   Mat<D> kinetic = Mat<D>::Zero();
   Mat<D> pressure = Mat<D>::Zero();
   Mat<D> viscous = Mat<D>::Zero();
-  Mat<D> total() const { return kinetic + pressure + viscous; }
+  // The rigid bodies' constraint forces, -(1/V) sum_B sum_{i in B} f_i^c (x) (x_i - X_B)
+  // (physics.md section 5): what the constraints add to the virial of the
+  // SPH pair forces. Zero in a scene without bodies.
+  Mat<D> bodies = Mat<D>::Zero();
+  Mat<D> total() const { return kinetic + pressure + viscous + bodies; }
 };
 
 struct TimeStepLimits {
@@ -221,6 +225,11 @@ class Scene {
   // Per-particle constraint force f_i^c = m_i a_i^rigid - m_i a_i^SPH [N]
   // (zero for fluid particles; empty in a scene without bodies).
   const std::vector<Vec<D>>& constraint_forces() const { return fc_; }
+  // The constraint-force stresslet of body b, -sum_{i in b} f_i^c (x) (x_i - X) [N m]
+  // (f_a r_b order, as the pair virial), at the last evaluation; the cell
+  // stress gains sum_b stresslet_b / V. Symmetric to round-off: the
+  // constraint forces carry neither force nor torque.
+  Mat<D> body_stresslet(size_t b) const;
   // Body index of each particle (-1: fluid); empty in a scene without bodies.
   const std::vector<int>& body_of() const { return body_of_; }
   // Sets the members on their rigid motion and evaluates the forces.
