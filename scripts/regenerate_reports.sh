@@ -4,9 +4,14 @@
 #   scripts/regenerate_reports.sh [taylor_green ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh --reports
-scripts/build.sh
-build=${SLURRY_BUILD_DIR:-build}
+# SLURRY_BIN_DIR: run an already built slurry from there (no install, no build).
+if [ -n "${SLURRY_BIN_DIR:-}" ]; then
+  build=$SLURRY_BIN_DIR
+else
+  scripts/install-deps.sh --reports
+  scripts/build.sh
+  build=${SLURRY_BUILD_DIR:-build}
+fi
 mkdir -p reports/data
 run_study() {  # name script [params...]
   local name=$1 script=$2
@@ -26,10 +31,40 @@ jeffery() {
     cp "out/report_jeffery/h$h/summary.json" "reports/data/jeffery/summary_h$h.json"
   done
 }
+# The suspension-viscosity report: studies/batchelor.lua over the paper's
+# volume fractions, at each resolution in BATCHELOR_ACROSS (sphere diameter /
+# dx), in a cell of BATCHELOR_BOX; phi = 0 first, its measured viscosity
+# normalises the others (the solvent at the same resolution). Runs go two at a
+# time (BATCHELOR_JOBS); the reduced default takes ~1 h on 2 cores.
+batchelor() {
+  local d=0.32e-3 box=${BATCHELOR_BOX:-1.28e-3} strain=${BATCHELOR_STRAIN:-3}
+  local jobs=${BATCHELOR_JOBS:-2}
+  for across in ${BATCHELOR_ACROSS:-6 4}; do
+    local h dir=reports/data/batchelor/across$across
+    h=$(python3 -c "print($d / $across)")
+    mkdir -p "$dir"
+    run_one() {  # phi [eta_solvent]
+      local out=out/report_batchelor/across$across/phi$1
+      "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" \
+        eta_solvent="${2:-0}" --threads 1 --out "$out" --quiet
+      cp "$out/stress.csv" "$dir/stress_phi$1.csv"
+      cp "$out/summary.json" "$dir/summary_phi$1.json"
+    }
+    run_one 0
+    local eta_s
+    eta_s=$(python3 -c "import json; print(json.load(open('$dir/summary_phi0.json'))['results']['eta_eff'])")
+    for phi in ${BATCHELOR_PHI:-0.015 0.03 0.045 0.06 0.075}; do
+      while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 5; done
+      run_one "$phi" "$eta_s" &
+    done
+    wait
+  done
+}
 for r in "$@"; do
   case $r in
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
+    batchelor) batchelor ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac

@@ -1,0 +1,106 @@
+-- Suspension viscosity against Batchelor's law (paper sections 2.3 and 3.2,
+-- Fig. 5; physics.md section 5; issue 6): rigid spheres made of SPH particles,
+-- placed at random without overlaps in a Lees-Edwards shear cell. The cell
+-- stress includes the spheres' constraint-force stresslets; the effective
+-- viscosity is <sigma_xy> / rate over the steady part of the run, with its
+-- standard error by block averaging.
+--
+-- Volume fractions (both reported):
+--   phi_nominal   = n (pi/6) d^3 / V, the spheres as shapes;
+--   phi_effective = (member particles) dx^3 / V, the volume the lattice
+--                   particles that make up the spheres stand for.
+-- Their difference is the O(dx) uncertainty of where a lattice body's
+-- surface is; which one the flow sees is what the sweep measures
+-- (reports/batchelor.md).
+local phi     = param("phi", 0.03, "target volume fraction (nominal; 0: the pure solvent)", { min = 0, max = 0.3 })
+local n_req   = param("n", 0, "number of spheres (0: from phi)", { min = 0 })
+local h       = param("h", 0.05e-3, "smoothing length [m]")
+local dx      = param("dx", h, "lattice spacing [m] (default h)")
+local d       = param("d", 0.32e-3, "sphere diameter [m]")
+local L       = param("box", 2.5e-3, "cell edge [m]")
+local rate    = param("rate", 5.0, "shear rate [1/s]", { min = 0 })
+local eta     = param("viscosity", 4.0, "solvent viscosity [Pa s]")
+local strain  = param("strain", 4.0, "total strain (rate t)", { min = 0 })
+local transient = param("transient", 0.5, "strain skipped before averaging", { min = 0 })
+local seed    = param("seed", 1, "placement seed")
+local Re      = param("Re", 0.1, "particle Reynolds number rate (d/2)^2 rho / eta (sets the density)", { min = 0 })
+local min_gap = param("min_gap", dx, "smallest surface gap at placement [m] (default dx)", { min = 0 })
+local samples = param("samples", 20, "stress samples per unit strain", { min = 1 })
+local eta_solvent = param("eta_solvent", 0.0,
+  "solvent viscosity measured at this resolution [Pa s] (0: the nominal viscosity); eta_rel is normalised by it", { min = 0 })
+local kernel  = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_spline", "wendland_c2" } })
+local model   = param("viscosity_model", "stabilised", "viscous operator",
+                      { choices = { "stabilised", "stress_tensor", "central" } })
+local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+
+local ref = slurry.reference
+local rho = Re > 0 and Re * eta / (rate * (d / 2)^2) or 1000.0
+local V = L^3
+local sim = slurry.scene{
+  dim = 3, box = { L, L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
+  fluid = { viscosity = eta, density = rho }, shear_rate = rate, shifting = shifting,
+}
+
+local bodies = {}
+local members = 0
+if phi > 0 or n_req > 0 then
+  local opts = { dim = 3, box = { L, L, L }, shape = "sphere", d = d, min_gap = min_gap, seed = seed }
+  if n_req > 0 then opts.n = n_req else opts.phi = phi end
+  local placement = slurry.random_placement(opts)
+  for _, p in ipairs(placement.bodies) do
+    local b = sim:add_body(slurry.shape.sphere{ d = d, center = { p.center.x, p.center.y, p.center.z } })
+    bodies[#bodies + 1] = b
+    members = members + b:particle_count()
+  end
+end
+local n = #bodies
+local phi_nominal = n * math.pi / 6 * d^3 / V
+local phi_effective = members * dx^3 / V
+local info = sim:info()
+slurry.log(string.format(
+  "batchelor: %d spheres (%d particles each on average, %.1f across), phi nominal %.4f effective %.4f, %d particles, rho %.4g, dt %.3g s, %.0f steps per strain",
+  n, n > 0 and members // n or 0, d / dx, phi_nominal, phi_effective, sim:particle_count(), rho, info.dt, 1 / (rate * info.dt)))
+
+local csv = slurry.csv("stress.csv", { "t", "strain", "sigma_xy", "eta_eff", "kinetic_xy", "pressure_xy",
+                                       "viscous_xy", "bodies_xy", "N1", "N2" })
+local xy, n1, n2 = {}, {}, {}
+local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate), on_sample = function(s)
+  local p = s:stress_parts()
+  local tot = p.total
+  local gam = s:time() * rate
+  local N1, N2 = tot.xx - tot.yy, tot.yy - tot.zz
+  csv:row(s:time(), gam, tot.xy, tot.xy / rate, p.kinetic.xy, p.pressure.xy, p.viscous.xy, p.bodies.xy, N1, N2)
+  if gam >= transient - 1e-9 then
+    xy[#xy + 1], n1[#n1 + 1], n2[#n2 + 1] = tot.xy, N1, N2
+  end
+end }
+csv:close()
+if #xy < 8 then
+  error(string.format("only %d stress samples after the transient (strain %g of %g): raise strain or samples",
+                      #xy, transient, strain))
+end
+
+local s_xy, s_n1, s_n2 = ref.block_average(xy), ref.block_average(n1), ref.block_average(n2)
+local eta_eff = s_xy.mean / rate
+local eta_s = eta_solvent > 0 and eta_solvent or eta
+local results = {
+  bodies = n, phi_nominal = phi_nominal, phi_effective = phi_effective,
+  phi_definition = "nominal: n pi d^3 / (6 V); effective: member particles * dx^3 / V",
+  across = d / dx,
+  eta_eff = eta_eff, eta_eff_err = s_xy.error / rate,
+  eta_solvent = eta_s, eta_solvent_from = eta_solvent > 0 and "measured" or "nominal",
+  eta_rel = eta_eff / eta_s, eta_rel_err = s_xy.error / rate / eta_s,
+  eta_rel_nominal_solvent = eta_eff / eta,
+  block_converged = s_xy.converged, block_size = s_xy.block_size, blocks = s_xy.blocks,
+  stress_samples = #xy,
+  eta_einstein = ref.einstein(phi_nominal), eta_batchelor = ref.batchelor(phi_nominal),
+  eta_batchelor_effective = ref.batchelor(math.min(phi_effective, 0.99)),
+  N1 = s_n1.mean, N1_err = s_n1.error, N2 = s_n2.mean, N2_err = s_n2.error,
+  particles = sim:particle_count(), steps = stats.steps, wall_time_s = stats.wall_time_s,
+  Re = Re, Mach = stats.Mach, rho_min = stats.rho_min, rho_max = stats.rho_max, density = rho,
+}
+results.batchelor_error = results.eta_rel / results.eta_batchelor - 1
+for k, v in pairs(results) do slurry.result(k, v) end
+slurry.log(string.format("batchelor: eta_rel %.4f +- %.4f (Batchelor %.4f at phi %.4f, %.4f at phi_eff %.4f), N1 %.3g +- %.2g Pa, %d steps, %.0f s",
+                         results.eta_rel, results.eta_rel_err, results.eta_batchelor, phi_nominal,
+                         results.eta_batchelor_effective, phi_effective, results.N1, results.N1_err, stats.steps, stats.wall_time_s))
