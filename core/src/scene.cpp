@@ -520,32 +520,48 @@ std::pair<double, double> Scene<D>::density_range() const {
 template <int D>
 RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sample_every,
                        const std::function<void()>& on_sample, std::vector<std::string>* warnings) {
-  RunStats stats;
+  RunHooks hooks;
+  hooks.on_sample = on_sample;
+  return run(t_end, dt_user, sample_every, hooks, warnings);
+}
+
+template <int D>
+RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sample_every, const RunHooks& hooks,
+                       std::vector<std::string>* warnings) {
   const auto start = std::chrono::steady_clock::now();
-  stats.dt_min = std::numeric_limits<double>::infinity();
-  auto [lo0, hi0] = density_range();
-  stats.rho_min_ratio = lo0;
-  stats.rho_max_ratio = hi0;
-  if (dt_user) {
-    const double limit = limits().chosen();
-    if (*dt_user > limit && warnings) {
-      warnings->push_back("dt = " + fmt(*dt_user) + " s exceeds the stable limit " + fmt(limit) +
-                          " s (acoustic " + fmt(limits().acoustic) + ", viscous " + fmt(limits().viscous) +
-                          ", force " + fmt(limits().force) + ")");
+  RunProgress p;
+  if (hooks.resume) {
+    p = *hooks.resume;
+  } else {
+    p.t0 = t_;
+    p.t_end = t_end;
+    p.stats.dt_min = std::numeric_limits<double>::infinity();
+    auto [lo0, hi0] = density_range();
+    p.stats.rho_min_ratio = lo0;
+    p.stats.rho_max_ratio = hi0;
+    if (dt_user) {
+      const double limit = limits().chosen();
+      if (*dt_user > limit) {
+        p.warnings.push_back("dt = " + fmt(*dt_user) + " s exceeds the stable limit " + fmt(limit) +
+                             " s (acoustic " + fmt(limits().acoustic) + ", viscous " + fmt(limits().viscous) +
+                             ", force " + fmt(limits().force) + ")");
+      }
     }
   }
-  const double t0 = t_;
-  long sample_index = 0;
-  double next_sample = t0;
+  if (warnings) warnings->insert(warnings->end(), p.warnings.begin(), p.warnings.end());
+  RunStats& stats = p.stats;
+  const double wall_before = stats.wall_time_s;  // earlier sessions of a resumed run
   const double tol = 1e-12 * std::max(1.0, std::fabs(t_end));
+  double next_sample = p.t0 + p.sample_index * sample_every;
   auto sample_if_due = [&] {
-    if (sample_every > 0 && on_sample && t_ >= next_sample - tol) {
-      on_sample();
-      ++sample_index;
-      next_sample = t0 + sample_index * sample_every;
+    if (sample_every > 0 && hooks.on_sample && t_ >= next_sample - tol) {
+      hooks.on_sample();
+      ++p.sample_index;
+      next_sample = p.t0 + p.sample_index * sample_every;
     }
   };
-  sample_if_due();
+  // A resumed run took its start sample before the checkpoint.
+  if (!hooks.resume) sample_if_due();
   while (t_ < t_end - tol) {
     double dt = dt_user ? *dt_user : config_.dt_safety * limits().chosen();
     double stop = t_end;
@@ -562,13 +578,30 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
       stats.rho_max_ratio = std::max(stats.rho_max_ratio, hi);
     }
     sample_if_due();
+    if (hooks.after_step) {
+      stats.wall_time_s =
+          wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      hooks.after_step(p);
+    }
   }
   double vmax = 0;
   for (const auto& v : v_) vmax = std::max(vmax, v.norm());
   stats.max_speed = std::max(vmax, v_ref_);
-  stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.wall_time_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (stats.steps == 0) stats.dt_min = 0;
   return stats;
+}
+
+template <int D>
+std::vector<double> Scene<D>::shear_rates() const {
+  std::vector<double> out;
+  if (G_.empty()) return out;
+  out.resize(G_.size());
+  for (size_t i = 0; i < G_.size(); ++i) {
+    const Mat<D> E = 0.5 * (G_[i] + G_[i].transpose());
+    out[i] = std::sqrt(2.0 * E.squaredNorm());  // gamma_dot = sqrt(2 E:E); simple shear gives the rate
+  }
+  return out;
 }
 
 template <int D>

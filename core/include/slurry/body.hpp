@@ -32,6 +32,11 @@
 
 namespace slurry {
 
+class StateWriter;
+class StateReader;
+template <int D>
+class Scene;
+
 // Angular quantities: a scalar (the z component) in 2D, a vector in 3D.
 template <int D>
 using Angular = std::conditional_t<D == 2, double, Vec<3>>;
@@ -142,6 +147,10 @@ class RigidBody {
   // 3D: angular momentum in the body (principal) frame.
   Vec<3> body_angular_momentum() const;
 
+  // Checkpoints (checkpoint.hpp): every member, bit for bit.
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+
  private:
   double M_ = 0;
   Vec<D> X_ = Vec<D>::Zero(), P_ = Vec<D>::Zero();
@@ -159,6 +168,9 @@ class RigidBody {
 
   Mat<D> rotation() const;
   void track_angle();
+  template <class Archive>
+  void transfer_state(Archive& ar);  // checkpoint.cpp
+  friend class Scene<D>;             // its checkpoint includes its bodies'
 };
 
 }  // namespace slurry

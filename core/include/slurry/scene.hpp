@@ -145,6 +145,33 @@ struct RunStats {
   double max_speed = 0;                         // peculiar + imposed, over the run
 };
 
+class StateWriter;
+class StateReader;
+
+// A run() in progress: everything besides the scene that decides what the
+// rest of the run does (sample times, the statistics so far). Saved in
+// checkpoints; a run resumed from it continues exactly where it stopped.
+struct RunProgress {
+  double t0 = 0;                      // the scene's time when run() started
+  double t_end = 0;
+  long sample_index = 0;              // samples taken so far
+  RunStats stats;                     // so far (wall_time_s: summed over sessions)
+  std::vector<std::string> warnings;  // issued when the run started
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
+};
+
+// What run() calls besides stepping.
+struct RunHooks {
+  // At the start and every sample_every of simulated time (steps shortened to land there).
+  std::function<void()> on_sample;
+  // After every step, after any sample: snapshots, checkpoints, progress
+  // display. The scene is between steps, consistent; an exception stops the run.
+  std::function<void(const RunProgress&)> after_step;
+  // Continue a run saved in a checkpoint (the start sample is not repeated).
+  const RunProgress* resume = nullptr;
+};
+
 template <int D>
 class Scene {
  public:
@@ -158,6 +185,22 @@ class Scene {
   // and every sample_every of simulated time (0: never).
   RunStats run(double t_end, std::optional<double> dt, double sample_every,
                const std::function<void()>& on_sample, std::vector<std::string>* warnings = nullptr);
+  RunStats run(double t_end, std::optional<double> dt, double sample_every, const RunHooks& hooks,
+               std::vector<std::string>* warnings = nullptr);
+
+  // Checkpoints (checkpoint.hpp): the complete dynamic state, bit for bit
+  // (particles, bodies, time, step count, Lees-Edwards offset, the last
+  // evaluation's per-particle data and dt limit). load_state expects the
+  // scene the checkpoint was written from, as built by the same script
+  // (same configuration, particles and bodies; checked, CheckpointError
+  // otherwise) and rebuilds the neighbour list, so the next step is the one
+  // the saved scene would have taken.
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+  // Local shear rate sqrt(2 D:D), D = sym(G), from the last evaluation's
+  // velocity gradient; available (non-empty) with the stabilised model only,
+  // which keeps G per particle.
+  std::vector<double> shear_rates() const;
 
   // Cell-averaged stress [Pa], computed on demand at the current state.
   StressParts<D> stress();
@@ -275,6 +318,9 @@ class Scene {
   void forces();
   void check_state(double dt) const;
   std::string worst_particle() const;
+  // One list of the state for both directions of a checkpoint (checkpoint.cpp).
+  template <class Archive>
+  void transfer_state(Archive& ar);
 };
 
 extern template class Scene<2>;

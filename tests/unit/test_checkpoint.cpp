@@ -1,0 +1,173 @@
+// Checkpoints and snapshots (issue 9): a scene saved mid-run and loaded into a
+// freshly built copy continues bit-identically (2D with a body in shear, 3D
+// with a spheroid); damaged, foreign and mismatched files fail with a
+// message; base64 and the .vtu layout are right.
+#define BOOST_TEST_MODULE checkpoint
+#include <boost/test/unit_test.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "slurry/checkpoint.hpp"
+#include "slurry/scene.hpp"
+#include "slurry/vtk.hpp"
+
+using namespace slurry;
+
+namespace {
+template <int D>
+SceneConfig<D> sheared_cell(double dx) {
+  SceneConfig<D> c;
+  c.dx = dx;
+  c.h = dx;
+  c.box = Vec<D>::Constant(12 * dx);
+  c.fluid.density = 1000;
+  c.fluid.viscosity = 0.5;
+  c.shear_rate = 20;
+  c.jitter = 0.1;  // disorder: shifting does real work
+  return c;
+}
+
+template <int D>
+Scene<D> with_body(const SceneConfig<D>& c) {
+  Scene<D> s(c);
+  const Vec<D> centre = Vec<D>::Constant(6 * c.dx);
+  Vec<D> axes = Vec<D>::Constant(3.2 * c.dx);
+  axes[0] = 5.2 * c.dx;
+  Vec<D> axis = Vec<D>::Ones();
+  s.add_body(make_ellipsoid<D>(centre, axes, axis));
+  return s;
+}
+
+template <int D>
+void expect_identical(const Scene<D>& a, const Scene<D>& b) {
+  BOOST_TEST(a.time() == b.time());
+  BOOST_TEST(a.steps() == b.steps());
+  bool same = a.size() == b.size();
+  for (size_t i = 0; same && i < a.size(); ++i) {
+    same = a.positions()[i] == b.positions()[i] && a.velocities()[i] == b.velocities()[i] &&
+           a.accelerations()[i] == b.accelerations()[i] && a.densities()[i] == b.densities()[i];
+  }
+  BOOST_TEST(same);
+  BOOST_TEST(a.body(0).centre() == b.body(0).centre());
+  BOOST_TEST(a.body(0).quaternion().coeffs() == b.body(0).quaternion().coeffs());
+  BOOST_TEST(a.body(0).angular_momentum() == b.body(0).angular_momentum());
+}
+
+template <int D>
+void round_trip(double dx, int before, int after) {
+  const auto c = sheared_cell<D>(dx);
+  Scene<D> a = with_body<D>(c);
+  const double dt = 0.5 * c.dt_safety * a.limits().chosen();
+  for (int k = 0; k < before; ++k) a.step(dt);
+  StateWriter w;
+  a.save_state(w);
+  Scene<D> b = with_body<D>(c);  // as a resumed script builds it
+  StateReader r(w.bytes(), "test");
+  b.load_state(r);
+  BOOST_TEST(r.done());
+  for (int k = 0; k < after; ++k) {
+    const double dta = c.dt_safety * a.limits().chosen(), dtb = c.dt_safety * b.limits().chosen();
+    BOOST_TEST(dta == dtb);
+    a.step(dta);
+    b.step(dtb);
+  }
+  expect_identical<D>(a, b);
+  BOOST_TEST_MESSAGE(D << "D checkpoint of " << a.size() << " particles: " << w.bytes().size() << " bytes");
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(resume_is_bit_identical_2d) { round_trip<2>(1e-4, 30, 30); }
+BOOST_AUTO_TEST_CASE(resume_is_bit_identical_3d) { round_trip<3>(1e-4, 6, 6); }
+
+BOOST_AUTO_TEST_CASE(damaged_and_foreign_files) {
+  const auto dir = std::filesystem::temp_directory_path() / ("slurry_ckpt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto c = sheared_cell<2>(1e-4);
+  Scene<2> a = with_body<2>(c);
+  StateWriter w;
+  a.save_state(w);
+  const auto path = dir / "a.ckpt";
+  write_checkpoint_file(path, {kCheckpointVersion, 2, a.size()}, w.bytes());
+  std::string payload;
+  const auto h = read_checkpoint_file(path, payload);
+  BOOST_TEST(h.dimension == 2u);
+  BOOST_TEST(h.particles == a.size());
+  BOOST_TEST(payload == w.bytes());
+  BOOST_TEST(!std::filesystem::exists(dir / "a.ckpt.tmp"));
+
+  std::string bytes;
+  {
+    std::ifstream f(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  auto write = [&](const std::string& name, const std::string& content) {
+    std::ofstream(dir / name, std::ios::binary) << content;
+    return dir / name;
+  };
+  auto read = [&](const std::filesystem::path& p) {
+    return message_of([&] { std::string pl; read_checkpoint_file(p, pl); });
+  };
+  BOOST_TEST(read(write("text", "hello, not a checkpoint")).find("not a slurry checkpoint") != std::string::npos);
+  BOOST_TEST(read(write("short", bytes.substr(0, bytes.size() / 2))).find("truncated or corrupt") != std::string::npos);
+  std::string flipped = bytes;
+  flipped[flipped.size() - 100] ^= 0x10;
+  BOOST_TEST(read(write("flipped", flipped)).find("checksum mismatch") != std::string::npos);
+  std::string version = bytes;
+  version[8] = 99;
+  BOOST_TEST(read(write("version", version)).find("format version 99") != std::string::npos);
+  BOOST_TEST(read(dir / "missing").find("cannot open") != std::string::npos);
+
+  // A checkpoint of another scene: the mismatch is named.
+  auto other = c;
+  other.fluid.viscosity = 0.25;
+  Scene<2> b = with_body<2>(other);
+  StateReader r(w.bytes(), "a.ckpt");
+  const auto m = message_of([&] { b.load_state(r); });
+  BOOST_TEST(m.find("checkpoint a.ckpt: was written for another scene: fluid.viscosity = 0.5 there, 0.25 here") !=
+             std::string::npos, m);
+  Scene<3> three = with_body<3>(sheared_cell<3>(1e-4));
+  StateReader r3(w.bytes(), "a.ckpt");
+  BOOST_TEST(message_of([&] { three.load_state(r3); }).find("holds a 2D scene, this scene is 3D") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(base64_vectors) {
+  // RFC 4648 section 10
+  BOOST_TEST(vtk::base64("", 0) == "");
+  BOOST_TEST(vtk::base64("f", 1) == "Zg==");
+  BOOST_TEST(vtk::base64("fo", 2) == "Zm8=");
+  BOOST_TEST(vtk::base64("foo", 3) == "Zm9v");
+  BOOST_TEST(vtk::base64("foob", 4) == "Zm9vYg==");
+  BOOST_TEST(vtk::base64("fooba", 5) == "Zm9vYmE=");
+  BOOST_TEST(vtk::base64("foobar", 6) == "Zm9vYmFy");
+  const unsigned char high[3] = {0xff, 0xfe, 0x80};
+  BOOST_TEST(vtk::base64(high, 3) == "//6A");
+}
+
+BOOST_AUTO_TEST_CASE(vtu_fields) {
+  const auto dir = std::filesystem::temp_directory_path() / ("slurry_vtu_" + std::to_string(::getpid()));
+  Scene<2> s(sheared_cell<2>(1e-4));
+  BOOST_TEST(vtk::unavailable(s, "body_id") == "the scene has no bodies");
+  BOOST_TEST(vtk::unavailable(s, "shear_rate") == "");
+  BOOST_TEST(vtk::unavailable(s, "densty") == "unknown field");
+  BOOST_TEST(message_of([&] { vtk::write_particles(s, dir / "x.vtu", {"body_id"}); })
+                 .find("snapshot field 'body_id': the scene has no bodies") != std::string::npos);
+  const size_t bytes = vtk::write_particles(s, dir / "x.vtu", {"velocity", "shear_rate"});
+  BOOST_TEST(std::filesystem::file_size(dir / "x.vtu") == bytes);
+  // Every particle of a sheared cell sees the imposed rate (a jittered lattice: within 25%).
+  const auto rates = s.shear_rates();
+  double mean = 0;
+  for (double r : rates) mean += r / rates.size();
+  BOOST_TEST(mean == 20.0, boost::test_tools::tolerance(0.25));
+  std::filesystem::remove_all(dir);
+}
