@@ -1,5 +1,9 @@
 // slurry.scene{...}: the SPH scene as a Lua object (API in docs/lua-api.md).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <memory>
@@ -7,7 +11,10 @@
 #include <variant>
 
 #include "luax.hpp"
+#include "run_control.hpp"
+#include "slurry/checkpoint.hpp"
 #include "slurry/scene.hpp"
+#include "slurry/vtk.hpp"
 #include "study.hpp"
 
 namespace slurry::lua {
@@ -174,13 +181,81 @@ int scene_gc(lua_State* L) {
   return 0;
 }
 
-// sim:run{ t_end =, dt =, sample_every =, on_sample = function(s) end }
+// A path inside the output folder for `what` (no absolute paths, no "..",
+// as slurry.output_path); folders created.
+std::filesystem::path output_file(lua_State* L, const std::string& name, const std::string& what) {
+  if (name.empty() || name.find("..") != std::string::npos || name[0] == '/') {
+    throw ScriptError(what + ": '" + name + "' must be a relative name inside the output folder");
+  }
+  auto path = study_of(L).out_dir() / name;
+  std::filesystem::create_directories(path.parent_path());
+  return path;
+}
+
+// fields = {"velocity", ...}: each a known field available in this scene.
+template <int D>
+std::vector<std::string> read_fields(lua_State* L, int index, const std::string& what, const Scene<D>& scene) {
+  if (lua_isnoneornil(L, index)) return vtk::default_fields(scene);
+  if (!lua_istable(L, index)) throw ScriptError(what + ": expected a list of field names");
+  std::vector<std::string> fields = {"position"};
+  const auto& known = vtk::particle_fields();
+  const lua_Integer n = luaL_len(L, index);
+  for (lua_Integer k = 1; k <= n; ++k) {
+    lua_geti(L, index, k);
+    if (lua_type(L, -1) != LUA_TSTRING) throw ScriptError(what + "[" + std::to_string(k) + "] must be a field name (a string)");
+    const std::string f = lua_tostring(L, -1);
+    lua_pop(L, 1);
+    const std::string why = vtk::unavailable(scene, f);
+    if (why == "unknown field") {
+      std::string msg = what + ": unknown field '" + f + "'";
+      if (auto near = closest(f, known); !near.empty()) msg += " (did you mean '" + near + "'?)";
+      msg += "; known:";
+      for (const auto& k2 : known) msg += " " + k2;
+      throw ScriptError(msg);
+    }
+    if (!why.empty()) throw ScriptError(what + ": field '" + f + "': " + why);
+    if (std::find(fields.begin(), fields.end(), f) == fields.end()) fields.push_back(f);
+  }
+  return fields;
+}
+
+// "dir/" -> dir/particles; "dir/name" -> dir/name (files name_000012.vtu, name.pvd).
+std::filesystem::path snapshot_prefix(lua_State* L, const std::string& path) {
+  if (!path.empty() && path.back() == '/') return output_file(L, path + "particles", "run.snapshots.path");
+  return output_file(L, path, "run.snapshots.path");
+}
+
+// sim:write_vtu(path [, fields]): one snapshot now; with bodies also <stem>_bodies.vtu.
+int scene_write_vtu(lua_State* L) {
+  check_scene(L);
+  std::string name = luaL_checkstring(L, 2);
+  auto path = output_file(L, name, "write_vtu");
+  if (path.extension() != ".vtu") path += ".vtu";
+  visit_scene(L, [&](auto& s) {
+    const auto fields = read_fields(L, 3, "write_vtu fields", s);
+    s.prepare_bodies();  // members on their rigid motion (what the first step does first)
+    vtk::write_particles(s, path, fields);
+    if (s.body_count() > 0) {
+      auto bodies = path;
+      bodies.replace_filename(path.stem().string() + "_bodies.vtu");
+      vtk::write_bodies(s, bodies);
+    }
+    return 0;
+  });
+  lua_pushstring(L, path.string().c_str());
+  return 1;
+}
+
+// sim:run{ t_end =, dt =, sample_every =, on_sample = function(s) end,
+//          snapshots = { every =, fields =, path = }, checkpoint = { every_steps =, every_seconds =, path = } }
 int scene_run(lua_State* L) {
   check_scene(L);
-  study_of(L).enter_compute(L);
+  Study& study = study_of(L);
+  study.enter_compute(L);
   luaL_checktype(L, 2, LUA_TTABLE);
   lua_settop(L, 2);
-  check_keys(L, 2, "run", {"t_end", "dt", "sample_every", "on_sample", "max_steps"});
+  check_keys(L, 2, "run", {"t_end", "dt", "sample_every", "on_sample", "max_steps", "snapshots", "checkpoint"});
+  const long run_index = study.next_run_index();
   const double t_end = get_number(L, 2, "t_end", "run");
   std::optional<double> dt;
   if (has_field(L, 2, "dt")) {
@@ -189,6 +264,48 @@ int scene_run(lua_State* L) {
   }
   const double every = get_number(L, 2, "sample_every", "run", 0.0);
   if (every < 0) throw ScriptError("run.sample_every must be >= 0");
+
+  // snapshots = { every = <s>, fields = {...}, path = "snapshots/" }
+  double snap_every = 0;
+  std::vector<std::string> snap_fields;
+  std::filesystem::path snap_prefix;
+  lua_getfield(L, 2, "snapshots");
+  if (!lua_isnil(L, -1)) {
+    const int t = lua_gettop(L);
+    check_keys(L, t, "run.snapshots", {"every", "fields", "path"});
+    snap_every = get_number(L, t, "every", "run.snapshots");
+    require_positive(snap_every, "run.snapshots.every");
+    lua_getfield(L, t, "fields");
+    snap_fields = visit_scene(L, [&](auto& s) { return read_fields(L, lua_gettop(L), "run.snapshots.fields", s); });
+    lua_pop(L, 1);
+    snap_prefix = snapshot_prefix(L, get_string(L, t, "path", "run.snapshots", "snapshots/"));
+  }
+  lua_pop(L, 1);
+
+  // checkpoint = { every_steps = N, every_seconds = S, path = "checkpoint.slcp" }
+  long ck_steps = 0;
+  double ck_seconds = 0;
+  std::filesystem::path ck_path;
+  lua_getfield(L, 2, "checkpoint");
+  if (!lua_isnil(L, -1)) {
+    const int t = lua_gettop(L);
+    check_keys(L, t, "run.checkpoint", {"every_steps", "every_seconds", "path"});
+    if (!has_field(L, t, "every_steps") && !has_field(L, t, "every_seconds")) {
+      throw ScriptError("run.checkpoint needs every_steps = N and/or every_seconds = S (wall-clock)");
+    }
+    if (has_field(L, t, "every_steps")) {
+      ck_steps = static_cast<long>(get_integer(L, t, "every_steps", "run.checkpoint"));
+      if (ck_steps < 1) throw ScriptError("run.checkpoint.every_steps must be >= 1");
+    }
+    if (has_field(L, t, "every_seconds")) {
+      ck_seconds = get_number(L, t, "every_seconds", "run.checkpoint");
+      require_positive(ck_seconds, "run.checkpoint.every_seconds");
+    }
+    ck_path = output_file(L, get_string(L, t, "path", "run.checkpoint", "checkpoint.slcp"), "run.checkpoint.path");
+  }
+  lua_pop(L, 1);
+  const bool checkpointing = ck_steps > 0 || ck_seconds > 0;
+
   lua_getfield(L, 2, "on_sample");
   const bool has_cb = !lua_isnil(L, -1);
   if (has_cb && !lua_isfunction(L, -1)) throw ScriptError("run.on_sample: expected a function(scene)");
@@ -218,9 +335,9 @@ int scene_run(lua_State* L) {
   if (every > 0 && (t_end - now) / every > 1e8) {
     throw ScriptError("run.sample_every = " + std::to_string(every) + " s would call on_sample more than 1e8 times");
   }
-  std::function<void()> on_sample;
+  RunHooks hooks;
   if (has_cb) {
-    on_sample = [L, cb] {
+    hooks.on_sample = [L, cb] {
       lua_pushvalue(L, cb);
       lua_pushvalue(L, 1);
       if (lua_pcall(L, 1, 0, 0) != LUA_OK) {
@@ -230,14 +347,121 @@ int scene_run(lua_State* L) {
       }
     };
   }
+
+  // Resuming, and this is the run the checkpoint was written in: the scene,
+  // the run's progress and on_sample's variables continue from it.
+  RunProgress resumed;
+  long snaps_taken = 0;
+  if (const ResumeState* rs = study.resume_for(run_index)) {
+    try {
+      StateReader r(rs->run_state, rs->file.string());
+      resumed.load(r);
+      snaps_taken = static_cast<long>(r.get<std::int64_t>("snapshot count"));
+      visit_scene(L, [&](auto& s) {
+        s.load_state(r);
+        return 0;
+      });
+      if (!r.done()) r.fail("unexpected data after the scene (corrupt file)");
+      if (resumed.t_end != t_end) {
+        r.fail("its run goes to t_end = " + std::to_string(resumed.t_end) + " s, this run{} to " +
+               std::to_string(t_end) + " s");
+      }
+      if (has_cb) restore_upvalues(L, cb, rs->lua_state, rs->file.string());
+    } catch (const CheckpointError& e) {
+      throw ScriptError(std::string("--resume: ") + e.what());
+    }
+    study.finish_restore(L);
+    hooks.resume = &resumed;
+  }
+
+  const bool quiet = study.quiet();
+  const double t0 = hooks.resume ? resumed.t0 : now;
+  ProgressLine progress(quiet, t0, t_end);
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  auto write_checkpoint = [&](const RunProgress& p) {
+    StateWriter w;
+    study.save_study_state(w, run_index, has_cb ? capture_upvalues(L, cb) : std::string());
+    p.save(w);
+    w.put<std::int64_t>(snaps_taken);
+    const auto [dim, particles] = visit_scene(L, [&](auto& s) {
+      s.save_state(w);
+      return std::pair<std::uint32_t, std::uint64_t>(std::remove_reference_t<decltype(s)>::dimension, s.size());
+    });
+    write_checkpoint_file(ck_path, {kCheckpointVersion, dim, particles}, w.bytes());
+    last_checkpoint = std::chrono::steady_clock::now();
+  };
+  // Snapshot k at the first step end at or after t0 + k every (the steps are
+  // not shortened for it: the run is the same with or without snapshots).
+  const double tol = 1e-12 * std::max(1.0, std::fabs(t_end));
+  auto snapshot_if_due = [&](double t) {
+    if (snap_every <= 0 || t < t0 + snaps_taken * snap_every - tol) return;
+    while (t0 + snaps_taken * snap_every <= t + tol) ++snaps_taken;
+    if (study.replaying()) return;  // a replayed run's snapshots are on disk already
+    auto& series = study.snapshot_series()[snap_prefix.string()];
+    char num[32];
+    std::snprintf(num, sizeof num, "_%06zu.vtu", series.particles.size());
+    const std::string stem = snap_prefix.filename().string();
+    const auto dir = snap_prefix.parent_path();
+    visit_scene(L, [&](auto& s) {
+      s.prepare_bodies();  // members on their rigid motion (what the first step does first)
+      vtk::write_particles(s, dir / (stem + num), snap_fields);
+      series.particles.push_back({s.time(), stem + num});
+      vtk::write_pvd(dir / (stem + ".pvd"), series.particles);
+      if (s.body_count() > 0) {
+        vtk::write_bodies(s, dir / (stem + "_bodies" + num));
+        series.bodies.push_back({s.time(), stem + "_bodies" + num});
+        vtk::write_pvd(dir / (stem + "_bodies.pvd"), series.bodies);
+      }
+      return 0;
+    });
+  };
+  if (!hooks.resume) snapshot_if_due(now);
+  hooks.after_step = [&](const RunProgress& p) {
+    const double t = visit_scene(L, [](auto& s) { return s.time(); });
+    snapshot_if_due(t);
+    const bool replaying = study.replaying();
+    const int signo = InterruptGuard::pending();
+    if (checkpointing && !replaying) {
+      const bool due_steps = ck_steps > 0 && p.stats.steps % ck_steps == 0;
+      const bool due_wall =
+          ck_seconds > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= ck_seconds;
+      if (due_steps || due_wall || signo) write_checkpoint(p);
+    }
+    progress.update(t, p.stats.steps);
+    if (signo) {
+      progress.finish();
+      std::ostringstream m;
+      m << "interrupted by " << signal_name(signo) << " at step " << p.stats.steps << " of this run, t = " << t
+        << " s (t_end = " << t_end << " s)";
+      if (checkpointing && !replaying) {
+        std::string cmd = "slurry run " + study.options().script.string();
+        for (const auto& name : study.options().override_order) cmd += " " + name + "=" + study.options().overrides.at(name);
+        m << "; checkpoint written to " << ck_path.string() << "; resume with: " << cmd << " --resume "
+          << ck_path.string();
+      } else if (replaying) {
+        m << " while replaying towards the checkpoint, which is unchanged: resume from it again";
+      } else {
+        m << "; no checkpoint (run{ checkpoint = { every_steps = N } } writes them)";
+      }
+      study.set_interrupted(signo);
+      throw ScriptError(m.str());
+    }
+  };
+
   std::vector<std::string> warnings;
   RunStats stats;
   try {
-    stats = visit_scene(L, [&](auto& s) { return s.run(t_end, dt, every, on_sample, &warnings); });
+    InterruptGuard guard;
+    stats = visit_scene(L, [&](auto& s) { return s.run(t_end, dt, every, hooks, &warnings); });
   } catch (const SimulationError& e) {
+    progress.finish();
+    throw ScriptError(e.what());
+  } catch (const CheckpointError& e) {
+    progress.finish();
     throw ScriptError(e.what());
   }
-  const bool quiet = study_of(L).quiet();
+  progress.finish();
   for (const auto& w : warnings) {
     if (!quiet) std::cerr << script_where(L) << "warning: " << w << "\n";
   }
@@ -722,7 +946,8 @@ void open_scene_api(lua_State* L) {
                     {"peculiar_kinetic_energy", protect<scene_peculiar_kinetic_energy>},
                     {"momentum", protect<scene_momentum>},
                     {"info", protect<scene_info>},
-                    {"add_body", protect<scene_add_body>}});
+                    {"add_body", protect<scene_add_body>},
+                    {"write_vtu", protect<scene_write_vtu>}});
   lua_setfield(L, -2, "__index");
   lua_pushcfunction(L, scene_gc);
   lua_setfield(L, -2, "__gc");

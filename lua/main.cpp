@@ -14,6 +14,7 @@ const char* kUsage = R"(slurry - SPH suspensions of rigid non-spherical particle
 
 Usage:
   slurry run SCRIPT.lua [name=value ...] [--out DIR] [--quiet] [--threads N]
+  slurry run SCRIPT.lua [name=value ...] --resume CHECKPOINT
   slurry run SCRIPT.lua --help      list the script's parameters
   slurry --help | --version
 
@@ -22,8 +23,12 @@ Usage:
                  it always receives summary.json
   --quiet        no progress or log lines on stderr
   --threads N    OpenMP threads (default: OMP_NUM_THREADS or all cores)
+  --resume FILE  continue from a checkpoint written by sim:run{checkpoint = {...}}: the
+                 script is re-executed with the same parameters and the checkpointed
+                 run continues where it stopped (bit-identical to an uninterrupted run)
 
-Exit code 0 on success, 1 when the study fails, 2 on a usage error.
+Exit code 0 on success, 1 when the study fails, 2 on a usage error,
+128 + signal number when SIGINT/SIGTERM stopped it (after a final checkpoint).
 )";
 
 int usage_error(const std::string& message) {
@@ -84,7 +89,6 @@ int main(int argc, char** argv) {
     }
   }
   if (options.script.empty()) return usage_error("run: no script given");
-  if (!options.resume.empty()) return usage_error("--resume: checkpoints are not implemented yet");
   try {
     slurry::lua::Study study(options);
     return study.run();

@@ -82,7 +82,17 @@ struct CsvWriter {
   std::FILE* file = nullptr;
   int columns = 0;
   std::string path;
+  size_t index = 0;        // in Study::csv_files()
+  bool continues = false;  // a file of the checkpoint being resumed: silent during the replay
 };
+
+void csv_forget(lua_State* L, CsvWriter* w) {
+  if (!w->file) return;
+  std::fclose(w->file);
+  w->file = nullptr;
+  auto& files = study_of(L).csv_files();
+  if (w->index < files.size()) files[w->index].open = nullptr;
+}
 
 int csv_row(lua_State* L) {
   auto* w = static_cast<CsvWriter*>(luaL_checkudata(L, 1, kCsvMeta));
@@ -98,18 +108,20 @@ int csv_row(lua_State* L) {
     }
     for (int k = 2; k <= n + 1; ++k) values.push_back(luaL_checknumber(L, k));
   }
+  Study& study = study_of(L);
+  // Replaying before the checkpointed run: this row is already in the file.
+  if (w->continues && study.replaying()) return 0;
   for (size_t k = 0; k < values.size(); ++k) {
     std::fprintf(w->file, k ? ",%.10g" : "%.10g", values[k]);
   }
   std::fputc('\n', w->file);
   std::fflush(w->file);
+  study.csv_files()[w->index].bytes = static_cast<std::uint64_t>(std::ftell(w->file));
   return 0;
 }
 
 int csv_close(lua_State* L) {
-  auto* w = static_cast<CsvWriter*>(luaL_checkudata(L, 1, kCsvMeta));
-  if (w->file) std::fclose(w->file);
-  w->file = nullptr;
+  csv_forget(L, static_cast<CsvWriter*>(luaL_checkudata(L, 1, kCsvMeta)));
   return 0;
 }
 
@@ -117,7 +129,7 @@ int csv_close(lua_State* L) {
 // must be destroyed explicitly when Lua collects it.
 int csv_gc(lua_State* L) {
   auto* w = static_cast<CsvWriter*>(luaL_checkudata(L, 1, kCsvMeta));
-  if (w->file) std::fclose(w->file);
+  csv_forget(L, w);
   w->~CsvWriter();
   return 0;
 }
@@ -143,13 +155,22 @@ int lua_csv(lua_State* L) {
   auto* w = static_cast<CsvWriter*>(lua_newuserdatauv(L, sizeof(CsvWriter), 0));
   new (w) CsvWriter{};
   luaL_setmetatable(L, kCsvMeta);
-  w->file = std::fopen(path.c_str(), "w");
-  if (!w->file) throw ScriptError("csv: cannot open " + path + " for writing");
+  Study& study = study_of(L);
+  w->index = study.open_csv(path, w->continues);
+  // A file of the checkpoint keeps its rows: opened without truncating it.
+  w->file = std::fopen(path.c_str(), w->continues ? "r+" : "w");
+  if (!w->file) {
+    throw ScriptError(w->continues ? "csv: " + path + " (listed in the checkpoint being resumed) is missing"
+                                   : "csv: cannot open " + path + " for writing");
+  }
   w->columns = static_cast<int>(n);
   w->path = path;
+  study.csv_files()[w->index].open = w->file;
+  if (w->continues) return 1;
   for (size_t k = 0; k < header.size(); ++k) std::fprintf(w->file, k ? ",%s" : "%s", header[k].c_str());
   std::fputc('\n', w->file);
   std::fflush(w->file);
+  study.csv_files()[w->index].bytes = static_cast<std::uint64_t>(std::ftell(w->file));
   return 1;
 }
 
@@ -439,10 +460,190 @@ void Study::write_summary(const std::string& status, const std::string& error, d
   std::filesystem::rename(tmp, path);
 }
 
+size_t Study::open_csv(const std::string& path, bool& continues) {
+  continues = false;
+  if (replaying()) {
+    for (const auto& f : resume_->csv) {
+      if (f.path == path) continues = true;
+    }
+  }
+  for (size_t k = 0; k < csv_files_.size(); ++k) {
+    if (csv_files_[k].path == path) {
+      csv_files_[k].bytes = 0;
+      return k;
+    }
+  }
+  csv_files_.push_back({path, 0, nullptr});
+  if (continues) {
+    for (const auto& f : resume_->csv) {
+      if (f.path == path) csv_files_.back().bytes = f.bytes;
+    }
+  }
+  return csv_files_.size() - 1;
+}
+
+namespace {
+std::string parameter_list(const std::vector<std::pair<std::string, std::string>>& p) {
+  std::string s;
+  for (const auto& [name, value] : p) s += (s.empty() ? "" : " ") + name + "=" + value;
+  return s.empty() ? "(none)" : s;
+}
+
+std::uint64_t file_hash(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream all;
+  all << f.rdbuf();
+  return fnv1a(all.str());
+}
+}  // namespace
+
+void Study::save_study_state(StateWriter& w, long run_index, const std::string& lua_state) const {
+  w.put(std::string("slurry-study"));
+  w.put(script_identity_);
+  w.put(script_hash_);
+  w.put<std::uint64_t>(options_.override_order.size());
+  for (const auto& name : options_.override_order) {
+    w.put(name);
+    w.put(options_.overrides.at(name));
+  }
+  w.put(std::filesystem::weakly_canonical(out_dir_).string());
+  w.put<std::uint64_t>(parameters_.size());
+  for (const auto& p : parameters_) {
+    w.put(p.name);
+    w.put(p.value_text);
+  }
+  w.put<std::int64_t>(run_index);
+  w.put<std::uint64_t>(csv_files_.size());
+  for (const auto& f : csv_files_) {
+    w.put(f.path);
+    w.put(f.bytes);
+  }
+  w.put<std::uint64_t>(snapshots_.size());
+  for (const auto& [prefix, series] : snapshots_) {
+    w.put(prefix);
+    for (const auto* part : {&series.particles, &series.bodies}) {
+      w.put<std::uint64_t>(part->size());
+      for (const auto& e : *part) {
+        w.put(e.time);
+        w.put(e.file);
+      }
+    }
+  }
+  w.put(lua_state);
+}
+
+// --resume: the checkpoint must come from this script, run with these
+// parameters (the run is replayed from the top, so anything else would
+// silently continue a different study).
+void Study::load_resume() {
+  auto rs = std::make_unique<ResumeState>();
+  rs->file = options_.resume;
+  std::string payload;
+  rs->header = read_checkpoint_file(rs->file, payload);
+  StateReader r(payload, rs->file.string());
+  if (r.get_string("study section") != "slurry-study") r.fail("no study section (not written by slurry run)");
+  const std::string script = r.get_string("script");
+  const auto hash = r.get<std::uint64_t>("script hash");
+  std::vector<std::pair<std::string, std::string>> saved_overrides, given;
+  for (auto n = r.get<std::uint64_t>("parameters"); n > 0; --n) {
+    std::string name = r.get_string("parameter name");
+    saved_overrides.emplace_back(name, r.get_string("parameter value"));
+  }
+  const std::string out = r.get_string("output folder");
+  for (auto n = r.get<std::uint64_t>("declared parameters"); n > 0; --n) {
+    std::string name = r.get_string("parameter name");
+    rs->parameters.emplace_back(name, r.get_string("parameter value"));
+  }
+  rs->run_index = r.get<std::int64_t>("run index");
+  for (auto n = r.get<std::uint64_t>("csv files"); n > 0; --n) {
+    CsvFile f;
+    f.path = r.get_string("csv path");
+    f.bytes = r.get<std::uint64_t>("csv length");
+    rs->csv.push_back(f);
+  }
+  for (auto n = r.get<std::uint64_t>("snapshot series"); n > 0; --n) {
+    SnapshotSeries series;
+    const std::string prefix = r.get_string("snapshot prefix");
+    for (auto* part : {&series.particles, &series.bodies}) {
+      for (auto m = r.get<std::uint64_t>("snapshots"); m > 0; --m) {
+        vtk::SeriesEntry e;
+        e.time = r.get<double>("snapshot time");
+        e.file = r.get_string("snapshot file");
+        part->push_back(e);
+      }
+    }
+    rs->snapshots[prefix] = series;
+  }
+  rs->lua_state = r.get_string("Lua state");
+  rs->run_state = r.rest();
+
+  const std::string where = "--resume " + rs->file.string() + ": ";
+  if (script != script_identity_) {
+    throw CheckpointError(where + "the checkpoint belongs to " + script + ", not " + script_identity_);
+  }
+  if (hash != script_hash_) {
+    throw CheckpointError(where + script + " has changed since the checkpoint was written (a resumed run "
+                          "re-executes the script, so it must be the same)");
+  }
+  for (const auto& name : options_.override_order) given.emplace_back(name, options_.overrides.at(name));
+  auto sorted = [](auto v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  if (sorted(given) != sorted(saved_overrides)) {
+    throw CheckpointError(where + "the checkpoint was written with the parameters " +
+                          parameter_list(saved_overrides) + ", this command gives " + parameter_list(given) +
+                          "; resume with the same parameters");
+  }
+  const auto here = std::filesystem::weakly_canonical(out_dir_).string();
+  if (options_.out_dir.empty()) {
+    out_dir_ = out;  // the run's own folder, wherever it was
+  } else if (here != out) {
+    throw CheckpointError(where + "the checkpoint's output folder is " + out + ", not " + here +
+                          " (leave out --out, or give that folder)");
+  }
+  resume_ = std::move(rs);
+}
+
+void Study::finish_restore(lua_State* L) {
+  const auto& saved = resume_->parameters;
+  std::vector<std::pair<std::string, std::string>> now;
+  for (const auto& p : parameters_) now.emplace_back(p.name, p.value_text);
+  if (now != saved) {
+    throw ScriptError("--resume " + resume_->file.string() + ": the script's parameters at this run are " +
+                      parameter_list(now) + ", the checkpoint's " + parameter_list(saved));
+  }
+  (void)L;
+  // Rows past the checkpoint (written before the run was killed) are cut off;
+  // from here on the rows are those the uninterrupted run wrote.
+  for (const auto& f : resume_->csv) {
+    std::error_code ec;
+    std::filesystem::resize_file(f.path, f.bytes, ec);
+    if (ec) throw ScriptError("--resume: cannot cut " + f.path + " back to its checkpointed length: " + ec.message());
+    for (auto& mine : csv_files_) {
+      if (mine.path != f.path) continue;
+      mine.bytes = f.bytes;
+      if (mine.open) std::fseek(mine.open, 0, SEEK_END);
+    }
+  }
+  snapshots_ = resume_->snapshots;
+  restored_ = true;
+}
+
 int Study::run() {
   if (!std::filesystem::exists(options_.script)) {
     std::cerr << options_.script.string() << ": no such script\n";
     return 2;
+  }
+  script_identity_ = std::filesystem::weakly_canonical(options_.script).string();
+  script_hash_ = file_hash(options_.script);
+  if (!options_.resume.empty() && !options_.help) {
+    try {
+      load_resume();
+    } catch (const CheckpointError& e) {
+      std::cerr << "slurry: " << e.what() << "\n";
+      return 2;
+    }
   }
   if (!options_.help) std::filesystem::create_directories(out_dir_);
   const auto start = std::chrono::steady_clock::now();
@@ -468,17 +669,22 @@ int Study::run() {
       rc = LUA_ERRRUN;
     }
   }
+  if (rc == LUA_OK && replaying()) {
+    error = options_.script.string() + ": --resume " + resume_->file.string() + ": the script ended before sim:run call " +
+            std::to_string(resume_->run_index) + " (the one checkpointed); it made " + std::to_string(run_calls_);
+    rc = LUA_ERRRUN;
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   try {
-    write_summary(rc == LUA_OK ? "ok" : "error", error, wall);
+    write_summary(rc == LUA_OK ? "ok" : interrupted_ ? "interrupted" : "error", error, wall);
   } catch (const std::exception& e) {
     std::cerr << "slurry: " << e.what() << "\n";
     return 1;
   }
   if (rc != LUA_OK) {
     std::cerr << error << "\n";
-    return 1;
+    return interrupted_ ? 128 + interrupted_ : 1;
   }
   if (!options_.quiet) std::cerr << "slurry: results in " << (out_dir_ / "summary.json").string() << "\n";
   return 0;

@@ -4,10 +4,16 @@
 
 #include <lua.hpp>
 
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "slurry/checkpoint.hpp"
+#include "slurry/vtk.hpp"
 
 namespace slurry::lua {
 
@@ -18,7 +24,31 @@ struct StudyOptions {
   std::vector<std::string> override_order;
   bool help = false;     // list the script's parameters instead of running it
   bool quiet = false;    // no progress or log lines on stderr
-  std::string resume;    // checkpoint to resume from (reserved)
+  std::string resume;    // checkpoint to resume from (--resume)
+};
+
+// A CSV file the study opened, with its length so far (checkpoints record it).
+struct CsvFile {
+  std::string path;
+  std::uint64_t bytes = 0;
+  std::FILE* open = nullptr;  // the writer's handle while it is open (not owned)
+};
+
+// A snapshot time series (one per snapshots.path): the entries of its .pvd files.
+struct SnapshotSeries {
+  std::vector<vtk::SeriesEntry> particles, bodies;
+};
+
+// What a checkpoint holds besides the scene (bind_scene.cpp writes the rest).
+struct ResumeState {
+  std::filesystem::path file;
+  CheckpointHeader header;
+  long run_index = 0;  // the sim:run call (1-based, in script order) that was in progress
+  std::vector<std::pair<std::string, std::string>> parameters;  // declared name, value
+  std::vector<CsvFile> csv;
+  std::map<std::string, SnapshotSeries> snapshots;
+  std::string lua_state;  // on_sample's upvalues (run_control.hpp)
+  std::string run_state;  // RunProgress, snapshot count, Scene state
 };
 
 struct Parameter {
@@ -44,6 +74,29 @@ class Study {
   // command-line parameter was declared, and in --help mode stops the script.
   void enter_compute(lua_State* L);
 
+  // --- Checkpoints and resume (issue 9) ---
+  // The index of a sim:run call, counted from 1 in the order the script makes them.
+  long next_run_index() { return ++run_calls_; }
+  // Resuming and the checkpointed run not reached yet: the script is being
+  // replayed, its CSV rows (already in the files) are not written again.
+  bool replaying() const { return resume_ && !restored_; }
+  // The resume state when `run_index` is the checkpointed run of a replay.
+  const ResumeState* resume_for(long run_index) const {
+    return replaying() && resume_->run_index == run_index ? resume_.get() : nullptr;
+  }
+  // After the scene is restored: parameters checked, CSV files cut back to
+  // their checkpointed lengths, snapshot series restored; rows are written again.
+  void finish_restore(lua_State* L);
+  // The study part of a checkpoint payload.
+  void save_study_state(StateWriter& w, long run_index, const std::string& lua_state) const;
+  std::map<std::string, SnapshotSeries>& snapshot_series() { return snapshots_; }
+  std::vector<CsvFile>& csv_files() { return csv_files_; }
+  // A CSV being opened: its registry index, and whether it continues a file
+  // recorded in the checkpoint (opened without truncation, no header).
+  size_t open_csv(const std::string& path, bool& continues);
+  // A signal stopped the run (exit status 128 + signo, summary "interrupted").
+  void set_interrupted(int signo) { interrupted_ = signo; }
+
   const StudyOptions& options() const { return options_; }
   const std::filesystem::path& out_dir() const { return out_dir_; }
   bool quiet() const { return options_.quiet; }
@@ -64,6 +117,15 @@ class Study {
   bool help_stop_ = false;
   int results_ref_ = LUA_NOREF;
   int params_ref_ = LUA_NOREF;
+  long run_calls_ = 0;
+  std::unique_ptr<ResumeState> resume_;
+  bool restored_ = false;
+  int interrupted_ = 0;
+  std::vector<CsvFile> csv_files_;
+  std::map<std::string, SnapshotSeries> snapshots_;
+  std::string script_identity_;  // canonical path of the script
+  std::uint64_t script_hash_ = 0;
+  void load_resume();
   friend int lua_result(lua_State* L);
   friend int lua_enter_compute_help(lua_State* L);
 };

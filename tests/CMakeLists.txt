@@ -37,3 +37,4 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(lua)
+add_subdirectory(io)

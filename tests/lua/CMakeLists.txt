@@ -67,3 +67,14 @@ slurry_lua_test(lua_fuzz_options ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_options.lua)
 # The coarse Jeffery orbit (h = 0.2 mm, ~20 s on one thread), judged against the report's numbers.
 slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_coarse.lua)
+# Snapshots and checkpoints (issue 9): option errors
+slurry_lua_test(lua_snapshots_bad_field ${D}/snapshots_bad_field.lua
+  EXPECT_ERROR "snapshots_bad_field.lua:2: run.snapshots.fields: unknown field 'densty' \\(did you mean 'density'\\?\\); known: position velocity density pressure body_id shear_rate")
+slurry_lua_test(lua_snapshots_body_id ${D}/snapshots_body_id.lua
+  EXPECT_ERROR "snapshots_body_id.lua:2: run.snapshots.fields: field 'body_id': the scene has no bodies")
+slurry_lua_test(lua_write_vtu_shear_rate ${D}/write_vtu_shear_rate.lua
+  EXPECT_ERROR "write_vtu_shear_rate.lua:3: write_vtu fields: field 'shear_rate': needs viscosity_model \"stabilised\"")
+slurry_lua_test(lua_checkpoint_no_every ${D}/checkpoint_no_every.lua
+  EXPECT_ERROR "checkpoint_no_every.lua:2: run.checkpoint needs every_steps = N and/or every_seconds = S")
+slurry_lua_test(lua_checkpoint_unknown_key ${D}/checkpoint_unknown_key.lua
+  EXPECT_ERROR "checkpoint_unknown_key.lua:2: unknown key 'every_step' in run.checkpoint \\(did you mean 'every_steps'\\?\\)")

@@ -102,6 +102,8 @@ class StateReader {
     take(m.data(), sizeof(double) * static_cast<size_t>(m.size()), what);
   }
   bool done() const { return pos_ == bytes_.size(); }
+  // The bytes not read yet (a later part of the payload, read by someone else).
+  std::string rest() const { return bytes_.substr(pos_); }
   const std::string& source() const { return source_; }
   [[noreturn]] void fail(const std::string& message) const {
     throw CheckpointError("checkpoint " + source_ + ": " + message);
