@@ -60,13 +60,30 @@ batchelor() {
     wait
   done
 }
+# The dilute limit behind it: one sphere in a cell of 3 diameters at each
+# resolution in BATCHELOR_DILUTE (diameter / dx): the Einstein coefficient's
+# convergence in dx (~40 min on 1 core with 10 across).
+batchelor_dilute() {
+  local d=0.32e-3 dir=reports/data/batchelor/dilute
+  mkdir -p "$dir"
+  for across in ${BATCHELOR_DILUTE:-4 5 6 8 10}; do
+    local h box out=out/report_batchelor/dilute/across$across
+    h=$(python3 -c "print($d / $across)")
+    box=$(python3 -c "print(3 * $d)")
+    "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain=1 transient=0.2 \
+      --threads 1 --out "$out" --quiet
+    cp "$out/stress.csv" "$dir/stress_across$across.csv"
+    cp "$out/summary.json" "$dir/summary_across$across.json"
+  done
+}
 for r in "$@"; do
   case $r in
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     batchelor) batchelor ;;
+    batchelor_dilute) batchelor_dilute ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac
-  scripts/make_reports.py "$r"
+  case $r in batchelor_dilute) scripts/make_reports.py batchelor ;; *) scripts/make_reports.py "$r" ;; esac
 done

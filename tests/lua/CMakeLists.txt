@@ -67,6 +67,10 @@ slurry_lua_test(lua_fuzz_options ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_options.lua)
 # The coarse Jeffery orbit (h = 0.2 mm, ~20 s on one thread), judged against the report's numbers.
 slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_coarse.lua)
+# Suspension viscosity in a small cell (issue 6, ~5 s), judged against the report's numbers.
+slurry_lua_test(batchelor_small ${CMAKE_SOURCE_DIR}/studies/batchelor.lua
+  ARGS n=3 box=0.96e-3 h=0.08e-3 strain=0.6 transient=0.2
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_batchelor_small.lua)
 # Snapshots and checkpoints (issue 9): option errors
 slurry_lua_test(lua_snapshots_bad_field ${D}/snapshots_bad_field.lua
   EXPECT_ERROR "snapshots_bad_field.lua:2: run.snapshots.fields: unknown field 'densty' \\(did you mean 'density'\\?\\); known: position velocity density pressure body_id shear_rate")
