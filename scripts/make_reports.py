@@ -457,6 +457,30 @@ def batchelor():
                 if f:
                     lines += ["", "Intrinsic viscosity of the extrapolated points: **k = %.2f +- %.2f** (chi^2 = %.1f for %d"
                               " degrees of freedom). Target: 2.5 +- 0.15 (DPD: 2.46 +- 0.26)." % (f[0], f[2], f[3], f[4]), ""]
+        # Where the stress sits over time: the parts' means early and late in each run.
+        lines += ["### The stress parts over time", "",
+                  "Means of the total and of its parts (each / (rate eta_s)) over an early window (from the",
+                  "transient to strain 1) and a late one (strain 1.5 to the end). In Stokes flow the fluid's",
+                  "viscous part is exactly eta_s rate (the mean strain rate is imposed) and the pressure part",
+                  "zero: what they gain late is the fluid around the spheres becoming disordered, not physics.", "",
+                  "| d / dx | phi nominal | total early | total late | spheres early | spheres late | viscous early | viscous late | pressure early | pressure late |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        for across, runs in sorted(sweeps.items()):
+            for r in runs:
+                if r["phi"] == 0:
+                    continue
+                q = r["sm"]
+                t0, t_end = q["parameters"]["transient"], q["parameters"]["strain"]
+                ref = q["results"]["eta_solvent"] * q["parameters"]["rate"]
+
+                def mean(col, a, b):
+                    v = [float(x[col]) for x in r["series"] if a - 1e-9 <= float(x["strain"]) <= b + 1e-9]
+                    return sum(v) / len(v) / ref if v else float("nan")
+                row = [across, r["phi"]]
+                for col in ("sigma_xy", "bodies_xy", "viscous_xy", "pressure_xy"):
+                    row += [mean(col, t0, 1.0), mean(col, 1.5, t_end)]
+                lines.append("| %d | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %+.4f | %+.4f |" % tuple(row))
+        lines.append("")
         ax[0].set_xlabel("phi")
         ax[0].set_ylabel("eta / eta_s")
         ax[0].legend(fontsize=8)

@@ -61,15 +61,41 @@ slurry.log(string.format(
   "batchelor: %d spheres (%d particles each on average, %.1f across), phi nominal %.4f effective %.4f, %d particles, rho %.4g, dt %.3g s, %.0f steps per strain",
   n, n > 0 and members // n or 0, d / dx, phi_nominal, phi_effective, sim:particle_count(), rho, info.dt, 1 / (rate * info.dt)))
 
+-- Smallest surface gap between spheres / d (nothing but the SPH forces keeps
+-- them apart, paper section 2.2): periodic images in x and z, and across y
+-- the Lees-Edwards images shifted by the offset rate Ly t.
+local function min_gap_over_d(t)
+  if n < 2 then return 0/0 end
+  local offset = (rate * L * t) % L
+  local pos = {}
+  for k, b in ipairs(bodies) do pos[k] = b:position() end
+  local best = math.huge
+  for i = 1, n - 1 do
+    for j = i + 1, n do
+      local dx_, dy_, dz_ = pos[i][1] - pos[j][1], pos[i][2] - pos[j][2], pos[i][3] - pos[j][3]
+      local ny = math.floor(dy_ / L + 0.5)
+      dy_ = dy_ - ny * L
+      dx_ = dx_ - ny * offset
+      dx_ = dx_ - math.floor(dx_ / L + 0.5) * L
+      dz_ = dz_ - math.floor(dz_ / L + 0.5) * L
+      best = math.min(best, math.sqrt(dx_ * dx_ + dy_ * dy_ + dz_ * dz_))
+    end
+  end
+  return (best - d) / d
+end
+
 local csv = slurry.csv("stress.csv", { "t", "strain", "sigma_xy", "eta_eff", "kinetic_xy", "pressure_xy",
-                                       "viscous_xy", "bodies_xy", "N1", "N2" })
+                                       "viscous_xy", "bodies_xy", "N1", "N2", "min_gap" })
+local smallest_gap = math.huge
 local xy, n1, n2 = {}, {}, {}
 local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate), on_sample = function(s)
   local p = s:stress_parts()
   local tot = p.total
   local gam = s:time() * rate
   local N1, N2 = tot.xx - tot.yy, tot.yy - tot.zz
-  csv:row(s:time(), gam, tot.xy, tot.xy / rate, p.kinetic.xy, p.pressure.xy, p.viscous.xy, p.bodies.xy, N1, N2)
+  local gap = min_gap_over_d(s:time())
+  if gap == gap then smallest_gap = math.min(smallest_gap, gap) end
+  csv:row(s:time(), gam, tot.xy, tot.xy / rate, p.kinetic.xy, p.pressure.xy, p.viscous.xy, p.bodies.xy, N1, N2, gap)
   if gam >= transient - 1e-9 then
     xy[#xy + 1], n1[#n1 + 1], n2[#n2 + 1] = tot.xy, N1, N2
   end
@@ -96,6 +122,7 @@ local results = {
   eta_einstein = ref.einstein(phi_nominal), eta_batchelor = ref.batchelor(phi_nominal),
   eta_batchelor_effective = ref.batchelor(math.min(phi_effective, 0.99)),
   N1 = s_n1.mean, N1_err = s_n1.error, N2 = s_n2.mean, N2_err = s_n2.error,
+  min_gap_over_d = smallest_gap < math.huge and smallest_gap or nil,
   particles = sim:particle_count(), steps = stats.steps, wall_time_s = stats.wall_time_s,
   Re = Re, Mach = stats.Mach, rho_min = stats.rho_min, rho_max = stats.rho_max, density = rho,
 }
