@@ -87,7 +87,7 @@ end
 local csv = slurry.csv("stress.csv", { "t", "strain", "sigma_xy", "eta_eff", "kinetic_xy", "pressure_xy",
                                        "viscous_xy", "bodies_xy", "N1", "N2", "min_gap" })
 local smallest_gap = math.huge
-local xy, n1, n2 = {}, {}, {}
+local xy, n1, n2, sxy, fxy = {}, {}, {}, {}, {}
 local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate), on_sample = function(s)
   local p = s:stress_parts()
   local tot = p.total
@@ -98,6 +98,7 @@ local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate
   csv:row(s:time(), gam, tot.xy, tot.xy / rate, p.kinetic.xy, p.pressure.xy, p.viscous.xy, p.bodies.xy, N1, N2, gap)
   if gam >= transient - 1e-9 then
     xy[#xy + 1], n1[#n1 + 1], n2[#n2 + 1] = tot.xy, N1, N2
+    sxy[#sxy + 1], fxy[#fxy + 1] = p.bodies.xy, tot.xy - p.bodies.xy
   end
 end }
 csv:close()
@@ -107,6 +108,13 @@ if #xy < 8 then
 end
 
 local s_xy, s_n1, s_n2 = ref.block_average(xy), ref.block_average(n1), ref.block_average(n2)
+-- Batchelor (1970): sigma = -p I + 2 eta_s <E> + n <S>. The mean strain rate
+-- is imposed, so in Stokes flow the fluid part is exactly eta_s rate and the
+-- spheres' stresslets carry the whole increment: eta_rel_stresslet =
+-- 1 + <sum S_xy / V> / (eta_s rate). The SPH fluid part drifts above
+-- eta_s rate as the fluid around the spheres disorders (fluid_excess;
+-- reports/batchelor.md), which this estimator leaves out.
+local s_s, s_f = ref.block_average(sxy), ref.block_average(fxy)
 local eta_eff = s_xy.mean / rate
 local eta_s = eta_solvent > 0 and eta_solvent or eta
 local results = {
@@ -117,6 +125,8 @@ local results = {
   eta_solvent = eta_s, eta_solvent_from = eta_solvent > 0 and "measured" or "nominal",
   eta_rel = eta_eff / eta_s, eta_rel_err = s_xy.error / rate / eta_s,
   eta_rel_nominal_solvent = eta_eff / eta,
+  eta_rel_stresslet = 1 + s_s.mean / (rate * eta_s), eta_rel_stresslet_err = s_s.error / (rate * eta_s),
+  fluid_excess = s_f.mean / (rate * eta_s) - 1, fluid_excess_err = s_f.error / (rate * eta_s),
   block_converged = s_xy.converged, block_size = s_xy.block_size, blocks = s_xy.blocks,
   stress_samples = #xy,
   eta_einstein = ref.einstein(phi_nominal), eta_batchelor = ref.batchelor(phi_nominal),
@@ -127,6 +137,7 @@ local results = {
   Re = Re, Mach = stats.Mach, rho_min = stats.rho_min, rho_max = stats.rho_max, density = rho,
 }
 results.batchelor_error = results.eta_rel / results.eta_batchelor - 1
+results.batchelor_error_stresslet = results.eta_rel_stresslet / results.eta_batchelor - 1
 for k, v in pairs(results) do slurry.result(k, v) end
 slurry.log(string.format("batchelor: eta_rel %.4f +- %.4f (Batchelor %.4f at phi %.4f, %.4f at phi_eff %.4f), N1 %.3g +- %.2g Pa, %d steps, %.0f s",
                          results.eta_rel, results.eta_rel_err, results.eta_batchelor, phi_nominal,
