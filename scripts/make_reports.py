@@ -284,6 +284,34 @@ def _linear_fit(x, y, w=None):
     return a, b, math.sqrt(va), math.sqrt(vb)
 
 
+def _block_average(x, min_blocks=4):
+    """reference::block_average (reference/src/statistics.cpp) in Python, so a report can average any
+    committed column; checked against the study's own eta_rel_err where both exist."""
+    n = len(x)
+    mean = sum(x) / n
+    level, size, levels = list(x), 1, []
+    while len(level) >= 2:
+        nb = len(level)
+        m = sum(level) / nb
+        var = sum((v - m) ** 2 for v in level) / (nb - 1)
+        levels.append((size, nb, math.sqrt(var / nb)))
+        level = [0.5 * (level[2 * k] + level[2 * k + 1]) for k in range(nb // 2)]
+        size *= 2
+    s0 = levels[0][2]
+    err, largest, converged = s0, -1.0, False
+    for size, nb, e in levels:
+        if nb < min_blocks:
+            break
+        if e > largest:
+            largest = e
+            if not converged:
+                err = e
+        ratio = e / s0 if s0 > 0 else 1.0
+        if not converged and size ** 3 > 2.0 * n * ratio ** 4:
+            converged, err = True, e
+    return mean, err, converged
+
+
 def _intrinsic(points, key):
     """The fit of reference::fit_intrinsic_viscosity (test_suspension.cpp): eta_rel - 1 - 6.2 phi^2 =
     k phi, weights 1/err^2, through the origin; error scaled by sqrt(chi2/dof) when that exceeds 1."""
@@ -318,8 +346,19 @@ def batchelor():
         for path in glob.glob(os.path.join(d, "summary_phi*.json")):
             sm, series = load(path)
             r = sm["results"]
+            par = sm["parameters"]
+            ref = r["eta_solvent"] * par["rate"]
+            window = [x for x in series if float(x["strain"]) >= par["transient"] - 1e-9]
+            tot = _block_average([float(x["sigma_xy"]) / ref for x in window])
+            if abs(tot[0] - r["eta_rel"]) > 1e-9 or abs(tot[1] - r["eta_rel_err"]) > 1e-9:
+                sys.exit("make_reports: the block average of %s does not reproduce the study's eta_rel %.6f +- %.6f "
+                         "(got %.6f +- %.6f)" % (path, r["eta_rel"], r["eta_rel_err"], tot[0], tot[1]))
+            st = _block_average([1 + float(x["bodies_xy"]) / ref for x in window])
+            fl = _block_average([(float(x["sigma_xy"]) - float(x["bodies_xy"])) / ref - 1 for x in window])
             runs.append({"phi": r["phi_nominal"], "phi_eff": r["phi_effective"], "eta_rel": r["eta_rel"],
-                         "err": max(r["eta_rel_err"], 1e-6), "sm": sm, "series": series})
+                         "err": max(r["eta_rel_err"], 1e-6), "sm": sm, "series": series,
+                         "stresslet": st[0], "stresslet_err": max(st[1], 1e-6), "excess": fl[0], "excess_err": fl[1],
+                         "converged": tot[2]})
         runs.sort(key=lambda r: r["phi"])
         if runs:
             sweeps[across] = runs
@@ -398,71 +437,96 @@ def batchelor():
         fig.savefig(os.path.join(FIG, "batchelor_dilute.png"), dpi=110)
         lines += ["", "![dilute coefficient against resolution](figures/batchelor_dilute.png)", ""]
     if sweeps:
+        est = (("eta_rel", "err", "total stress"), ("stresslet", "stresslet_err", "stresslets"))
         fig, ax = p.subplots(1, 2, figsize=(11, 4.4))
         phis = [i * 0.08 / 100 for i in range(101)]
         ax[0].plot(phis, [1 + 2.5 * v for v in phis], "k:", label="Einstein")
         ax[0].plot(phis, [1 + 2.5 * v + 6.2 * v * v for v in phis], "k--", label="Batchelor")
-        lines += ["## The sweep over the paper's volume fractions", ""]
         first = next(iter(sweeps.values()))[0]["sm"]["parameters"]
-        lines += ["Cell %.3g mm (%.1f diameters; the paper's is 2.5 mm: the reduced cell keeps the runs to minutes),"
+        lines += ["## The sweep over the paper's volume fractions", "",
+                  "Cell %.3g mm (%.1f diameters; the paper's is 2.5 mm: the reduced cell keeps each run under ~30 min"
                   % (first["box"] * 1e3, first["box"] / first["d"]),
-                  "total strain %g, averaged from strain %g. The same seed, cell and sphere count give the same"
+                  "on one core), total strain %g, averaged from strain %g. The same seed, cell and sphere count give"
                   % (first["strain"], first["transient"]),
-                  "sphere centres at every resolution, so the resolutions differ only in dx.", ""]
+                  "the same sphere centres at every resolution, so the resolutions differ only in dx.", "",
+                  "Two estimators of eta_rel from the same runs: **total** = <sigma_xy> / (eta_s rate), the whole",
+                  "cell stress; **stresslets** = 1 + <sum_B S_xy,B / V> / (eta_s rate), Batchelor's (1970) form",
+                  "sigma = -p I + 2 eta_s <E> + n <S>, in which the fluid carries exactly eta_s rate because the",
+                  "mean strain rate is imposed. Their difference is the SPH fluid part's excess over eta_s rate",
+                  "(column 'fluid excess'), which the section on the stress parts below traces to the fluid",
+                  "around the spheres becoming disordered.", ""]
         for across, runs in sorted(sweeps.items()):
-            ax[0].errorbar([r["phi"] for r in runs], [r["eta_rel"] for r in runs], yerr=[r["err"] for r in runs],
-                           fmt="o", capsize=3, label="SPH, %d across (nominal phi)" % across)
+            for key, ekey, name in est:
+                ax[0].errorbar([r["phi"] + (0.0006 if key == "stresslet" else 0) for r in runs],
+                               [r[key] for r in runs], yerr=[r[ekey] for r in runs], fmt="o" if key == "eta_rel" else "^",
+                               capsize=3, label="%d across, %s" % (across, name))
             lines += ["### %d particles across a sphere (dx = %.4g mm)" % (across, 0.32 / across), "",
-                      "| spheres | phi nominal | phi effective | eta_rel | Batchelor (nominal) | difference | Batchelor (effective) | difference | N1 [Pa] | N2 [Pa] | particles | steps | wall time [s] |",
-                      "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                      "| spheres | phi nominal | phi effective | eta_rel (total) | eta_rel (stresslets) | fluid excess | Batchelor | total - Batchelor | stresslets - Batchelor | N1 [Pa] | N2 [Pa] | smallest gap / d | particles | steps | wall time [s] |",
+                      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
             for r in runs:
                 q = r["sm"]["results"]
-                lines.append("| %d | %.4f | %.4f | %.4f +- %.4f | %.4f | %+.2f%% | %.4f | %+.2f%% | %.3g +- %.2g | %.3g +- %.2g | %d | %d | %.0f |" % (
-                    q["bodies"], q["phi_nominal"], q["phi_effective"], q["eta_rel"], q["eta_rel_err"], q["eta_batchelor"],
-                    100 * (q["eta_rel"] / q["eta_batchelor"] - 1), q["eta_batchelor_effective"],
-                    100 * (q["eta_rel"] / q["eta_batchelor_effective"] - 1), q["N1"], q["N1_err"], q["N2"], q["N2_err"],
+                gaps = [float(x["min_gap"]) for x in r["series"] if "min_gap" in x and x["min_gap"] not in ("nan", "-nan")]
+                lines.append("| %d | %.4f | %.4f | %.4f +- %.4f%s | %.4f +- %.4f | %+.4f | %.4f | %+.2f%% | %+.2f%% | %.3g +- %.2g | %.3g +- %.2g | %s | %d | %d | %.0f |" % (
+                    q["bodies"], q["phi_nominal"], q["phi_effective"], q["eta_rel"], q["eta_rel_err"],
+                    "" if r["converged"] else " (*)", r["stresslet"], r["stresslet_err"], r["excess"], q["eta_batchelor"],
+                    100 * (q["eta_rel"] / q["eta_batchelor"] - 1), 100 * (r["stresslet"] / q["eta_batchelor"] - 1),
+                    q["N1"], q["N1_err"], q["N2"], q["N2_err"], ("%.3f" % min(gaps)) if gaps else "-",
                     q["particles"], q["steps"], q["wall_time_s"]))
-            for key, name in (("phi", "nominal"), ("phi_eff", "effective")):
-                f = _intrinsic(runs, key)
-                if f:
-                    lines.append("")
-                    lines.append("Intrinsic viscosity (%s phi; fit of eta_rel - 1 - 6.2 phi^2 = k phi, weights 1/err^2): "
-                                 "**k = %.2f +- %.2f** (formal %.2f; chi^2 = %.1f for %d degrees of freedom)."
-                                 % (name, f[0], f[2], f[1], f[3], f[4]))
+            lines += ["", "(*) block averaging not converged: the run is short for its correlation time and the",
+                      "error is a lower bound.", ""]
+            for key, ekey, name in est:
+                for phikey, phiname in (("phi", "nominal"), ("phi_eff", "effective")):
+                    f = _intrinsic([{"phi": r["phi"], "phi_eff": r["phi_eff"], "eta_rel": r[key], "err": r[ekey]}
+                                    for r in runs], phikey)
+                    if f:
+                        lines.append("- intrinsic viscosity, %s, %s phi: **k = %.2f +- %.2f** (formal %.2f; chi^2 = %.1f, %d dof)"
+                                     % (name, phiname, f[0], f[2], f[1], f[3], f[4]))
             lines.append("")
+        lines += ["Intrinsic viscosity: the weighted fit of reference::fit_intrinsic_viscosity,",
+                  "eta_rel - 1 - 6.2 phi^2 = k phi (weights 1/err^2, error scaled by sqrt(chi^2/dof) when above 1).",
+                  "Target 2.5 +- 0.15 (DPD reached 2.46 +- 0.26).", ""]
         if len(sweeps) >= 2:
             (a1, r1), (a2, r2) = sorted(sweeps.items())[-2:]
-            by1 = {round(r["phi"], 6): r for r in r1}
-            ext = []
+            by1 = {r["sm"]["results"]["bodies"]: r for r in r1}
+            lines += ["### Extrapolated to dx -> 0", "",
+                      "The dilute series converges at first order in dx, so each fraction's increment eta_rel - 1",
+                      "at %d and %d across (same spheres, same centres) is extrapolated linearly in dx:" % (a1, a2), "",
+                      "| spheres | phi nominal | total, extrapolated | stresslets, extrapolated | Batchelor | total - Batchelor | stresslets - Batchelor |",
+                      "|---|---|---|---|---|---|---|"]
+            w1, w2 = 1.0 / a1, 1.0 / a2
+            ext = {key: [] for key, _, _ in est}
             for r in r2:
-                o = by1.get(round(r["phi"], 6))
+                o = by1.get(r["sm"]["results"]["bodies"])
                 if not o or r["phi"] == 0:
                     continue
-                # first order in dx: inc(dx) = inc0 + c dx, from dx1 = d/a1 and dx2 = d/a2
-                w1, w2 = 1.0 / a1, 1.0 / a2
-                inc = ((r["eta_rel"] - 1) * w1 - (o["eta_rel"] - 1) * w2) / (w1 - w2)
-                err = math.hypot(r["err"] * w1, o["err"] * w2) / (w1 - w2)
-                ext.append({"phi": r["phi"], "eta_rel": 1 + inc, "err": err})
-            if ext:
-                ax[0].errorbar([e["phi"] for e in ext], [e["eta_rel"] for e in ext], yerr=[e["err"] for e in ext],
-                               fmt="s", capsize=3, label="extrapolated dx -> 0 (first order)")
-                f = _intrinsic(ext, "phi")
-                lines += ["### Extrapolated to dx -> 0", "",
-                          "The dilute series above converges at first order in dx, so each fraction's increment",
-                          "eta_rel - 1 at %d and %d across is extrapolated linearly in dx (same spheres, same centres):" % (a1, a2), "",
-                          "| phi nominal | eta_rel extrapolated | Batchelor | difference |", "|---|---|---|---|"]
-                for e in ext:
-                    bt = 1 + 2.5 * e["phi"] + 6.2 * e["phi"] ** 2
-                    lines.append("| %.4f | %.4f +- %.4f | %.4f | %+.2f%% |" % (e["phi"], e["eta_rel"], e["err"], bt, 100 * (e["eta_rel"] / bt - 1)))
-                if f:
-                    lines += ["", "Intrinsic viscosity of the extrapolated points: **k = %.2f +- %.2f** (chi^2 = %.1f for %d"
-                              " degrees of freedom). Target: 2.5 +- 0.15 (DPD: 2.46 +- 0.26)." % (f[0], f[2], f[3], f[4]), ""]
+                row = []
+                for key, ekey, _ in est:
+                    inc = ((r[key] - 1) * w1 - (o[key] - 1) * w2) / (w1 - w2)
+                    err = math.hypot(r[ekey] * w1, o[ekey] * w2) / (w1 - w2)
+                    ext[key].append({"phi": r["phi"], "eta_rel": 1 + inc, "err": err})
+                    row.append((1 + inc, err))
+                bt = 1 + 2.5 * r["phi"] + 6.2 * r["phi"] ** 2
+                lines.append("| %d | %.4f | %.4f +- %.4f | %.4f +- %.4f | %.4f | %+.2f%% | %+.2f%% |" % (
+                    r["sm"]["results"]["bodies"], r["phi"], row[0][0], row[0][1], row[1][0], row[1][1], bt,
+                    100 * (row[0][0] / bt - 1), 100 * (row[1][0] / bt - 1)))
+            lines.append("")
+            for key, _, name in est:
+                if ext[key]:
+                    ax[0].errorbar([e["phi"] for e in ext[key]], [e["eta_rel"] for e in ext[key]],
+                                   yerr=[e["err"] for e in ext[key]], fmt="s", mfc="none", capsize=3,
+                                   label="extrapolated dx -> 0, %s" % name)
+                    f = _intrinsic(ext[key], "phi")
+                    if f:
+                        lines.append("- intrinsic viscosity, extrapolated, %s: **k = %.2f +- %.2f** (chi^2 = %.1f, %d dof)"
+                                     % (name, f[0], f[2], f[3], f[4]))
+            lines.append("")
         # Where the stress sits over time: the parts' means early and late in each run.
         lines += ["### The stress parts over time", "",
                   "Means of the total and of its parts (each / (rate eta_s)) over an early window (from the",
                   "transient to strain 1) and a late one (strain 1.5 to the end). In Stokes flow the fluid's",
-                  "viscous part is exactly eta_s rate (the mean strain rate is imposed) and the pressure part",
-                  "zero: what they gain late is the fluid around the spheres becoming disordered, not physics.", "",
+                  "viscous part is exactly eta_s rate and the pressure part zero; what they gain late comes",
+                  "from the fluid around the spheres becoming disordered (a single disk or sphere shows it too,",
+                  "at every resolution and time step tried: see the issue notes).", "",
                   "| d / dx | phi nominal | total early | total late | spheres early | spheres late | viscous early | viscous late | pressure early | pressure late |",
                   "|---|---|---|---|---|---|---|---|---|---|"]
         for across, runs in sorted(sweeps.items()):
@@ -481,9 +545,9 @@ def batchelor():
                     row += [mean(col, t0, 1.0), mean(col, 1.5, t_end)]
                 lines.append("| %d | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %+.4f | %+.4f |" % tuple(row))
         lines.append("")
-        ax[0].set_xlabel("phi")
+        ax[0].set_xlabel("phi (nominal)")
         ax[0].set_ylabel("eta / eta_s")
-        ax[0].legend(fontsize=8)
+        ax[0].legend(fontsize=7)
         ax[0].grid(alpha=0.3)
         for across, runs in sorted(sweeps.items())[-1:]:
             for r in runs:
@@ -499,13 +563,14 @@ def batchelor():
         lines += ["![relative viscosity against volume fraction, and its time series](figures/batchelor.png)", ""]
         fig, ax = p.subplots(figsize=(5.5, 4))
         for across, runs in sorted(sweeps.items()):
-            ax.loglog([r["sm"]["results"]["wall_time_s"] for r in runs if r["phi"] > 0],
-                      [abs(r["eta_rel"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in runs if r["phi"] > 0],
-                      "o", label="%d across" % across)
+            for key, _, name in est:
+                ax.loglog([r["sm"]["results"]["wall_time_s"] for r in runs if r["phi"] > 0],
+                          [abs(r[key] / r["sm"]["results"]["eta_batchelor"] - 1) for r in runs if r["phi"] > 0],
+                          "o" if key == "eta_rel" else "^", label="%d across, %s" % (across, name))
         ax.set_xlabel("wall time per run [s] (1 thread, shared machine)")
         ax.set_ylabel("|eta_rel / Batchelor - 1|")
         ax.set_title("error against run time")
-        ax.legend()
+        ax.legend(fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
         fig.tight_layout()
         fig.savefig(os.path.join(FIG, "batchelor_cost.png"), dpi=110)
