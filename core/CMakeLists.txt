@@ -5,6 +5,7 @@ add_library(slurry_core STATIC
   src/scene_bodies.cpp
   src/body.cpp
   src/checkpoint.cpp
-  src/vtk.cpp)
+  src/vtk.cpp
+  src/sample.cpp)
 target_include_directories(slurry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slurry_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

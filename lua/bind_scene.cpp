@@ -10,6 +10,7 @@
 #include <numbers>
 #include <variant>
 
+#include "bind_grid.hpp"
 #include "luax.hpp"
 #include "run_control.hpp"
 #include "slurry/checkpoint.hpp"
@@ -181,6 +182,8 @@ int scene_gc(lua_State* L) {
   return 0;
 }
 
+}  // namespace
+
 // A path inside the output folder for `what` (no absolute paths, no "..",
 // as slurry.output_path); folders created.
 std::filesystem::path output_file(lua_State* L, const std::string& name, const std::string& what) {
@@ -191,6 +194,8 @@ std::filesystem::path output_file(lua_State* L, const std::string& name, const s
   std::filesystem::create_directories(path.parent_path());
   return path;
 }
+
+namespace {
 
 // fields = {"velocity", ...}: each a known field available in this scene.
 template <int D>
@@ -244,6 +249,12 @@ int scene_write_vtu(lua_State* L) {
   });
   lua_pushstring(L, path.string().c_str());
   return 1;
+}
+
+// sim:sample_grid{ n =, lo =, hi =, fields =, weights = } -> grid table (bind_grid.cpp)
+int scene_sample_grid(lua_State* L) {
+  check_scene(L);
+  return visit_scene(L, [&](auto& s) { return sample_grid_lua(L, s, 2); });
 }
 
 // sim:run{ t_end =, dt =, sample_every =, on_sample = function(s) end,
@@ -957,7 +968,8 @@ void open_scene_api(lua_State* L) {
                     {"momentum", protect<scene_momentum>},
                     {"info", protect<scene_info>},
                     {"add_body", protect<scene_add_body>},
-                    {"write_vtu", protect<scene_write_vtu>}});
+                    {"write_vtu", protect<scene_write_vtu>},
+                    {"sample_grid", protect<scene_sample_grid>}});
   lua_setfield(L, -2, "__index");
   lua_pushcfunction(L, scene_gc);
   lua_setfield(L, -2, "__gc");
@@ -993,6 +1005,7 @@ void open_scene_api(lua_State* L) {
                     {"box", protect<shape_oriented<3, true>>},
                     {"implicit", protect<shape_implicit>}});
   lua_setfield(L, -2, "shape");
+  open_grid_api(L);
 }
 
 }  // namespace slurry::lua

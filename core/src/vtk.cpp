@@ -205,6 +205,67 @@ size_t write_bodies(const Scene<D>& scene, const std::filesystem::path& path) {
   return text.size();
 }
 
+size_t write_image(const SampledGrid& grid, const std::filesystem::path& path) {
+  const size_t np = grid.points();
+  std::string extent;
+  for (int a = 0; a < 3; ++a) extent += (a ? " 0 " : "0 ") + std::to_string(grid.n[a] - 1);
+  std::string origin, spacing;
+  for (int a = 0; a < 3; ++a) {
+    origin += (a ? " " : "") + number(grid.origin[a]);
+    spacing += (a ? " " : "") + number(grid.spacing[a]);
+  }
+  std::string point_data;
+  for (const auto& f : grid.fields) {
+    if (f.values.size() != np * f.components) {
+      throw std::invalid_argument("grid field '" + f.name + "' has " + std::to_string(f.values.size()) +
+                                  " values for " + std::to_string(np) + " points");
+    }
+    if (f.components == 1) {
+      data_array(point_data, "Float64", f.name, 1, f.values);
+    } else {
+      std::vector<double> v3(3 * np, 0.0);
+      for (size_t k = 0; k < np; ++k)
+        for (int c = 0; c < f.components && c < 3; ++c) v3[3 * k + c] = f.values[k * f.components + c];
+      data_array(point_data, "Float64", f.name, 3, v3);
+    }
+  }
+  std::string s = "<?xml version=\"1.0\"?>\n";
+  s += "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"";
+  s += byte_order();
+  s += "\" header_type=\"UInt64\">\n";
+  s += "  <ImageData WholeExtent=\"" + extent + "\" Origin=\"" + origin + "\" Spacing=\"" + spacing + "\">\n";
+  s += "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">" +
+       number(grid.time) + "</DataArray>\n    </FieldData>\n";
+  s += "    <Piece Extent=\"" + extent + "\">\n";
+  s += "      <PointData>\n" + point_data + "      </PointData>\n      <CellData>\n      </CellData>\n";
+  s += "    </Piece>\n  </ImageData>\n</VTKFile>\n";
+  write_file(path, s);
+  return s.size();
+}
+
+size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path) {
+  static const char* axes[] = {"x", "y", "z"};
+  std::string s;
+  for (int a = 0; a < grid.dim; ++a) s += std::string(a ? "," : "") + axes[a];
+  for (const auto& f : grid.fields) {
+    if (f.components == 1) {
+      s += "," + f.name;
+    } else {
+      for (int c = 0; c < f.components; ++c) s += std::string(",v") + axes[c];
+    }
+  }
+  s += "\n";
+  const size_t np = grid.points();
+  for (size_t k = 0; k < np; ++k) {
+    for (int a = 0; a < grid.dim; ++a) s += (a ? "," : "") + number(grid.coordinate(k, a));
+    for (const auto& f : grid.fields)
+      for (int c = 0; c < f.components; ++c) s += "," + number(f.values[k * f.components + c]);
+    s += "\n";
+  }
+  write_file(path, s);
+  return s.size();
+}
+
 void write_pvd(const std::filesystem::path& path, const std::vector<SeriesEntry>& entries) {
   std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"";
   s += byte_order();

@@ -82,3 +82,9 @@ slurry_lua_test(lua_checkpoint_no_every ${D}/checkpoint_no_every.lua
   EXPECT_ERROR "checkpoint_no_every.lua:2: run.checkpoint needs every_steps = N and/or every_seconds = S")
 slurry_lua_test(lua_checkpoint_unknown_key ${D}/checkpoint_unknown_key.lua
   EXPECT_ERROR "checkpoint_unknown_key.lua:2: unknown key 'every_step' in run.checkpoint \\(did you mean 'every_steps'\\?\\)")
+# Fields on a grid (issue 9): a sheared lattice's linear field across the
+# Lees-Edwards boundary, option errors.
+slurry_lua_test(lua_sample_grid_shear ${D}/sample_grid_shear.lua)
+slurry_lua_test(lua_sample_grid_errors ${D}/sample_grid_errors.lua)
+slurry_lua_test(lua_sample_grid_unknown_key ${D}/sample_grid_unknown_key.lua
+  EXPECT_ERROR "sample_grid_unknown_key.lua:2: unknown key 'feilds' in sample_grid \\(did you mean 'fields'\\?\\)")

@@ -239,6 +239,11 @@ class Scene {
   const std::vector<Vec<D>>& accelerations() const { return a_; }
   const std::vector<double>& densities() const { return rho_; }
   const std::vector<double>& pressures() const { return p_; }
+  const std::vector<double>& masses() const { return m_; }
+  // The last evaluation's SPH velocity gradient per particle (stabilised
+  // model only; empty otherwise), as shear_rates() uses it.
+  const std::vector<Mat<D>>& velocity_gradients() const { return G_; }
+  const std::variant<CubicSpline<D>, WendlandC2<D>>& kernel() const { return kernel_; }
   // Per-particle viscous pair virial sum_j 1/2 m_i f_ij (x) r_ij [N m], filled by stress().
   const std::vector<Mat<D>>& particle_viscous_virial() const { return particle_virial_; }
   // For tests and set-up: replace positions/velocities, then re-evaluate.

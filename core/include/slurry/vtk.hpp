@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sample.hpp"
 #include "scene.hpp"
 
 namespace slurry::vtk {
@@ -39,6 +40,15 @@ size_t write_particles(const Scene<D>& scene, const std::filesystem::path& path,
 // (2D: (0, 0, omega_z)), axis (the major axis, unit) and orientation_angle [deg].
 template <int D>
 size_t write_bodies(const Scene<D>& scene, const std::filesystem::path& path);
+
+// A sampled grid (sample.hpp) as VTK XML ImageData (.vti): WholeExtent from
+// the point counts, Origin and Spacing from the grid (a 2D grid is one plane
+// at z = 0), point arrays as in the .vtu files (vectors padded to 3
+// components). Returns the file's size in bytes.
+size_t write_image(const SampledGrid& grid, const std::filesystem::path& path);
+// The same grid as CSV: a header x,y[,z] then the fields' columns (velocity as
+// vx,vy[,vz]), one row per point in VTK order, %.17g; temp file and rename.
+size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path);
 
 // A ParaView time series: one DataSet per entry, file names relative to the .pvd.
 struct SeriesEntry {
