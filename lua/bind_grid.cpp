@@ -173,10 +173,17 @@ int slurry_write_vti(lua_State* L) {
   lua_pushstring(L, path.string().c_str());
   return 1;
 }
+// grid:write_csv(path [, { digits = 17 }])
 int grid_write_csv(lua_State* L) {
   const auto g = read_grid(L, 1, "write_csv");
   const auto path = grid_path(L, 2, ".csv", "write_csv");
-  vtk::write_grid_csv(g, path);
+  long long digits = 17;
+  if (!lua_isnoneornil(L, 3)) {
+    check_keys(L, 3, "write_csv options", {"digits"});
+    digits = get_integer(L, 3, "digits", "write_csv options", 17);
+    if (digits < 3 || digits > 17) throw ScriptError("write_csv options.digits must lie in [3, 17], got " + std::to_string(digits));
+  }
+  vtk::write_grid_csv(g, path, static_cast<int>(digits));
   lua_pushstring(L, path.string().c_str());
   return 1;
 }

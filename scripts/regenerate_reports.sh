@@ -76,12 +76,23 @@ batchelor_dilute() {
     cp "$out/summary.json" "$dir/summary_across$across.json"
   done
 }
+# The paper's Fig. 3: studies/flow_field.lua samples the velocity and shear
+# rate around the Jeffery ellipse at phi = 45 and 180 deg (h = 0.2 mm, ~15 s);
+# the grid (FLOW_FIELD_N, default 64) and 7 digits keep the CSV small.
+flow_field() {
+  local dir=reports/data/flow_field out=out/report_flow_field
+  mkdir -p "$dir"
+  rm -f "$dir"/field_phi*.csv
+  "$build"/slurry run studies/flow_field.lua n="${FLOW_FIELD_N:-64}" digits=7 --threads 1 --out "$out" --quiet
+  cp "$out"/field_phi*.csv "$out/summary.json" "$dir/"
+}
 for r in "$@"; do
   case $r in
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute ;;
+    flow_field) flow_field ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac

@@ -243,8 +243,13 @@ size_t write_image(const SampledGrid& grid, const std::filesystem::path& path) {
   return s.size();
 }
 
-size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path) {
+size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path, int digits) {
   static const char* axes[] = {"x", "y", "z"};
+  auto num = [digits](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return std::string(buf);
+  };
   std::string s;
   for (int a = 0; a < grid.dim; ++a) s += std::string(a ? "," : "") + axes[a];
   for (const auto& f : grid.fields) {
@@ -257,9 +262,9 @@ size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path
   s += "\n";
   const size_t np = grid.points();
   for (size_t k = 0; k < np; ++k) {
-    for (int a = 0; a < grid.dim; ++a) s += (a ? "," : "") + number(grid.coordinate(k, a));
+    for (int a = 0; a < grid.dim; ++a) s += (a ? "," : "") + num(grid.coordinate(k, a));
     for (const auto& f : grid.fields)
-      for (int c = 0; c < f.components; ++c) s += "," + number(f.values[k * f.components + c]);
+      for (int c = 0; c < f.components; ++c) s += "," + num(f.values[k * f.components + c]);
     s += "\n";
   }
   write_file(path, s);

@@ -81,6 +81,12 @@ for k, row in enumerate(rows):
     check(float(row["vx"]) == a["velocity"][k][0] and float(row["shear_rate"]) == a["shear_rate"][k]
           and float(row["density"]) == a["density"][k], f"CSV row {k}: values differ from the .vti")
 
+with open(os.path.join(out, "short.csv")) as f:
+    short = list(csv.DictReader(f))
+check(len(short) == len(rows) and all(abs(float(s["vx"]) - float(r["vx"])) <= 5e-4 * abs(float(r["vx"]))
+                                      and len(s["vx"].lstrip("-").replace(".", "").split("e")[0].lstrip("0")) <= 4
+                                      for s, r in zip(short, rows)), "write_csv{digits = 4}")
+
 n, origin, spacing, points, a = read_vti(os.path.join(out, "slab.vti"))
 check(n == [5, 6, 1] and origin[2] == 0.5 * L, f"slab.vti: {n} points at z = {origin[2]}")
 check(sorted(a) == ["TimeValue", "pressure", "velocity"], f"slab.vti arrays {sorted(a)}")

@@ -8,7 +8,8 @@ sim:run{ t_end = 0.013 / rate }
 local g = sim:sample_grid{ n = { 21, 17 }, lo = { -0.1 * L, -0.2 * L }, hi = { 1.1 * L, 1.2 * L } }
 g:write_vti("grid.vti")
 slurry.write_vti("copy", g)          -- ".vti" appended
-g:write_csv("grid")                  -- ".csv" appended
+g:write_csv("grid")                  -- ".csv" appended, 17 digits (exact)
+g:write_csv("short.csv", { digits = 4 })
 local sim3 = slurry.scene{ dim = 3, box = { L, L, L }, dx = L / 8, fluid = { viscosity = 0.002, density = 1000 },
                            shear_rate = rate }
 local g3 = sim3:sample_grid{ n = { 5, 6, 1 }, lo = { 0, 0, 0.5 * L }, hi = { L, L, 0.5 * L }, fields = { "velocity", "pressure" } }

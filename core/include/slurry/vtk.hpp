@@ -47,8 +47,9 @@ size_t write_bodies(const Scene<D>& scene, const std::filesystem::path& path);
 // components). Returns the file's size in bytes.
 size_t write_image(const SampledGrid& grid, const std::filesystem::path& path);
 // The same grid as CSV: a header x,y[,z] then the fields' columns (velocity as
-// vx,vy[,vz]), one row per point in VTK order, %.17g; temp file and rename.
-size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path);
+// vx,vy[,vz]), one row per point in VTK order, `digits` significant digits
+// (17: exact round trip); temp file and rename.
+size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path, int digits = 17);
 
 // A ParaView time series: one DataSet per entry, file names relative to the .pvd.
 struct SeriesEntry {
