@@ -508,7 +508,14 @@ def flow_field():
         nx = int(round(len(x) / len(set(y.tolist()))))
         ny = len(x) // nx
         grid = lambda key: np.array([float(q[key]) for q in rows]).reshape(ny, nx)  # x fastest (VTK order)
-        panels.append((s, x[:nx], y[::nx], grid("vx"), grid("vy"), grid("shear_rate") / rate))
+        # Coordinates rebuilt from the ends: the CSV's rounded ones are not equally spaced, as streamplot needs.
+        xs, ys = np.linspace(x[0], x[nx - 1], nx), np.linspace(y[0], y[-1], ny)
+        sr = grid("shear_rate") / rate
+        # The particle-scale noise: the spread of the shear rate farther than one major axis from the centre.
+        X, Y = np.meshgrid(xs, ys)
+        far = np.hypot(X - s["center"][0], Y - s["center"][1]) > a
+        s["far_mean"], s["far_std"] = float(np.mean(sr[far])), float(np.std(sr[far]))
+        panels.append((s, xs, ys, grid("vx"), grid("vy"), sr))
     p = plt()
     fig, axes = p.subplots(1, len(panels), figsize=(5.4 * len(panels), 4.8), squeeze=False)
     vmax = max(float(np.nanmax(sr)) for *_, sr in panels)
@@ -555,13 +562,13 @@ def flow_field():
         "",
         "![shear rate and streamlines](figures/flow_field.png)",
         "",
-        "| phi [deg] | t [s] | strain | mean shear rate / rate (cell) | max shear rate / rate | body omega [1/s] | Jeffery omega at phi [1/s] |",
-        "|---|---|---|---|---|---|---|",
+        "| phi [deg] | t [s] | strain | mean shear rate / rate (cell) | max shear rate / rate | beyond one major axis: mean, std | body omega [1/s] | Jeffery omega at phi [1/s] |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for s in res["angles"]:
-        lines.append("| %.2f | %.4g | %.2f | %.4f | %.3f | %.3f | %.3f |" % (
-            s["phi"], s["t"], s["strain"], s["mean_shear_rate"] / rate, s["max_shear_rate"] / rate, s["omega"],
-            omega_ref(s["phi"])))
+        lines.append("| %.2f | %.4g | %.2f | %.4f | %.3f | %.3f, %.3f | %.3f | %.3f |" % (
+            s["phi"], s["t"], s["strain"], s["mean_shear_rate"] / rate, s["max_shear_rate"] / rate,
+            s["far_mean"], s["far_std"], s["omega"], omega_ref(s["phi"])))
     lines += [
         "",
         "Sampling one %d x %d grid took %.1f ms (one thread; %d steps of the run took %.0f s)."
@@ -570,6 +577,16 @@ def flow_field():
         "disturbance around the body. The grid resolves no more than the particles do: h = %g mm is %.1f grid"
         % (par["h"] * 1e3, par["h"] / (par["box"] / (res["grid_n"] - 1))),
         "spacings, and the body is only %.1f particles across its minor axis." % (b / par["h"]),
+        "",
+        "What the figure shows at this resolution: the rigid rotation inside the body (closed streamlines, shear",
+        "rate near 0), the closed recirculation in front of and behind it and the stagnation regions, and a",
+        "particle-scale noise in the shear rate away from the body (the std column; the SPH velocity gradient of",
+        "a disordered, shifted particle set) of the size of the body's own disturbance. At the first angle the",
+        "start-up transient (the body is set on its rigid motion in pure shear at t = 0; the viscous time across",
+        "the cell, L^2 rho / eta, is %.2f s) still crosses the cell as diagonal bands. The body turns slower than"
+        % (par["box"] ** 2 * res["density"] / par["viscosity"] if "density" in res else float("nan")),
+        "Jeffery's rate at the same angle, as the coarse orbit of reports/jeffery.md does. Finer h (the study's",
+        "h parameter) is needed before the field is compared with the paper's.",
         "",
     ]
     with open(os.path.join(ROOT, "reports", "flow_field.md"), "w") as f:

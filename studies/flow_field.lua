@@ -39,7 +39,7 @@ local body = sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 
 slurry.log(string.format("flow_field: %d particles, r = %.3f, T_ref = %.4g s, sampling at %s deg on a %d x %d grid",
                          sim:particle_count(), r, T_ref, angles_s, n, n))
 
-local results = { angles = {}, aspect = r, period_ref = T_ref, particles = sim:particle_count(),
+local results = { angles = {}, aspect = r, period_ref = T_ref, density = rho, particles = sim:particle_count(),
                   body_particles = body:particle_count(), grid_n = n, weights = weights }
 local next_angle, grid_seconds = 1, 0
 local function sample(s)
