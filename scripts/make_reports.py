@@ -581,7 +581,8 @@ def flow_field():
         "What the figure shows at this resolution: the rigid rotation inside the body (closed streamlines, shear",
         "rate near 0), the closed recirculation in front of and behind it and the stagnation regions, and a",
         "particle-scale noise in the shear rate away from the body (the std column; the SPH velocity gradient of",
-        "a disordered, shifted particle set) of the size of the body's own disturbance. At the first angle the",
+        "a disordered, shifted particle set) of the size of the body's own disturbance; it also lifts the",
+        "far-field mean above 1, since the mean of a magnitude grows with its spread. At the first angle the",
         "start-up transient (the body is set on its rigid motion in pure shear at t = 0; the viscous time across",
         "the cell, L^2 rho / eta, is %.2f s) still crosses the cell as diagonal bands. The body turns slower than"
         % (par["box"] ** 2 * res["density"] / par["viscosity"] if "density" in res else float("nan")),
