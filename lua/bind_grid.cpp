@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "luax.hpp"
+#include "options.hpp"
 #include "slurry/vtk.hpp"
 #include "study.hpp"
 
@@ -179,9 +180,8 @@ int grid_write_csv(lua_State* L) {
   const auto path = grid_path(L, 2, ".csv", "write_csv");
   long long digits = 17;
   if (!lua_isnoneornil(L, 3)) {
-    check_keys(L, 3, "write_csv options", {"digits"});
-    digits = get_integer(L, 3, "digits", "write_csv options", 17);
-    if (digits < 3 || digits > 17) throw ScriptError("write_csv options.digits must lie in [3, 17], got " + std::to_string(digits));
+    check_keys(L, 3, write_csv_options());
+    digits = opt_integer(L, 3, write_csv_options(), "digits");
   }
   vtk::write_grid_csv(g, path, static_cast<int>(digits));
   lua_pushstring(L, path.string().c_str());
@@ -191,11 +191,13 @@ int grid_write_csv(lua_State* L) {
 
 template <int D>
 int sample_grid_lua(lua_State* L, Scene<D>& scene, int opts) {
-  const std::string what = "sample_grid";
+  // Options as declared in sample_grid_options() (lua/options.cpp, docs/options.md).
+  const OptionTable& opt = sample_grid_options();
+  const std::string what = opt.name;
   GridSpec<D> spec;
   if (!lua_isnoneornil(L, opts)) {
     if (!lua_istable(L, opts)) throw ScriptError(what + ": options must be a table { n = {nx, ny}, ... }");
-    check_keys(L, opts, what, {"n", "lo", "hi", "fields", "weights"});
+    check_keys(L, opts, opt);
   } else {
     lua_newtable(L);
     opts = lua_gettop(L);
@@ -211,9 +213,7 @@ int sample_grid_lua(lua_State* L, Scene<D>& scene, int opts) {
     for (int a = 0; a < D; ++a) {
       const std::string name = what + ".n[" + std::to_string(a + 1) + "]";
       if (n[a] != std::floor(n[a])) throw ScriptError(name + " must be an integer, got " + fmt(n[a]));
-      if (n[a] < 1 || n[a] > 1e5) {
-        throw ScriptError(name + " = " + fmt(n[a]) + " must lie in [2, 1e5] (1 only for a plane, lo = hi)");
-      }
+      check_bounds(n[a], opt.get("n"), name);
       spec.n[a] = static_cast<int>(n[a]);
     }
   }
@@ -242,7 +242,7 @@ int sample_grid_lua(lua_State* L, Scene<D>& scene, int opts) {
     total *= spec.n[a];
   }
   if (total > 5e7) throw ScriptError(what + ": " + fmt(total) + " grid points is more than 5e7");
-  const std::string weights = get_enum(L, opts, "weights", what, {"linear", "shepard"}, "linear");
+  const std::string weights = opt_choice(L, opts, opt, "weights");
   spec.weights = weights == "linear" ? GridWeights::linear : GridWeights::shepard;
   lua_getfield(L, opts, "fields");
   if (lua_isnil(L, -1)) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "luax.hpp"
+#include "options.hpp"
 #include "slurry/placement.hpp"
 #include "study.hpp"
 
@@ -12,23 +13,24 @@ namespace {
 
 template <int D>
 int place(lua_State* L, const std::string& shape) {
+  // Options as declared in random_placement_options() (lua/options.cpp, docs/options.md).
+  const OptionTable& opt = random_placement_options();
   PlacementOptions<D> o;
-  const std::string what = "random_placement";
+  const std::string what = opt.name;
   auto box = get_number_array(L, 1, "box", what, D);
   for (int k = 0; k < D; ++k) {
-    require_positive(box[k], what + ".box[" + std::to_string(k + 1) + "]");
+    check_bounds(box[k], opt.get("box"), what + ".box[" + std::to_string(k + 1) + "]");
     o.box[k] = box[k];
   }
   const bool round = shape == "sphere" || shape == "disk";
   if (round) {
     if (has_field(L, 1, "axes")) throw ScriptError(what + ": a " + shape + " takes d, not axes");
-    o.major = o.minor = get_number(L, 1, "d", what);
-    require_positive(o.major, what + ".d");
+    o.major = o.minor = opt_number(L, 1, opt, "d");
   } else {
     if (has_field(L, 1, "d")) throw ScriptError(what + ": a " + shape + " takes axes = {major, minor}, not d");
     auto axes = get_number_array(L, 1, "axes", what, 2);
-    require_positive(axes[0], what + ".axes[1]");
-    require_positive(axes[1], what + ".axes[2]");
+    check_bounds(axes[0], opt.get("axes"), what + ".axes[1]");
+    check_bounds(axes[1], opt.get("axes"), what + ".axes[2]");
     o.major = axes[0];
     o.minor = axes[1];
   }
@@ -36,15 +38,13 @@ int place(lua_State* L, const std::string& shape) {
   const bool has_n = has_field(L, 1, "n"), has_phi = has_field(L, 1, "phi");
   if (has_n == has_phi) throw ScriptError(what + ": give exactly one of n (number of bodies) and phi (volume fraction)");
   if (has_n) {
-    const long long n = get_integer(L, 1, "n", what);
-    if (n < 1 || n > 1000000) throw ScriptError(what + ".n must be in [1, 1e6], got " + std::to_string(n));
+    const long long n = opt_integer(L, 1, opt, "n");
     o.n = static_cast<int>(n);
   } else {
-    const double phi = get_number(L, 1, "phi", what);
-    require_range(phi, 1e-9, 0.9, what + ".phi");
+    const double phi = opt_number(L, 1, opt, "phi");
     o.n = std::max(1, static_cast<int>(std::lround(phi * o.box.prod() / vbody)));
   }
-  const std::string orientation = get_enum(L, 1, "orientation", what, {"random", "aligned"}, "random");
+  const std::string orientation = opt_choice(L, 1, opt, "orientation");
   o.random_orientation = orientation == "random";
   if (has_field(L, 1, "axis")) {
     if (o.random_orientation) throw ScriptError(what + ".axis needs orientation = \"aligned\"");
@@ -52,11 +52,9 @@ int place(lua_State* L, const std::string& shape) {
     for (int k = 0; k < D; ++k) o.axis[k] = ax[k];
     if (o.axis.norm() == 0) throw ScriptError(what + ".axis must not be zero");
   }
-  o.min_gap = get_number(L, 1, "min_gap", what, 0.0);
-  if (o.min_gap < 0) throw ScriptError(what + ".min_gap must be >= 0");
-  o.seed = static_cast<unsigned long>(get_integer(L, 1, "seed", what, 1));
-  o.max_attempts = static_cast<long>(get_integer(L, 1, "max_attempts", what, 200000));
-  if (o.max_attempts < 1) throw ScriptError(what + ".max_attempts must be >= 1");
+  o.min_gap = opt_number(L, 1, opt, "min_gap");
+  o.seed = static_cast<unsigned long>(opt_integer(L, 1, opt, "seed"));
+  o.max_attempts = static_cast<long>(opt_integer(L, 1, opt, "max_attempts"));
   std::vector<PlacedBody<D>> bodies;
   try {
     bodies = place_random<D>(o);
@@ -91,10 +89,8 @@ int random_placement(lua_State* L) {
   study_of(L).enter_compute(L);
   luaL_checktype(L, 1, LUA_TTABLE);
   lua_settop(L, 1);
-  check_keys(L, 1, "random_placement",
-             {"dim", "box", "shape", "d", "axes", "n", "phi", "orientation", "axis", "min_gap", "seed", "max_attempts"});
-  const long long dim = get_integer(L, 1, "dim", "random_placement", 3);
-  if (dim != 2 && dim != 3) throw ScriptError("random_placement.dim must be 2 or 3");
+  check_keys(L, 1, random_placement_options());
+  const long long dim = opt_integer(L, 1, random_placement_options(), "dim");
   const std::string shape = get_enum(L, 1, "shape", "random_placement",
                                      dim == 3 ? std::vector<std::string>{"sphere", "spheroid"}
                                               : std::vector<std::string>{"disk", "ellipse"},

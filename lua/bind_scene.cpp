@@ -12,6 +12,7 @@
 
 #include "bind_grid.hpp"
 #include "luax.hpp"
+#include "options.hpp"
 #include "run_control.hpp"
 #include "slurry/checkpoint.hpp"
 #include "slurry/scene.hpp"
@@ -39,70 +40,52 @@ auto visit_scene(lua_State* L, F&& f) {
   return std::visit([&](auto& ptr) { return f(*ptr); }, check_scene(L).scene);
 }
 
-const std::vector<std::string> kSceneKeys = {"dim", "box", "dx", "h", "kernel", "fluid", "shear_rate",
-                                             "initial_velocity", "viscosity_model", "stabilisation", "dt_safety", "jitter", "seed",
-                                             "shifting"};
-const std::vector<std::string> kFluidKeys = {"viscosity", "density", "sound_speed", "background_pressure",
-                                             "eos", "tait_gamma"};
 
 template <int D>
 SceneConfig<D> read_config(lua_State* L, int t) {
+  // Every option as declared in scene_options() / fluid_options() (lua/options.cpp, docs/options.md).
+  const OptionTable& opt = scene_options();
   SceneConfig<D> c;
   auto box = get_number_array(L, t, "box", "scene", D);
   for (int k = 0; k < D; ++k) {
-    require_positive(box[k], "scene.box[" + std::to_string(k + 1) + "]");
+    check_bounds(box[k], opt.get("box"), "scene.box[" + std::to_string(k + 1) + "]");
     c.box[k] = box[k];
   }
-  c.dx = get_number(L, t, "dx", "scene");
-  require_positive(c.dx, "scene.dx");
-  c.h = get_number(L, t, "h", "scene", c.dx);
-  require_positive(c.h, "scene.h");
+  c.dx = opt_number(L, t, opt, "dx");
+  c.h = opt_number(L, t, opt, "h", c.dx);
   if (c.h < 0.5 * c.dx || c.h > 3.0 * c.dx) {
     throw ScriptError("scene.h = " + std::to_string(c.h) + " m: h/dx = " + std::to_string(c.h / c.dx) +
                       " lies outside [0.5, 3] (too few or too many neighbours)");
   }
-  c.kernel = get_enum(L, t, "kernel", "scene", {"cubic_spline", "wendland_c2"}, "cubic_spline") == "cubic_spline"
+  c.kernel = opt_choice(L, t, opt, "kernel") == "cubic_spline"
                  ? KernelType::cubic_spline
                  : KernelType::wendland_c2;
-  std::string model = get_enum(L, t, "viscosity_model", "scene",
-                               {"stabilised", "stress_tensor", "central", "morris"}, "stabilised");
+  std::string model = opt_choice(L, t, opt, "viscosity_model");
   c.fluid.viscosity_model = model == "central"         ? ViscosityModel::central
                             : model == "stress_tensor" ? ViscosityModel::stress_tensor
                             : model == "stabilised"    ? ViscosityModel::stabilised
                                                        : ViscosityModel::morris;
-  c.fluid.stabilisation = get_number(L, t, "stabilisation", "scene", 1.0);
-  require_range(c.fluid.stabilisation, 0.0, 10.0, "scene.stabilisation");
+  c.fluid.stabilisation = opt_number(L, t, opt, "stabilisation");
   if (has_field(L, t, "stabilisation") && model != "stabilised") {
     throw ScriptError("scene.stabilisation applies only to viscosity_model = \"stabilised\"");
   }
   lua_getfield(L, t, "fluid");
   if (!lua_istable(L, -1)) throw ScriptError("scene.fluid: expected a table {viscosity = ..., density = ...}");
   const int f = lua_gettop(L);
-  check_keys(L, f, "scene.fluid", kFluidKeys);
-  c.fluid.viscosity = get_number(L, f, "viscosity", "scene.fluid");
-  if (c.fluid.viscosity < 0) throw ScriptError("scene.fluid.viscosity must be >= 0");
-  c.fluid.density = get_number(L, f, "density", "scene.fluid", 1000.0);
-  require_positive(c.fluid.density, "scene.fluid.density");
-  if (has_field(L, f, "sound_speed")) {
-    c.fluid.sound_speed = get_number(L, f, "sound_speed", "scene.fluid");
-    require_positive(*c.fluid.sound_speed, "scene.fluid.sound_speed");
-  }
-  c.fluid.background_pressure = get_number(L, f, "background_pressure", "scene.fluid", 0.0);
-  if (c.fluid.background_pressure < 0) throw ScriptError("scene.fluid.background_pressure must be >= 0");
-  c.fluid.eos = get_enum(L, f, "eos", "scene.fluid", {"linear", "tait"}, "linear") == "linear"
-                    ? EquationOfState::linear
-                    : EquationOfState::tait;
-  c.fluid.tait_gamma = get_number(L, f, "tait_gamma", "scene.fluid", 7.0);
-  require_range(c.fluid.tait_gamma, 1.0, 10.0, "scene.fluid.tait_gamma");
+  const OptionTable& fluid = fluid_options();
+  check_keys(L, f, fluid);
+  c.fluid.viscosity = opt_number(L, f, fluid, "viscosity");
+  c.fluid.density = opt_number(L, f, fluid, "density");
+  if (has_field(L, f, "sound_speed")) c.fluid.sound_speed = opt_number(L, f, fluid, "sound_speed");
+  c.fluid.background_pressure = opt_number(L, f, fluid, "background_pressure");
+  c.fluid.eos = opt_choice(L, f, fluid, "eos") == "linear" ? EquationOfState::linear : EquationOfState::tait;
+  c.fluid.tait_gamma = opt_number(L, f, fluid, "tait_gamma");
   lua_pop(L, 1);
-  c.fluid.shifting = get_number(L, t, "shifting", "scene", FluidConfig{}.shifting);
-  require_range(c.fluid.shifting, 0.0, 10.0, "scene.shifting");
-  c.shear_rate = get_number(L, t, "shear_rate", "scene", 0.0);
-  c.dt_safety = get_number(L, t, "dt_safety", "scene", 0.9);
-  require_range(c.dt_safety, 1e-6, 1.0, "scene.dt_safety");
-  c.jitter = get_number(L, t, "jitter", "scene", 0.0);
-  require_range(c.jitter, 0.0, 0.5, "scene.jitter");
-  c.seed = static_cast<unsigned long>(get_integer(L, t, "seed", "scene", 1));
+  c.fluid.shifting = opt_number(L, t, opt, "shifting");
+  c.shear_rate = opt_number(L, t, opt, "shear_rate");
+  c.dt_safety = opt_number(L, t, opt, "dt_safety");
+  c.jitter = opt_number(L, t, opt, "jitter");
+  c.seed = static_cast<unsigned long>(opt_integer(L, t, opt, "seed"));
 
   using Start = typename SceneConfig<D>::Start;
   lua_getfield(L, t, "initial_velocity");
@@ -149,9 +132,8 @@ int scene_new(lua_State* L) {
   study_of(L).enter_compute(L);
   luaL_checktype(L, 1, LUA_TTABLE);
   lua_settop(L, 1);
-  check_keys(L, 1, "scene", kSceneKeys);
-  const long long dim = get_integer(L, 1, "dim", "scene", 2);
-  if (dim != 2 && dim != 3) throw ScriptError("scene.dim must be 2 or 3, got " + std::to_string(dim));
+  check_keys(L, 1, scene_options());
+  const long long dim = opt_integer(L, 1, scene_options(), "dim");
   auto holder = std::make_unique<LuaScene>();
   holder->dim = static_cast<int>(dim);
   try {
@@ -265,16 +247,14 @@ int scene_run(lua_State* L) {
   study.enter_compute(L);
   luaL_checktype(L, 2, LUA_TTABLE);
   lua_settop(L, 2);
-  check_keys(L, 2, "run", {"t_end", "dt", "sample_every", "on_sample", "max_steps", "snapshots", "checkpoint"});
+  // Options as declared in run_options(), snapshot_options(), checkpoint_options() (lua/options.cpp).
+  const OptionTable& opt = run_options();
+  check_keys(L, 2, opt);
   const long run_index = study.next_run_index();
-  const double t_end = get_number(L, 2, "t_end", "run");
+  const double t_end = opt_number(L, 2, opt, "t_end");
   std::optional<double> dt;
-  if (has_field(L, 2, "dt")) {
-    dt = get_number(L, 2, "dt", "run");
-    require_positive(*dt, "run.dt");
-  }
-  const double every = get_number(L, 2, "sample_every", "run", 0.0);
-  if (every < 0) throw ScriptError("run.sample_every must be >= 0");
+  if (has_field(L, 2, "dt")) dt = opt_number(L, 2, opt, "dt");
+  const double every = opt_number(L, 2, opt, "sample_every");
 
   // snapshots = { every = <s>, fields = {...}, path = "snapshots/" }
   double snap_every = 0;
@@ -283,9 +263,8 @@ int scene_run(lua_State* L) {
   lua_getfield(L, 2, "snapshots");
   if (!lua_isnil(L, -1)) {
     const int t = lua_gettop(L);
-    check_keys(L, t, "run.snapshots", {"every", "fields", "path"});
-    snap_every = get_number(L, t, "every", "run.snapshots");
-    require_positive(snap_every, "run.snapshots.every");
+    check_keys(L, t, snapshot_options());
+    snap_every = opt_number(L, t, snapshot_options(), "every");
     lua_getfield(L, t, "fields");
     snap_fields = visit_scene(L, [&](auto& s) { return read_fields(L, lua_gettop(L), "run.snapshots.fields", s); });
     lua_pop(L, 1);
@@ -300,18 +279,13 @@ int scene_run(lua_State* L) {
   lua_getfield(L, 2, "checkpoint");
   if (!lua_isnil(L, -1)) {
     const int t = lua_gettop(L);
-    check_keys(L, t, "run.checkpoint", {"every_steps", "every_seconds", "path"});
+    const OptionTable& ck = checkpoint_options();
+    check_keys(L, t, ck);
     if (!has_field(L, t, "every_steps") && !has_field(L, t, "every_seconds")) {
       throw ScriptError("run.checkpoint needs every_steps = N and/or every_seconds = S (wall-clock)");
     }
-    if (has_field(L, t, "every_steps")) {
-      ck_steps = static_cast<long>(get_integer(L, t, "every_steps", "run.checkpoint"));
-      if (ck_steps < 1) throw ScriptError("run.checkpoint.every_steps must be >= 1");
-    }
-    if (has_field(L, t, "every_seconds")) {
-      ck_seconds = get_number(L, t, "every_seconds", "run.checkpoint");
-      require_positive(ck_seconds, "run.checkpoint.every_seconds");
-    }
+    if (has_field(L, t, "every_steps")) ck_steps = static_cast<long>(opt_integer(L, t, ck, "every_steps"));
+    if (has_field(L, t, "every_seconds")) ck_seconds = opt_number(L, t, ck, "every_seconds");
     ck_path = output_file(L, get_string(L, t, "path", "run.checkpoint", "checkpoint.slcp"), "run.checkpoint.path");
   }
   lua_pop(L, 1);
@@ -329,8 +303,7 @@ int scene_run(lua_State* L) {
   }
   // Never a hang: a run that would need more steps (or samples) than the
   // user allows stops before it starts, with the estimate.
-  const double max_steps = get_number(L, 2, "max_steps", "run", 1e9);
-  require_positive(max_steps, "run.max_steps");
+  const double max_steps = opt_number(L, 2, opt, "max_steps");
   const double dt_estimate =
       dt ? *dt : visit_scene(L, [](auto& s) { return s.config().dt_safety * s.limits().chosen(); });
   const double steps_needed = (t_end - now) / dt_estimate;
@@ -664,12 +637,11 @@ int shape_round(lua_State* L) {
   const std::string what = std::string("slurry.shape.") + (Dim == 2 ? "disk" : "sphere");
   luaL_checktype(L, 1, LUA_TTABLE);
   lua_settop(L, 1);
-  check_keys(L, 1, what, {"d", "center"});
+  check_keys(L, 1, round_shape_options(Dim));
   auto spec = std::make_unique<ShapeSpec>();
   spec->kind = Dim == 2 ? "disk" : "sphere";
   spec->dim = Dim;
-  const double d = get_number(L, 1, "d", what);
-  require_positive(d, what + ".d");
+  const double d = opt_number(L, 1, round_shape_options(Dim), "d");
   spec->axes.assign(Dim, d);
   spec->center = get_number_array(L, 1, "center", what, Dim);
   spec->axis.assign(Dim, 0.0);
@@ -687,14 +659,15 @@ int shape_oriented(lua_State* L) {
   const char* size_key = Box ? "size" : "axes";
   luaL_checktype(L, 1, LUA_TTABLE);
   lua_settop(L, 1);
-  std::vector<std::string> keys = {size_key, "center", "axis"};
-  if (Dim == 3) keys.push_back("second_axis");
-  check_keys(L, 1, what, keys);
+  const OptionTable& opt = oriented_shape_options(Dim, Box);
+  check_keys(L, 1, opt);
   auto spec = std::make_unique<ShapeSpec>();
   spec->kind = name;
   spec->dim = Dim;
   spec->axes = get_number_array(L, 1, size_key, what, Dim);
-  for (int k = 0; k < Dim; ++k) require_positive(spec->axes[k], what + "." + size_key + "[" + std::to_string(k + 1) + "]");
+  for (int k = 0; k < Dim; ++k) {
+    check_bounds(spec->axes[k], opt.get(size_key), what + "." + size_key + "[" + std::to_string(k + 1) + "]");
+  }
   spec->center = get_number_array(L, 1, "center", what, Dim);
   if (has_field(L, 1, "axis")) {
     spec->axis = get_number_array(L, 1, "axis", what, Dim);
@@ -725,7 +698,7 @@ int shape_implicit(lua_State* L) {
   const std::string what = "slurry.shape.implicit";
   luaL_checktype(L, 1, LUA_TTABLE);
   lua_settop(L, 1);
-  check_keys(L, 1, what, {"inside", "bounds"});
+  check_keys(L, 1, implicit_shape_options());
   auto spec = std::make_unique<ShapeSpec>();
   spec->kind = "implicit";
   lua_getfield(L, 1, "bounds");
@@ -811,11 +784,8 @@ int scene_add_body(lua_State* L) {
   std::optional<double> density;
   if (!lua_isnoneornil(L, 3)) {
     if (!lua_istable(L, 3)) throw ScriptError("add_body: options must be a table { density = ... }");
-    check_keys(L, 3, "add_body options", {"density"});
-    if (has_field(L, 3, "density")) {
-      density = get_number(L, 3, "density", "add_body options");
-      require_positive(*density, "add_body options.density");
-    }
+    check_keys(L, 3, add_body_options());
+    if (has_field(L, 3, "density")) density = opt_number(L, 3, add_body_options(), "density");
   }
   lua_settop(L, 3);
   std::vector<std::string> warnings;

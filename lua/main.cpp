@@ -6,6 +6,7 @@
 #include <string>
 
 #include "slurry_revision.hpp"
+#include "options.hpp"
 #include "study.hpp"
 
 namespace {
@@ -17,6 +18,7 @@ Usage:
   slurry run SCRIPT.lua [name=value ...] --resume CHECKPOINT
   slurry run SCRIPT.lua --help      list the script's parameters
   slurry --help | --version
+  slurry --options-doc              print the option reference (docs/options.md)
 
   name=value     override a parameter the script declares with param(name, default, text)
   --out DIR      folder for everything the run writes (default out/<script name>/);
@@ -50,6 +52,10 @@ int main(int argc, char** argv) {
   }
   if (command == "--version") {
     std::cout << "slurry " << SLURRY_VERSION << " (git " << SLURRY_GIT_REVISION << ")\n";
+    return 0;
+  }
+  if (command == "--options-doc") {
+    std::cout << slurry::lua::options_markdown();
     return 0;
   }
   if (command != "run") return usage_error("unknown command '" + command + "'");

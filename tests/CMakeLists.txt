@@ -38,3 +38,9 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(lua)
 add_subdirectory(io)
+
+# The option reference is generated from the declarations the validation uses.
+add_test(NAME options_doc
+  COMMAND ${CMAKE_COMMAND} -DSLURRY=$<TARGET_FILE:slurry> -DDOC=${CMAKE_SOURCE_DIR}/docs/options.md
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/options.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_options_doc.cmake)
+set_tests_properties(options_doc PROPERTIES LABELS ci)

@@ -9,7 +9,7 @@ local function fails(opts, pattern)
 end
 fails({ nn = { 4, 4 } }, "unknown key 'nn' in sample_grid %(did you mean 'n'%?%)")
 fails({ n = { 1, 4 } }, "sample_grid.n%[1%] = 1: a grid needs at least 2 points along an axis with lo < hi")
-fails({ n = { 0, 4 } }, "sample_grid.n%[1%] = 0 must lie in %[2, 1e5%]")
+fails({ n = { 0, 4 } }, "sample_grid.n%[1%] must lie in %[1, 100000%], got 0")
 fails({ n = { 4.5, 4 } }, "sample_grid.n%[1%] must be an integer, got 4.5")
 fails({ n = { 4, 4, 4 } }, "sample_grid.n: expected 2 numbers, got 3")
 fails({ lo = { 0, 5e-4 }, hi = { 1e-3, 2e-4 } }, "sample_grid: lo%[2%] = 0.0005 must be below hi%[2%] = 0.0002")

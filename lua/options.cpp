@@ -1,0 +1,398 @@
+#include "options.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "luax.hpp"
+
+namespace slurry::lua {
+
+namespace {
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+// Option builders, so a declaration reads as one line per key.
+Option number(std::string key, std::string unit, std::string def, std::optional<double> fallback, double lo,
+              double hi, std::string description, bool lo_open = false) {
+  Option o;
+  o.key = std::move(key);
+  o.type = "number";
+  o.unit = std::move(unit);
+  o.default_text = std::move(def);
+  o.fallback = fallback;
+  o.lo = lo;
+  o.hi = hi;
+  o.lo_open = lo_open;
+  o.description = std::move(description);
+  return o;
+}
+// > 0
+Option positive(std::string key, std::string unit, std::string def, std::optional<double> fallback,
+                std::string description) {
+  return number(std::move(key), std::move(unit), std::move(def), fallback, 0, inf, std::move(description), true);
+}
+Option integer(std::string key, std::string def, std::optional<double> fallback, double lo, double hi,
+               std::string description) {
+  Option o = number(std::move(key), "", std::move(def), fallback, lo, hi, std::move(description));
+  o.type = "integer";
+  return o;
+}
+Option choice(std::string key, std::string def, std::vector<std::string> choices, std::string description) {
+  Option o;
+  o.key = std::move(key);
+  o.type = "string";
+  o.default_text = std::move(def);
+  o.choices = std::move(choices);
+  o.description = std::move(description);
+  return o;
+}
+Option other(std::string key, std::string type, std::string unit, std::string def, std::string description) {
+  Option o;
+  o.key = std::move(key);
+  o.type = std::move(type);
+  o.unit = std::move(unit);
+  o.default_text = std::move(def);
+  o.description = std::move(description);
+  return o;
+}
+Option positive_list(std::string key, std::string type, std::string unit, std::string def, std::string description) {
+  Option o = positive(std::move(key), std::move(unit), std::move(def), std::nullopt, std::move(description));
+  o.type = std::move(type);
+  return o;
+}
+}  // namespace
+
+std::string Option::bounds_text() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) return (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  if (has_lo) return (lo_open ? "> " : ">= ") + num(lo);
+  if (has_hi) return (hi_open ? "< " : "<= ") + num(hi);
+  return "";
+}
+
+std::vector<std::string> OptionTable::keys() const {
+  std::vector<std::string> k;
+  for (const auto& o : options) k.push_back(o.key);
+  return k;
+}
+
+const Option& OptionTable::get(std::string_view key) const {
+  for (const auto& o : options)
+    if (o.key == key) return o;
+  throw std::logic_error("option '" + std::string(key) + "' is not declared in " + name);
+}
+
+// ---- The declarations ----
+
+const OptionTable& scene_options() {
+  static const OptionTable t{
+      "scene",
+      "slurry.scene{...}",
+      {
+          [] {
+            Option o = integer("dim", "2", 2, 2, 3, "dimension");
+            o.choices = {"2", "3"};
+            return o;
+          }(),
+          positive_list("box", "list of dim numbers", "m", "", "cell edges (Lx, Ly[, Lz]), whole multiples of dx"),
+          positive("dx", "m", "", std::nullopt, "lattice spacing of the particles"),
+          positive("h", "m", "dx", std::nullopt, "smoothing length; h/dx must lie in [0.5, 3]"),
+          choice("kernel", "cubic_spline", {"cubic_spline", "wendland_c2"}, "smoothing kernel (support 2h)"),
+          other("fluid", "table", "", "", "the fluid: the table scene.fluid below"),
+          choice("viscosity_model", "stabilised", {"stabilised", "stress_tensor", "central", "morris"},
+                 "viscous operator (README, core/include/slurry/scene.hpp)"),
+          number("stabilisation", "", "1", 1.0, 0, 10,
+                 "stabilised model only: strength of the damping of the part of v_ij the gradient does not explain"),
+          number("shear_rate", "1/s", "0", 0.0, -inf, inf,
+                 "Lees-Edwards simple shear u = rate (y - Ly/2) e_x; 0: periodic cell"),
+          other("initial_velocity", "\"shear\", \"rest\" or function(x, y[, z]) -> vx, vy[, vz]", "m/s",
+                "\"shear\" with a shear_rate, else \"rest\"", "the particles' velocity at the start"),
+          number("dt_safety", "", "0.9", 0.9, 1e-6, 1, "dt = dt_safety * min(acoustic, viscous, force limits)"),
+          number("jitter", "dx", "0", 0.0, 0, 0.5, "random displacement of the lattice particles, fraction of dx"),
+          integer("seed", "1", 1, -inf, inf, "random seed of the jitter"),
+          number("shifting", "", "0.5", 0.5, 0, 10, "fluid particle shifting strength A (Lind et al. 2012); 0: off"),
+      },
+      "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
+      "with `viscosity_model = \"stabilised\"`."};
+  return t;
+}
+
+const OptionTable& fluid_options() {
+  static const OptionTable t{
+      "scene.fluid",
+      "slurry.scene{ fluid = {...} }",
+      {
+          number("viscosity", "Pa s", "", std::nullopt, 0, inf, "dynamic viscosity eta"),
+          positive("density", "kg/m^3", "1000", 1000.0, "rest density rho0"),
+          positive("sound_speed", "m/s", "nil (automatic: max(10 v_ref, sqrt(1e3 eta rate / rho)))", std::nullopt,
+                   "artificial speed of sound c0"),
+          number("background_pressure", "Pa", "0", 0.0, 0, inf, "background pressure p_b"),
+          choice("eos", "linear", {"linear", "tait"}, "equation of state"),
+          number("tait_gamma", "", "7", 7.0, 1, 10, "exponent of the Tait equation"),
+      },
+      ""};
+  return t;
+}
+
+const OptionTable& run_options() {
+  static const OptionTable t{
+      "run",
+      "sim:run{...}",
+      {
+          number("t_end", "s", "", std::nullopt, -inf, inf, "end time (absolute), after the scene's time"),
+          positive("dt", "s", "nil (automatic)", std::nullopt, "fixed time step; above the stable limit: a warning"),
+          number("sample_every", "s", "0", 0.0, 0, inf, "on_sample interval of simulated time; 0: never"),
+          other("on_sample", "function(scene)", "", "nil", "called at the start and every sample_every"),
+          positive("max_steps", "", "1e9", 1e9, "a run estimated to need more steps stops before it starts"),
+          other("snapshots", "table", "", "nil", "ParaView snapshots: the table run.snapshots below"),
+          other("checkpoint", "table", "", "nil", "checkpoints: the table run.checkpoint below"),
+      },
+      "`on_sample` needs `sample_every > 0`."};
+  return t;
+}
+
+const OptionTable& snapshot_options() {
+  static const OptionTable t{
+      "run.snapshots",
+      "sim:run{ snapshots = {...} }",
+      {
+          positive("every", "s", "", std::nullopt, "simulated time between snapshots"),
+          [] {
+            Option o = other("fields", "list of strings", "", "velocity, density, pressure (+ body_id with bodies)",
+                             "point arrays written");
+            o.choices = {"position", "velocity", "density", "pressure", "body_id", "shear_rate"};
+            return o;
+          }(),
+          other("path", "string", "", "\"snapshots/\"", "a folder (ending in /) or a file prefix in the output folder"),
+      },
+      ""};
+  return t;
+}
+
+const OptionTable& checkpoint_options() {
+  static const OptionTable t{
+      "run.checkpoint",
+      "sim:run{ checkpoint = {...} }",
+      {
+          integer("every_steps", "nil", std::nullopt, 1, inf, "steps between checkpoints"),
+          positive("every_seconds", "s", "nil", std::nullopt, "wall-clock time between checkpoints"),
+          other("path", "string", "", "\"checkpoint.slcp\"", "the checkpoint file in the output folder"),
+      },
+      "At least one of `every_steps` and `every_seconds`."};
+  return t;
+}
+
+const OptionTable& add_body_options() {
+  static const OptionTable t{"add_body options",
+                             "sim:add_body(shape, {...})",
+                             {positive("density", "kg/m^3", "the fluid's (neutrally buoyant)", std::nullopt,
+                                       "the body's density")},
+                             ""};
+  return t;
+}
+
+const OptionTable& sample_grid_options() {
+  static const OptionTable t{
+      "sample_grid",
+      "sim:sample_grid{...}",
+      {
+          integer("n", "Lx/dx + 1, ... (a point per particle spacing, both faces)", std::nullopt, 1, 1e5,
+                  "points per axis; 1 only where lo = hi (a plane)"),
+          other("lo", "list of dim numbers", "m", "0, 0[, 0]", "first grid point; may lie outside the cell"),
+          other("hi", "list of dim numbers", "m", "Lx, Ly[, Lz]", "last grid point; above lo or equal (n = 1)"),
+          [] {
+            Option o = other("fields", "list of strings", "", "all available (shear_rate: stabilised model only)",
+                             "fields sampled");
+            o.choices = {"velocity", "shear_rate", "density", "pressure"};
+            return o;
+          }(),
+          choice("weights", "linear", {"linear", "shepard"},
+                 "linear: first-moment corrected (exact for linear fields); shepard: sum V f W / sum V W"),
+      },
+      "`n` is a list of dim integers. At most 5e7 points."};
+  return t;
+}
+
+const OptionTable& write_csv_options() {
+  static const OptionTable t{"write_csv options",
+                             "grid:write_csv(path, {...})",
+                             {integer("digits", "17", 17, 3, 17, "significant digits (17: exact round trip)")},
+                             ""};
+  return t;
+}
+
+const OptionTable& round_shape_options(int dim) {
+  static const OptionTable disk{"slurry.shape.disk",
+                                "slurry.shape.disk{...}",
+                                {positive("d", "m", "", std::nullopt, "diameter"),
+                                 other("center", "list of 2 numbers", "m", "", "centre")},
+                                ""};
+  static const OptionTable sphere{"slurry.shape.sphere",
+                                  "slurry.shape.sphere{...}",
+                                  {positive("d", "m", "", std::nullopt, "diameter"),
+                                   other("center", "list of 3 numbers", "m", "", "centre")},
+                                  ""};
+  return dim == 2 ? disk : sphere;
+}
+
+const OptionTable& oriented_shape_options(int dim, bool box) {
+  auto make = [](int d, bool b) {
+    const std::string name = b ? (d == 2 ? "rectangle" : "box") : (d == 2 ? "ellipse" : "ellipsoid");
+    const std::string list = "list of " + std::to_string(d) + " numbers";
+    OptionTable t{"slurry.shape." + name, "slurry.shape." + name + "{...}", {}, ""};
+    t.options.push_back(positive_list(b ? "size" : "axes", list, "m", "",
+                                      b ? "edge lengths along axis, second_axis[, the third]"
+                                        : "full axis lengths along axis, second_axis[, the third]"));
+    t.options.push_back(other("center", list, "m", "", "centre"));
+    t.options.push_back(other("axis", list, "", d == 2 ? "1, 0" : "1, 0, 0", "direction of the first axis (any length)"));
+    if (d == 3) {
+      t.options.push_back(other("second_axis", list, "", "nil (any perpendicular)",
+                                "direction of the second axis (made perpendicular to axis)"));
+    }
+    return t;
+  };
+  static const OptionTable ellipse = make(2, false), ellipsoid = make(3, false), rectangle = make(2, true),
+                           cuboid = make(3, true);
+  if (box) return dim == 2 ? rectangle : cuboid;
+  return dim == 2 ? ellipse : ellipsoid;
+}
+
+const OptionTable& implicit_shape_options() {
+  static const OptionTable t{
+      "slurry.shape.implicit",
+      "slurry.shape.implicit{...}",
+      {other("inside", "function(x, y[, z]) -> boolean", "", "", "true inside the body"),
+       other("bounds", "{ {xmin, ymin[, zmin]}, {xmax, ymax[, zmax]} }", "m", "", "a box holding the body")},
+      ""};
+  return t;
+}
+
+const OptionTable& random_placement_options() {
+  static const OptionTable t{
+      "random_placement",
+      "slurry.random_placement{...}",
+      {
+          [] {
+            Option o = integer("dim", "3", 3, 2, 3, "dimension");
+            o.choices = {"2", "3"};
+            return o;
+          }(),
+          positive_list("box", "list of dim numbers", "m", "", "cell edges"),
+          choice("shape", "sphere (3D), disk (2D)", {"sphere", "spheroid", "disk", "ellipse"},
+                 "3D: sphere or spheroid; 2D: disk or ellipse"),
+          positive("d", "m", "", std::nullopt, "diameter (sphere, disk)"),
+          positive_list("axes", "list of 2 numbers", "m", "", "full lengths along and across the axis (spheroid, ellipse)"),
+          integer("n", "", std::nullopt, 1, 1e6, "number of bodies (or phi)"),
+          number("phi", "", "", std::nullopt, 1e-9, 0.9, "target volume fraction (or n)"),
+          choice("orientation", "random", {"random", "aligned"}, "uniform on the sphere (circle), or along axis"),
+          other("axis", "list of dim numbers", "", "nil", "orientation = \"aligned\" only: the common axis"),
+          number("min_gap", "m", "0", 0.0, 0, inf, "smallest surface-to-surface distance"),
+          integer("seed", "1", 1, -inf, inf, "random seed"),
+          integer("max_attempts", "200000", 200000, 1, inf, "attempts per body before giving up"),
+      },
+      "Exactly one of `n` and `phi`; `d` for round shapes, `axes` for the others."};
+  return t;
+}
+
+std::vector<const OptionTable*> all_option_tables() {
+  return {&scene_options(),
+          &fluid_options(),
+          &run_options(),
+          &snapshot_options(),
+          &checkpoint_options(),
+          &add_body_options(),
+          &round_shape_options(2),
+          &round_shape_options(3),
+          &oriented_shape_options(2, false),
+          &oriented_shape_options(3, false),
+          &oriented_shape_options(2, true),
+          &oriented_shape_options(3, true),
+          &implicit_shape_options(),
+          &random_placement_options(),
+          &sample_grid_options(),
+          &write_csv_options()};
+}
+
+std::string options_markdown() {
+  auto cell = [](std::string s) {
+    std::string out;
+    for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+  };
+  std::string md =
+      "# Option tables\n\n"
+      "Generated by `slurry --options-doc > docs/options.md` from the declarations in\n"
+      "`lua/options.cpp`, which the validation uses too; the CI test `options_doc` fails when this file\n"
+      "differs from what the code declares. Do not edit by hand.\n\n"
+      "Every table is checked strictly: an unknown key is an error naming the closest valid one, a wrong\n"
+      "type or an out-of-range value an error naming the option, at the script line that made the call.\n"
+      "Default empty: required. Bounds are inclusive unless written `>` or `(`.\n";
+  for (const OptionTable* t : all_option_tables()) {
+    md += "\n## " + t->name + "\n\n`" + t->call + "`\n\n";
+    md += "| key | type | unit | default | bounds / choices | description |\n|---|---|---|---|---|---|\n";
+    for (const auto& o : t->options) {
+      std::string range = o.bounds_text();
+      if (!o.choices.empty()) {
+        range.clear();
+        for (const auto& c : o.choices) range += (range.empty() ? "" : ", ") + ("`" + c + "`");
+      }
+      md += "| `" + o.key + "` | " + cell(o.type) + " | " + cell(o.unit) + " | " + cell(o.default_text) + " | " +
+            cell(range) + " | " + cell(o.description) + " |\n";
+    }
+    if (!t->note.empty()) md += "\n" + t->note + "\n";
+  }
+  return md;
+}
+
+// ---- Validation ----
+
+void check_keys(lua_State* L, int index, const OptionTable& table) { check_keys(L, index, table.name, table.keys()); }
+
+void check_bounds(double v, const Option& o, const std::string& name) {
+  const bool below = o.lo_open ? !(v > o.lo) : !(v >= o.lo);
+  const bool above = o.hi_open ? !(v < o.hi) : !(v <= o.hi);
+  if (!below && !above) return;
+  if (!o.choices.empty() && o.type == "integer") {
+    std::string list;
+    for (size_t k = 0; k < o.choices.size(); ++k) {
+      list += (k == 0 ? "" : k + 1 == o.choices.size() ? " or " : ", ") + o.choices[k];
+    }
+    throw ScriptError(name + " must be " + list + ", got " + num(v));
+  }
+  const bool has_lo = std::isfinite(o.lo), has_hi = std::isfinite(o.hi);
+  if (has_lo && has_hi) throw ScriptError(name + " must lie in " + o.bounds_text() + ", got " + num(v));
+  throw ScriptError(name + " must be " + o.bounds_text() + ", got " + num(v));
+}
+
+double opt_number(lua_State* L, int index, const OptionTable& table, const char* key, std::optional<double> fallback) {
+  const Option& o = table.get(key);
+  const double v = get_number(L, index, key, table.name, fallback ? fallback : o.fallback);
+  check_bounds(v, o, table.name + "." + key);
+  return v;
+}
+
+long long opt_integer(lua_State* L, int index, const OptionTable& table, const char* key,
+                      std::optional<long long> fallback) {
+  const Option& o = table.get(key);
+  std::optional<long long> def = fallback;
+  if (!def && o.fallback) def = static_cast<long long>(*o.fallback);
+  const long long v = get_integer(L, index, key, table.name, def);
+  check_bounds(static_cast<double>(v), o, table.name + "." + key);
+  return v;
+}
+
+std::string opt_choice(lua_State* L, int index, const OptionTable& table, const char* key) {
+  const Option& o = table.get(key);
+  std::optional<std::string> def;
+  if (!o.default_text.empty() && o.default_text != "nil") def = o.default_text;
+  return get_enum(L, index, key, table.name, o.choices, def);
+}
+
+}  // namespace slurry::lua
