@@ -88,3 +88,5 @@ slurry_lua_test(lua_sample_grid_shear ${D}/sample_grid_shear.lua)
 slurry_lua_test(lua_sample_grid_errors ${D}/sample_grid_errors.lua)
 slurry_lua_test(lua_sample_grid_unknown_key ${D}/sample_grid_unknown_key.lua
   EXPECT_ERROR "sample_grid_unknown_key.lua:2: unknown key 'feilds' in sample_grid \\(did you mean 'fields'\\?\\)")
+# studies/flow_field.lua end to end at a small size (one angle, a 20 x 20 grid, ~2 s).
+slurry_lua_test(flow_field_small ${CMAKE_SOURCE_DIR}/studies/flow_field.lua ARGS angles=10 n=20)
