@@ -8,3 +8,4 @@ slurry_unit_test(test_reference test_reference.cpp LIBS slurry_reference OpenMP:
 slurry_unit_test(test_placement test_placement.cpp LIBS slurry_core)
 slurry_unit_test(test_suspension test_suspension.cpp LIBS slurry_core slurry_reference)
 slurry_unit_test(test_checkpoint test_checkpoint.cpp LIBS slurry_core)
+slurry_unit_test(test_extreme test_extreme.cpp LIBS slurry_core)

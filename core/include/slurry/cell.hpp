@@ -78,6 +78,14 @@ struct Cell {
         v[0] -= velocity_jump();
       }
       while (x[1] < 0.0) {
+        // A point within round-off below 0 would land on y = Ly exactly and
+        // be put at 0 by the fold below, shifted and remapped as if it had
+        // crossed: it is at y = 0 without crossing (a body centred on the
+        // boundary, V_y ~ 1e-16, hit this every few steps and blew up).
+        if (x[1] + L[1] >= L[1]) {
+          x[1] = 0.0;
+          break;
+        }
         x[1] += L[1];
         x[0] += offset;
         v[0] += velocity_jump();
