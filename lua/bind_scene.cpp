@@ -324,12 +324,70 @@ int scene_run(lua_State* L) {
       dt ? *dt : visit_scene(L, [](auto& s) { return s.config().dt_safety * s.limits().chosen(); });
   const double steps_needed = (t_end - now) / dt_estimate;
   if (!(steps_needed <= max_steps)) {
-    const auto l = visit_scene(L, [](auto& s) { return s.limits(); });
     std::ostringstream m;
-    m << "run would need about " << steps_needed << " steps of dt = " << dt_estimate << " s to reach t_end = "
-      << t_end << " s (limits: acoustic " << l.acoustic << " s, viscous " << l.viscous << " s, force " << l.force
-      << " s), more than run.max_steps = " << max_steps
-      << "; shorten the run, raise max_steps, or lower the viscous limit (density scaling, a coarser h)";
+    m.precision(3);
+    visit_scene(L, [&](auto& s) {
+      const auto l = s.limits();
+      const auto& c = s.config();
+      // The cost, from steps timed on a copy (the scene itself is untouched):
+      // one to warm up (the first builds the neighbour cells and bodies), the
+      // mean of the next three.
+      double step_s = 0;
+      try {
+        auto probe = s;
+        probe.step(dt_estimate);
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < 3; ++k) probe.step(dt_estimate);
+        step_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 3;
+      } catch (const std::exception&) {
+        step_s = 0;  // the estimate is optional; the refusal is not
+      }
+      m << "run would need about " << steps_needed << " steps of dt = " << dt_estimate << " s to reach t_end = "
+        << t_end << " s, more than run.max_steps = " << max_steps;
+      if (step_s > 0) {
+        const double wall = steps_needed * step_s;
+        m << " (about ";
+        if (wall < 120) {
+          m << wall << " s";
+        } else if (wall < 7200) {
+          m << wall / 60 << " min";
+        } else if (wall < 2 * 86400 * 365) {
+          m << wall / 3600 << " h";
+        } else {
+          m << wall / (86400 * 365) << " years";
+        }
+        m << " of wall time at the " << step_s << " s a step took here)";
+      }
+      m << ". Limits: acoustic " << l.acoustic << " s, viscous " << l.viscous << " s, force " << l.force << " s";
+      if (dt) {
+        m << "; the step is the given run.dt";
+      } else if (l.viscous <= l.acoustic && l.viscous <= l.force) {
+        // The viscous limit grows linearly with the density: density scaling
+        // (the paper's) is valid while the particle Reynolds number stays small.
+        const double re = s.body_count() > 0 ? s.body_reynolds() : s.reynolds();
+        const char* re_name = s.body_count() > 0 ? "particle Reynolds number rate a^2 rho0/eta" : "cell Reynolds number";
+        m << "; the step is set by the explicit viscous limit 0.125 h^2 rho0/eta (with the operator's factor) at "
+          << re_name << " " << re;
+        const double target = 0.1;
+        if (re < target && re > 0) {
+          const double rho = c.fluid.density * target / re;
+          const auto ls = s.limits_at_density(rho);
+          m << ". Remedy: density scaling; fluid.density = " << rho << " kg/m^3 (x" << rho / c.fluid.density
+            << ") gives Re ~" << target << " and about " << (t_end - now) / (c.dt_safety * ls.chosen())
+            << " steps (valid while Re stays small; physics.md section 6)";
+        } else {
+          m << ". Remedy: a coarser h (the viscous limit grows as h^2)";
+        }
+        m << "; an implicit viscous step would remove this limit (not implemented yet)";
+      } else if (l.acoustic <= l.force) {
+        m << "; the step is set by the acoustic limit 0.25 h/c0 (c0 = " << s.sound_speed()
+          << " m/s): a lower fluid.sound_speed (keeping Mach = v_max/c0 <= 0.1) or a coarser h";
+      } else {
+        m << "; the step is set by the force limit 0.25 sqrt(h/|a|max): a large acceleration somewhere";
+      }
+      return 0;
+    });
+    m << "; or shorten the run, or raise max_steps";
     throw ScriptError(m.str());
   }
   if (every > 0 && (t_end - now) / every > 1e8) {

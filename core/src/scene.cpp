@@ -172,15 +172,42 @@ void Scene<D>::choose_sound_speed() {
         "the sound speed cannot be chosen automatically for a fluid at rest without shear: "
         "give fluid.sound_speed");
   }
+  c0_ = automatic_sound_speed(config_.fluid.density);
+}
+
+template <int D>
+double Scene<D>::automatic_sound_speed(double rho0) const {
+  const double vmax = v_ref_;
   double rate = cell_.sheared() ? std::fabs(config_.shear_rate) : 2 * std::numbers::pi * vmax / cell_.L.minCoeff();
-  c0_ = std::max(10.0 * vmax, std::sqrt(1e3 * config_.fluid.viscosity * rate / config_.fluid.density));
+  return std::max(10.0 * vmax, std::sqrt(1e3 * config_.fluid.viscosity * rate / rho0));
+}
+
+template <int D>
+TimeStepLimits Scene<D>::limits_at_density(double rho0) const {
+  const double c0 = config_.fluid.sound_speed ? c0_ : automatic_sound_speed(rho0);
+  return limits_for(rho0, c0);
+}
+
+template <int D>
+double Scene<D>::body_reynolds() const {
+  if (config_.fluid.viscosity == 0) return std::numeric_limits<double>::infinity();
+  double a = 0;
+  for (const auto& b : bodies_) {
+    for (size_t k = 0; k < b.rigid.size(); ++k) a = std::max(a, b.rigid.offset(k).norm() + 0.5 * config_.dx);
+  }
+  return std::fabs(config_.shear_rate) * a * a * config_.fluid.density / config_.fluid.viscosity;
 }
 
 template <int D>
 TimeStepLimits Scene<D>::limits() const {
+  return limits_for(config_.fluid.density, c0_);
+}
+
+template <int D>
+TimeStepLimits Scene<D>::limits_for(double rho0, double c0) const {
   const double h = config_.h;
   TimeStepLimits l;
-  l.acoustic = 0.25 * h / c0_;
+  l.acoustic = 0.25 * h / c0;
   // The central operator's longitudinal damping at the grid scale is up to
   // (d + 2)/2 times Morris's (its pair force carries the (d + 2) factor along
   // r_ij), so its explicit diffusion limit is that much smaller.
@@ -189,7 +216,7 @@ TimeStepLimits Scene<D>::limits() const {
   if (config_.fluid.viscosity_model == ViscosityModel::stabilised) {
     eta_eff *= 1.0 + 0.5 * (D + 2) * config_.fluid.stabilisation;
   }
-  l.viscous = eta_eff > 0 ? 0.125 * h * h * config_.fluid.density / (eta_eff * viscous_stiffness_)
+  l.viscous = eta_eff > 0 ? 0.125 * h * h * rho0 / (eta_eff * viscous_stiffness_)
                           : std::numeric_limits<double>::infinity();
   l.force = a_max_ > 0 ? 0.25 * std::sqrt(h / a_max_) : std::numeric_limits<double>::infinity();
   return l;
@@ -497,6 +524,16 @@ void Scene<D>::check_state(double dt) const {
       problem = "runaway kinetic energy: " + fmt(ke) + " J against the reference " + fmt(ref) + " J";
     }
   }
+  if (problem.empty() && steps_ % 16 == 0) {
+    // A particle at the sound speed: weakly compressible SPH no longer holds
+    // (run() refuses Mach >= 1 of the imposed flow; this catches it in flight).
+    double v2 = 0;
+    for (const auto& v : v_) v2 = std::max(v2, v.squaredNorm());
+    if (std::sqrt(v2) >= c0_) {
+      problem = "a particle reached the sound speed (|v| = " + fmt(std::sqrt(v2)) + " m/s, c0 = " + fmt(c0_) +
+                " m/s, Mach >= 1): the flow is no longer weakly compressible; raise fluid.sound_speed";
+    }
+  }
   if (problem.empty()) return;
   const auto l = limits();
   std::ostringstream s;
@@ -539,6 +576,36 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
     auto [lo0, hi0] = density_range();
     p.stats.rho_min_ratio = lo0;
     p.stats.rho_max_ratio = hi0;
+    // Weak compressibility (physics.md section 1): density variations go as
+    // Mach^2 and as eta rate / (rho0 c0^2). The automatic c0 keeps both small;
+    // a given one may not. Measured (tests/unit/test_extreme.cpp, ellipse in
+    // a shear cell, strain 1): Mach 0.3: density 0.94 .. 1.03 rho0, spin
+    // -1.6% against Mach 0.1; Mach 1: 0.86 .. 1.09, +2.7%; Mach 3: 0.78 ..
+    // 1.21, +14%, with no blow-up to stop it: silently wrong, so refused.
+    const double mach = c0_ > 0 ? v_ref_ / c0_ : std::numeric_limits<double>::infinity();
+    if (mach >= 1.0) {
+      throw SimulationError("Mach number v_ref/c0 = " + fmt(mach) + " >= 1 (largest imposed speed " + fmt(v_ref_) +
+                            " m/s, fluid.sound_speed = " + fmt(c0_) +
+                            " m/s): the flow is not weakly compressible and the run would be wrong without "
+                            "blowing up (density range ~0.8 .. 1.2 rho0 and spin +14% measured at Mach 3); raise "
+                            "fluid.sound_speed to at least 10 v_ref = " + fmt(10 * v_ref_) + " m/s");
+    }
+    if (mach > 0.1) {
+      p.warnings.push_back("Mach number v_ref/c0 = " + fmt(mach) + " > 0.1 (fluid.sound_speed = " + fmt(c0_) +
+                           " m/s, largest imposed speed " + fmt(v_ref_) +
+                           " m/s): density variations ~Mach^2 = " + fmt(mach * mach) +
+                           " and compressibility errors of a few % in forces and spin (measured: density 0.94 .. "
+                           "1.03 rho0 and spin -1.6% at Mach 0.3); c0 >= 10 v_ref = " + fmt(10 * v_ref_) +
+                           " m/s keeps them near 1%");
+    }
+    const double rate = std::fabs(config_.shear_rate);
+    const double viscous_compression = config_.fluid.viscosity * rate / (config_.fluid.density * c0_ * c0_);
+    if (viscous_compression > 1e-3) {
+      p.warnings.push_back("eta rate / (rho0 c0^2) = " + fmt(viscous_compression) +
+                           " > 1e-3: the viscous stress compresses the fluid near bodies by about that fraction "
+                           "(physics.md section 1); raise fluid.sound_speed to at least " +
+                           fmt(std::sqrt(1e3 * config_.fluid.viscosity * rate / config_.fluid.density)) + " m/s");
+    }
     if (dt_user) {
       const double limit = limits().chosen();
       if (*dt_user > limit) {

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "format.hpp"
@@ -206,7 +207,14 @@ template <int D>
 void Scene<D>::bodies_finish(double half) {
   if (half > 0) body_sums();
   const int nb = static_cast<int>(bodies_.size());
-#pragma omp parallel for schedule(static)
+  // The members move with the rigid accelerations, not their SPH ones: a
+  // light body (density < rho0) accelerates by rho0/density times its
+  // members' mean SPH acceleration, so the force limit of the next step must
+  // see the rigid accelerations too (folded into a_max_; a non-finite one
+  // stops the run in check_state).
+  double a_rigid_max = 0;
+  bool finite = true;
+#pragma omp parallel for schedule(static) reduction(max : a_rigid_max) reduction(&& : finite)
   for (int b = 0; b < nb; ++b) {
     auto& body = bodies_[b];
     auto& r = body.rigid;
@@ -220,8 +228,17 @@ void Scene<D>::bodies_finish(double half) {
       Vec<D> v = V + cross<D>(w, off);
       cell_.wrap(x, v);
       v_[i] = v;
-      fc_[i] = r.member_mass(k) * r.rigid_acceleration(k, body.F, body.tau) - m_[i] * a_[i];
+      const Vec<D> a_rigid = r.rigid_acceleration(k, body.F, body.tau);
+      const double a_norm = a_rigid.norm();
+      finite = finite && std::isfinite(a_norm);
+      a_rigid_max = std::max(a_rigid_max, a_norm);
+      fc_[i] = r.member_mass(k) * a_rigid - m_[i] * a_[i];
     }
+  }
+  if (!finite) {
+    a_max_ = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    a_max_ = std::max(a_max_, a_rigid_max);
   }
 }
 

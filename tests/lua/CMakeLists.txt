@@ -82,3 +82,6 @@ slurry_lua_test(lua_checkpoint_no_every ${D}/checkpoint_no_every.lua
   EXPECT_ERROR "checkpoint_no_every.lua:2: run.checkpoint needs every_steps = N and/or every_seconds = S")
 slurry_lua_test(lua_checkpoint_unknown_key ${D}/checkpoint_unknown_key.lua
   EXPECT_ERROR "checkpoint_unknown_key.lua:2: unknown key 'every_step' in run.checkpoint \\(did you mean 'every_steps'\\?\\)")
+# Extreme cases (issue 7, part 2): a run the explicit viscous limit makes impossible is refused before it starts.
+slurry_lua_test(lua_tiny_reynolds ${D}/tiny_reynolds.lua
+  EXPECT_ERROR "tiny_reynolds.lua:10: run would need about 5.7.e\\+09 steps .* of wall time at the .* s a step took here\\).*the step is set by the explicit viscous limit 0.125 h\\^2 rho0/eta .* particle Reynolds number rate a\\^2 rho0/eta 2.7.e-07\\. Remedy: density scaling; fluid.density = 3.6.e\\+08 kg/m\\^3 .* gives Re ~0.1 and about .* steps.*implicit viscous step")

@@ -128,3 +128,142 @@ BOOST_AUTO_TEST_CASE(body_on_the_lees_edwards_boundary) {
   // Fluid + body peculiar momentum: conserved to round-off (measured 5e-15).
   BOOST_TEST(momentum < 1e-10);
 }
+
+namespace {
+struct SpinUp {
+  double t63 = 0;        // strain at which omega first reaches (1 - 1/e) of -rate/2
+  double late = 0;       // <omega> / (-rate/2) over strain 2 .. 3
+  double force_margin = 1e300;  // min over samples of force limit / (0.25 sqrt(h / max |a_rigid|))
+  double rigid_over_sph = 0;    // max |a_rigid| / max |a_SPH| over members and samples
+};
+
+// A disk (10 across, cell 4 d, Re_p = 1) of density ratio * rho0, started at
+// rest in the shear, to strain 3.
+SpinUp spin_up(double ratio) {
+  Scene<2> s(shear_cell(10, 4.0, 1.0));
+  s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>::Constant(kD), Vec<2>(0, 1)), ratio * kRho);
+  s.set_body_velocity(0, Vec<2>::Zero(), 0.0);
+  SpinUp out;
+  bool reached = false;
+  double sum = 0;
+  int count = 0;
+  const double target = -0.5 * kRate;
+  s.run(3.0 / kRate, std::nullopt, 0.025 / kRate, [&] {
+    const double strain = s.time() * kRate, w = s.body(0).angular_velocity() / target;
+    if (!reached && w >= 1 - std::exp(-1.0)) {
+      reached = true;
+      out.t63 = strain;
+    }
+    if (strain >= 2.0) {
+      sum += w;
+      ++count;
+    }
+    if (s.steps() == 0) return;
+    // The members' rigid accelerations from the constraint forces,
+    // f^c = m_body a_rigid - m a_SPH.
+    double a_rigid = 0, a_sph = 0;
+    for (int i : s.body_members(0)) {
+      const double m = s.particle_mass();
+      a_rigid = std::max(a_rigid, ((s.constraint_forces()[i] + m * s.accelerations()[i]) / (m * ratio)).norm());
+      a_sph = std::max(a_sph, s.accelerations()[i].norm());
+    }
+    out.rigid_over_sph = std::max(out.rigid_over_sph, a_rigid / a_sph);
+    out.force_margin = std::min(out.force_margin, 0.25 * std::sqrt(s.config().h / a_rigid) / s.limits().force);
+  });
+  out.late = sum / count;
+  return out;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(heavy_and_light_bodies) {
+  // Density ratios 0.1 and 10 (Re_p = 1). The spin-up time of a disk in 2D
+  // Stokes flow is I / (4 pi eta R^2) = rho_b R^2 / (8 eta): rate tau = 0.0125
+  // (light), 0.125 (neutral), 1.25 (heavy) strain units. Measured: light
+  // t63 = 0.025 (the first sample), mean over strain 2 .. 3 0.971 of
+  // -rate/2 (the neutral disk oscillates +-15% about 0.93 .. 1, docs/bodies.md);
+  // heavy t63 = 1.175 (6% under the unbounded-fluid estimate: the cell's
+  // images help), late mean 0.787 (still spinning up: e^(-2.5/1.2) ~ 12%
+  // left). No dt limit involves the body's density: the force limit takes
+  // the members' rigid accelerations too (measured 0.013 (light), 0.010
+  // (heavy) of the largest member SPH acceleration, force limit 9x below
+  // theirs; a far lighter body's would take over).
+  const SpinUp light = spin_up(0.1), heavy = spin_up(10.0);
+  BOOST_TEST_MESSAGE("light (0.1): t63 " << light.t63 << ", late " << light.late << ", rigid/SPH accel "
+                                         << light.rigid_over_sph << ", force-limit margin " << light.force_margin);
+  BOOST_TEST_MESSAGE("heavy (10): t63 " << heavy.t63 << ", late " << heavy.late << ", rigid/SPH accel "
+                                        << heavy.rigid_over_sph << ", force-limit margin " << heavy.force_margin);
+  BOOST_TEST(light.t63 <= 0.05);
+  BOOST_TEST(std::fabs(light.late - 1.0) < 0.15);
+  BOOST_TEST(heavy.t63 > 0.9);   // the inertial time: 1.25 estimated, 1.18 measured; +-25%
+  BOOST_TEST(heavy.t63 < 1.5);
+  BOOST_TEST(heavy.late > 0.65);
+  BOOST_TEST(heavy.late < 1.0);
+  // The force limit covers the members' rigid accelerations (>= 1: equality when they bind).
+  BOOST_TEST(light.force_margin >= 1.0 - 1e-12);
+  BOOST_TEST(heavy.force_margin >= 1.0 - 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(crowded_cell) {
+  // 13 disks (8 across d) at 40% area fraction in a 5 d cell (random
+  // sequential addition, touching allowed: min_gap = 0), sheared for 3 strain
+  // units with no contact force: the lubrication films are a particle or two
+  // thick. Measured: bounded; density 0.926 .. 1.100 rho0, velocity noise
+  // 0.0041 m/s (0.16 of the wall speed), closest pair 0.66 dx (at 30%:
+  // 0.956 .. 1.049, 0.73 dx), mean spin 1.0 .. 1.2 of -rate/2.
+  auto c = shear_cell(8, 5.0, 1.0);
+  PlacementOptions<2> o;
+  o.box = c.box;
+  o.major = o.minor = kD;
+  o.n = static_cast<int>(std::round(0.4 * c.box.prod() / (0.25 * std::numbers::pi * kD * kD)));
+  o.seed = 3;
+  Scene<2> s(c);
+  for (const auto& p : place_random<2>(o)) s.add_body(make_ellipsoid<2>(p.center, Vec<2>::Constant(kD), Vec<2>(0, 1)));
+  double lo = 1, hi = 1, closest = 1, noise = 0;
+  s.run(3.0 / kRate, std::nullopt, 0.25 / kRate, [&] {
+    const auto [a, b] = s.density_range();
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
+    closest = std::min(closest, s.min_pair_distance());
+    noise = std::max(noise, s.velocity_noise());
+  });
+  BOOST_TEST_MESSAGE("crowded cell (" << s.body_count() << " disks, 40%): density " << lo << " .. " << hi
+                                      << ", closest pair " << closest << " dx, velocity noise " << noise << " m/s");
+  BOOST_TEST(s.body_count() == 13u);
+  BOOST_TEST(lo > 0.9);
+  BOOST_TEST(hi < 1.2);
+  BOOST_TEST(closest > 0.5);
+  BOOST_TEST(noise < 0.25 * kRate * 0.5 * c.box[1]);
+}
+
+BOOST_AUTO_TEST_CASE(mach_number_checks) {
+  // A given sound speed: Mach = v_ref / c0 above 0.1 draws a warning, 1 or
+  // more is refused before the first step (measured at Mach 3: bounded,
+  // density 0.78 .. 1.21 rho0, spin 14% fast: silently wrong otherwise).
+  auto run = [](std::optional<double> mach, std::vector<std::string>& warnings) {
+    auto c = shear_cell(10, 4.0, 1.0);
+    if (mach) c.fluid.sound_speed = kRate * 0.5 * c.box[1] / *mach;
+    Scene<2> s(c);
+    s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>(kD, 0.5 * kD), Vec<2>(0, 1)));
+    try {
+      s.run(0.01 / kRate, std::nullopt, 0, nullptr, &warnings);
+    } catch (const SimulationError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::vector<std::string> w_auto, w_03, w_3;
+  BOOST_TEST(run(std::nullopt, w_auto).empty());
+  BOOST_TEST(w_auto.empty());  // the automatic c0 is 10 v_ref
+  BOOST_TEST(run(0.3, w_03).empty());
+  // Two warnings: the Mach number and, the low c0 also failing it, the
+  // viscous criterion eta rate / (rho0 c0^2) = 5.6e-3 > 1e-3.
+  BOOST_TEST(w_03.size() == 2u);
+  if (w_03.size() == 2u) {
+    BOOST_TEST_MESSAGE("Mach 0.3: " << w_03[0] << " | " << w_03[1]);
+    BOOST_TEST(w_03[0].find("Mach number v_ref/c0 = 0.3 > 0.1") != std::string::npos);
+    BOOST_TEST(w_03[1].find("eta rate / (rho0 c0^2) = 0.005625 > 1e-3") != std::string::npos);
+  }
+  const std::string refused = run(3.0, w_3);
+  BOOST_TEST_MESSAGE("Mach 3: " << refused);
+  BOOST_TEST(refused.find("Mach number v_ref/c0 = 3 >= 1") != std::string::npos);
+}

@@ -216,6 +216,12 @@ class Scene {
   Vec<D> total_momentum() const;
 
   TimeStepLimits limits() const;
+  // The limits the scene would have at rest density rho0 (all else equal,
+  // the sound speed re-chosen when automatic): what density scaling buys.
+  TimeStepLimits limits_at_density(double rho0) const;
+  // The largest body's particle Reynolds number rate a^2 rho0 / eta, a its
+  // largest member distance from the centre + dx/2 (0 without bodies or shear).
+  double body_reynolds() const;
   double time() const { return t_; }
   long steps() const { return steps_; }
   double last_dt() const { return last_dt_; }
@@ -319,6 +325,8 @@ class Scene {
   void place_lattice();
   void set_masses();
   void choose_sound_speed();
+  double automatic_sound_speed(double rho0) const;
+  TimeStepLimits limits_for(double rho0, double c0) const;
   void evaluate(bool virial);
   void density_summation(double w0);
   void equation_of_state();
