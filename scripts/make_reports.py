@@ -176,8 +176,54 @@ def stability():
         "Cases where the automatic step is not inside the measured stable region: %d." % outside,
         "",
     ]
+    lines += extreme_section()
     with open(os.path.join(ROOT, "reports", "stability.md"), "w") as f:
         f.write("\n".join(lines))
+
+
+def extreme_section():
+    """Issue 7 part 2: the extreme cases. The fast ones are CI tests (numbers
+    from their comments); the long Jeffery run comes from studies/extreme.lua
+    (reports/data/extreme_summary.json, extreme_long.csv), when present."""
+    lines = [
+        "## Extreme cases (issue 7, part 2)",
+        "",
+        "Each runs with bounded error or stops with a diagnosis. Fast checks are CI tests",
+        "(`tests/unit/test_extreme.cpp`, `tests/lua/tiny_reynolds.lua`); measured numbers:",
+        "",
+        "| case | outcome |",
+        "|---|---|",
+        "| tiny Reynolds number (Jeffery set-up scaled 1/100, eta 3, rho 1000, Re_p 3e-7) | refused before starting: 5.7e9 steps, "
+        "~540 h, viscous limit named, fluid.density = 3.7e8 for Re ~0.1 (1.6e4 steps) |",
+        "| body centred on the Lees-Edwards boundary | **bug found and fixed** (wrap round-off remapped the centre by the "
+        "velocity jump: blow-up at step 86); now matches the centred body to 6e-14 rad over strain 2, shape 1e-14 dx, "
+        "peculiar momentum 5e-15 |",
+        "| light disk (density 0.1 rho0) | spin-up within 0.025 strain, mean spin 0.97 of -rate/2 over strain 2..3 |",
+        "| heavy disk (density 10 rho0) | inertial time 1.18 strain (estimate rho_b R^2/(8 eta): 1.25), 0.79 of -rate/2 at strain 2..3 |",
+        "| 13 disks at 40% area fraction, no contact force | bounded over 3 strain units: density 0.93..1.10, closest pair 0.66 dx |",
+        "| given sound speed, Mach 0.3 / 3 | warning (density 0.94..1.03, spin -1.6%) / refused (bounded but spin +14%) |",
+        "",
+    ]
+    summary = read_summary("extreme_summary.json")
+    res = summary.get("results") or summary
+    if res and "turns" in res:
+        lines += [
+            "Long run (`studies/extreme.lua`, revision `%s`): the coarse Jeffery ellipse (r = 1.44, h = dx = 0.2 mm, "
+            "625 particles) for %s periods, %d half-turns, %d steps in %.0f s (100 periods: ~%.0f min)." % (
+                summary.get("revision", "?"), res.get("periods"), res.get("turns", 0), res.get("steps", 0),
+                res.get("wall_time_s", 0), res.get("cost_100_periods_s", 0) / 60),
+            "",
+            "| quantity | value |",
+            "|---|---|",
+            "| reference half-period T/2 [s] | %.4f |" % (res["T_ref"] / 2),
+            "| second half-turn (the first includes the start-up) [s] | %s |" % res.get("first_half_period"),
+            "| last half-turn [s] | %s |" % res.get("last_half_period"),
+            "| drift last / first - 1 | %s |" % res.get("period_drift"),
+            "| total mass change | %s |" % res.get("mass_change"),
+            "| max total momentum / (M v_ref) | %s |" % res.get("max_momentum"),
+            "",
+        ]
+    return lines
 
 
 def jeffery():

@@ -100,7 +100,10 @@ size_t Scene<D>::add_body(const Shape<D>& shape, std::optional<double> density, 
                                                 : (hi - lo).minCoeff() / config_.dx + 1.0;
   if (across < 3.0 && warnings) {
     warnings->push_back(name + " is only " + fmt(across) +
-                        " particles across its smallest axis (fewer than 3): its shape is poorly resolved");
+                        " particles across its smallest axis (fewer than 3): its shape is poorly resolved (the "
+                        "shape is a staircase of lattice particles; measured for comparison: the r = 1.44 "
+                        "ellipse 4.5 particles across its minor axis turns with a Jeffery half-period 3.8% "
+                        "long, docs/bodies.md; expect more at fewer)");
   }
   BodyState b;
   b.kind = shape.kind;
