@@ -222,8 +222,24 @@ def extreme_section():
             "| total mass change | %s |" % res.get("mass_change"),
             "| max total momentum / (M v_ref) | %s |" % res.get("max_momentum"),
             "",
+            "All half-turns [s]: %s. They scatter by about +-5%% about T/2 (the lattice cutting the coarse ellipse "
+            "differently each turn) without a monotone drift; 100 periods were not run (the cost above), so a slow "
+            "drift below that scatter is not excluded. Shape: members are rebuilt from the body frame (exact to "
+            "1e-14 dx in tests/unit/test_extreme.cpp)." % ", ".join("%.4f" % x for x in res.get("half_turns", [])),
+            "",
         ]
     return lines
+
+
+def extreme():
+    """Rewrites only the extreme-cases section of stability.md (no figure:
+    runs without matplotlib); `stability` writes it too."""
+    path = os.path.join(ROOT, "reports", "stability.md")
+    with open(path) as f:
+        text = f.read()
+    head = text.split("## Extreme cases")[0].rstrip("\n") + "\n\n"
+    with open(path, "w") as f:
+        f.write(head + "\n".join(extreme_section()))
 
 
 def jeffery():
@@ -560,7 +576,7 @@ def batchelor():
         f.write("\n".join(lines) + "\n")
 
 
-REPORTS = {"taylor_green": taylor_green, "stability": stability, "jeffery": jeffery, "batchelor": batchelor}
+REPORTS = {"taylor_green": taylor_green, "stability": stability, "extreme": extreme, "jeffery": jeffery, "batchelor": batchelor}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or [n for n in REPORTS if os.path.exists(os.path.join(DATA, n + ".csv"))
