@@ -90,3 +90,6 @@ slurry_lua_test(lua_sample_grid_unknown_key ${D}/sample_grid_unknown_key.lua
   EXPECT_ERROR "sample_grid_unknown_key.lua:2: unknown key 'feilds' in sample_grid \\(did you mean 'fields'\\?\\)")
 # studies/flow_field.lua end to end at a small size (one angle, a 20 x 20 grid, ~2 s).
 slurry_lua_test(flow_field_small ${CMAKE_SOURCE_DIR}/studies/flow_field.lua ARGS angles=10 n=20)
+# Extreme cases (issue 7, part 2): a run the explicit viscous limit makes impossible is refused before it starts.
+slurry_lua_test(lua_tiny_reynolds ${D}/tiny_reynolds.lua
+  EXPECT_ERROR "tiny_reynolds.lua:10: run would need about 5.7.e\\+09 steps .* of wall time at the .* s a step took here\\).*the step is set by the explicit viscous limit 0.125 h\\^2 rho0/eta .* particle Reynolds number rate a\\^2 rho0/eta 2.7.e-07\\. Remedy: density scaling; fluid.density = 3.6.e\\+08 kg/m\\^3 .* gives Re ~0.1 and about .* steps.*implicit viscous step")
