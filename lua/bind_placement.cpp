@@ -45,9 +45,13 @@ int place(lua_State* L, const std::string& shape) {
     o.n = std::max(1, static_cast<int>(std::lround(phi * o.box.prod() / vbody)));
   }
   const std::string orientation = get_enum(L, 1, "orientation", what, {"random", "aligned"}, "random");
-  o.random_orientation = orientation == "random";
+  const bool random = orientation == "random";
+  // A sphere or disk keeps the common axis (its orientation has no meaning);
+  // a spheroid or ellipse with equal axes gets random axes like any other, so
+  // that a sphere's tracked axis samples the sphere (aspect 1 of issue 8).
+  o.random_orientation = random && !round;
   if (has_field(L, 1, "axis")) {
-    if (o.random_orientation) throw ScriptError(what + ".axis needs orientation = \"aligned\"");
+    if (random) throw ScriptError(what + ".axis needs orientation = \"aligned\"");
     auto ax = get_number_array(L, 1, "axis", what, D);
     for (int k = 0; k < D; ++k) o.axis[k] = ax[k];
     if (o.axis.norm() == 0) throw ScriptError(what + ".axis must not be zero");

@@ -129,6 +129,28 @@ BOOST_AUTO_TEST_CASE(reproducible_from_the_seed) {
   BOOST_TEST(differs);
 }
 
+// Equal lengths (a sphere as a spheroid of aspect 1) still draw random axes:
+// the anisotropy study tracks a sphere's axis, so the axes must sample the
+// sphere (mean |p_k| = 1/2 for each component, sampling error 0.29/sqrt(n));
+// with random_orientation off every body keeps the common axis.
+BOOST_AUTO_TEST_CASE(equal_lengths_get_random_axes) {
+  PlacementOptions<3> o;
+  o.box = Vec<3>::Constant(1.0);
+  o.major = o.minor = 0.05;
+  o.n = 400;
+  o.seed = 4;
+  const auto bodies = place_random<3>(o);
+  Vec<3> mean_abs = Vec<3>::Zero();
+  for (const auto& b : bodies) {
+    BOOST_TEST(std::fabs(b.axis.norm() - 1) < 1e-12);
+    mean_abs += b.axis.cwiseAbs() / o.n;
+  }
+  // |p_k| is uniform on [0, 1] for axes uniform on the sphere: 5 sigma bound.
+  for (int k = 0; k < 3; ++k) BOOST_TEST(std::fabs(mean_abs[k] - 0.5) < 5 * 0.2887 / std::sqrt(o.n));
+  o.random_orientation = false;
+  for (const auto& b : place_random<3>(o)) BOOST_TEST((b.axis == Vec<3>::UnitY()));
+}
+
 BOOST_AUTO_TEST_CASE(impossible_fractions_fail_cleanly) {
   PlacementOptions<3> o;
   o.box = Vec<3>::Constant(1.0);

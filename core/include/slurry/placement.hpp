@@ -27,6 +27,9 @@ struct PlacementOptions {
   int n = 0;
   double major = 1.0;   // full length along the axis
   double minor = 1.0;   // full length across it (major == minor: sphere / disk)
+  // Axes uniform on the sphere (circle). Drawn for equal lengths too: a
+  // sphere's tracked axis is what an orientation study of spheres averages
+  // (issue 8, aspect 1.0); the sphere/disk shapes of the Lua API switch it off.
   bool random_orientation = true;
   Vec<D> axis = Vec<D>::UnitY();  // the common axis when not random
   double min_gap = 0.0;           // smallest surface-to-surface distance
@@ -130,7 +133,7 @@ std::vector<PlacedBody<D>> place_random(const PlacementOptions<D>& o) {
     for (long attempt = 0; attempt < o.max_attempts && !done; ++attempt) {
       PlacedBody<D> c;
       for (int k = 0; k < D; ++k) c.center[k] = rng.uniform() * o.box[k];
-      if (o.random_orientation && o.major != o.minor) {
+      if (o.random_orientation) {
         Vec<D> p;
         do {
           for (int k = 0; k < D; ++k) p[k] = rng.normal();
