@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Runs studies/anisotropy.lua for the three aspect ratios of the paper's
+# Table 3 and copies each run's CSVs and summary into reports/data/anisotropy/
+# (scripts/make_reports.py table3 turns them into reports/table3.md).
+#   scripts/anisotropy_table.sh            reduced configuration (the committed data):
+#                                          27 bodies, h = dx = 8.75 um (d/4), strain 16,
+#                                          ~5-8 min per aspect ratio on one thread
+#   scripts/anisotropy_table.sh --full     the paper's: 180 bodies, h = 4 um (~290k
+#                                          particles; days on 2 cores: see reports/table3.md)
+# SEEDS="1 2" (default "1") repeats every aspect ratio with other placements;
+# ASPECTS="1.5" (default "1.0 1.25 1.5") picks aspect ratios.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${SLURRY_BUILD_DIR:-build}
+config=reduced
+params=(n=27 h=8.75e-6 strain=16)
+if [ "${1:-}" = "--full" ]; then
+  config=full
+  params=(n=180 h=4e-6 strain=16)
+elif [ $# -gt 0 ]; then
+  echo "anisotropy_table: unknown argument $1 (only --full)" >&2
+  exit 2
+fi
+dest=reports/data/anisotropy
+mkdir -p "$dest" out/anisotropy
+for seed in ${SEEDS:-1}; do
+  for r in ${ASPECTS:-1.0 1.25 1.5}; do
+    tag="${config}_r${r}_s${seed}"
+    out="out/anisotropy/$tag"
+    OMP_NUM_THREADS=1 "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "${params[@]}" \
+      --threads 1 --out "$out" 2> "out/anisotropy/$tag.log"
+    cp "$out/orientation.csv" "$dest/orientation_$tag.csv"
+    cp "$out/body_averages.csv" "$dest/body_averages_$tag.csv"
+    cp "$out/summary.json" "$dest/summary_$tag.json"
+    echo "anisotropy_table: $tag done"
+  done
+done
