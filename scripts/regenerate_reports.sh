@@ -26,12 +26,25 @@ jeffery() {
     cp "out/report_jeffery/h$h/summary.json" "reports/data/jeffery/summary_h$h.json"
   done
 }
+# Table 3: the theory column (studies/table3_theory.lua, ~30 s) and the
+# simulated one (scripts/anisotropy_table.sh: reduced configuration, ~20-30
+# min for the three aspect ratios; ANISOTROPY_FULL=1 for the paper's, days).
+table3_theory() {
+  "$build"/slurry run studies/table3_theory.lua --threads 1 --out out/report_table3_theory --quiet
+  cp out/report_table3_theory/summary.json reports/data/table3_theory_summary.json
+}
+anisotropy() {
+  if [ -n "${ANISOTROPY_FULL:-}" ]; then scripts/anisotropy_table.sh --full; else scripts/anisotropy_table.sh; fi
+}
 for r in "$@"; do
+  report=$r
   case $r in
+    table3_theory) table3_theory; report=table3 ;;
+    anisotropy) anisotropy; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac
-  scripts/make_reports.py "$r"
+  scripts/make_reports.py "$report"
 done
