@@ -3,7 +3,7 @@
 # Table 3 and copies each run's CSVs and summary into reports/data/anisotropy/
 # (scripts/make_reports.py table3 turns them into reports/table3.md).
 #   scripts/anisotropy_table.sh            reduced configuration (the committed data):
-#                                          27 bodies, h = dx = 8.75 um (d/4), strain 16,
+#                                          27 bodies, h = 8.75 um (d/4; dx 8.25 um, what fits the cell), strain 16,
 #                                          ~5-8 min per aspect ratio on one thread
 #   scripts/anisotropy_table.sh --full     the paper's: 180 bodies, h = 4 um (~290k
 #                                          particles; days on 2 cores: see reports/table3.md)

@@ -402,11 +402,11 @@ def table3():
         add("3D Lees-Edwards cell, %d prolate spheroids (volume-equivalent diameter d = %.0f um, axes a = r^(2/3) d, "
             "b = r^(-1/3) d) placed by random sequential addition (`slurry.random_placement`, axes uniform on the sphere; "
             "r = 1: spheres whose tracked axis is random) at phi = %s, cell edge from n, phi and the body volume; "
-            "h = dx = %.3g um (%.1f spacings across b at r = 1), eta %s Pa s, rate %s 1/s, Re = %s (density scaled), "
+            "h = %.3g um, dx = %.3g um (the spacing that fits the cell edge, <= h; %.1f spacings across b at r = %.2f), eta %s Pa s, rate %s 1/s, Re = %s (density scaled), "
             "stabilised operator, shifting %s, explicit kick-drift-kick. Averages over strain [%s, %s]: the first %s "
             "strain units are left out as start-up (the flow around the bodies and the lattice disorder settle within "
             "~1.5 strain units, docs/bodies.md). Configuration: **%s**."
-            % (rs["bodies"], pr["d"] * 1e6, pr["phi"], rs["dx"] * 1e6, rs["lattice_across_b"], pr["viscosity"],
+            % (rs["bodies"], pr["d"] * 1e6, pr["phi"], pr["h"] * 1e6, rs["dx"] * 1e6, rs["lattice_across_b"], rs["aspect"], pr["viscosity"],
                pr["rate"], pr["Re"], pr["shifting"], pr["transient"], pr["strain"], pr["transient"], main_config))
         add("")
         add("Uncertainty of phi_sim: the standard error of the mean of the bodies' own window averages (what another "
@@ -468,7 +468,7 @@ def table3():
             total = x["particles"] * steps_per_strain * strain
             red = [r["res"]["particle_steps_per_s"] for r in runs if r["config"] == "reduced"]
             add("")
-            add("Full configuration (the paper's: %d bodies, h = dx = %.3g um): a probe of %d steps (`probe_full.json`, "
+            add("Full configuration (the paper's: %d bodies, dx = %.4g um, h = 4 um): a probe of %d steps (`probe_full.json`, "
                 "r = %s) set it up at %d particles (%d in bodies), dt = %.3g s, i.e. %.0f steps per unit strain and "
                 "%.3g particle-steps per strain %g run; it ran at %.3g particle-steps/s on one thread "
                 "(reduced runs: %.3g to %.3g). One aspect ratio would take ~%.0f h on one thread, ~%.0f h on both "

@@ -67,7 +67,7 @@ slurry_lua_test(lua_fuzz_options ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_options.lua)
 # The coarse Jeffery orbit (h = 0.2 mm, ~20 s on one thread), judged against the report's numbers.
 slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_coarse.lua)
-# The anisotropy study (issue 8), reduced: 27 spheres at 22%, h = d/4, strain 0.6
+# The anisotropy study (issue 8), reduced: 27 spheres at 22%, h = d/4 (dx 8.25 um), strain 0.6
 # (~15 s on one thread): mean angle 45 within 3 sigma, spin -rate/2, placement
 # reproducible from the seed. A "resumed run equals the uninterrupted one" test
 # belongs with checkpoint/resume (being built separately), not here.

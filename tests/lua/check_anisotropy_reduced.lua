@@ -1,5 +1,5 @@
 -- Checks studies/anisotropy.lua run reduced at aspect 1 over a short strain
--- (27 spheres at 22%, h = dx = d/4, strain 0.6, window [0.3, 0.6]):
+-- (27 spheres at 22%, h = d/4, dx = 8.25 um to fit the cell, strain 0.6, window [0.3, 0.6]):
 -- 1. The mean projected angle is 45 deg within 3 of its standard errors.
 --    Spheres turn about z, which leaves an isotropic set of axes isotropic,
 --    so 45 is exact for any spin rate; a broken axis tracking or angle
