@@ -450,6 +450,20 @@ def table3():
                     cells.append("[%g, %g]: %.2f°" % (lo, hi, ms))
                     cells.append("%+.2f°" % (ms - mt))
                 add("| %.2f | %d | %s |" % (a, r["seed"], " | ".join(cells)))
+        dilute = sorted([r for r in runs if r["config"] == "dilute"], key=lambda r: (r["aspect"], r["seed"]))
+        if dilute:
+            add("")
+            add("Dilute control: the same cell, lattice and seed with only a few bodies (n/phi kept, so the cell is "
+                "the same), where interactions are weak. What sim − Jeffery is left there is the lattice bodies' own "
+                "error (their effective shape at ~4 spacings across, the fluid's resolution), not the suspension.")
+            add("")
+            add("| r_e | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) |")
+            add("| --- | --- | --- | --- | --- | --- | --- |")
+            for r in dilute:
+                x = r["res"]
+                add("| %.2f | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f |" % (
+                    r["aspect"], x["bodies"], x["phi_nominal"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
+                    x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"]))
         add("")
         add("### Cost")
         add("")
