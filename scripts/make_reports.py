@@ -414,22 +414,29 @@ def table3():
             "largest over levels with >= 4 blocks: collective fluctuations), added in quadrature (conservative: they "
             "overlap by the bodies' own time noise). Jeffery (same axes) integrates every body's own initial axis over "
             "the same window; sim − Jeffery is paired body by body, so the sampling of initial axes cancels and its "
-            "error is the standard error of the per-body differences.")
+            "error is the standard error of the per-body differences. Where the block error dominates (it grows "
+            "with r), it is the finite ensemble's coherent Jeffery oscillation (period T/2 = pi (r + 1/r) in strain, "
+            "seen in the Jeffery curve from the same axes too), which a window of about two half periods cannot "
+            "average away; the paired difference removes it.")
         add("")
         add("![mean angle and running average against strain, Jeffery from the same axes](figures/table3_fig6.png)")
         add("")
         add("| r_e | seed | sim (ours) | Jeffery, same axes and window | sim − Jeffery (paired) | / its error | "
-            "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2) | closest centres / b | bodies | phi nominal / effective |")
+            "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2): sim, Jeffery | closest centres / b | bodies | phi nominal / effective |")
         add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
         for a in aspects:
             pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
             for r in sims.get(a, []):
                 x = r["res"]
-                add("| %.2f | %d | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %+.2f° | %+.2f° | %.3f | %.2f | %d | %.4f / %.4f |" % (
+                # Jeffery's omega_z = -rate/2 + lambda (p x E p)_z = -rate/2 (1 - lambda (p_x^2 - p_y^2)),
+                # averaged with the theory's own <p p> over the window.
+                lam = (a * a - 1) / (a * a + 1)
+                spin_j = 1 - lam * (x["tensor_theory"]["xx"] - x["tensor_theory"]["yy"])
+                add("| %.2f | %d | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %+.2f° | %+.2f° | %.3f, %.3f | %.2f | %d | %.4f / %.4f |" % (
                     a, r["seed"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"], x["phi_theory_err"],
                     x["sim_minus_theory"], x["sim_minus_theory_err"],
                     x["sim_minus_theory"] / x["sim_minus_theory_err"] if x["sim_minus_theory_err"] > 0 else float("nan"),
-                    x["phi_sim"] - float(by[a]["main"]["mean_deg"]), ps - pt, x["spin_ratio"],
+                    x["phi_sim"] - float(by[a]["main"]["mean_deg"]), ps - pt, x["spin_ratio"], spin_j,
                     x["closest_pair_over_b"], x["bodies"], x["phi_nominal"], x["phi_effective"]))
         add("")
         add("Two halves of the window (trapezoidal means of the ensemble-mean series; sim − Jeffery, same axes): "
@@ -450,6 +457,25 @@ def table3():
                     cells.append("[%g, %g]: %.2f°" % (lo, hi, ms))
                     cells.append("%+.2f°" % (ms - mt))
                 add("| %.2f | %d | %s |" % (a, r["seed"], " | ".join(cells)))
+        if any(len(v) > 1 for v in sims.values()):
+            add("")
+            add("Over the seeds (independent placements and axes; mean, and the error of the mean of the seeds' "
+                "values from their own errors):")
+            add("")
+            add("| r_e | seeds | sim (ours) | sim − Jeffery, same axes (paired) | spread of sim − Jeffery between seeds | paper sim − theory |")
+            add("| --- | --- | --- | --- | --- | --- |")
+            for a in aspects:
+                rs_ = sims.get(a, [])
+                if not rs_:
+                    continue
+                k = len(rs_)
+                ps_ = sum(r["res"]["phi_sim"] for r in rs_) / k
+                pe = math.sqrt(sum(r["res"]["phi_sim_err"] ** 2 for r in rs_)) / k
+                dm = sum(r["res"]["sim_minus_theory"] for r in rs_) / k
+                de = math.sqrt(sum(r["res"]["sim_minus_theory_err"] ** 2 for r in rs_)) / k
+                spread = (max(r["res"]["sim_minus_theory"] for r in rs_) - min(r["res"]["sim_minus_theory"] for r in rs_))
+                pt, pss = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
+                add("| %.2f | %d | %.2f ± %.2f° | %+.2f ± %.2f° | %.2f° | %+.2f° |" % (a, k, ps_, pe, dm, de, spread, pss - pt))
         dilute = sorted([r for r in runs if r["config"] == "dilute"], key=lambda r: (r["aspect"], r["seed"]))
         if dilute:
             add("")
@@ -457,13 +483,50 @@ def table3():
                 "the same), where interactions are weak. What sim − Jeffery is left there is the lattice bodies' own "
                 "error (their effective shape at ~4 spacings across, the fluid's resolution), not the suspension.")
             add("")
-            add("| r_e | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) |")
-            add("| --- | --- | --- | --- | --- | --- | --- |")
+            add("Random sequential addition with the same seed in the same cell places the first bodies identically, "
+                "so the dilute bodies are also the first bodies of the concentrated run: the last columns compare "
+                "those same bodies in both (per body: concentrated − dilute, paired).")
+            add("")
+            add("| r_e | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) | "
+                "same bodies at phi = 0.22: sim − Jeffery | concentrated − dilute |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+
+            def body_averages(tag):
+                with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % tag)) as f:
+                    return [(float(b["sim_deg"]), float(b["jeffery_deg"])) for b in csv.DictReader(f)]
             for r in dilute:
                 x = r["res"]
-                add("| %.2f | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f |" % (
+                conc = [c for c in sims.get(r["aspect"], []) if c["seed"] == r["seed"]]
+                same = "no concentrated run with this seed"
+                change = ""
+                if conc:
+                    dil, full = body_averages(r["tag"]), body_averages(conc[0]["tag"])[:int(x["bodies"])]
+                    if all(abs(j0 - j1) < 1e-9 for (_, j0), (_, j1) in zip(dil, full)):
+                        dd = [s1 - j1 for s1, j1 in full]
+                        pair = [(s1 - j1) - (s0 - j0) for (s0, j0), (s1, j1) in zip(dil, full)]
+                        k = len(pair)
+                        mean = lambda v: sum(v) / len(v)
+                        se = lambda v: math.sqrt(sum((u - mean(v)) ** 2 for u in v) / (len(v) - 1) / len(v))
+                        same = "%+.2f ± %.2f°" % (mean(dd), se(dd))
+                        change = "%+.2f ± %.2f°" % (mean(pair), se(pair))
+                    else:
+                        same = "bodies differ (placement changed)"
+                add("| %.2f | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f | %s | %s |" % (
                     r["aspect"], x["bodies"], x["phi_nominal"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
-                    x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"]))
+                    x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"], same, change))
+        probe0 = read_summary(os.path.join("anisotropy", "probe_full.json")).get("results", {})
+        if main_config == "reduced" and probe0:
+            add("")
+            add("**Reduced against the paper's configuration.** %d bodies instead of %d (the ensemble error grows as "
+                "1/sqrt(n): x%.1f), %.1f lattice spacings across the minor axis at r = %.2f instead of %.1f, a cell "
+                "%.1f d wide instead of %.1f d (periodic images closer), the same phi, Re and rate. At ~4 spacings "
+                "across, a lattice body's effective shape and the flow in the gaps between bodies are coarse: the "
+                "dilute control says how much of sim − Jeffery that alone gives. Closest centres / b below 1 means "
+                "two bodies interpenetrate: there is no contact force, only the SPH pressure between member "
+                "particles keeps them apart, and in these runs it does not fully."
+                % (rs["bodies"], probe0["bodies"], math.sqrt(probe0["bodies"] / rs["bodies"]), rs["lattice_across_b"],
+                   rs["aspect"], probe0["lattice_across_b"] * (rs["axes"][1] / probe0["axes"][1]), rs["cell"] / pr["d"],
+                   probe0["cell"] / pr["d"]))
         add("")
         add("### Cost")
         add("")
