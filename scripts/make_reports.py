@@ -361,8 +361,14 @@ def table3():
         m = by[a]["main"]
         sim = "pending: studies/anisotropy.lua"
         if sims.get(a):
-            r = sims[a][0]["res"]
-            sim = "%.2f ± %.2f° (%s, seed %d)" % (r["phi_sim"], r["phi_sim_err"], main_config, sims[a][0]["seed"])
+            # Mean over the seeds; the error is the larger of the propagated one and the seeds' scatter.
+            v = [r["res"]["phi_sim"] for r in sims[a]]
+            k = len(v)
+            mean = sum(v) / k
+            err = math.sqrt(sum(r["res"]["phi_sim_err"] ** 2 for r in sims[a])) / k
+            if k > 1:
+                err = max(err, math.sqrt(sum((x - mean) ** 2 for x in v) / (k - 1) / k))
+            sim = "%.2f ± %.2f° (%s, %d seed%s)" % (mean, err, main_config, k, "s" if k > 1 else "")
         add("| %.2f | %.3f ± %.3f° | n = %s, strain %s | %.3f° | %.2f° | %+.3f° | %.2f° | %s |" % (
             a, float(m["mean_deg"]), float(m["stderr_deg"]), m["n"], m["strain"], float(m["long_time_deg"]),
             float(m["paper_theory_deg"]), float(m["mean_deg"]) - float(m["paper_theory_deg"]),
@@ -459,10 +465,12 @@ def table3():
                 add("| %.2f | %d | %s |" % (a, r["seed"], " | ".join(cells)))
         if any(len(v) > 1 for v in sims.values()):
             add("")
-            add("Over the seeds (independent placements and axes; mean, and the error of the mean of the seeds' "
-                "values from their own errors):")
+            add("Over the seeds (independent placements and axes). Two errors of the seed mean: from each run's own "
+                "error (propagated), and from the scatter of the seeds' values (std / sqrt(seeds); |d1 − d2| / 2 for "
+                "two). Where the second is the larger, the runs' own errors miss a seed-to-seed variation (which "
+                "bodies, how the lattice cuts them, collective motion): read that one.")
             add("")
-            add("| r_e | seeds | sim (ours) | sim − Jeffery, same axes (paired) | spread of sim − Jeffery between seeds | paper sim − theory |")
+            add("| r_e | seeds | sim (ours) | sim − Jeffery (paired), propagated error | error from the seeds' scatter | paper sim − theory |")
             add("| --- | --- | --- | --- | --- | --- |")
             for a in aspects:
                 rs_ = sims.get(a, [])
@@ -473,9 +481,9 @@ def table3():
                 pe = math.sqrt(sum(r["res"]["phi_sim_err"] ** 2 for r in rs_)) / k
                 dm = sum(r["res"]["sim_minus_theory"] for r in rs_) / k
                 de = math.sqrt(sum(r["res"]["sim_minus_theory_err"] ** 2 for r in rs_)) / k
-                spread = (max(r["res"]["sim_minus_theory"] for r in rs_) - min(r["res"]["sim_minus_theory"] for r in rs_))
+                spread = math.sqrt(sum((r["res"]["sim_minus_theory"] - dm) ** 2 for r in rs_) / (k - 1) / k) if k > 1 else float("nan")
                 pt, pss = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
-                add("| %.2f | %d | %.2f ± %.2f° | %+.2f ± %.2f° | %.2f° | %+.2f° |" % (a, k, ps_, pe, dm, de, spread, pss - pt))
+                add("| %.2f | %d | %.2f ± %.2f° | %+.2f ± %.2f° | ± %.2f° | %+.2f° |" % (a, k, ps_, pe, dm, de, spread, pss - pt))
         dilute = sorted([r for r in runs if r["config"] == "dilute"], key=lambda r: (r["aspect"], r["seed"]))
         if dilute:
             add("")
