@@ -7,8 +7,13 @@
 #                                          ~5-8 min per aspect ratio on one thread
 #   scripts/anisotropy_table.sh --full     the paper's: 180 bodies, h = 4 um (~290k
 #                                          particles; days on 2 cores: see reports/table3.md)
-# SEEDS="1 2" (default "1") repeats every aspect ratio with other placements;
-# ASPECTS="1.5" (default "1.0 1.25 1.5") picks aspect ratios.
+# SEEDS (default "1 2", the committed data) repeats every aspect ratio with
+# other placements; ASPECTS (default "1.0 1.25 1.5") picks aspect ratios.
+# DILUTE_ASPECTS (default "1.25 1.5"; "" for none) adds, per seed, a dilute
+# control: the first 4 bodies of the same placement in the same cell and
+# lattice (n/phi kept), where interactions are weak, so that what is left of
+# sim - Jeffery is the lattice bodies' own error. The committed set (6 + 4
+# runs) takes about an hour on a shared machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${SLURRY_BUILD_DIR:-build}
@@ -23,15 +28,27 @@ elif [ $# -gt 0 ]; then
 fi
 dest=reports/data/anisotropy
 mkdir -p "$dest" out/anisotropy
-for seed in ${SEEDS:-1}; do
+run() {  # tag aspect seed [params...]
+  local tag=$1 r=$2 seed=$3
+  shift 3
+  local out="out/anisotropy/$tag"
+  OMP_NUM_THREADS=1 "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "$@" \
+    --threads 1 --out "$out" 2> "out/anisotropy/$tag.log"
+  cp "$out/orientation.csv" "$dest/orientation_$tag.csv"
+  cp "$out/body_averages.csv" "$dest/body_averages_$tag.csv"
+  cp "$out/summary.json" "$dest/summary_$tag.json"
+  echo "anisotropy_table: $tag done"
+}
+for seed in ${SEEDS:-1 2}; do
   for r in ${ASPECTS:-1.0 1.25 1.5}; do
-    tag="${config}_r${r}_s${seed}"
-    out="out/anisotropy/$tag"
-    OMP_NUM_THREADS=1 "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "${params[@]}" \
-      --threads 1 --out "$out" 2> "out/anisotropy/$tag.log"
-    cp "$out/orientation.csv" "$dest/orientation_$tag.csv"
-    cp "$out/body_averages.csv" "$dest/body_averages_$tag.csv"
-    cp "$out/summary.json" "$dest/summary_$tag.json"
-    echo "anisotropy_table: $tag done"
+    run "${config}_r${r}_s${seed}" "$r" "$seed" "${params[@]}"
   done
 done
+# The dilute control: 4 bodies at phi 0.22 * 4 / 27 (same cell) in the reduced lattice.
+if [ "$config" = reduced ]; then
+  for seed in ${SEEDS:-1 2}; do
+    for r in ${DILUTE_ASPECTS-1.25 1.5}; do
+      run "dilute_r${r}_s${seed}" "$r" "$seed" n=4 phi=0.032592592592592592 h=8.75e-6 strain=16
+    done
+  done
+fi
