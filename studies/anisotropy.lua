@@ -8,7 +8,8 @@
 --
 -- Defaults: the paper's configuration (Table 2; ~290k particles at h = 4 um,
 -- far beyond a few minutes on 2 cores: see reports/table3.md for the cost).
--- Reduced configuration (a few minutes on one thread, the committed report):
+-- Reduced configuration (6-9 minutes on one shared thread; the committed report;
+-- dx becomes 8.25 um to fit the 140 um cell):
 --   slurry run studies/anisotropy.lua n=27 h=8.75e-6 aspect=1.5   (scripts/anisotropy_table.sh)
 --
 -- Writes orientation.csv (per sample: t, strain, the mean projected angle,
@@ -27,7 +28,7 @@ local n          = param("n", 180, "number of bodies (the cell edge follows from
 local d          = param("d", 35e-6, "volume-equivalent diameter [m]: a b^2 = d^3 with a = r b (the paper's particle size)",
                          { min = 0 })
 local h          = param("h", 4e-6, "smoothing length [m]")
-local dx         = param("dx", h, "lattice spacing [m] (default h)")
+local dx         = param("dx", h, "largest lattice spacing [m] (default h; lowered to fit a whole number across the cell)")
 local rate       = param("rate", 60.0, "shear rate [1/s]", { min = 0 })
 local eta        = param("viscosity", 0.42, "solvent viscosity [Pa s]", { min = 0 })
 local strain     = param("strain", 16.0, "total strain rate * t (16: about two Jeffery half periods after the transient)", { min = 0 })
