@@ -495,9 +495,9 @@ def table3():
                 "so the dilute bodies are also the first bodies of the concentrated run: the last columns compare "
                 "those same bodies in both (per body: concentrated − dilute, paired).")
             add("")
-            add("| r_e | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) | "
+            add("| r_e | seed | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) | "
                 "same bodies at phi = 0.22: sim − Jeffery | concentrated − dilute |")
-            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 
             def body_averages(tag):
                 with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % tag)) as f:
@@ -519,8 +519,8 @@ def table3():
                         change = "%+.2f ± %.2f°" % (mean(pair), se(pair))
                     else:
                         same = "bodies differ (placement changed)"
-                add("| %.2f | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f | %s | %s |" % (
-                    r["aspect"], x["bodies"], x["phi_nominal"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
+                add("| %.2f | %d | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f | %s | %s |" % (
+                    r["aspect"], r["seed"], x["bodies"], x["phi_nominal"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
                     x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"], same, change))
         probe0 = read_summary(os.path.join("anisotropy", "probe_full.json")).get("results", {})
         if main_config == "reduced" and probe0:
@@ -545,6 +545,12 @@ def table3():
             add("| %s | %.2f | %d | %d | %d | %d | %.3g | %d | %.0f | %.3g | `%s` |" % (
                 r["config"], r["aspect"], r["seed"], x["particles"], x["body_particles"], x["cells_across"], x["dt"],
                 x["steps"], x["wall_time_s"], x["particle_steps_per_s"], r["sm"].get("revision", "?")))
+        if any(r["sm"].get("revision", "").endswith("-dirty") for r in runs):
+            add("")
+            add("A `-dirty` revision is a binary built while the study, its test or this report were being written "
+                "(uncommitted); the SPH solver (core/src) is that of ba34616 in every run, and every binary had the "
+                "placement change of 2a9a7b6 (random axes for equal lengths). "
+                "Wall times are on 2 cores shared with other work (load 3 to 11): particle-steps/s vary by 2x.")
         probe = read_summary(os.path.join("anisotropy", "probe_full.json"))
         if probe.get("status") == "ok":
             x, pp = probe["results"], probe["parameters"]
