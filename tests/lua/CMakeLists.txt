@@ -93,3 +93,10 @@ slurry_lua_test(flow_field_small ${CMAKE_SOURCE_DIR}/studies/flow_field.lua ARGS
 # Extreme cases (issue 7, part 2): a run the explicit viscous limit makes impossible is refused before it starts.
 slurry_lua_test(lua_tiny_reynolds ${D}/tiny_reynolds.lua
   EXPECT_ERROR "tiny_reynolds.lua:10: run would need about 5.7.e\\+09 steps .* of wall time at the .* s a step took here\\).*the step is set by the explicit viscous limit 0.125 h\\^2 rho0/eta .* particle Reynolds number rate a\\^2 rho0/eta 2.7.e-07\\. Remedy: density scaling; fluid.density = 3.6.e\\+08 kg/m\\^3 .* gives Re ~0.1 and about .* steps.*implicit viscous step")
+# The anisotropy study (issue 8), reduced: 27 spheres at 22%, h = d/4 (dx 8.25 um), strain 0.6
+# (~15 s on one thread): mean angle 45 within 3 sigma, spin -rate/2, placement
+# reproducible from the seed. A "resumed run equals the uninterrupted one" test
+# belongs with checkpoint/resume (being built separately), not here.
+slurry_lua_test(anisotropy_reduced ${CMAKE_SOURCE_DIR}/studies/anisotropy.lua
+  ARGS aspect=1.0 n=27 h=8.75e-6 strain=0.6 transient=0.3 seed=1 --threads 1
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_anisotropy_reduced.lua)

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Runs studies/anisotropy.lua for the three aspect ratios of the paper's
+# Table 3 and copies each run's CSVs and summary into reports/data/anisotropy/
+# (scripts/make_reports.py table3 turns them into reports/table3.md).
+#   scripts/anisotropy_table.sh            reduced configuration (the committed data):
+#                                          27 bodies, h = 8.75 um (d/4; dx 8.25 um, what fits the cell), strain 16,
+#                                          ~5-8 min per aspect ratio on one thread
+#   scripts/anisotropy_table.sh --full     the paper's: 180 bodies, h = 4 um (~290k
+#                                          particles; days on 2 cores: see reports/table3.md)
+# SEEDS (default "1 2", the committed data) repeats every aspect ratio with
+# other placements; ASPECTS (default "1.0 1.25 1.5") picks aspect ratios.
+# DILUTE_ASPECTS (default "1.25 1.5"; "" for none) adds, per seed, a dilute
+# control: the first 4 bodies of the same placement in the same cell and
+# lattice (n/phi kept), where interactions are weak, so that what is left of
+# sim - Jeffery is the lattice bodies' own error. The committed set (6 + 4
+# runs) takes about an hour on a shared machine.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${SLURRY_BUILD_DIR:-build}
+config=reduced
+params=(n=27 h=8.75e-6 strain=16)
+if [ "${1:-}" = "--full" ]; then
+  config=full
+  params=(n=180 h=4e-6 strain=16)
+elif [ $# -gt 0 ]; then
+  echo "anisotropy_table: unknown argument $1 (only --full)" >&2
+  exit 2
+fi
+dest=reports/data/anisotropy
+mkdir -p "$dest" out/anisotropy
+run() {  # tag aspect seed [params...]
+  local tag=$1 r=$2 seed=$3
+  shift 3
+  local out="out/anisotropy/$tag"
+  OMP_NUM_THREADS=1 "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "$@" \
+    --threads 1 --out "$out" 2> "out/anisotropy/$tag.log"
+  cp "$out/orientation.csv" "$dest/orientation_$tag.csv"
+  cp "$out/body_averages.csv" "$dest/body_averages_$tag.csv"
+  cp "$out/summary.json" "$dest/summary_$tag.json"
+  echo "anisotropy_table: $tag done"
+}
+for seed in ${SEEDS:-1 2}; do
+  for r in ${ASPECTS:-1.0 1.25 1.5}; do
+    run "${config}_r${r}_s${seed}" "$r" "$seed" "${params[@]}"
+  done
+done
+# The dilute control: 4 bodies at phi 0.22 * 4 / 27 (same cell) in the reduced lattice.
+if [ "$config" = reduced ]; then
+  for seed in ${SEEDS:-1 2}; do
+    for r in ${DILUTE_ASPECTS-1.25 1.5}; do
+      run "dilute_r${r}_s${seed}" "$r" "$seed" n=4 phi=0.032592592592592592 h=8.75e-6 strain=16
+    done
+  done
+fi
