@@ -403,7 +403,7 @@ def batchelor():
 
     sweeps = {}
     for d in sorted(glob.glob(os.path.join(base, "across*"))):
-        across = int(os.path.basename(d)[len("across"):])
+        across = float(os.path.basename(d)[len("across"):])
         runs = []
         for path in glob.glob(os.path.join(d, "summary_phi*.json")):
             sm, series = load(path)
@@ -475,14 +475,18 @@ def batchelor():
             a, b, sa, sb = _linear_fit(x, [r["c_eff"] for r in dilute])
             xs = [0, max(x)]
             ax[0].plot(xs, [a + b * v for v in xs], ":", label="linear fit (effective): %.2f +- %.2f at dx -> 0" % (a, sa))
+            resid = max(abs(r["c_eff"] - a - b / r["across"]) for r in dilute)
+            near6 = min(dilute, key=lambda r: abs(r["across"] - 6.4))
             lines += ["", "A straight line in dx/d through the effective-fraction coefficients extrapolates to",
-                      "**%.2f +- %.2f** at dx -> 0 (slope %.1f): first-order convergence towards Einstein's 2.5 (the" % (a, sa, b),
-                      "periodic images of a 3-diameter cell raise the coefficient a little above 2.5 in Stokes",
-                      "flow). The nominal-fraction coefficient is not monotonic in dx: how many lattice points fall",
-                      "inside a sphere of 4-10 spacings jumps with the lattice registry, which the effective fraction",
-                      "follows. At the paper's resolution (h = 0.05 mm, 6.4 across) the coefficient is ~20% low:",
-                      "the traction on the sphere, 5 eta E at its surface, varies over a boundary layer of about a",
-                      "radius, which 3 particles and a kernel of support 2 h cannot resolve."]
+                      "**%.2f +- %.2f** at dx -> 0 (slope %.1f; largest residual %.3f): first-order convergence" % (a, sa, b, resid),
+                      "towards Einstein's 2.5 (the images of a 3-diameter cell change it by O(phi) in Stokes flow).",
+                      "The nominal-fraction coefficient scatters more, since how many lattice points fall inside a",
+                      "sphere of a few spacings depends on where the sphere sits on the lattice; the effective",
+                      "fraction counts them. At %.0f across (the paper's h = 0.05 mm is 6.4 across) the coefficient is"
+                      % near6["across"],
+                      "%.0f%% below 2.5: the traction on a sphere in straining flow, 5 eta E at its surface, decays"
+                      % (100 * (1 - near6["c_eff"] / 2.5)),
+                      "over about a radius, which 3 particles and a kernel of support 2 h do not resolve."]
         ax[0].set_xlabel("dx / d")
         ax[0].set_ylabel("dilute coefficient")
         ax[0].set_xlim(left=0)
@@ -498,6 +502,16 @@ def batchelor():
         fig.tight_layout()
         fig.savefig(os.path.join(FIG, "batchelor_dilute.png"), dpi=110)
         lines += ["", "![dilute coefficient against resolution](figures/batchelor_dilute.png)", ""]
+    dilute_two_point = dilute_line = "n/a"
+    if len(sweeps) >= 2 and dilute:
+        a1, a2 = sorted(sweeps)[-2:]
+        by = {r["across"]: r for r in dilute}
+        if a1 in by and a2 in by:
+            w1, w2 = 1.0 / a1, 1.0 / a2
+            dilute_two_point = "%.2f" % ((by[a2]["c_eff"] * w1 - by[a1]["c_eff"] * w2) / (w1 - w2))
+        if len(dilute) >= 3:
+            a, b, sa, sb = _linear_fit([1.0 / r["across"] for r in dilute], [r["c_eff"] for r in dilute])
+            dilute_line = "%.2f +- %.2f" % (a, sa)
     if sweeps:
         est = (("eta_rel", "err", "total stress"), ("stresslet", "stresslet_err", "stresslets"))
         fig, ax = p.subplots(1, 2, figsize=(11, 4.4))
@@ -521,8 +535,8 @@ def batchelor():
             for key, ekey, name in est:
                 ax[0].errorbar([r["phi"] + (0.0006 if key == "stresslet" else 0) for r in runs],
                                [r[key] for r in runs], yerr=[r[ekey] for r in runs], fmt="o" if key == "eta_rel" else "^",
-                               capsize=3, label="%d across, %s" % (across, name))
-            lines += ["### %d particles across a sphere (dx = %.4g mm)" % (across, 0.32 / across), "",
+                               capsize=3, label="%g across, %s" % (across, name))
+            lines += ["### %g particles across a sphere (dx = %.4g mm)" % (across, 0.32 / across), "",
                       "| spheres | phi nominal | phi effective | eta_rel (total) | eta_rel (stresslets) | fluid excess | Batchelor | total - Batchelor | stresslets - Batchelor | N1 [Pa] | N2 [Pa] | smallest gap / d | particles | steps | wall time [s] |",
                       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
             for r in runs:
@@ -551,8 +565,11 @@ def batchelor():
             (a1, r1), (a2, r2) = sorted(sweeps.items())[-2:]
             by1 = {r["sm"]["results"]["bodies"]: r for r in r1}
             lines += ["### Extrapolated to dx -> 0", "",
-                      "The dilute series converges at first order in dx, so each fraction's increment eta_rel - 1",
-                      "at %d and %d across (same spheres, same centres) is extrapolated linearly in dx:" % (a1, a2), "",
+                      "The dilute series converges at first order in dx in (eta_rel - 1) / phi_effective, so that",
+                      "ratio, at %g and %g across (same spheres, same centres), is extrapolated linearly in dx and" % (a1, a2),
+                      "multiplied by the nominal fraction (the limit of the effective one). Two points this coarse",
+                      "extrapolate with a bias: the same two-point rule on the dilute series gives %s, where the" % dilute_two_point,
+                      "line through all its resolutions gives %s." % dilute_line, "",
                       "| spheres | phi nominal | total, extrapolated | stresslets, extrapolated | Batchelor | total - Batchelor | stresslets - Batchelor |",
                       "|---|---|---|---|---|---|---|"]
             w1, w2 = 1.0 / a1, 1.0 / a2
@@ -563,10 +580,13 @@ def batchelor():
                     continue
                 row = []
                 for key, ekey, _ in est:
-                    inc = ((r[key] - 1) * w1 - (o[key] - 1) * w2) / (w1 - w2)
-                    err = math.hypot(r[ekey] * w1, o[ekey] * w2) / (w1 - w2)
-                    ext[key].append({"phi": r["phi"], "eta_rel": 1 + inc, "err": err})
-                    row.append((1 + inc, err))
+                    # the coefficient per effective fraction is what converges linearly in the dilute
+                    # series; the effective fraction itself tends to the nominal one as dx -> 0
+                    c2, c1 = (r[key] - 1) / r["phi_eff"], (o[key] - 1) / o["phi_eff"]
+                    c = (c2 * w1 - c1 * w2) / (w1 - w2)
+                    err = math.hypot(r[ekey] / r["phi_eff"] * w1, o[ekey] / o["phi_eff"] * w2) / (w1 - w2) * r["phi"]
+                    ext[key].append({"phi": r["phi"], "eta_rel": 1 + c * r["phi"], "err": err})
+                    row.append((1 + c * r["phi"], err))
                 bt = 1 + 2.5 * r["phi"] + 6.2 * r["phi"] ** 2
                 lines.append("| %d | %.4f | %.4f +- %.4f | %.4f +- %.4f | %.4f | %+.2f%% | %+.2f%% |" % (
                     r["sm"]["results"]["bodies"], r["phi"], row[0][0], row[0][1], row[1][0], row[1][1], bt,
@@ -605,7 +625,7 @@ def batchelor():
                 row = [across, r["phi"]]
                 for col in ("sigma_xy", "bodies_xy", "viscous_xy", "pressure_xy"):
                     row += [mean(col, t0, 1.0), mean(col, 1.5, t_end)]
-                lines.append("| %d | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %+.4f | %+.4f |" % tuple(row))
+                lines.append("| %g | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %+.4f | %+.4f |" % tuple(row))
         lines.append("")
         ax[0].set_xlabel("phi (nominal)")
         ax[0].set_ylabel("eta / eta_s")
@@ -616,7 +636,7 @@ def batchelor():
                 st = [float(x["strain"]) for x in r["series"]]
                 eta_s = r["sm"]["results"]["eta_solvent"]
                 ax[1].plot(st, [float(x["eta_eff"]) / eta_s for x in r["series"]], label="phi %.3f" % r["phi"])
-            ax[1].set_title("eta_eff / eta_s against strain, %d across" % across)
+            ax[1].set_title("eta_eff / eta_s against strain, %g across" % across)
         ax[1].set_xlabel("strain")
         ax[1].legend(fontsize=8)
         ax[1].grid(alpha=0.3)
@@ -628,7 +648,7 @@ def batchelor():
             for key, _, name in est:
                 ax.loglog([r["sm"]["results"]["wall_time_s"] for r in runs if r["phi"] > 0],
                           [abs(r[key] / r["sm"]["results"]["eta_batchelor"] - 1) for r in runs if r["phi"] > 0],
-                          "o" if key == "eta_rel" else "^", label="%d across, %s" % (across, name))
+                          "o" if key == "eta_rel" else "^", label="%g across, %s" % (across, name))
         ax.set_xlabel("wall time per run [s] (1 thread, shared machine)")
         ax.set_ylabel("|eta_rel / Batchelor - 1|")
         ax.set_title("error against run time")
@@ -637,6 +657,53 @@ def batchelor():
         fig.tight_layout()
         fig.savefig(os.path.join(FIG, "batchelor_cost.png"), dpi=110)
         lines += ["![error against run time](figures/batchelor_cost.png)", ""]
+    # The findings, computed from the same data, ahead of the details.
+    summary = ["## Summary", ""]
+    if dilute and len(dilute) >= 3:
+        a, b, sa, sb = _linear_fit([1.0 / r["across"] for r in dilute], [r["c_eff"] for r in dilute])
+        summary.append("- Dilute limit (one sphere): the coefficient (eta_rel - 1) / phi_effective rises from %.2f at %.0f"
+                       " across to %.2f at %.0f across and extrapolates linearly in dx to **%.2f +- %.2f** (Einstein: 2.5)."
+                       % (dilute[0]["c_eff"], dilute[0]["across"], dilute[-1]["c_eff"], dilute[-1]["across"], a, sa))
+    if sweeps:
+        across, runs = sorted(sweeps.items())[-1]
+        pos = [r for r in runs if r["phi"] > 0]
+        diffs = [100 * (r["eta_rel"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in pos]
+        dst = [100 * (r["stresslet"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in pos]
+        kt = _intrinsic(pos, "phi")
+        ks = _intrinsic([{"phi": r["phi"], "eta_rel": r["stresslet"], "err": r["stresslet_err"]} for r in pos], "phi")
+        summary.append("- Sweep at %g across (dx = %.3g mm, close to the paper's h = 0.05 mm), reduced cell of %.1f diameters:"
+                       " the total stress gives eta_rel %+.2f%% to %+.2f%% from Batchelor (target: within 1.5%%), the"
+                       " stresslet estimator %+.2f%% to %+.2f%%; intrinsic viscosity **%.2f +- %.2f** (total) and"
+                       " **%.2f +- %.2f** (stresslets), target 2.5 +- 0.15."
+                       % (across, 0.32 / across, pos[0]["sm"]["parameters"]["box"] / 0.32e-3, min(diffs), max(diffs),
+                          min(dst), max(dst), kt[0], kt[2], ks[0], ks[2]))
+        top = pos[-1]
+        par = top["sm"]["parameters"]
+        ref = top["sm"]["results"]["eta_solvent"] * par["rate"]
+
+        def mean(col, lo, hi):
+            v = [float(x[col]) for x in top["series"] if lo - 1e-9 <= float(x["strain"]) <= hi + 1e-9]
+            return sum(v) / len(v) / ref
+        early, late = mean("sigma_xy", par["transient"], 1.0), mean("sigma_xy", 1.5, par["strain"])
+        gaps = [float(x["min_gap"]) for x in top["series"] if x.get("min_gap") not in (None, "", "nan", "-nan")]
+        bt = top["sm"]["results"]["eta_batchelor"]
+        summary.append("- That agreement is partly a cancellation, not a steady state: at phi = %.3f the total rises from"
+                       " %.4f (strain %g-1, %+.1f%% from Batchelor) to %.4f (strain 1.5-%g, %+.1f%%). The spheres' part"
+                       " grows (they approach and, with no contact force, interpenetrate: smallest surface gap %s) and the"
+                       " fluid's pressure part rises from ~0 as the fluid around them disorders."
+                       % (top["phi"], early, par["transient"], 100 * (early / bt - 1), late, par["strain"],
+                          100 * (late / bt - 1), ("%.2f d" % min(gaps)) if gaps else "not recorded"))
+        summary.append("- What the remaining difference is: resolution first (the dilute coefficient is %s low at this"
+                       " resolution and converges at first order), then the time-dependent artefacts above (a few %%"
+                       " of eta_s over 3 strain units); the statistics (block-averaged errors of 0.1-1%%, lower bounds"
+                       " since the runs are short for their correlation time) and the cell size (4 diameters) come"
+                       " after. The paper's cell (2.5 mm at h = 0.05 mm, 125k particles) needs ~1e9 particle-steps per"
+                       " fraction: `BATCHELOR_BOX=2.5e-3 BATCHELOR_ACROSS=6.4 scripts/regenerate_reports.sh batchelor`."
+                       % (("%.0f%%" % (100 * (1 - min(dilute, key=lambda r: abs(r["across"] - across))["c_eff"] / 2.5)))
+                          if dilute else "?"))
+    summary.append("")
+    at = lines.index("## The dilute limit: one sphere, resolution series") if "## The dilute limit: one sphere, resolution series" in lines else len(lines)
+    lines[at:at] = summary
     with open(os.path.join(ROOT, "reports", "batchelor.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
