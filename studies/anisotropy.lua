@@ -17,8 +17,10 @@
 -- Jeffery ensemble's mean angle at the same strain), bodies.csv (initial
 -- centres and axes), body_averages.csv (each body's window average and its
 -- own Jeffery orbit's) and the results listed at the end into summary.json.
--- Resuming an interrupted run is not implemented here: checkpoint/resume is
--- being built separately (a "resumed equals uninterrupted" test will cover it).
+-- checkpoint_every = N (steps) writes checkpoint.slcp in the output folder;
+-- `slurry run studies/anisotropy.lua ... --resume OUT/checkpoint.slcp` goes
+-- on from it with a result identical to the uninterrupted run
+-- (tests/io/test_resume_anisotropy.sh).
 
 -- Parameters -------------------------------------------------------------------
 local aspect     = param("aspect", 1.0, "aspect ratio r = a/b of the prolate spheroids (1.0: spheres; Table 3: 1.0, 1.25, 1.5)",
@@ -39,6 +41,8 @@ local Re         = param("Re", 0.1, "particle Reynolds number rho rate (d/2)^2 /
 local integrator = param("integrator", "explicit", "time integrator", { choices = { "explicit" } })
 local per_strain = param("samples_per_strain", 10, "orientation samples per unit strain", { min = 1 })
 local shifting   = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; 0: none)",
+                               { min = 0 })
 
 if transient >= strain then error(string.format("transient = %g must be below strain = %g", transient, strain)) end
 local R = slurry.reference
@@ -151,7 +155,9 @@ local run_sum, run_w, prev = 0, 0, nil
 local spin_sum, spin_n, closest_min = 0, 0, math.huge
 local tensor_sum = { xx = 0, yy = 0, zz = 0, xy = 0 }
 local eps = 1e-9
-local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (per_strain * rate), on_sample = function(s)
+local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (per_strain * rate),
+                       checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
+                       on_sample = function(s)
   local t = s:time()
   local g = rate * t
   local angles, m = {}, 0
