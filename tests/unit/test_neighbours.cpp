@@ -46,14 +46,22 @@ void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> 
           }
     }
   std::set<std::tuple<int, int, int>> listed;
+  size_t within = 0;
   for (int i = 0; i < n; ++i)
     for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      if (nl.d[s].norm() >= rc) {
+        // A Verlet candidate in the skin: it must add nothing.
+        BOOST_TEST(nl.w[s] == 0.0);
+        BOOST_TEST(nl.f[s] == 0.0);
+        continue;
+      }
+      ++within;
       listed.insert({i, nl.index[s], nl.image[s]});
       // The stored displacement is the one to that image.
-      BOOST_TEST(nl.d[s].norm() < rc);
       BOOST_TEST(std::abs(nl.w[s] - kernel.W(nl.d[s].norm())) < 1e-12 * kernel.W(0));
     }
-  BOOST_TEST(listed.size() == nl.pairs());  // no duplicates
+  BOOST_TEST(listed.size() == within);  // no duplicates
+  BOOST_TEST(nl.neighbour_count() == within);
   BOOST_TEST(brute.size() > static_cast<size_t>(n));  // the test has pairs to compare
   BOOST_TEST((listed == brute));
 }
@@ -100,3 +108,71 @@ BOOST_AUTO_TEST_CASE(wrap_remaps_velocity_across_lees_edwards) {
   BOOST_TEST(std::abs(y[0] - 0.25) < 1e-12);  // 0.95 + 0.3 - 1
   BOOST_TEST(std::abs(w[0] - 1.0) < 1e-12);
 }
+
+// The Verlet skin: one list kept across calls while particles drift and the
+// Lees-Edwards offset advances; at every call the listed pairs must be exactly
+// the brute-force pairs within the support, and the search must have been
+// both reused and redone.
+template <int D>
+void drifting_list(double shear_rate, Vec<D> L, int n, unsigned seed) {
+  Cell<D> cell;
+  cell.L = L;
+  cell.shear_rate = shear_rate;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0), step(-1.0, 1.0);
+  std::vector<Vec<D>> x(n), v(n, Vec<D>::Zero());
+  for (auto& p : x)
+    for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
+  CubicSpline<D> kernel(0.11);
+  const double rc = kernel.support();
+  NeighbourList<D> nl;
+  const int calls = 40;
+  double t = 0;
+  for (int c = 0; c < calls; ++c) {
+    // Drift by up to 0.3% of the support per call, advance the offset by ~0.6%
+    // (2D) of it: a few times what a step at the acoustic limit does.
+    for (auto& p : x) {
+      for (int k = 0; k < D; ++k) p[k] += 0.003 * rc * step(rng);
+      p[0] += 0.002 * rc;  // and a uniform drift, so the periodic cell must search again too
+    }
+    t += 0.0005;
+    cell.set_time(t);
+    for (int i = 0; i < n; ++i) cell.wrap(x[i], v[i]);
+    nl.build(x, cell, kernel);
+    std::set<std::tuple<int, int, int>> brute, listed;
+    const int nz = D == 3 ? 1 : 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        if (i == j) continue;
+        for (int iy = -1; iy <= 1; ++iy)
+          for (int ix = -2; ix <= 2; ++ix)
+            for (int iz = -nz; iz <= nz; ++iz) {
+              Vec<D> xj = x[j];
+              xj[1] += iy * L[1];
+              if (shear_rate != 0) xj[0] += iy * cell.offset;
+              xj[0] += ix * L[0];
+              if constexpr (D == 3) xj[2] += iz * L[2];
+              if ((x[i] - xj).squaredNorm() < rc * rc) brute.insert({i, j, shear_rate != 0 ? iy : 0});
+            }
+      }
+    size_t within = 0;
+    for (int i = 0; i < n; ++i)
+      for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+        if (nl.d[s].norm() >= rc) continue;
+        ++within;
+        listed.insert({i, nl.index[s], nl.image[s]});
+      }
+    BOOST_TEST(listed.size() == within);
+    BOOST_TEST((listed == brute), "call " << c << ": " << listed.size() << " listed, " << brute.size() << " brute force");
+  }
+  BOOST_TEST_MESSAGE(D << "D, shear " << shear_rate << ": " << nl.searches() << " searches in " << calls << " calls");
+  BOOST_TEST(nl.searches() > 1);
+  BOOST_TEST(nl.searches() < calls / 2);
+}
+
+BOOST_AUTO_TEST_CASE(verlet_skin_2d) {
+  drifting_list<2>(3.0, Vec<2>(1.0, 0.9), 400, 21);
+  drifting_list<2>(0.0, Vec<2>(1.0, 0.9), 400, 22);
+}
+
+BOOST_AUTO_TEST_CASE(verlet_skin_3d) { drifting_list<3>(-2.0, Vec<3>(0.8, 0.7, 0.6), 500, 23); }
