@@ -316,11 +316,53 @@ def jeffery():
                           "error. Candidates, to be separated by the sweeps still missing: the periodic images",
                           "(the cell is only 3.85 major axes wide; the paper blamed its 1.7% on that), the",
                           "particle shifting near the body, and the fluid's compressibility at this sound speed."]
+    # Box-size sweep: the same ellipse in larger cells (reports/data/jeffery/box/).
+    box = []
+    for path in glob.glob(os.path.join(DATA, "jeffery", "box", "summary_h*_L*.json")):
+        with open(path) as f:
+            sm = json.load(f)
+        box.append((float(sm["parameters"]["h"]), float(sm["parameters"]["box"]), sm))
+    have = {(round(h, 9), round(L, 9)) for h, L, _ in box}
+    for h, sm, _ in runs:  # the main runs are the 5 mm cell
+        L = float(sm["parameters"]["box"])
+        if (round(h, 9), round(L, 9)) not in have:
+            box.append((h, L, sm))
+    box.sort(key=lambda b: (-b[0], b[1]))
+    if any(L != 5e-3 for _, L, _ in box):
+        lines += ["", "## Box-size sweep", "",
+                  "The same ellipse and h in larger Lees-Edwards cells: what changes with the cell is the",
+                  "periodic images' effect (the paper blamed its remaining 1.7% on its 5 mm cell).", "",
+                  "| h [mm] | cell [mm] | cell / major axis | particles | body particles | Mach | half-period error | t90 error | fitted rate [1/s] | fitted aspect | max angle error [deg] | wall time [s] |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for h, L, sm in box:
+            r = sm["results"]
+            lines.append("| %.3g | %.3g | %.2f | %d | %d | %.3f | %+.2f%% | %+.2f%% | %.3f | %.3f | %.2f | %.0f |" % (
+                h * 1e3, L * 1e3, L / sm["parameters"]["a"], r["particles"], r["body_particles"], r["Mach"],
+                100 * r["t180_error"], 100 * r["t90_error"],
+                r.get("fitted_rate", float("nan")), r.get("fitted_aspect", float("nan")), r["max_angle_error_deg"],
+                r["wall_time_s"]))
+        for hh in sorted({h for h, _, _ in box}, reverse=True):
+            pts = [(L, sm["results"]["t180_error"]) for h, L, sm in box if h == hh]
+            if len(pts) >= 2:
+                errs = [e for _, e in pts]
+                monotone = all(abs(errs[k + 1]) <= abs(errs[k]) for k in range(len(errs) - 1))
+                lines.append("")
+                lines.append("At h = %.2g mm the half-period error over cells of %s mm is %s%s." % (
+                    hh * 1e3, ", ".join("%.3g" % (L * 1e3) for L, _ in pts),
+                    ", ".join("%+.2f%%" % (100 * e) for e in errs),
+                    ": it falls with the cell, as periodic images would make it" if monotone else
+                    ": it does not fall steadily with the cell, so the images are not what sets it"))
+        lines += ["", "Two things change with the cell besides the images: the body's lattice particles (the",
+                  "ellipse is re-cut by the lattice where the cell centre falls; see 'body particles') and the",
+                  "Mach number (the sound speed comes from the viscous criterion, fixed, while the wall speed",
+                  "grows with the cell). A sweep that separates the images needs the body placed at the same",
+                  "lattice registry and the sound speed scaled with the cell; not done yet."]
     lines += [
         "",
         "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
-        "the box-size sweep (5, 7.5, 10 mm) separating the periodic images from the resolution error, and",
-        "the best configuration (h/dx, kernel, operator) next to the paper's. The period alone is a weak",
+        ("" if any(L != 5e-3 for _, L, _ in box) else
+         "the box-size sweep (5, 7.5, 10 mm) separating the periodic images from the resolution error, ") +
+        "and the best configuration (h/dx, kernel, operator) next to the paper's. The period alone is a weak",
         "measure (a circle's period is only 6% off this ellipse's): read the fitted aspect ratio and the",
         "angle errors.",
         "",

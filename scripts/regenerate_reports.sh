@@ -96,6 +96,20 @@ table3_theory() {
 anisotropy() {
   if [ -n "${ANISOTROPY_FULL:-}" ]; then scripts/anisotropy_table.sh --full; else scripts/anisotropy_table.sh; fi
 }
+# The Jeffery box-size sweep (issue 5): the same ellipse in cells of
+# JEFFERY_BOXES (m) at each h in JEFFERY_BOX_H, separating the periodic images
+# from the resolution error (h = 0.1 mm, 10 mm: ~20 min on one core).
+jeffery_box() {
+  mkdir -p reports/data/jeffery/box
+  for h in ${JEFFERY_BOX_H:-0.2e-3 0.1e-3}; do
+    for box in ${JEFFERY_BOXES:-5e-3 7.6e-3 10e-3}; do
+      local out=out/report_jeffery_box/h${h}_L$box
+      "$build"/slurry run studies/jeffery.lua h="$h" box="$box" --threads 1 --out "$out" --quiet
+      cp "$out/orientation.csv" "reports/data/jeffery/box/orientation_h${h}_L$box.csv"
+      cp "$out/summary.json" "reports/data/jeffery/box/summary_h${h}_L$box.json"
+    done
+  done
+}
 for r in "$@"; do
   report=$r
   case $r in
@@ -103,6 +117,7 @@ for r in "$@"; do
     anisotropy) anisotropy; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
+    jeffery_box) jeffery_box; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     flow_field) flow_field ;;
