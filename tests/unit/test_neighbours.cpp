@@ -12,6 +12,31 @@
 
 using namespace slurry;
 
+// Brute force: every pair within rc over every image of j, written out
+// explicitly (not via displacement()): {i, j, Lees-Edwards image}.
+template <int D>
+std::set<std::tuple<int, int, int>> brute_force_pairs(const std::vector<Vec<D>>& x, const Cell<D>& cell, double rc) {
+  std::set<std::tuple<int, int, int>> brute;
+  const int n = static_cast<int>(x.size());
+  const int nz = D == 3 ? 1 : 0;
+  const bool sheared = cell.shear_rate != 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      for (int iy = -1; iy <= 1; ++iy)
+        for (int ix = -2; ix <= 2; ++ix)
+          for (int iz = -nz; iz <= nz; ++iz) {
+            Vec<D> xj = x[j];
+            xj[1] += iy * cell.L[1];
+            if (sheared) xj[0] += iy * cell.offset;
+            xj[0] += ix * cell.L[0];
+            if constexpr (D == 3) xj[2] += iz * cell.L[2];
+            if ((x[i] - xj).squaredNorm() < rc * rc) brute.insert({i, j, sheared ? iy : 0});
+          }
+    }
+  return brute;
+}
+
 template <int D>
 void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> L, int n, unsigned seed) {
   Cell<D> cell;
@@ -28,23 +53,7 @@ void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> 
   NeighbourList<D> nl;
   nl.build(x, cell, kernel);
 
-  // Brute force: every image of j, written out explicitly (not via displacement()).
-  std::set<std::tuple<int, int, int>> brute;  // i, j, Lees-Edwards image
-  const int nz = D == 3 ? 1 : 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      if (i == j) continue;
-      for (int iy = -1; iy <= 1; ++iy)
-        for (int ix = -2; ix <= 2; ++ix)
-          for (int iz = -nz; iz <= nz; ++iz) {
-            Vec<D> xj = x[j];
-            xj[1] += iy * L[1];
-            if (shear_rate != 0) xj[0] += iy * cell.offset;
-            xj[0] += ix * L[0];
-            if constexpr (D == 3) xj[2] += iz * L[2];
-            if ((x[i] - xj).squaredNorm() < rc * rc) brute.insert({i, j, shear_rate != 0 ? iy : 0});
-          }
-    }
+  const auto brute = brute_force_pairs(x, cell, rc);
   std::set<std::tuple<int, int, int>> listed;
   size_t within = 0;
   for (int i = 0; i < n; ++i)
@@ -139,22 +148,8 @@ void drifting_list(double shear_rate, Vec<D> L, int n, unsigned seed) {
     cell.set_time(t);
     for (int i = 0; i < n; ++i) cell.wrap(x[i], v[i]);
     nl.build(x, cell, kernel);
-    std::set<std::tuple<int, int, int>> brute, listed;
-    const int nz = D == 3 ? 1 : 0;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        if (i == j) continue;
-        for (int iy = -1; iy <= 1; ++iy)
-          for (int ix = -2; ix <= 2; ++ix)
-            for (int iz = -nz; iz <= nz; ++iz) {
-              Vec<D> xj = x[j];
-              xj[1] += iy * L[1];
-              if (shear_rate != 0) xj[0] += iy * cell.offset;
-              xj[0] += ix * L[0];
-              if constexpr (D == 3) xj[2] += iz * L[2];
-              if ((x[i] - xj).squaredNorm() < rc * rc) brute.insert({i, j, shear_rate != 0 ? iy : 0});
-            }
-      }
+    const auto brute = brute_force_pairs(x, cell, rc);
+    std::set<std::tuple<int, int, int>> listed;
     size_t within = 0;
     for (int i = 0; i < n; ++i)
       for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
