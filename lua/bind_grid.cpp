@@ -227,7 +227,9 @@ int sample_grid_lua(lua_State* L, Scene<D>& scene, int opts) {
   }
   double total = 1;
   for (int a = 0; a < D; ++a) {
-    const std::string k = "[" + std::to_string(a + 1) + "]";
+    std::string k = std::to_string(a + 1);  // "[a]" (not "[" + ...: GCC 12 -Wrestrict false positive)
+    k.insert(k.begin(), '[');
+    k.push_back(']');
     if (spec.lo[a] == spec.hi[a]) {
       if (spec.n[a] != 1) {
         throw ScriptError(what + ": lo" + k + " = hi" + k + " = " + fmt(spec.lo[a]) +

@@ -208,11 +208,19 @@ size_t write_bodies(const Scene<D>& scene, const std::filesystem::path& path) {
 size_t write_image(const SampledGrid& grid, const std::filesystem::path& path) {
   const size_t np = grid.points();
   std::string extent;
-  for (int a = 0; a < 3; ++a) extent += (a ? " 0 " : "0 ") + std::to_string(grid.n[a] - 1);
+  // (appended piecewise: "lit" + std::string trips GCC 12's -Wrestrict false positive)
+  for (int a = 0; a < 3; ++a) {
+    extent += a ? " 0 " : "0 ";
+    extent += std::to_string(grid.n[a] - 1);
+  }
   std::string origin, spacing;
   for (int a = 0; a < 3; ++a) {
-    origin += (a ? " " : "") + number(grid.origin[a]);
-    spacing += (a ? " " : "") + number(grid.spacing[a]);
+    if (a) {
+      origin += ' ';
+      spacing += ' ';
+    }
+    origin += number(grid.origin[a]);
+    spacing += number(grid.spacing[a]);
   }
   std::string point_data;
   for (const auto& f : grid.fields) {
@@ -262,9 +270,15 @@ size_t write_grid_csv(const SampledGrid& grid, const std::filesystem::path& path
   s += "\n";
   const size_t np = grid.points();
   for (size_t k = 0; k < np; ++k) {
-    for (int a = 0; a < grid.dim; ++a) s += (a ? "," : "") + num(grid.coordinate(k, a));
+    for (int a = 0; a < grid.dim; ++a) {
+      if (a) s += ',';
+      s += num(grid.coordinate(k, a));
+    }
     for (const auto& f : grid.fields)
-      for (int c = 0; c < f.components; ++c) s += "," + num(f.values[k * f.components + c]);
+      for (int c = 0; c < f.components; ++c) {
+        s += ',';
+        s += num(f.values[k * f.components + c]);
+      }
     s += "\n";
   }
   write_file(path, s);
