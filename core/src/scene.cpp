@@ -738,7 +738,7 @@ double Scene<D>::reynolds() const {
 
 template <int D>
 double Scene<D>::mean_neighbours() const {
-  return x_.empty() ? 0.0 : static_cast<double>(neighbours_.neighbour_count()) / static_cast<double>(x_.size());
+  return x_.empty() ? 0.0 : static_cast<double>(neighbours_.pairs()) / static_cast<double>(x_.size());
 }
 
 template <int D>

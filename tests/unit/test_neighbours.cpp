@@ -58,19 +58,14 @@ void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> 
   size_t within = 0;
   for (int i = 0; i < n; ++i)
     for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
-      if (nl.d[s].norm() >= rc) {
-        // A Verlet candidate in the skin: it must add nothing.
-        BOOST_TEST(nl.w[s] == 0.0);
-        BOOST_TEST(nl.f[s] == 0.0);
-        continue;
-      }
+      BOOST_TEST(nl.d[s].norm() < rc);
       ++within;
       listed.insert({i, nl.index[s], nl.image[s]});
       // The stored displacement is the one to that image.
       BOOST_TEST(std::abs(nl.w[s] - kernel.W(nl.d[s].norm())) < 1e-12 * kernel.W(0));
     }
   BOOST_TEST(listed.size() == within);  // no duplicates
-  BOOST_TEST(nl.neighbour_count() == within);
+  BOOST_TEST(nl.pairs() == within);
   BOOST_TEST(brute.size() > static_cast<size_t>(n));  // the test has pairs to compare
   BOOST_TEST((listed == brute));
 }
@@ -118,10 +113,9 @@ BOOST_AUTO_TEST_CASE(wrap_remaps_velocity_across_lees_edwards) {
   BOOST_TEST(std::abs(w[0] - 1.0) < 1e-12);
 }
 
-// The Verlet skin: one list kept across calls while particles drift and the
-// Lees-Edwards offset advances; at every call the listed pairs must be exactly
-// the brute-force pairs within the support, and the search must have been
-// both reused and redone.
+// One list object kept across calls (its buffers persist) while particles
+// drift and the Lees-Edwards offset advances: at every call the listed pairs
+// must be exactly the brute-force pairs within the support.
 template <int D>
 void drifting_list(double shear_rate, Vec<D> L, int n, unsigned seed) {
   Cell<D> cell;
@@ -153,21 +147,19 @@ void drifting_list(double shear_rate, Vec<D> L, int n, unsigned seed) {
     size_t within = 0;
     for (int i = 0; i < n; ++i)
       for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
-        if (nl.d[s].norm() >= rc) continue;
+        BOOST_TEST(nl.d[s].norm() < rc);
         ++within;
         listed.insert({i, nl.index[s], nl.image[s]});
       }
     BOOST_TEST(listed.size() == within);
+    BOOST_TEST(nl.pairs() == within);
     BOOST_TEST((listed == brute), "call " << c << ": " << listed.size() << " listed, " << brute.size() << " brute force");
   }
-  BOOST_TEST_MESSAGE(D << "D, shear " << shear_rate << ": " << nl.searches() << " searches in " << calls << " calls");
-  BOOST_TEST(nl.searches() > 1);
-  BOOST_TEST(nl.searches() < calls / 2);
 }
 
-BOOST_AUTO_TEST_CASE(verlet_skin_2d) {
+BOOST_AUTO_TEST_CASE(drifting_list_2d) {
   drifting_list<2>(3.0, Vec<2>(1.0, 0.9), 400, 21);
   drifting_list<2>(0.0, Vec<2>(1.0, 0.9), 400, 22);
 }
 
-BOOST_AUTO_TEST_CASE(verlet_skin_3d) { drifting_list<3>(-2.0, Vec<3>(0.8, 0.7, 0.6), 500, 23); }
+BOOST_AUTO_TEST_CASE(drifting_list_3d) { drifting_list<3>(-2.0, Vec<3>(0.8, 0.7, 0.6), 500, 23); }
