@@ -32,6 +32,8 @@ local kernel  = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_s
 local model   = param("viscosity_model", "stabilised", "viscous operator",
                       { choices = { "stabilised", "stress_tensor", "central" } })
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local checkpoint_every = param("checkpoint_every", 0,
+  "steps between checkpoints (checkpoint.slcp in the output folder, for --resume; 0: none)", { min = 0 })
 
 local ref = slurry.reference
 local rho = Re > 0 and Re * eta / (rate * (d / 2)^2) or 1000.0
@@ -88,7 +90,9 @@ local csv = slurry.csv("stress.csv", { "t", "strain", "sigma_xy", "eta_eff", "ki
                                        "viscous_xy", "bodies_xy", "N1", "N2", "min_gap" })
 local smallest_gap = math.huge
 local xy, n1, n2, sxy, fxy = {}, {}, {}, {}, {}
-local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate), on_sample = function(s)
+local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate),
+                       checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
+                       on_sample = function(s)
   local p = s:stress_parts()
   local tot = p.total
   local gam = s:time() * rate
