@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "luax.hpp"
+#include "options.hpp"
 #include "slurry/reference/fit.hpp"
 #include "slurry/reference/jeffery.hpp"
 #include "slurry/reference/orbit.hpp"
@@ -165,7 +166,7 @@ int get_int_in(lua_State* L, const char* key, const std::string& what, long long
 int l_jeffery_orbit(lua_State* L) {
   const std::string what = "jeffery_orbit";
   check_nargs(L, "jeffery_orbit", 1, 1, "{aspect=, shear_rate=, p0=, t_end=, samples=, rtol=, atol=}");
-  check_keys(L, 1, what, {"aspect", "shear_rate", "p0", "t_end", "samples", "rtol", "atol"});
+  check_keys(L, 1, jeffery_orbit_options());
   ref::OrbitOptions o;
   o.aspect = get_number(L, 1, "aspect", what);
   o.shear_rate = get_number(L, 1, "shear_rate", what, 1.0);
@@ -230,8 +231,7 @@ void push_axes(lua_State* L, const std::vector<ref::Vec3>& axes) {
 int l_jeffery_ensemble(lua_State* L) {
   const std::string what = "jeffery_ensemble";
   check_nargs(L, "jeffery_ensemble", 1, 1, "{aspect=, n=, strain=, seed=, ...}");
-  check_keys(L, 1, what,
-             {"aspect", "n", "strain", "seed", "samples", "rtol", "atol", "window", "series", "p0", "batch"});
+  check_keys(L, 1, jeffery_ensemble_options());
   ref::EnsembleOptions o;
   o.aspect = get_number(L, 1, "aspect", what);
   o.strain = get_number(L, 1, "strain", what);
@@ -320,7 +320,7 @@ int l_jeffery_ensemble(lua_State* L) {
 int l_random_orientations(lua_State* L) {
   const std::string what = "random_orientations";
   check_nargs(L, "random_orientations", 1, 1, "{n=, seed=}");
-  check_keys(L, 1, what, {"n", "seed"});
+  check_keys(L, 1, random_orientations_options());
   const int n = get_int_in(L, "n", what, 0, 1, 100'000'000);
   const long long seed = get_integer(L, 1, "seed", what, 1);
   if (seed < 0) throw ScriptError(what + ".seed must be >= 0, got " + std::to_string(seed));

@@ -301,6 +301,73 @@ const OptionTable& random_placement_options() {
   return t;
 }
 
+// The reference module's tables (lua/bind_reference.cpp reads the values;
+// its checks are the ones stated here).
+const OptionTable& jeffery_orbit_options() {
+  static const OptionTable t{
+      "jeffery_orbit",
+      "slurry.reference.jeffery_orbit{...}",
+      {
+          other("aspect", "number", "", "", "aspect ratio r = a/b, > 0 (required)"),
+          other("shear_rate", "number", "1/s", "1", "shear rate"),
+          other("p0", "list of 3 numbers", "", "", "initial axis (normalised; not zero; required)"),
+          other("t_end", "number", "s", "", "end time (required)"),
+          other("samples", "integer", "", "200", "output intervals, in [1, 1e7]"),
+          other("rtol", "number", "", "1e-12", "CVODE relative tolerance"),
+          other("atol", "number", "", "1e-14", "CVODE absolute tolerance"),
+      },
+      "Returns samples + 1 records {t, p, phi, projected, theta, C} (docs/reference.md)."};
+  return t;
+}
+
+const OptionTable& jeffery_ensemble_options() {
+  static const OptionTable t{
+      "jeffery_ensemble",
+      "slurry.reference.jeffery_ensemble{...}",
+      {
+          other("aspect", "number", "", "", "aspect ratio r = a/b, > 0 (required)"),
+          other("n", "integer", "", "", "ensemble size, in [2, 1e8] (required unless p0 is given; must match it)"),
+          other("strain", "number", "", "", "total strain rate t (required)"),
+          other("seed", "integer", "", "1", "random seed of the initial axes, >= 0 (not with p0)"),
+          other("samples", "integer", "", "0", "output intervals over the strain, in [0, 1e7]; 0: 10 per unit strain"),
+          other("rtol", "number", "", "1e-7", "CVODE relative tolerance"),
+          other("atol", "number", "", "1e-9", "CVODE absolute tolerance"),
+          other("window", "list of 2 numbers", "", "the whole run",
+                "averaging window {strain_start, strain_end}, 0 <= start < end <= strain"),
+          other("series", "boolean", "", "false", "also return the ensemble means at every output"),
+          other("p0", "list of {x, y, z}", "", "nil", "explicit initial axes (instead of n and seed)"),
+          other("batch", "integer", "", "64", "orbits integrated together, in [1, 4096]"),
+      },
+      "Returns mean_angle_deg, stderr_deg, tensor, ... (docs/reference.md)."};
+  return t;
+}
+
+const OptionTable& random_orientations_options() {
+  static const OptionTable t{
+      "random_orientations",
+      "slurry.reference.random_orientations{...}",
+      {
+          other("n", "integer", "", "", "number of axes, in [1, 1e8] (required)"),
+          other("seed", "integer", "", "1", "random seed, >= 0"),
+      },
+      "The axes jeffery_ensemble{n =, seed =} starts from, uniform on the sphere."};
+  return t;
+}
+
+const OptionTable& param_options() {
+  static const OptionTable t{
+      "param options",
+      "param(name, default, help, {...})",
+      {
+          other("min", "number", "", "nil", "smallest accepted value (number parameters)"),
+          other("max", "number", "", "nil", "largest accepted value (number parameters)"),
+          other("choices", "list", "", "nil", "the accepted values"),
+      },
+      "A parameter's type is its default's (number, integer, string, boolean); an override that does not parse, "
+      "is out of range or not among the choices is an error naming it."};
+  return t;
+}
+
 std::vector<const OptionTable*> all_option_tables() {
   return {&scene_options(),
           &fluid_options(),
@@ -317,7 +384,11 @@ std::vector<const OptionTable*> all_option_tables() {
           &implicit_shape_options(),
           &random_placement_options(),
           &sample_grid_options(),
-          &write_csv_options()};
+          &write_csv_options(),
+          &jeffery_orbit_options(),
+          &jeffery_ensemble_options(),
+          &random_orientations_options(),
+          &param_options()};
 }
 
 std::string options_markdown() {

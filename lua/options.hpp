@@ -53,6 +53,10 @@ const OptionTable& round_shape_options(int dim);      // disk (2), sphere (3)
 const OptionTable& oriented_shape_options(int dim, bool box);  // ellipse, ellipsoid, rectangle, box
 const OptionTable& implicit_shape_options();
 const OptionTable& random_placement_options();
+const OptionTable& jeffery_orbit_options();
+const OptionTable& jeffery_ensemble_options();
+const OptionTable& random_orientations_options();
+const OptionTable& param_options();
 std::vector<const OptionTable*> all_option_tables();
 
 // docs/options.md: every table as a markdown table.

@@ -17,6 +17,7 @@
 
 #include "json.hpp"
 #include "luax.hpp"
+#include "options.hpp"
 #include "slurry_revision.hpp"
 
 namespace slurry::lua {
@@ -312,7 +313,7 @@ int Study::declare_parameter(lua_State* L) {
   std::optional<double> lo, hi;
   std::vector<std::string> choices;
   if (nargs == 4) {
-    check_keys(L, 4, "param '" + name + "' options", {"min", "max", "choices"});
+    check_keys(L, 4, "param '" + name + "' options", param_options().keys());
     if (has_field(L, 4, "min")) lo = get_number(L, 4, "min", "param '" + name + "'");
     if (has_field(L, 4, "max")) hi = get_number(L, 4, "max", "param '" + name + "'");
     lua_getfield(L, 4, "choices");
