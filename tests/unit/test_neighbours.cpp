@@ -37,6 +37,24 @@ std::set<std::tuple<int, int, int>> brute_force_pairs(const std::vector<Vec<D>>&
   return brute;
 }
 
+// The list's pairs {i, j, image}, checking each entry on the way: within the
+// support, W the kernel's at the stored displacement (the one to that image),
+// no pair twice.
+template <int D>
+std::set<std::tuple<int, int, int>> listed_pairs(const NeighbourList<D>& nl, const CubicSpline<D>& kernel) {
+  std::set<std::tuple<int, int, int>> listed;
+  const double rc = kernel.support();
+  const int n = static_cast<int>(nl.start.size()) - 1;
+  for (int i = 0; i < n; ++i)
+    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      BOOST_TEST(nl.d[s].norm() < rc);
+      BOOST_TEST(std::abs(nl.w[s] - kernel.W(nl.d[s].norm())) < 1e-12 * kernel.W(0));
+      listed.insert({i, nl.index[s], nl.image[s]});
+    }
+  BOOST_TEST(listed.size() == nl.pairs());  // no duplicates
+  return listed;
+}
+
 template <int D>
 void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> L, int n, unsigned seed) {
   Cell<D> cell;
@@ -54,18 +72,7 @@ void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> 
   nl.build(x, cell, kernel);
 
   const auto brute = brute_force_pairs(x, cell, rc);
-  std::set<std::tuple<int, int, int>> listed;
-  size_t within = 0;
-  for (int i = 0; i < n; ++i)
-    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
-      BOOST_TEST(nl.d[s].norm() < rc);
-      ++within;
-      listed.insert({i, nl.index[s], nl.image[s]});
-      // The stored displacement is the one to that image.
-      BOOST_TEST(std::abs(nl.w[s] - kernel.W(nl.d[s].norm())) < 1e-12 * kernel.W(0));
-    }
-  BOOST_TEST(listed.size() == within);  // no duplicates
-  BOOST_TEST(nl.pairs() == within);
+  const auto listed = listed_pairs(nl, kernel);
   BOOST_TEST(brute.size() > static_cast<size_t>(n));  // the test has pairs to compare
   BOOST_TEST((listed == brute));
 }
@@ -132,27 +139,17 @@ void drifting_list(double shear_rate, Vec<D> L, int n, unsigned seed) {
   const int calls = 40;
   double t = 0;
   for (int c = 0; c < calls; ++c) {
-    // Drift by up to 0.3% of the support per call, advance the offset by ~0.6%
-    // (2D) of it: a few times what a step at the acoustic limit does.
+    // Drift by up to 0.3% of the support per call and advance the offset.
     for (auto& p : x) {
       for (int k = 0; k < D; ++k) p[k] += 0.003 * rc * step(rng);
-      p[0] += 0.002 * rc;  // and a uniform drift, so the periodic cell must search again too
+      p[0] += 0.002 * rc;  // and a uniform drift: particles cross the cell's edges
     }
     t += 0.0005;
     cell.set_time(t);
     for (int i = 0; i < n; ++i) cell.wrap(x[i], v[i]);
     nl.build(x, cell, kernel);
     const auto brute = brute_force_pairs(x, cell, rc);
-    std::set<std::tuple<int, int, int>> listed;
-    size_t within = 0;
-    for (int i = 0; i < n; ++i)
-      for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
-        BOOST_TEST(nl.d[s].norm() < rc);
-        ++within;
-        listed.insert({i, nl.index[s], nl.image[s]});
-      }
-    BOOST_TEST(listed.size() == within);
-    BOOST_TEST(nl.pairs() == within);
+    const auto listed = listed_pairs(nl, kernel);
     BOOST_TEST((listed == brute), "call " << c << ": " << listed.size() << " listed, " << brute.size() << " brute force");
   }
 }
