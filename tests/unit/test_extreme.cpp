@@ -12,6 +12,7 @@
 #include <string>
 
 #include "slurry/placement.hpp"
+#include "shear_cells.hpp"
 #include "slurry/scene.hpp"
 
 using namespace slurry;
@@ -21,14 +22,7 @@ constexpr double kD = 1e-3, kRate = 10.0, kRho = 1000.0;
 
 // A Lees-Edwards cell of (box_over_d * d)^2, n particles per d, Re_p = rate (d/2)^2 rho / eta.
 SceneConfig<2> shear_cell(int n, double box_over_d, double re_p) {
-  SceneConfig<2> c;
-  c.dx = kD / n;
-  c.h = c.dx;
-  c.box = Vec<2>::Constant(std::round(box_over_d * n) * c.dx);
-  c.fluid.density = kRho;
-  c.fluid.viscosity = kRate * 0.25 * kD * kD * kRho / re_p;
-  c.shear_rate = kRate;
-  return c;
+  return testing::body_shear_cell<2>(kD, n, box_over_d, kRate, kRho, re_p);
 }
 
 // Peculiar momentum in the Lees-Edwards frame: fluid sum m (v - u(y)) plus

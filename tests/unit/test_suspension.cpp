@@ -11,6 +11,7 @@
 #include <random>
 
 #include "slurry/reference/statistics.hpp"
+#include "shear_cells.hpp"
 #include "slurry/scene.hpp"
 
 using namespace slurry;
@@ -23,14 +24,8 @@ constexpr double kD = 0.32e-3, kRate = 5.0, kEta = 4.0;
 // batchelor study's default).
 template <int D>
 Scene<D> one_body_cell(int across, double box_over_d) {
-  SceneConfig<D> c;
-  c.dx = kD / across;
-  c.h = c.dx;
-  c.box = Vec<D>::Constant(std::round(box_over_d * across) * c.dx);
-  c.fluid.viscosity = kEta;
-  c.fluid.density = 0.1 * kEta / (kRate * 0.25 * kD * kD);
-  c.shear_rate = kRate;
-  Scene<D> s(c);
+  const double rho = 0.1 * kEta / (kRate * 0.25 * kD * kD);
+  Scene<D> s(testing::body_shear_cell<D>(kD, across, box_over_d, kRate, rho, 0.1));
   s.add_body(make_ellipsoid<D>(0.5 * s.cell().L, Vec<D>::Constant(kD), Vec<D>::Unit(1)));
   return s;
 }
