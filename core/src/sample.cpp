@@ -107,11 +107,7 @@ template <int D>
 std::string grid_field_unavailable(const Scene<D>& scene, const std::string& field) {
   const auto& names = grid_fields();
   if (std::find(names.begin(), names.end(), field) == names.end()) return "unknown field";
-  if (field == "shear_rate" && scene.config().fluid.viscosity_model != ViscosityModel::stabilised) {
-    return std::string("needs viscosity_model \"stabilised\" (the only model that keeps the velocity gradient "
-                       "per particle; this scene uses \"") +
-           to_string(scene.config().fluid.viscosity_model) + "\")";
-  }
+  if (field == "shear_rate") return shear_rate_unavailable(scene.config().fluid.viscosity_model);
   return "";
 }
 

@@ -76,6 +76,15 @@ const char* to_string(KernelType k);
 const char* to_string(ViscosityModel m);
 const char* to_string(EquationOfState e);
 
+// Why a per-particle shear rate cannot be output for this viscous operator
+// ("" when it can): only the stabilised model keeps the velocity gradient.
+inline std::string shear_rate_unavailable(ViscosityModel m) {
+  if (m == ViscosityModel::stabilised) return "";
+  return std::string("needs viscosity_model \"stabilised\" (the only model that keeps the velocity gradient "
+                     "per particle; this scene uses \"") +
+         to_string(m) + "\")";
+}
+
 // A run that went unstable or could not go on; the message is the diagnosis.
 struct SimulationError : std::runtime_error {
   using std::runtime_error::runtime_error;
