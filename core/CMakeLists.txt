@@ -3,6 +3,7 @@
 add_library(slurry_core STATIC
   src/scene.cpp
   src/scene_bodies.cpp
+  src/scene_imex.cpp
   src/body.cpp
   src/checkpoint.cpp
   src/vtk.cpp

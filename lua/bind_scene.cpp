@@ -86,6 +86,16 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.dt_safety = opt_number(L, t, opt, "dt_safety");
   c.jitter = opt_number(L, t, opt, "jitter");
   c.seed = static_cast<unsigned long>(opt_integer(L, t, opt, "seed"));
+  const std::string integrator = opt_choice(L, t, opt, "integrator");
+  c.integrator = integrator == "imex" ? Integrator::imex : Integrator::explicit_kdk;
+  for (const char* key : {"implicit_tolerance", "implicit_max_iterations", "implicit_acoustic_factor"}) {
+    if (has_field(L, t, key) && c.integrator != Integrator::imex) {
+      throw ScriptError(std::string("scene.") + key + " applies only to integrator = \"imex\"");
+    }
+  }
+  c.implicit_tolerance = opt_number(L, t, opt, "implicit_tolerance");
+  c.implicit_max_iterations = static_cast<int>(opt_integer(L, t, opt, "implicit_max_iterations"));
+  c.implicit_acoustic_factor = opt_number(L, t, opt, "implicit_acoustic_factor");
 
   using Start = typename SceneConfig<D>::Start;
   lua_getfield(L, t, "initial_velocity");
@@ -516,7 +526,11 @@ int scene_run(lua_State* L) {
                     {"rho_max", stats.rho_max_ratio},
                     {"Mach", stats.max_speed / s.sound_speed()},
                     {"Re", s.reynolds()},
-                    {"particle_steps_per_s", stats.wall_time_s > 0 ? stats.steps * double(s.size()) / stats.wall_time_s : 0.0}});
+                    {"particle_steps_per_s", stats.wall_time_s > 0 ? stats.steps * double(s.size()) / stats.wall_time_s : 0.0},
+                    {"operator_applications", static_cast<double>(stats.operator_applications)},
+                    {"operator_applications_per_step",
+                     stats.steps > 0 ? static_cast<double>(stats.operator_applications) / stats.steps : 0.0},
+                    {"max_operator_applications", static_cast<double>(stats.max_operator_applications)}});
     return 0;
   });
   lua_createtable(L, static_cast<int>(warnings.size()), 0);
@@ -645,6 +659,8 @@ int scene_info(lua_State* L) {
     lua_setfield(L, -2, "kernel");
     lua_pushstring(L, to_string(c.fluid.viscosity_model));
     lua_setfield(L, -2, "viscosity_model");
+    lua_pushstring(L, to_string(c.integrator));
+    lua_setfield(L, -2, "integrator");
     return 0;
   });
   return 1;

@@ -71,7 +71,15 @@ Option positive_list(std::string key, std::string type, std::string unit, std::s
 
 std::string Option::bounds_text() const {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  if (has_lo && has_hi) return (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  if (has_lo && has_hi) {
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on the chained operator+.
+    std::string s = lo_open ? "(" : "[";
+    s += num(lo);
+    s += ", ";
+    s += num(hi);
+    s += hi_open ? ")" : "]";
+    return s;
+  }
   if (has_lo) return (lo_open ? "> " : ">= ") + num(lo);
   if (has_hi) return (hi_open ? "< " : "<= ") + num(hi);
   return "";
@@ -118,9 +126,19 @@ const OptionTable& scene_options() {
           number("jitter", "dx", "0", 0.0, 0, 0.5, "random displacement of the lattice particles, fraction of dx"),
           integer("seed", "1", 1, -inf, inf, "random seed of the jitter"),
           number("shifting", "", "0.5", 0.5, 0, 10, "fluid particle shifting strength A (Lind et al. 2012); 0: off"),
+          choice("integrator", "explicit", {"explicit", "imex"},
+                 "time integrator: explicit kick-drift-kick, or imex (explicit pressure, implicit viscosity: dt free "
+                 "of the viscous limit; docs/integrators.md)"),
+          number("implicit_tolerance", "v_ref", "1e-6", 1e-6, 1e-14, 0.1,
+                 "imex: the viscous solve stops when its largest residual, in velocity units, is below this times v_ref"),
+          integer("implicit_max_iterations", "2000", 2000, 1, 1e7,
+                  "imex: BiCGSTAB iterations per step before the run stops with a diagnosis"),
+          number("implicit_acoustic_factor", "", "10", 10.0, 1e-3, 1e4,
+                 "imex: dt may exceed the acoustic limit by this factor (capped by 0.25 h / v_ref and the force limit)"),
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
-      "with `viscosity_model = \"stabilised\"`."};
+      "with `viscosity_model = \"stabilised\"`; `implicit_tolerance` and `implicit_max_iterations` only with "
+      "`integrator = \"imex\"`."};
   return t;
 }
 

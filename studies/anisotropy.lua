@@ -38,9 +38,11 @@ local transient  = param("transient", 2.0, "strain left out of the averages (sta
                          { min = 0 })
 local seed       = param("seed", 1, "placement seed (centres and axes)", { min = 0 })
 local Re         = param("Re", 0.1, "particle Reynolds number rho rate (d/2)^2 / eta (sets the scaled density)", { min = 0 })
-local integrator = param("integrator", "explicit", "time integrator", { choices = { "explicit" } })
 local per_strain = param("samples_per_strain", 10, "orientation samples per unit strain", { min = 1 })
 local shifting   = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
+                         { choices = { "explicit", "imex" } })
+local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; 0: none)",
                                { min = 0 })
 
@@ -69,7 +71,8 @@ local placement = slurry.random_placement{ dim = 3, box = { L, L, L }, shape = "
 local sim = slurry.scene{
   dim = 3, box = { L, L, L }, dx = dx_used, h = h, viscosity_model = "stabilised",
   fluid = { viscosity = eta, density = rho },
-  shear_rate = rate, shifting = shifting,
+  shear_rate = rate, shifting = shifting, integrator = integrator,
+  implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
 }
 local bodies, members = {}, 0
 local bcsv = slurry.csv("bodies.csv", { "body", "x", "y", "z", "px", "py", "pz", "members" })

@@ -32,6 +32,9 @@ local kernel  = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_s
 local model   = param("viscosity_model", "stabilised", "viscous operator",
                       { choices = { "stabilised", "stress_tensor", "central" } })
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
+                         { choices = { "explicit", "imex" } })
+local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local checkpoint_every = param("checkpoint_every", 0,
   "steps between checkpoints (checkpoint.slcp in the output folder, for --resume; 0: none)", { min = 0 })
 
@@ -40,7 +43,8 @@ local rho = Re > 0 and Re * eta / (rate * (d / 2)^2) or 1000.0
 local V = L^3
 local sim = slurry.scene{
   dim = 3, box = { L, L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
-  fluid = { viscosity = eta, density = rho }, shear_rate = rate, shifting = shifting,
+  fluid = { viscosity = eta, density = rho }, shear_rate = rate, shifting = shifting, integrator = integrator,
+  implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
 }
 
 local bodies = {}

@@ -19,6 +19,11 @@ local model    = param("viscosity_model", "stabilised", "viscous operator",
                        { choices = { "stabilised", "stress_tensor", "central" } })
 local samples  = param("samples", 400, "orientation samples per period")
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
+                         { choices = { "explicit", "imex" } })
+local dt_safety = param("dt_safety", 0.9, "dt = dt_safety * the smallest stable limit", { min = 1e-6, max = 1 })
+local acoustic_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
+local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 
 local r = a / b
 local rho = Re * eta / (rate * (a / 2)^2)
@@ -36,7 +41,9 @@ end
 local sim = slurry.scene{
   dim = dim, box = { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho },
-  shear_rate = rate, shifting = shifting,
+  shear_rate = rate, shifting = shifting, integrator = integrator, dt_safety = dt_safety,
+  implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
+  implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
 }
 -- Major axis along y: phi(0) = 0. The body starts with the rigid motion
 -- closest to the imposed shear (for an ellipse that is Jeffery's initial rate).
@@ -82,6 +89,7 @@ local results = {
   particles = sim:particle_count(), body_particles = body:particle_count(),
   steps = stats.steps, wall_time_s = stats.wall_time_s, Re = Re, Re_cell = stats.Re, Mach = stats.Mach,
   density = rho, aspect = r, shifting = shifting, rho_min = stats.rho_min, rho_max = stats.rho_max,
+  integrator = integrator, dt = stats.dt_max, operator_applications_per_step = stats.operator_applications_per_step,
 }
 if reference and reference.fit_shear_rate and #ts > 3 then
   local ok, fit = pcall(reference.fit_shear_rate, ts, phis, r)

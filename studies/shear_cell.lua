@@ -12,13 +12,17 @@ local model     = param("viscosity_model", "stabilised", "viscous operator",
                         { choices = { "stabilised", "stress_tensor", "central", "morris" } })
 local kernel    = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_spline", "wendland_c2" } })
 local h_over_dx = param("h_over_dx", 1.0, "smoothing length / lattice spacing", { min = 0.5, max = 3 })
+local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
+                         { choices = { "explicit", "imex" } })
+local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 
 local dx = L / n
 local sim = slurry.scene{
   dim = dim, box = dim == 2 and { L, L } or { L, L, L },
   dx = dx, h = h_over_dx * dx, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho },
-  shear_rate = rate,
+  shear_rate = rate, integrator = integrator,
+  implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
 }
 local info = sim:info()
 slurry.log(string.format("shear_cell: %d particles, c0 = %.3g m/s, dt = %.3g s, Re = %.3g",
@@ -53,7 +57,8 @@ local eta_measured = sum / count / rate
 slurry.result{
   eta_measured = eta_measured, eta = eta, eta_error = eta_measured / eta - 1,
   profile_max_deviation = max_dev / (rate * L / 2),
-  particles = sim:particle_count(), steps = stats.steps, wall_time_s = stats.wall_time_s,
+  particles = sim:particle_count(), steps = stats.steps, wall_time_s = stats.wall_time_s, integrator = integrator,
+  operator_applications_per_step = stats.operator_applications_per_step, dt = stats.dt_max,
   Re = stats.Re, Mach = stats.Mach, rho_min = stats.rho_min, rho_max = stats.rho_max,
 }
 slurry.log(string.format("shear_cell: eta measured %.5g Pa s (error %+.3f%%), %d steps in %.2f s",

@@ -174,11 +174,25 @@ void RigidBody<D>::set_momenta_from(const std::vector<Vec<D>>& v) {
 
 template <int D>
 void RigidBody<D>::set_angular_velocity(const Ang& w) {
+  L_ = angular_momentum_for(w);
+}
+
+template <int D>
+typename RigidBody<D>::Ang RigidBody<D>::angular_momentum_for(const Ang& w) const {
   if constexpr (D == 2) {
-    L_ = I_ * w;
+    return I_ * w;
   } else {
     const Mat<3> R = q_.toRotationMatrix();
-    L_ = R * Ib_.cwiseProduct(R.transpose() * w);
+    return R * Ib_.cwiseProduct(R.transpose() * w);
+  }
+}
+
+template <int D>
+double RigidBody<D>::mean_inertia() const {
+  if constexpr (D == 2) {
+    return I_;
+  } else {
+    return Ib_.sum() / 3.0;
   }
 }
 
@@ -243,6 +257,21 @@ void RigidBody<D>::drift(double dt) {
     rotate(0, 0.5 * dt);
     q_.normalize();
     track_angle();
+  }
+}
+
+template <int D>
+void RigidBody<D>::correct_drift(const Vec<D>& dV, const Ang& dw, double dt) {
+  X_ += dt * dV;
+  if constexpr (D == 2) {
+    theta_ += dt * dw;
+  } else {
+    const double angle = dt * dw.norm();
+    if (angle > 0) {
+      q_ = Eigen::Quaterniond(Eigen::AngleAxisd(angle, dw.normalized())) * q_;
+      q_.normalize();
+      track_angle();
+    }
   }
 }
 

@@ -147,6 +147,8 @@ void RunProgress::save(StateWriter& w) const {
   w.put(stats.rho_min_ratio);
   w.put(stats.rho_max_ratio);
   w.put(stats.max_speed);
+  w.put(stats.operator_applications);
+  w.put(stats.max_operator_applications);
   w.put<std::uint64_t>(warnings.size());
   for (const auto& s : warnings) w.put(s);
 }
@@ -162,6 +164,8 @@ void RunProgress::load(StateReader& r) {
   stats.rho_min_ratio = r.get<double>("run rho_min");
   stats.rho_max_ratio = r.get<double>("run rho_max");
   stats.max_speed = r.get<double>("run max_speed");
+  stats.operator_applications = r.get<long>("run operator applications");
+  stats.max_operator_applications = r.get<int>("run max operator applications");
   const auto n = r.get<std::uint64_t>("run warnings");
   warnings.clear();
   for (std::uint64_t k = 0; k < n; ++k) warnings.push_back(r.get_string("run warning"));
@@ -225,6 +229,9 @@ void Scene<D>::transfer_state(Archive& ar) {
   ar.matrix(virial_.viscous, "viscous stress sum");
   ar.block(body_of_, "body membership");
   ar.block(fc_, "constraint forces");
+  ar.block(a_p_, "pressure accelerations");
+  ar.block(x_listed_, "listed positions");
+  ar.scalar(last_applications_, "operator applications");
   ar.scalar(bodies_ready_, "bodies ready");
   for (auto& b : bodies_) {
     b.rigid.transfer_state(ar);
@@ -232,6 +239,8 @@ void Scene<D>::transfer_state(Archive& ar) {
     ar.text(b.kind, "body kind");
     ar.matrix(b.F, "body force");
     ar.template angular<D>(b.tau, "body torque");
+    ar.matrix(b.Fp, "body pressure force");
+    ar.template angular<D>(b.taup, "body pressure torque");
   }
 }
 
@@ -249,7 +258,9 @@ std::vector<std::pair<std::string, double>> fingerprint(const SceneConfig<D>& c,
       {"fluid.viscosity", c.fluid.viscosity},
       {"fluid.density", c.fluid.density},
       {"shear_rate", c.shear_rate},
-      {"shifting", c.fluid.shifting}};
+      {"shifting", c.fluid.shifting},
+      {"integrator", static_cast<double>(c.integrator)},
+      {"implicit_tolerance", c.implicit_tolerance}};
   for (int k = 0; k < D; ++k) f.push_back({"box[" + std::to_string(k + 1) + "]", c.box[k]});
   return f;
 }
@@ -295,7 +306,12 @@ void Scene<D>::load_state(StateReader& r) {
   // The next step's shifting reads the pair data of the last evaluation: the
   // list is a function of the positions and the cell alone, so rebuilding it
   // from the restored state gives the saved scene's list exactly.
-  std::visit([&](const auto& kernel) { neighbours_.build(x_, cell_, kernel); }, kernel_);
+  // (imex: from the positions it was built from, before the corrector drift.)
+  if (x_listed_.size() == x_.size()) {
+    std::visit([&](const auto& kernel) { neighbours_.build(x_listed_, cell_, kernel); }, kernel_);
+  } else {
+    std::visit([&](const auto& kernel) { neighbours_.build(x_, cell_, kernel); }, kernel_);
+  }
 }
 
 template void RigidBody<2>::save_state(StateWriter&) const;

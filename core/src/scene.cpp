@@ -26,7 +26,11 @@ const char* to_string(ViscosityModel m) {
 }
 const char* to_string(EquationOfState e) { return e == EquationOfState::linear ? "linear" : "tait"; }
 
-double TimeStepLimits::chosen() const { return std::min({acoustic, viscous, force}); }
+const char* to_string(Integrator i) { return i == Integrator::imex ? "imex" : "explicit"; }
+
+double TimeStepLimits::chosen() const {
+  return implicit ? std::min({acoustic_factor * acoustic, advective, force}) : std::min({acoustic, viscous, force});
+}
 
 namespace {
 using detail::fmt;
@@ -55,6 +59,12 @@ Scene<D>::Scene(SceneConfig<D> config)
   place_lattice();
   set_masses();
   choose_sound_speed();
+  if (config_.integrator == Integrator::imex) {
+    if (!(config_.implicit_tolerance > 0)) throw std::invalid_argument("implicit_tolerance must be > 0");
+    if (config_.implicit_max_iterations < 1) throw std::invalid_argument("implicit_max_iterations must be >= 1");
+    if (!(config_.implicit_acoustic_factor > 0)) throw std::invalid_argument("implicit_acoustic_factor must be > 0");
+    a_p_.assign(x_.size(), Vec<D>::Zero());
+  }
   evaluate(false);
 }
 
@@ -219,31 +229,44 @@ TimeStepLimits Scene<D>::limits_for(double rho0, double c0) const {
   l.viscous = eta_eff > 0 ? 0.125 * h * h * rho0 / (eta_eff * viscous_stiffness_)
                           : std::numeric_limits<double>::infinity();
   l.force = a_max_ > 0 ? 0.25 * std::sqrt(h / a_max_) : std::numeric_limits<double>::infinity();
+  if (config_.integrator == Integrator::imex) {
+    l.implicit = true;
+    l.acoustic_factor = config_.implicit_acoustic_factor;
+    if (v_ref_ > 0) l.advective = 0.25 * h / v_ref_;
+  }
   return l;
 }
 
 template <int D>
 void Scene<D>::density_summation(double w0) {
   const int n = static_cast<int>(x_.size());
-  const bool div = config_.fluid.viscosity_model == ViscosityModel::central;
-  const double jump = cell_.velocity_jump();
-  const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
   const auto& nl = neighbours_;
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     double rho = m_[i] * w0;
-    double mdiv = 0;  // sum_j m_j (v_j - v_i) . grad_i W_ij  = rho_i div v_i
+    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) rho += m_[nl.index[s]] * nl.w[s];
+    rho_[i] = rho;
+  }
+}
+
+// Central model: the viscous pressure (1 + 2/d) eta div u, with
+// rho_i div u_i = sum_j m_j (u_j - u_i) . grad_i W_ij. `jump`: the
+// Lees-Edwards velocity jump of the field (0 for a velocity increment).
+template <int D>
+void Scene<D>::viscous_divergence(const std::vector<Vec<D>>& u, double jump) {
+  const int n = static_cast<int>(x_.size());
+  const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
+  const auto& nl = neighbours_;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    double mdiv = 0;
     for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
       const int j = nl.index[s];
-      rho += m_[j] * nl.w[s];
-      if (div) {
-        Vec<D> vji = v_est_[j] - v_est_[i];
-        vji[0] += nl.image[s] * jump;
-        mdiv += m_[j] * nl.f[s] * vji.dot(nl.d[s]);
-      }
+      Vec<D> uji = u[j] - u[i];
+      uji[0] += nl.image[s] * jump;
+      mdiv += m_[j] * nl.f[s] * uji.dot(nl.d[s]);
     }
-    rho_[i] = rho;
-    if (div) viscous_pressure_[i] = bulk * mdiv / rho;
+    viscous_pressure_[i] = bulk * mdiv / rho_[i];
   }
 }
 
@@ -271,9 +294,8 @@ void Scene<D>::equation_of_state() {
 // with the renormalised kernel gradient the pair virial of the viscous forces
 // equals T (the lattice's M differs from I by ~2% at h = dx).
 template <int D>
-void Scene<D>::viscous_stress() {
+void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump) {
   const int n = static_cast<int>(x_.size());
-  const double jump = cell_.velocity_jump();
   const double eta = config_.fluid.viscosity;
   const bool keep_gradient = !G_.empty();
 #pragma omp parallel for schedule(static)
@@ -285,9 +307,9 @@ void Scene<D>::viscous_stress() {
       const Vec<D>& d = nl.d[s];
       const Vec<D> gradW = nl.f[s] * d;
       const double Vj = m_[j] / rho_[j];
-      Vec<D> vji = v_est_[j] - v_est_[i];
-      vji[0] += nl.image[s] * jump;
-      A.noalias() += Vj * vji * gradW.transpose();
+      Vec<D> uji = u[j] - u[i];
+      uji[0] += nl.image[s] * jump;
+      A.noalias() += Vj * uji * gradW.transpose();
       M.noalias() -= Vj * d * gradW.transpose();
     }
     const Mat<D> Minv = M.inverse();
@@ -298,11 +320,17 @@ void Scene<D>::viscous_stress() {
   }
 }
 
+// Pair forces of eq. (1) on the velocity field u (Lees-Edwards jump `jump`),
+// as accelerations into `out`: Part::all the pressure and viscous ones (the
+// pressure part also into a_p_ when the IMEX integrator keeps it),
+// Part::pressure or Part::viscous one of them. Returns max |out|.
 template <int D>
-template <ViscosityModel Model, bool Virial>
-void Scene<D>::forces() {
+template <ViscosityModel Model, bool Virial, ForcePart Part>
+double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out) {
+  static_assert(!Virial || Part == ForcePart::all);
+  constexpr bool pressure = Part != ForcePart::viscous, viscous = Part != ForcePart::pressure;
   const int n = static_cast<int>(x_.size());
-  const double jump = cell_.velocity_jump();
+  const bool keep_pressure = Part == ForcePart::all && !a_p_.empty();
   const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
   const double eps2 = 0.01 * config_.h * config_.h;
   const double alpha = config_.fluid.stabilisation;
@@ -329,12 +357,15 @@ void Scene<D>::forces() {
         const Vec<D>& d = nl.d[s];
         const double r2 = d.squaredNorm();
         const Vec<D> gradW = nl.f[s] * d;
-        const double pj = p_[j] / (rho_[j] * rho_[j]);
-        const Vec<D> fp = -m_[j] * (pi + pj) * gradW;
-        Vec<D> vij = v_est_[i] - v_est_[j];
+        Vec<D> fp = Vec<D>::Zero(), fv = Vec<D>::Zero();
+        if constexpr (pressure) {
+          const double pj = p_[j] / (rho_[j] * rho_[j]);
+          fp = -m_[j] * (pi + pj) * gradW;
+        }
+        Vec<D> vij = u[i] - u[j];
         vij[0] -= image * jump;
-        Vec<D> fv;
-        if constexpr (Model == ViscosityModel::morris) {
+        if constexpr (!viscous) {
+        } else if constexpr (Model == ViscosityModel::morris) {
           // r_ij . grad_i W_ij = r dW/dr = F r^2
           fv = (m_[j] * eta2 / (rho_[i] * rho_[j]) * nl.f[s] * r2 / (r2 + eps2)) * vij;
         } else if constexpr (Model == ViscosityModel::central) {
@@ -356,15 +387,15 @@ void Scene<D>::forces() {
           local_vi.noalias() += (0.5 * m_[i]) * fv * d.transpose();
         }
       }
-      a_[i] = ap + av;
+      out[i] = ap + av;
+      if (keep_pressure) a_p_[i] = ap;
       if constexpr (Virial) {
         particle_virial_[i] = local_vi;
         pressure_virial_[i] = local_pi;
       }
-      amax2 = std::max(amax2, a_[i].squaredNorm());
+      amax2 = std::max(amax2, out[i].squaredNorm());
     }
   }
-  a_max_ = std::sqrt(amax2);
   if constexpr (Virial) {
     // sigma = -(1/V) sum_pairs f_ij (x) r_ij (the pair virial)
     Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
@@ -375,37 +406,100 @@ void Scene<D>::forces() {
     virial_.pressure = -vir_p / cell_.volume();
     virial_.viscous = -vir_v / cell_.volume();
   }
+  return std::sqrt(amax2);
+}
+
+template <int D>
+void Scene<D>::build_neighbours() {
+  std::visit([&](const auto& kernel) { neighbours_.build(x_, cell_, kernel); }, kernel_);
+  // imex: the corrector moves the particles after the list is built, so the
+  // list's own positions are kept for a checkpoint to rebuild it from.
+  if (config_.integrator == Integrator::imex) x_listed_ = x_;
 }
 
 template <int D>
 void Scene<D>::evaluate(bool virial) {
-  const double w0 = std::visit(
-      [&](const auto& kernel) {
-        neighbours_.build(x_, cell_, kernel);
-        return kernel.W(0.0);
-      },
-      kernel_);
+  build_neighbours();
+  const double w0 = std::visit([&](const auto& kernel) { return kernel.W(0.0); }, kernel_);
   density_summation(w0);
   equation_of_state();
+  const double jump = cell_.velocity_jump();
   auto run_forces = [&]<ViscosityModel M>() {
     if (virial) {
-      forces<M, true>();
+      a_max_ = forces<M, true, ForcePart::all>(v_est_, jump, a_);
     } else {
-      forces<M, false>();
+      a_max_ = forces<M, false, ForcePart::all>(v_est_, jump, a_);
     }
   };
   switch (config_.fluid.viscosity_model) {
     case ViscosityModel::stabilised:
-      viscous_stress();
+      viscous_stress(v_est_, jump);
       run_forces.template operator()<ViscosityModel::stabilised>();
       break;
     case ViscosityModel::stress_tensor:
-      viscous_stress();
+      viscous_stress(v_est_, jump);
       run_forces.template operator()<ViscosityModel::stress_tensor>();
       break;
     case ViscosityModel::morris: run_forces.template operator()<ViscosityModel::morris>(); break;
-    case ViscosityModel::central: run_forces.template operator()<ViscosityModel::central>(); break;
+    case ViscosityModel::central:
+      viscous_divergence(v_est_, jump);
+      run_forces.template operator()<ViscosityModel::central>();
+      break;
   }
+}
+
+template <int D>
+void Scene<D>::viscous_accelerations(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out) {
+  switch (config_.fluid.viscosity_model) {
+    case ViscosityModel::stabilised:
+      viscous_stress(u, jump);
+      forces<ViscosityModel::stabilised, false, ForcePart::viscous>(u, jump, out);
+      break;
+    case ViscosityModel::stress_tensor:
+      viscous_stress(u, jump);
+      forces<ViscosityModel::stress_tensor, false, ForcePart::viscous>(u, jump, out);
+      break;
+    case ViscosityModel::morris: forces<ViscosityModel::morris, false, ForcePart::viscous>(u, jump, out); break;
+    case ViscosityModel::central:
+      viscous_divergence(u, jump);
+      forces<ViscosityModel::central, false, ForcePart::viscous>(u, jump, out);
+      break;
+  }
+}
+
+// imex step 3: neighbour search, density, pressure forces only (into a_p_).
+template <int D>
+void Scene<D>::evaluate_pressure() {
+  build_neighbours();
+  const double w0 = std::visit([&](const auto& kernel) { return kernel.W(0.0); }, kernel_);
+  density_summation(w0);
+  equation_of_state();
+  forces<ViscosityModel::morris, false, ForcePart::pressure>(v_est_, cell_.velocity_jump(), a_p_);
+}
+
+template <int D>
+void Scene<D>::pressure_correction(const std::vector<Vec<D>>& w, double dt, std::vector<Vec<D>>& out) {
+  // The density change of density summation when the particles move by dt w:
+  // d rho_i = dt sum_j m_j (w_i - w_j) . grad_i W_ij, and d p_i = (dp/drho)_i d rho_i.
+  const int n = static_cast<int>(x_.size());
+  const auto& f = config_.fluid;
+  const double c2 = c0_ * c0_;
+  const auto& nl = neighbours_;
+  dp_.resize(x_.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    double drho = 0;
+    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      const int j = nl.index[s];
+      drho += m_[j] * nl.f[s] * (w[i] - w[j]).dot(nl.d[s]);
+    }
+    const double dpdrho = f.eos == EquationOfState::linear ? c2 : c2 * std::pow(rho_[i] / f.density, f.tait_gamma - 1);
+    dp_[i] = dpdrho * dt * drho;
+  }
+  // The pressure forces of d p (the pressure pass on the swapped array).
+  std::swap(p_, dp_);
+  forces<ViscosityModel::morris, false, ForcePart::pressure>(w, 0.0, out);
+  std::swap(p_, dp_);
 }
 
 template <int D>
@@ -417,6 +511,15 @@ void Scene<D>::reevaluate() {
 
 template <int D>
 void Scene<D>::step(double dt) {
+  if (config_.integrator == Integrator::imex) {
+    step_imex(dt);
+  } else {
+    step_explicit(dt);
+  }
+}
+
+template <int D>
+void Scene<D>::step_explicit(double dt) {
   const int n = static_cast<int>(x_.size());
   const double half = 0.5 * dt;
   const bool bodies = !bodies_.empty();
@@ -636,6 +739,8 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
     if (t_ + dt > stop - tol) dt = stop - t_;
     if (!(dt > 0)) dt = std::max(stop - t_, tol);
     step(dt);
+    stats.operator_applications += last_applications_;
+    stats.max_operator_applications = std::max(stats.max_operator_applications, last_applications_);
     stats.dt_min = std::min(stats.dt_min, dt);
     stats.dt_max = std::max(stats.dt_max, dt);
     ++stats.steps;

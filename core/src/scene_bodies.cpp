@@ -112,7 +112,10 @@ size_t Scene<D>::add_body(const Shape<D>& shape, std::optional<double> density, 
   for (size_t k = 0; k < members.size(); ++k) mb[k] = m_[members[k]] * rho_body / config_.fluid.density;
   b.rigid.init(xu, mb, shape.axis);
   b.rigid.set_momenta_from(vu);
-  if constexpr (D == 3) b.tau = Vec<3>::Zero();
+  if constexpr (D == 3) {
+    b.tau = Vec<3>::Zero();
+    b.taup = Vec<3>::Zero();
+  }
   if (body_of_.empty()) {
     body_of_.assign(x_.size(), -1);
     fc_.assign(x_.size(), Vec<D>::Zero());
@@ -169,17 +172,29 @@ void Scene<D>::body_sums() {
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < nb; ++b) {
     auto& body = bodies_[b];
-    Vec<D> F = Vec<D>::Zero();
-    Angular<D> tau{};
-    if constexpr (D == 3) tau = Vec<3>::Zero();
+    const bool split = !a_p_.empty();  // imex: the pressure part too
+    Vec<D> F = Vec<D>::Zero(), Fp = Vec<D>::Zero();
+    Angular<D> tau{}, taup{};
+    if constexpr (D == 3) {
+      tau = Vec<3>::Zero();
+      taup = Vec<3>::Zero();
+    }
     for (size_t k = 0; k < body.members.size(); ++k) {
       const int i = body.members[k];
+      const Vec<D> off = body.rigid.offset(k);
       const Vec<D> f = m_[i] * a_[i];
       F += f;
-      tau += cross<D>(body.rigid.offset(k), f);
+      tau += cross<D>(off, f);
+      if (split) {
+        const Vec<D> fp = m_[i] * a_p_[i];
+        Fp += fp;
+        taup += cross<D>(off, fp);
+      }
     }
     body.F = F;
     body.tau = tau;
+    body.Fp = Fp;
+    body.taup = taup;
   }
 }
 

@@ -55,8 +55,9 @@ void expect_identical(const Scene<D>& a, const Scene<D>& b) {
 }
 
 template <int D>
-void round_trip(double dx, int before, int after) {
-  const auto c = sheared_cell<D>(dx);
+void round_trip(double dx, int before, int after, Integrator integrator = Integrator::explicit_kdk) {
+  auto c = sheared_cell<D>(dx);
+  c.integrator = integrator;
   Scene<D> a = with_body<D>(c);
   const double dt = 0.5 * c.dt_safety * a.limits().chosen();
   for (int k = 0; k < before; ++k) a.step(dt);
@@ -88,6 +89,12 @@ std::string message_of(const std::function<void()>& f) {
 
 BOOST_AUTO_TEST_CASE(resume_is_bit_identical_2d) { round_trip<2>(1e-4, 30, 30); }
 BOOST_AUTO_TEST_CASE(resume_is_bit_identical_3d) { round_trip<3>(1e-4, 6, 6); }
+// The IMEX step's own state (pressure accelerations, the bodies' pressure
+// forces, which seed the next solve's guess) is in the checkpoint too.
+BOOST_AUTO_TEST_CASE(resume_is_bit_identical_imex) {
+  round_trip<2>(1e-4, 10, 10, Integrator::imex);
+  round_trip<3>(1e-4, 4, 4, Integrator::imex);
+}
 
 BOOST_AUTO_TEST_CASE(damaged_and_foreign_files) {
   const auto dir = std::filesystem::temp_directory_path() / ("slurry_ckpt_" + std::to_string(::getpid()));

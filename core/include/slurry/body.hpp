@@ -107,6 +107,14 @@ class RigidBody {
   void kick(const Vec<D>& F, const Ang& tau, double dt);
   // X += V dt and the free rotation over dt.
   void drift(double dt);
+  // The implicit step's corrector: X += dV dt and a rotation by dw dt, the
+  // change of a drift made with V, omega when V + dV, omega + dw were the
+  // velocities (first order; momenta unchanged).
+  void correct_drift(const Vec<D>& dV, const Ang& dw, double dt);
+  void set_momenta(const Vec<D>& P, const Ang& L) {
+    P_ = P;
+    L_ = L;
+  }
   // The centre's new value after a wrap into the cell (Lees-Edwards remap of V).
   void set_centre(const Vec<D>& X, const Vec<D>& V) {
     X_ = X;
@@ -122,6 +130,10 @@ class RigidBody {
   Ang angular_velocity() const { return angular_velocity_for(L_); }
   // omega for a given world angular momentum at the current orientation.
   Ang angular_velocity_for(const Ang& L) const;
+  // The world angular momentum I omega at the current orientation.
+  Ang angular_momentum_for(const Ang& w) const;
+  // Mean moment of inertia (2D: I; 3D: the trace / 3).
+  double mean_inertia() const;
   // Current offset R r_k of member k from the centre.
   Vec<D> offset(size_t k) const;
   // Velocity V + omega x R r_k (for given V, omega).

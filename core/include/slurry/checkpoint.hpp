@@ -31,7 +31,7 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the IMEX integrator's state
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;

@@ -24,9 +24,13 @@
 //       constraint forces f_i^c = m_i a_i^rigid - m_i a_i^SPH.
 //   9. checks (non-finite, density range, runaway energy); Lua callbacks at
 //      sample times happen in run(), between steps.
+// With integrator = imex the step is instead the linearly implicit one of
+// core/src/scene_imex.cpp (predictor drift, pressure at the predicted
+// positions, one implicit solve for the velocities, corrector drift).
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -72,8 +76,24 @@ enum class EquationOfState { linear, tait };
 //                 exactly for a rigid rotation.
 enum class ViscosityModel { stabilised, stress_tensor, morris, central };
 
+// Time integrators.
+//  explicit_kdk: the kick-drift-kick step above; dt under the acoustic,
+//                viscous and force limits. The default.
+//  imex:         linearly implicit Euler (scene_imex.cpp): the pressure at
+//                predicted positions explicit, the viscous forces and the
+//                pressure change of the velocity correction implicit, one
+//                matrix-free BiCGSTAB solve per step over the scene's own
+//                operators with the rigid bodies as constraints. No viscous
+//                limit: dt = safety * min(implicit_acoustic_factor * acoustic,
+//                advective 0.25 h / v_ref, force), whatever the viscosity.
+enum class Integrator { explicit_kdk, imex };
+
+// Which part of the pair forces a force pass computes.
+enum class ForcePart { all, pressure, viscous };
+
 const char* to_string(KernelType k);
 const char* to_string(ViscosityModel m);
+const char* to_string(Integrator i);
 const char* to_string(EquationOfState e);
 
 // Why a per-particle shear rate cannot be output for this viscous operator
@@ -131,6 +151,17 @@ struct SceneConfig {
   // Runaway detection: peculiar kinetic energy above this multiple of the
   // reference energy (1/2 M v_ref^2) stops the run.
   double runaway_factor = 100.0;
+  Integrator integrator = Integrator::explicit_kdk;
+  // imex: the viscous solve stops when its largest residual in velocity
+  // units (|r_i| / m_i) is below implicit_tolerance * v_ref (the velocity
+  // error is of that order, since (M - dt L)^-1 <= M^-1); more iterations than
+  // implicit_max_iterations stop the run with a diagnosis.
+  double implicit_tolerance = 1e-6;
+  int implicit_max_iterations = 2000;
+  // imex: dt may exceed the acoustic limit by this factor (the pressure is
+  // implicit too, so the step stays stable; the accuracy is measured in
+  // reports/stability.md).
+  double implicit_acoustic_factor = 10.0;
 };
 
 template <int D>
@@ -147,6 +178,12 @@ struct StressParts {
 
 struct TimeStepLimits {
   double acoustic = 0, viscous = 0, force = 0;
+  // imex: the viscous limit does not apply, the acoustic one is relaxed by
+  // acoustic_factor (SceneConfig::implicit_acoustic_factor), and the
+  // advective one, 0.25 h / v_ref, caps it (the linearised pressure needs
+  // small displacements per step).
+  bool implicit = false;
+  double acoustic_factor = 1, advective = std::numeric_limits<double>::infinity();
   double chosen() const;
 };
 
@@ -156,6 +193,10 @@ struct RunStats {
   double dt_min = 0, dt_max = 0;
   double rho_min_ratio = 1, rho_max_ratio = 1;  // density range over the run, / rho0
   double max_speed = 0;                         // peculiar + imposed, over the run
+  // imex: viscous-operator applications in the implicit solves (2 per
+  // BiCGSTAB iteration, plus 2 per step for the residual and the final forces).
+  long operator_applications = 0;
+  int max_operator_applications = 0;            // in one step
 };
 
 class StateWriter;
@@ -233,6 +274,8 @@ class Scene {
   double body_reynolds() const;
   double time() const { return t_; }
   long steps() const { return steps_; }
+  // imex: viscous-operator applications of the last step's solve (0 explicit).
+  int last_operator_applications() const { return last_applications_; }
   double last_dt() const { return last_dt_; }
   size_t size() const { return x_.size(); }
   double sound_speed() const { return c0_; }
@@ -308,6 +351,9 @@ class Scene {
     std::string kind;
     Vec<D> F = Vec<D>::Zero();
     Angular<D> tau{};
+    // imex: the pressure part of F and tau (the explicit kicks use only it).
+    Vec<D> Fp = Vec<D>::Zero();
+    Angular<D> taup{};
   };
   std::vector<BodyState> bodies_;
   std::vector<int> body_of_;
@@ -318,6 +364,27 @@ class Scene {
   void bodies_finish(double half);
   void body_sums();
   void shift_particles(double dt);
+
+  // The IMEX step (scene_imex.cpp).
+  void step_explicit(double dt);
+  void step_imex(double dt);
+  // The viscous accelerations L u of a velocity field u (Lees-Edwards jump `jump`).
+  void viscous_accelerations(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
+  void evaluate_pressure();
+  void imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const std::vector<Vec<D>>& F_rest,
+                  const std::vector<Angular<D>>& tau_rest);
+  // The pressure forces of the density change when the particles move by dt w.
+  void pressure_correction(const std::vector<Vec<D>>& w, double dt, std::vector<Vec<D>>& out);
+  // Viscous accelerations of u plus the pressure correction of u - *u_old
+  // (of u itself when u_old is null: an increment).
+  void implicit_accelerations(const std::vector<Vec<D>>& u, double jump, const std::vector<Vec<D>>* u_old, double dt,
+                              std::vector<Vec<D>>& out);
+  std::vector<double> dp_;
+  std::vector<Vec<D>> corr_;
+  int last_applications_ = 0;
+  std::vector<Vec<D>> a_p_;       // imex: the pressure accelerations at the predicted positions
+  std::vector<Vec<D>> x_listed_;  // imex: the positions the neighbour list was built from
+  void build_neighbours();
 
   SceneConfig<D> config_;
   Cell<D> cell_;
@@ -343,10 +410,11 @@ class Scene {
   TimeStepLimits limits_for(double rho0, double c0) const;
   void evaluate(bool virial);
   void density_summation(double w0);
+  void viscous_divergence(const std::vector<Vec<D>>& u, double jump);
   void equation_of_state();
-  void viscous_stress();
-  template <ViscosityModel M, bool Virial>
-  void forces();
+  void viscous_stress(const std::vector<Vec<D>>& u, double jump);
+  template <ViscosityModel M, bool Virial, ForcePart Part>
+  double forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
   void check_state(double dt) const;
   std::string worst_particle() const;
   // One list of the state for both directions of a checkpoint (checkpoint.cpp).

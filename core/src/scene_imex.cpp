@@ -1,0 +1,473 @@
+// The IMEX integrator (SceneConfig::integrator = Integrator::imex; issue 7,
+// part 3): a linearly implicit Euler step. In these flows the explicit
+// viscous limit 0.125 h^2 rho0 / eta lies far below the acoustic one (36x to
+// 145x at the paper's Jeffery set-up), and at low Reynolds numbers the
+// automatic sound speed (eta rate / (rho0 c0^2) <= 1e-3) puts the acoustic
+// one far below what the flow needs too. Here neither binds: dt = safety *
+// min(implicit_acoustic_factor * acoustic, 0.25 h / v_ref, force).
+//
+// One step (the explicit one is in scene.hpp):
+//   1. predictor  x~ = x + v dt (bodies: drift with V, omega); t += dt; wrap;
+//                 members from the body frame; particle shifting
+//   2. neighbour search, density summation, equation of state at x~: a_p
+//   3. solve      M v' = M v + dt m a_p + dt m L v' + dt m C (v' - v):
+//                 L the scene's own viscous operator (any viscosity_model),
+//                 C the pressure forces of the density change that moving
+//                 by dt (v' - v) instead of dt v makes (density summation
+//                 linearised: d rho_i = dt sum_j m_j (w_i - w_j) . grad W_ij,
+//                 d p = (dp/drho) d rho), so x' = x + dt v' is what the
+//                 pressure saw: backward Euler for the pressure too. A
+//                 body's members move rigidly, so its unknowns are (V, omega)
+//                 and its rows are its momentum balances (M_B V' = P + dt
+//                 (F_p + F_v + F_c), I omega' = L + dt tau); constraint forces
+//                 never appear.
+//   4. corrector  x' = x~ + dt (v' - v); bodies X += dt dV, rotated by dt domega
+//   5. a = a_p + L v' + C (v' - v); body F, tau and constraint forces, as
+//      the explicit step's 8b.
+// Why the pressure is in the solve: an explicit pressure with implicit
+// viscosity (kick-drift-kick, viscous backward Euler; tried first) splits
+// two forces that balance in Stokes flow, an error of order dt rho0 c0^2 /
+// eta (the relaxation rate of the pressure in a viscous fluid): measured on
+// the Jeffery ellipse (h = 0.2 mm, rho0 = 994), t90 9.7% long at dt =
+// 0.9 x acoustic against the explicit step's 2.7%, and 3.2% only at 0.1 x
+// acoustic. This step gives 2.73% at 0.9 x acoustic and 2.65% at 27x.
+//
+// The solve is for the increment over the guess v + dt (a_p + the last
+// step's implicit accelerations): the increment is a periodic field with no
+// Lees-Edwards jump, so the operator is linear and the images enter only
+// through the residual of the guess. It is matrix-free BiCGSTAB (van der
+// Vorst 1992; the stabilised operator is not exactly symmetric, so not CG),
+// right-preconditioned by the diagonal estimate m (1 + dt lambda), and
+// stops when the largest residual in velocity units (|r_i| / m_i) is below
+// implicit_tolerance * v_ref: the velocity error is then of that order,
+// since (M - dt A)^-1 is bounded by M^-1 for dissipative A. A maximum, not
+// an RMS over the cell, because the error sits next to the bodies, a small
+// share of the particles. Sums are taken in fixed blocks, so the result does
+// not depend on the thread count.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "format.hpp"
+#include "slurry/scene.hpp"
+
+namespace slurry {
+
+namespace {
+using detail::fmt;
+
+// sum_k term(k), k < n, in fixed blocks summed in order.
+template <class F>
+double fixed_sum(long n, F&& term) {
+  constexpr long kBlock = 4096;
+  const long nb = (n + kBlock - 1) / kBlock;
+  std::vector<double> part(static_cast<size_t>(nb), 0.0);
+#pragma omp parallel for schedule(static)
+  for (long b = 0; b < nb; ++b) {
+    double s = 0;
+    const long hi = std::min(n, (b + 1) * kBlock);
+    for (long k = b * kBlock; k < hi; ++k) s += term(k);
+    part[static_cast<size_t>(b)] = s;
+  }
+  double s = 0;
+  for (double p : part) s += p;
+  return s;
+}
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  return fixed_sum(static_cast<long>(a.size()), [&](long k) { return a[k] * b[k]; });
+}
+}  // namespace
+
+template <int D>
+void Scene<D>::step_imex(double dt) {
+  const int n = static_cast<int>(x_.size());
+  const bool bodies = !bodies_.empty();
+  if (bodies) prepare_bodies();
+  const int nb = static_cast<int>(bodies_.size());
+  // The last step's implicit accelerations (viscous + pressure correction), for the guess.
+  std::vector<Vec<D>> a_rest(static_cast<size_t>(n));
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) a_rest[i] = a_[i] - a_p_[i];
+  std::vector<Vec<D>> F_rest(static_cast<size_t>(nb));
+  std::vector<Angular<D>> tau_rest(static_cast<size_t>(nb));
+  for (int b = 0; b < nb; ++b) {
+    F_rest[b] = bodies_[b].F - bodies_[b].Fp;
+    tau_rest[b] = bodies_[b].tau - bodies_[b].taup;
+  }
+  // 1. predictor drift with v^n
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) x_[i] += dt * v_[i];
+  for (int b = 0; b < nb; ++b) bodies_[b].rigid.drift(dt);
+  t_ += dt;
+  cell_.set_time(t_);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) cell_.wrap(x_[i], v_[i]);
+  if (bodies) bodies_place(0.0);
+  if (config_.fluid.shifting > 0) shift_particles(dt);
+  v_est_ = v_;
+  // 2. pressure at the predicted positions
+  evaluate_pressure();
+  for (int b = 0; b < nb; ++b) {
+    auto& body = bodies_[b];
+    Vec<D> Fp = Vec<D>::Zero();
+    Angular<D> taup{};
+    if constexpr (D == 3) taup = Vec<3>::Zero();
+    for (size_t k = 0; k < body.members.size(); ++k) {
+      const Vec<D> f = m_[body.members[k]] * a_p_[body.members[k]];
+      Fp += f;
+      taup += cross<D>(body.rigid.offset(k), f);
+    }
+    body.Fp = Fp;
+    body.taup = taup;
+  }
+  // 3. the implicit velocity update; 4. the corrector drift
+  std::vector<Vec<D>> V_old(static_cast<size_t>(nb));
+  std::vector<Angular<D>> w_old(static_cast<size_t>(nb));
+  for (int b = 0; b < nb; ++b) {
+    V_old[b] = bodies_[b].rigid.velocity();
+    w_old[b] = bodies_[b].rigid.angular_velocity();
+  }
+  imex_solve(dt, a_rest, F_rest, tau_rest);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    if (bodies && body_of_[i] >= 0) continue;
+    x_[i] += dt * (v_[i] - v_est_[i]);
+    cell_.wrap(x_[i], v_[i]);
+  }
+  for (int b = 0; b < nb; ++b) {
+    auto& r = bodies_[b].rigid;
+    r.correct_drift(r.velocity() - V_old[b], r.angular_velocity() - w_old[b], dt);
+  }
+  if (bodies) {
+    bodies_place(0.0);
+    body_sums();
+    bodies_finish(0.0);
+  }
+  v_est_ = v_;
+  ++steps_;
+  last_dt_ = dt;
+  check_state(dt);
+}
+
+template <int D>
+void Scene<D>::implicit_accelerations(const std::vector<Vec<D>>& u, double jump, const std::vector<Vec<D>>* u_old,
+                                      double dt, std::vector<Vec<D>>& out) {
+  viscous_accelerations(u, jump, out);
+  corr_.resize(x_.size());
+  if (u_old) {
+    std::vector<Vec<D>>& diff = corr_;
+    const int n = static_cast<int>(x_.size());
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) diff[i] = u[i] - (*u_old)[i];
+    std::vector<Vec<D>> ac(x_.size());
+    pressure_correction(diff, dt, ac);
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) out[i] += ac[i];
+  } else {
+    pressure_correction(u, dt, corr_);
+    const int n = static_cast<int>(x_.size());
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) out[i] += corr_[i];
+  }
+}
+
+template <int D>
+void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const std::vector<Vec<D>>& F_rest,
+                          const std::vector<Angular<D>>& tau_rest) {
+  constexpr int A = D == 2 ? 1 : 3;  // angular unknowns per body
+  constexpr int B = D + A;           // unknowns per body
+  const int n = static_cast<int>(x_.size());
+  const int nb = static_cast<int>(bodies_.size());
+  const long nf = static_cast<long>(D) * n;
+  const long N = nf + static_cast<long>(B) * nb;
+  const double jump = cell_.velocity_jump();
+  auto member = [&](int i) { return nb > 0 && body_of_[i] >= 0; };
+  auto angular = [](const double* z) {
+    if constexpr (D == 2) {
+      return z[0];
+    } else {
+      return Vec<3>(z[0], z[1], z[2]);
+    }
+  };
+  auto put_angular = [](const Angular<D>& w, double* z) {
+    if constexpr (D == 2) {
+      z[0] = w;
+    } else {
+      for (int k = 0; k < 3; ++k) z[k] = w[k];
+    }
+  };
+
+  // Unknown weights: mass (the residual norm) and the diagonal preconditioner
+  // 1 / (mass (1 + dt lambda)), lambda ~ the viscous operator's diagonal per
+  // unit mass on the lattice (0.5 / explicit limit), for a body scaled by the
+  // share of its members that touch fluid.
+  std::vector<double> mass(static_cast<size_t>(N), 0.0), precond(static_cast<size_t>(N), 0.0);
+  const double lambda = 0.5 / limits_for(config_.fluid.density, c0_).viscous;
+  for (int i = 0; i < n; ++i) {
+    if (member(i)) continue;
+    for (int k = 0; k < D; ++k) {
+      mass[D * i + k] = m_[i];
+      precond[D * i + k] = 1.0 / (m_[i] * (1.0 + dt * lambda));
+    }
+  }
+  std::vector<std::vector<Vec<D>>> offsets(static_cast<size_t>(nb));
+  for (int b = 0; b < nb; ++b) {
+    const auto& body = bodies_[b];
+    const auto& r = body.rigid;
+    auto& off = offsets[b];
+    off.resize(body.members.size());
+    double wet = 0, wet_r2 = 0, all_r2 = 0;
+    for (size_t k = 0; k < body.members.size(); ++k) {
+      off[k] = r.offset(k);
+      const int i = body.members[k];
+      bool touches = false;
+      for (int s = neighbours_.start[i]; s < neighbours_.start[i + 1] && !touches; ++s) {
+        touches = body_of_[neighbours_.index[s]] != b;
+      }
+      const double r2 = off[k].squaredNorm();
+      all_r2 += r2;
+      if (touches) {
+        wet += 1;
+        wet_r2 += r2;
+      }
+    }
+    const double f_move = wet / static_cast<double>(body.members.size());
+    const double f_turn = all_r2 > 0 ? wet_r2 / all_r2 : f_move;
+    const long at = nf + static_cast<long>(B) * b;
+    for (int k = 0; k < D; ++k) {
+      mass[at + k] = r.mass();
+      precond[at + k] = 1.0 / (r.mass() * (1.0 + dt * lambda * f_move));
+    }
+    for (int k = 0; k < A; ++k) {
+      mass[at + D + k] = r.mean_inertia();
+      precond[at + D + k] = 1.0 / (r.mean_inertia() * (1.0 + dt * lambda * f_turn));
+    }
+  }
+  // The largest residual in velocity units: |r| / m for a fluid particle,
+  // |r| / M_B for a body's velocity, |r| / sqrt(I M_B) for its rotation (the
+  // rim speed at the radius of gyration). A maximum, not an RMS: the error
+  // sits next to the bodies, a small share of the particles.
+  std::vector<double> speed(static_cast<size_t>(N), 0.0);
+  for (long k = 0; k < N; ++k) speed[k] = mass[k] > 0 ? 1.0 / mass[k] : 0.0;
+  for (int b = 0; b < nb; ++b) {
+    const long at = nf + static_cast<long>(B) * b;
+    for (int k = 0; k < A; ++k) speed[at + D + k] = 1.0 / std::sqrt(bodies_[b].rigid.mean_inertia() * bodies_[b].rigid.mass());
+  }
+  auto residual_norm = [&](const std::vector<double>& r) {
+    double worst = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+    for (long k = 0; k < N; ++k) worst = std::max(worst, std::fabs(r[k]) * speed[k]);
+    return worst;
+  };
+
+  std::vector<Vec<D>> u(static_cast<size_t>(n)), w(static_cast<size_t>(n));
+  int applications = 0;
+  // Member velocities from a body's (V, omega); `absolute`: the members'
+  // wrapped images get the Lees-Edwards jump (an increment has none).
+  auto set_members = [&](int b, const Vec<D>& V, const Angular<D>& om, bool absolute, std::vector<Vec<D>>& out) {
+    const auto& body = bodies_[b];
+    for (size_t k = 0; k < body.members.size(); ++k) {
+      Vec<D> v = V + cross<D>(om, offsets[b][k]);
+      if (absolute) {
+        Vec<D> x = body.rigid.centre() + offsets[b][k];
+        cell_.wrap(x, v);
+      }
+      out[body.members[k]] = v;
+    }
+  };
+  // Body rows of (M - dt L) z: M_B V - dt F_v and I omega - dt tau_v, with
+  // F_v, tau_v the sums of the members' viscous forces m_i w_i.
+  auto body_rows = [&](int b, const Vec<D>& V, const Angular<D>& om, double* y) {
+    const auto& body = bodies_[b];
+    Vec<D> F = Vec<D>::Zero();
+    Angular<D> tau{};
+    if constexpr (D == 3) tau = Vec<3>::Zero();
+    for (size_t k = 0; k < body.members.size(); ++k) {
+      const Vec<D> f = m_[body.members[k]] * w[body.members[k]];
+      F += f;
+      tau += cross<D>(offsets[b][k], f);
+    }
+    const Vec<D> yV = body.rigid.mass() * V - dt * F;
+    for (int k = 0; k < D; ++k) y[k] = yV[k];
+    put_angular(body.rigid.angular_momentum_for(om) - dt * tau, y + D);
+  };
+  // y = (M - dt L) z for an increment z.
+  auto apply = [&](const std::vector<double>& z, std::vector<double>& y) {
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      if (member(i)) continue;
+      for (int k = 0; k < D; ++k) u[i][k] = z[D * i + k];
+    }
+    for (int b = 0; b < nb; ++b) {
+      const double* zb = z.data() + nf + static_cast<long>(B) * b;
+      set_members(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), false, u);
+    }
+    implicit_accelerations(u, 0.0, nullptr, dt, w);
+    ++applications;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < D; ++k) y[D * i + k] = member(i) ? 0.0 : m_[i] * (u[i][k] - dt * w[i][k]);
+    }
+    for (int b = 0; b < nb; ++b) {
+      const double* zb = z.data() + nf + static_cast<long>(B) * b;
+      body_rows(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), y.data() + nf + static_cast<long>(B) * b);
+    }
+  };
+
+  // The guess v^n + dt (a_p + a_rest) (a_rest: the last step's implicit
+  // accelerations; for a body (F_p + F_rest) / M_B and its torque), and its
+  // residual b - A v_guess on the absolute field, Lees-Edwards jump included:
+  // b = M v^n + dt m a_p (bodies: P^n + dt F_p, L^n + dt tau_p). v^n is in
+  // v_est_ (the velocities the predictor drifted with, remapped by its wrap).
+  const std::vector<Vec<D>>& v_old = v_est_;
+  std::vector<double> guess(static_cast<size_t>(N)), r(static_cast<size_t>(N));
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    if (member(i)) continue;
+    const Vec<D> g = v_old[i] + dt * (a_p_[i] + a_rest[i]);
+    u[i] = g;
+    for (int k = 0; k < D; ++k) guess[D * i + k] = g[k];
+  }
+  for (int b = 0; b < nb; ++b) {
+    const auto& body = bodies_[b];
+    const Vec<D> Vg = body.rigid.velocity() + (dt / body.rigid.mass()) * (body.Fp + F_rest[b]);
+    const Angular<D> wg = body.rigid.angular_velocity_for(body.rigid.angular_momentum() + dt * (body.taup + tau_rest[b]));
+    double* gb = guess.data() + nf + static_cast<long>(B) * b;
+    for (int k = 0; k < D; ++k) gb[k] = Vg[k];
+    put_angular(wg, gb + D);
+    set_members(b, Vg, wg, true, u);
+  }
+  implicit_accelerations(u, jump, &v_old, dt, w);
+  ++applications;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < D; ++k) {
+      r[D * i + k] = member(i) ? 0.0 : m_[i] * (v_old[i][k] + dt * a_p_[i][k] - guess[D * i + k] + dt * w[i][k]);
+    }
+  }
+  for (int b = 0; b < nb; ++b) {
+    const long at = nf + static_cast<long>(B) * b;
+    const auto& body = bodies_[b];
+    std::vector<double> y(B);
+    body_rows(b, Vec<D>(Eigen::Map<const Vec<D>>(guess.data() + at)), angular(guess.data() + at + D), y.data());
+    const Vec<D> P = body.rigid.momentum() + dt * body.Fp;
+    for (int k = 0; k < D; ++k) r[at + k] = P[k] - y[k];
+    double Lb[A];
+    put_angular(body.rigid.angular_momentum() + dt * body.taup, Lb);
+    for (int k = 0; k < A; ++k) r[at + D + k] = Lb[k] - y[D + k];
+  }
+
+  // BiCGSTAB, right-preconditioned: A K^-1 (K x) = r.
+  const double goal = config_.implicit_tolerance * (v_ref_ > 0 ? v_ref_ : 1.0);
+  std::vector<double> x(static_cast<size_t>(N), 0.0), rhat = r, p(static_cast<size_t>(N), 0.0), vv = p, s = p,
+      t = p, yh = p, zh = p;
+  double res = residual_norm(r);
+  const double res0 = res;
+  double rho_old = 1, alpha = 1, omega = 1;
+  int iterations = 0, restarts = 0;
+  const int max_it = config_.implicit_max_iterations;
+  while (res > goal) {
+    if (iterations >= max_it) {
+      std::ostringstream msg;
+      msg << "implicit viscous solve did not converge in " << max_it << " BiCGSTAB iterations at step " << steps_ + 1
+          << ", t = " << t_ << " s, dt = " << dt << " s (" << fmt(dt / limits().viscous)
+          << " x the explicit viscous limit): residual " << res << " m/s from " << res0 << " m/s, goal " << goal
+          << " m/s (implicit_tolerance " << config_.implicit_tolerance
+          << " x v_ref); raise implicit_max_iterations or implicit_tolerance, or lower dt_safety";
+      throw SimulationError(msg.str());
+    }
+    const double rho = dot(rhat, r);
+    if (!std::isfinite(rho)) throw SimulationError("implicit viscous solve: non-finite residual at step " +
+                                                   std::to_string(steps_ + 1) + " (t = " + fmt(t_) + " s)");
+    if (rho == 0 || omega == 0) {
+      // Breakdown: restart from the current residual.
+      if (++restarts > 5) throw SimulationError("implicit viscous solve: BiCGSTAB broke down at step " +
+                                                std::to_string(steps_ + 1));
+      rhat = r;
+      std::fill(p.begin(), p.end(), 0.0);
+      std::fill(vv.begin(), vv.end(), 0.0);
+      rho_old = alpha = omega = 1;
+      continue;
+    }
+    const double beta = (rho / rho_old) * (alpha / omega);
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < N; ++k) {
+      p[k] = r[k] + beta * (p[k] - omega * vv[k]);
+      yh[k] = precond[k] * p[k];
+    }
+    apply(yh, vv);
+    alpha = rho / dot(rhat, vv);
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < N; ++k) {
+      s[k] = r[k] - alpha * vv[k];
+      x[k] += alpha * yh[k];
+    }
+    ++iterations;
+    res = residual_norm(s);
+    if (res <= goal) break;
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < N; ++k) zh[k] = precond[k] * s[k];
+    apply(zh, t);
+    const double tt = dot(t, t);
+    omega = tt > 0 ? dot(t, s) / tt : 0.0;
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < N; ++k) {
+      x[k] += omega * zh[k];
+      r[k] = s[k] - omega * t[k];
+    }
+    res = residual_norm(r);
+    rho_old = rho;
+  }
+
+  // v' = guess + x; the bodies' momenta from it (at the predicted
+  // orientation); members rigid.
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    if (member(i)) continue;
+    for (int k = 0; k < D; ++k) v_[i][k] = guess[D * i + k] + x[D * i + k];
+  }
+  for (int b = 0; b < nb; ++b) {
+    const long at = nf + static_cast<long>(B) * b;
+    double z[B];
+    for (int k = 0; k < B; ++k) z[k] = guess[at + k] + x[at + k];
+    auto& rigid = bodies_[b].rigid;
+    const Vec<D> V = Eigen::Map<const Vec<D>>(z);
+    rigid.set_momenta(rigid.mass() * V, rigid.angular_momentum_for(angular(z + D)));
+    set_members(b, rigid.velocity(), rigid.angular_velocity(), true, v_);
+  }
+  // The accelerations at v': a = a_p + a_v + a_c (also S_, G_ for the
+  // stress and the shifting).
+  implicit_accelerations(v_, jump, &v_old, dt, w);
+  ++applications;
+  // The force limit sees the fluid's accelerations and (bodies_finish) the
+  // bodies' rigid ones, not the members' SPH accelerations, which the
+  // constraints cancel: those are ~eta rate / (rho h) at a body's surface
+  // and held dt 10x below what the motion needs (measured: Jeffery ellipse,
+  // h = 0.2 mm, Re 0.004).
+  double amax2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : amax2)
+  for (int i = 0; i < n; ++i) {
+    a_[i] = a_p_[i] + w[i];
+    if (!member(i)) amax2 = std::max(amax2, a_[i].squaredNorm());
+  }
+  a_max_ = std::sqrt(amax2);
+  last_applications_ = applications;
+}
+
+#define SLURRY_IMEX_INSTANTIATE(D)                                                                          \
+  template void Scene<D>::implicit_accelerations(const std::vector<Vec<D>>&, double, const std::vector<Vec<D>>*, \
+                                                 double, std::vector<Vec<D>>&);
+SLURRY_IMEX_INSTANTIATE(2)
+SLURRY_IMEX_INSTANTIATE(3)
+template void Scene<2>::step_imex(double);
+template void Scene<3>::step_imex(double);
+template void Scene<2>::imex_solve(double, const std::vector<Vec<2>>&, const std::vector<Vec<2>>&,
+                                    const std::vector<Angular<2>>&);
+template void Scene<3>::imex_solve(double, const std::vector<Vec<3>>&, const std::vector<Vec<3>>&,
+                                    const std::vector<Angular<3>>&);
+
+}  // namespace slurry

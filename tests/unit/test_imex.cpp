@@ -1,0 +1,258 @@
+// The IMEX integrator (issue 7, part 3; core/src/scene_imex.cpp): implicit
+// viscosity and linearised pressure, checked against exact flows, the
+// explicit step, and the conservation laws, at time steps far beyond the
+// explicit viscous limit.
+#define BOOST_TEST_MODULE imex
+#include <boost/test/unit_test.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "shear_cells.hpp"
+#include "slurry/scene.hpp"
+
+using namespace slurry;
+
+namespace {
+constexpr double kL = 1e-3, kRate = 10.0, kRho = 1000.0;
+
+SceneConfig<2> fluid_cell(int n, double eta) {
+  SceneConfig<2> c;
+  c.box = Vec<2>::Constant(kL);
+  c.dx = kL / n;
+  c.h = c.dx;
+  c.fluid.viscosity = eta;
+  c.fluid.density = kRho;
+  c.shear_rate = kRate;
+  c.integrator = Integrator::imex;
+  return c;
+}
+
+// Start-up of shear from rest against the sine series of physics.md section 2
+// (as tests/unit/test_fluid.cpp for the explicit step), the error relative to
+// the wall speed at t_over_tau slowest-mode decay times, with a fixed dt.
+double startup_error(double eta, int n, double t_over_tau, double dt) {
+  auto c = fluid_cell(n, eta);
+  c.start = SceneConfig<2>::Start::rest;
+  Scene<2> s(c);
+  const double nu = eta / kRho, Ly = kL;
+  const double tau = Ly * Ly / (4 * std::numbers::pi * std::numbers::pi * nu);
+  s.run(t_over_tau * tau, dt, 0, nullptr);
+  double err = 0;
+  for (auto [y, vx] : s.velocity_profile(n)) {
+    double w = 0;
+    for (int m = 1; m < 2000; ++m) {
+      const double k = 2 * std::numbers::pi * m / Ly;
+      w += kRate * Ly * ((m % 2) ? -1.0 : 1.0) / (std::numbers::pi * m) * std::sin(k * (y - Ly / 2)) *
+           std::exp(-nu * k * k * s.time());
+    }
+    err = std::max(err, std::fabs(vx - (kRate * (y - Ly / 2) + w)));
+  }
+  return err / (kRate * Ly / 2);
+}
+
+// A disk (10 particles across, cell 4 d) started at rest in the shear;
+// omega / (-rate/2) averaged over strain 0.3 .. `strain`.
+struct Spin {
+  double omega_ratio;
+  long steps;
+  double dt_over_viscous;  // the step / the explicit viscous limit
+  double applications;     // viscous-operator applications per step
+  double fc_force;         // |sum f^c| / sum |f^c|
+};
+
+Spin disk_spin(double re_p, double strain, Integrator integrator, double d = 1e-3) {
+  auto c = testing::body_shear_cell<2>(d, 10, 4.0, kRate, kRho, re_p);
+  c.integrator = integrator;
+  Scene<2> s(c);
+  s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>::Constant(d), Vec<2>(0, 1)));
+  s.set_body_velocity(0, Vec<2>::Zero(), 0.0);
+  const double T = strain / kRate, t_avg = 0.3 / kRate;
+  double sum = 0;
+  long count = 0;
+  const RunStats stats = s.run(T, std::nullopt, T / 200, [&] {
+    if (s.time() > t_avg) {
+      sum += s.body(0).angular_velocity();
+      ++count;
+    }
+  });
+  Spin out;
+  out.omega_ratio = sum / count / (-0.5 * kRate);
+  out.steps = stats.steps;
+  out.dt_over_viscous = stats.dt_max / s.limits().viscous;
+  out.applications = static_cast<double>(stats.operator_applications) / stats.steps;
+  Vec<2> F = Vec<2>::Zero();
+  double f_abs = 0;
+  for (int i : s.body_members(0)) {
+    F += s.constraint_forces()[i];
+    f_abs += s.constraint_forces()[i].norm();
+  }
+  out.fc_force = F.norm() / f_abs;
+  return out;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(startup_of_shear_beyond_the_viscous_limit) {
+  // eta = 1 Pa s, 20 across: the explicit viscous limit is 1.0e-7 s; here
+  // dt = tau / 200 = 1.27e-7 s (1.2x it: the test is of accuracy, since a
+  // start-up must resolve tau whatever the integrator) and tau / 50 (4.9x).
+  // Measured: 0.65% and 0.87% at 1 tau (the explicit step: 0.46%), 2.25% and
+  // 3.0% at 0.3 tau (explicit 1.7%): the error is the lattice's (the
+  // boundary's corner, as explicit) plus backward Euler's first-order part,
+  // which grows with dt / tau. Bounds: the explicit test's at tau / 200,
+  // 2x the measured at tau / 50.
+  const double eta = 1.0, tau = kL * kL / (4 * std::numbers::pi * std::numbers::pi * eta / kRho);
+  const double e03 = startup_error(eta, 20, 0.3, tau / 200), e1 = startup_error(eta, 20, 1.0, tau / 200);
+  const double c03 = startup_error(eta, 20, 0.3, tau / 50), c1 = startup_error(eta, 20, 1.0, tau / 50);
+  BOOST_TEST_MESSAGE("imex start-up errors, dt = tau/200: " << e03 << " (0.3 tau), " << e1 << " (1 tau); dt = tau/50: "
+                                                            << c03 << ", " << c1);
+  BOOST_TEST(e03 < 0.025);
+  BOOST_TEST(e1 < 0.008);
+  BOOST_TEST(c03 < 0.06);
+  BOOST_TEST(c1 < 0.018);
+}
+
+BOOST_AUTO_TEST_CASE(time_step_does_not_depend_on_the_viscosity) {
+  // With a given sound speed the IMEX step of a sheared lattice is the same
+  // for viscosities 1000x apart (the explicit one follows 1/eta).
+  double dt[2];
+  const double etas[2] = {0.01, 10.0};
+  for (int k = 0; k < 2; ++k) {
+    auto c = fluid_cell(16, etas[k]);
+    c.fluid.sound_speed = 2.0;
+    Scene<2> s(c);
+    dt[k] = s.run(0.005, std::nullopt, 0, nullptr).dt_max;
+    BOOST_TEST_MESSAGE("eta " << etas[k] << ": imex dt " << dt[k] << " s, explicit limit "
+                              << std::min(s.limits().acoustic, s.limits().viscous) << " s");
+  }
+  BOOST_TEST(dt[0] == dt[1]);
+}
+
+BOOST_AUTO_TEST_CASE(jittered_cell_at_high_viscosity_stays_bounded) {
+  // A 5% jittered cell at eta = 10 Pa s (Re ~ 1e-5), dt ~ 2000x the
+  // explicit viscous limit: the pressure noise of the jitter is damped, not
+  // amplified. Measured: velocity noise 0.44% of the wall speed after 0.2
+  // strain, density within 0.998 .. 1.0004 rho0, dt 600x the viscous limit.
+  auto c = fluid_cell(16, 10.0);
+  c.jitter = 0.05;
+  Scene<2> s(c);
+  s.run(0.02, std::nullopt, 0, nullptr);
+  const double noise = s.velocity_noise() / (kRate * kL / 2);
+  const auto [lo, hi] = s.density_range();
+  BOOST_TEST_MESSAGE("jittered, eta 10: noise / wall speed " << noise << ", density " << lo << " .. " << hi << ", "
+                                                              << s.steps() << " steps, last dt / viscous limit "
+                                                              << s.last_dt() / s.limits().viscous);
+  BOOST_TEST(noise < 0.01);
+  BOOST_TEST(lo > 0.99);
+  BOOST_TEST(hi < 1.01);
+}
+
+BOOST_AUTO_TEST_CASE(disk_spins_at_half_the_vorticity_at_tiny_reynolds) {
+  // Re_p = 1e-2 (the viscosity 100x the explicit test's): a torque-free
+  // disk spins at -rate/2. Measured: 1.011 of -rate/2 over strain 0.3 .. 0.6 at dt = 85x the explicit
+  // viscous limit, 29 operator applications per step (the explicit step at Re_p = 1: 0.98).
+  const Spin s = disk_spin(1e-2, 0.6, Integrator::imex);
+  BOOST_TEST_MESSAGE("imex disk, Re_p 1e-2: omega / (-rate/2) = " << s.omega_ratio << ", " << s.steps
+                                                                  << " steps, dt / viscous limit " << s.dt_over_viscous
+                                                                  << ", " << s.applications << " applications/step");
+  BOOST_TEST(std::fabs(s.omega_ratio - 1.0) < 0.03);
+  BOOST_TEST(s.dt_over_viscous > 50.0);
+  // The constraint forces still carry no net force (round-off).
+  BOOST_TEST(s.fc_force < 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(imex_agrees_with_explicit_at_moderate_reynolds) {
+  // At Re_p = 1 both integrators can run; the spins agree within 1% (measured:
+  // 0.981 and 0.980 of -rate/2, 800 and 200 steps).
+  const Spin a = disk_spin(1.0, 0.8, Integrator::explicit_kdk), b = disk_spin(1.0, 0.8, Integrator::imex);
+  BOOST_TEST_MESSAGE("Re_p 1: explicit " << a.omega_ratio << " (" << a.steps << " steps), imex " << b.omega_ratio << " ("
+                                         << b.steps << " steps)");
+  BOOST_TEST(std::fabs(b.omega_ratio / a.omega_ratio - 1.0) < 0.01);
+}
+
+BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
+  // A periodic cell (no shear) with a moving, spinning ellipse: the pair
+  // forces are antisymmetric and the bodies' rows sum their members', so the
+  // total momentum changes only by the solves' residuals (tolerance 1e-10
+  // here; measured drift 3.5e-11 of M U over 16 steps).
+  SceneConfig<2> c;
+  c.box = Vec<2>::Constant(kL);
+  c.dx = kL / 16;
+  c.h = c.dx;
+  c.fluid.viscosity = 1.0;
+  c.fluid.density = kRho;
+  c.fluid.sound_speed = 1.0;
+  c.integrator = Integrator::imex;
+  c.implicit_tolerance = 1e-10;
+  c.fluid.shifting = 0;  // shifting moves particles with the local gradient, which conserves no momentum
+  c.start = SceneConfig<2>::Start::function;
+  c.initial_velocity = [](const Vec<2>& x) {
+    return Vec<2>(0.01 * std::sin(2 * std::numbers::pi * x[1] / kL), 0.0);
+  };
+  Scene<2> s(c);
+  s.add_body(make_ellipsoid<2>(Vec<2>(0.5 * kL, 0.5 * kL), Vec<2>(0.5 * kL, 0.3 * kL), Vec<2>(1, 1)));
+  s.set_body_velocity(0, Vec<2>(0.005, -0.003), 20.0);
+  s.prepare_bodies();
+  const Vec<2> p0 = s.total_momentum();
+  const double scale = s.particle_mass() * static_cast<double>(s.size()) * 0.01;
+  s.run(2e-3, std::nullopt, 0, nullptr);
+  const double drift = (s.total_momentum() - p0).norm() / scale;
+  BOOST_TEST_MESSAGE("momentum drift / (M U) = " << drift << " over " << s.steps() << " steps");
+  BOOST_TEST(drift < 1e-8);
+}
+
+BOOST_AUTO_TEST_CASE(imex_deterministic_across_thread_counts) {
+  // Fixed-order sums in the solver as in the passes: one and two threads give
+  // bit-identical bodies and particles.
+  auto run = [](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    auto c = testing::body_shear_cell<2>(1e-3, 8, 3.0, kRate, kRho, 1e-2);
+    c.integrator = Integrator::imex;
+    Scene<2> s(c);
+    s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>(1e-3, 0.6e-3), Vec<2>(1, 2)));
+    for (int k = 0; k < 20; ++k) s.step(c.dt_safety * s.limits().chosen());
+    omp_set_num_threads(saved);
+    std::vector<double> state;
+    for (size_t i = 0; i < s.size(); ++i) {
+      state.push_back(s.positions()[i][0]);
+      state.push_back(s.velocities()[i][1]);
+    }
+    state.push_back(s.body(0).angular_velocity());
+    return state;
+  };
+  const auto a = run(1), b = run(2);
+  BOOST_TEST(a.size() == b.size());
+  bool same = true;
+  for (size_t k = 0; k < a.size(); ++k) same = same && a[k] == b[k];
+  BOOST_TEST(same);
+}
+
+BOOST_AUTO_TEST_CASE(imex_3d_sphere_spins) {
+  // 3D: a sphere (5 across, cell 2.6 d) at Re_p = 1e-2 spins about z at
+  // -rate/2; omega_x, omega_y stay zero. Measured: 1.0024 of -rate/2 over strain 0.3 .. 0.5 (200 steps,
+  // 23 operator applications per step), |omega_x|, |omega_y| ~ 1e-15. Bound 5%.
+  auto c = testing::body_shear_cell<3>(1e-3, 5, 2.6, kRate, kRho, 1e-2);
+  c.integrator = Integrator::imex;
+  Scene<3> s(c);
+  s.add_body(make_ellipsoid<3>(0.5 * s.cell().L, Vec<3>::Constant(1e-3), Vec<3>(0, 1, 0)));
+  s.set_body_velocity(0, Vec<3>::Zero(), Vec<3>::Zero());
+  const double T = 0.5 / kRate;
+  Vec<3> sum = Vec<3>::Zero();
+  long count = 0;
+  const RunStats stats = s.run(T, std::nullopt, T / 50, [&] {
+    if (s.time() > 0.3 / kRate) {
+      sum += s.body(0).angular_velocity();
+      ++count;
+    }
+  });
+  const Vec<3> w = sum / count / (-0.5 * kRate);
+  BOOST_TEST_MESSAGE("imex sphere: omega / (-rate/2) = " << w.transpose() << " (" << s.steps() << " steps, "
+                                                          << static_cast<double>(stats.operator_applications) / stats.steps
+                                                          << " applications/step)");
+  BOOST_TEST(std::fabs(w[2] - 1.0) < 0.05);
+  BOOST_TEST(std::fabs(w[0]) < 0.01);
+  BOOST_TEST(std::fabs(w[1]) < 0.01);
+}
