@@ -357,6 +357,7 @@ def jeffery():
                   "Mach number (the sound speed comes from the viscous criterion, fixed, while the wall speed",
                   "grows with the cell). A sweep that separates the images needs the body placed at the same",
                   "lattice registry and the sound speed scaled with the cell; not done yet."]
+    lines += _jeffery_integrators()
     lines += [
         "",
         "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
@@ -369,6 +370,90 @@ def jeffery():
     ]
     with open(os.path.join(ROOT, "reports", "jeffery.md"), "w") as f:
         f.write("\n".join(lines))
+
+
+def _jeffery_integrators():
+    """Explicit against imex at a real density (reports/data/jeffery/integrators/)."""
+    import glob
+    d = os.path.join(DATA, "jeffery", "integrators")
+    runs = []
+    for path in glob.glob(os.path.join(d, "summary_*_h*.json")):
+        with open(path) as f:
+            sm = json.load(f)
+        tag = os.path.basename(path)[len("summary_"):-len(".json")]
+        with open(os.path.join(d, "orientation_%s.csv" % tag)) as f:
+            series = list(csv.DictReader(f))
+        par, res = sm["parameters"], sm["results"]
+        factor = par.get("implicit_acoustic_factor", 1.0) if par.get("integrator") == "imex" else None
+        runs.append({"h": float(par["h"]), "integrator": par.get("integrator", "explicit"), "factor": factor,
+                     "periods": float(par["periods"]), "sm": sm, "res": res, "series": series})
+    if not runs:
+        return []
+    runs.sort(key=lambda r: (-r["h"], r["integrator"] != "explicit", r["factor"] or 0))
+    p = plt()
+    fig, (a1, a2) = p.subplots(1, 2, figsize=(11, 4.2))
+    markers = {}
+    for r in runs:
+        label = "%s, h = %.2g mm" % ("explicit" if r["factor"] is None else "imex x%g" % r["factor"], r["h"] * 1e3)
+        wall = r["res"]["wall_time_s"]
+        a1.loglog([wall], [abs(r["res"]["t90_error"])], "o" if r["factor"] is None else "s", label=label)
+        a2.loglog([wall], [r["res"]["max_angle_error_deg"]], "o" if r["factor"] is None else "s", label=label)
+    a1.set_xlabel("wall time [s] (1 thread)")
+    a1.set_ylabel("|t90 error|")
+    a2.set_xlabel("wall time [s] (1 thread)")
+    a2.set_ylabel("max angle error over the window [deg]")
+    for a in (a1, a2):
+        a.grid(True, which="both", alpha=0.3)
+    a2.legend(fontsize=7)
+    fig.suptitle("Jeffery ellipse at rho0 = %.0f kg/m^3 (Re %g): error against run time per integrator"
+                 % (runs[0]["res"]["density"], runs[0]["sm"]["parameters"]["Re"]))
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG, "jeffery_integrators.png"), dpi=110)
+    lines = ["", "## Integrators: explicit against imex at a real density", "",
+             "The same ellipse at Re = %g, i.e. rho0 = %.0f kg/m^3, a slurry's own density (no density scaling):"
+             % (runs[0]["sm"]["parameters"]["Re"], runs[0]["res"]["density"]),
+             "the explicit step is then viscous-limited (dt ~ 0.125 h^2 rho0 / eta), while `integrator = \"imex\"`",
+             "(docs/integrators.md) steps at `implicit_acoustic_factor` times the acoustic limit. Each run covers the",
+             "window shown (a fraction of a period, to keep the explicit runs affordable); errors are over that window",
+             "(`scripts/regenerate_reports.sh jeffery_integrators`).", "",
+             "![error against run time per integrator](figures/jeffery_integrators.png)", "",
+             "| h [mm] | integrator | window [periods] | steps | mean dt [s] | operator applications / step | t90 error | half-period error | max angle error [deg] | wall time [s] | speed-up |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    base = {}
+    for r in runs:
+        if r["factor"] is None:
+            base[(round(r["h"], 9), r["periods"])] = r["res"]["wall_time_s"]
+    for r in runs:
+        res = r["res"]
+        t_end = float(r["series"][-1]["t"]) if r["series"] else float("nan")
+        b = base.get((round(r["h"], 9), r["periods"]))
+        half = res.get("t180_error")
+        lines.append("| %.3g | %s | %.2f | %d | %.3g | %s | %+.2f%% | %s | %.2f | %.0f | %s |" % (
+            r["h"] * 1e3, "explicit" if r["factor"] is None else "imex, factor %g" % r["factor"], r["periods"],
+            res["steps"], t_end / res["steps"] if res["steps"] else float("nan"),
+            "-" if r["factor"] is None else "%.1f" % res.get("operator_applications_per_step", float("nan")),
+            100 * res["t90_error"], "-" if half is None else "%+.2f%%" % (100 * half), res["max_angle_error_deg"],
+            res["wall_time_s"], "%.1fx" % (b / res["wall_time_s"]) if b else "-"))
+    for h in sorted({r["h"] for r in runs}, reverse=True):
+        ex = [r for r in runs if r["h"] == h and r["factor"] is None]
+        im = [r for r in runs if r["h"] == h and r["factor"] is not None]
+        if not ex or not im:
+            continue
+        e = ex[0]["res"]
+        def close(r, key):
+            a, b = r["res"].get(key), e.get(key)
+            return a is None or b is None or abs(100 * (a - b)) <= 0.2
+        same = [r for r in im if close(r, "t90_error") and close(r, "t180_error")]
+        if same:
+            best = min(same, key=lambda r: r["res"]["wall_time_s"])
+            lines += ["", "At h = %.2g mm imex with factor %g matches the explicit t90%s error within 0.2 points (t90 %+.2f%%"
+                      " against %+.2f%%) in %.1fx less wall time." % (
+                          h * 1e3, best["factor"], " and half-period" if e.get("t180_error") is not None else "",
+                          100 * best["res"]["t90_error"], 100 * e["t90_error"],
+                          e["wall_time_s"] / best["res"]["wall_time_s"])]
+        else:
+            lines += ["", "At h = %.2g mm no imex run matches the explicit errors within 0.2 points." % (h * 1e3)]
+    return lines
 
 
 def _linear_fit(x, y, w=None):

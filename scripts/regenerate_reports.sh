@@ -31,6 +31,28 @@ jeffery() {
     cp "out/report_jeffery/h$h/summary.json" "reports/data/jeffery/summary_h$h.json"
   done
 }
+# Explicit against imex on the Jeffery scene at a slurry's real density
+# (Re = 0.0042, rho0 = 994 kg/m^3: no density scaling). JEFFERY_INTEGRATOR_RUNS
+# lists h:periods (0.55 periods give t90 and the half period; the explicit
+# run at h = 0.1 mm over 0.3 periods takes ~30 min on one core, over 0.55 ~1 h).
+jeffery_integrators() {
+  local dir=reports/data/jeffery/integrators
+  mkdir -p "$dir"
+  for hp in ${JEFFERY_INTEGRATOR_RUNS:-0.2e-3:0.55 0.1e-3:0.3}; do
+    local h=${hp%%:*} periods=${hp##*:}
+    for run in explicit:integrator=explicit imex10:integrator=imex,implicit_acoustic_factor=10 \
+               imex30:integrator=imex,implicit_acoustic_factor=30; do
+      local tag=${run%%:*} params out
+      params=${run#*:}
+      out=out/report_jeffery_integrators/${tag}_h$h
+      # shellcheck disable=SC2086
+      "$build"/slurry run studies/jeffery.lua h="$h" Re=0.0042 periods="$periods" ${params//,/ } \
+        --threads 1 --out "$out" --quiet
+      cp "$out/orientation.csv" "$dir/orientation_${tag}_h$h.csv"
+      cp "$out/summary.json" "$dir/summary_${tag}_h$h.json"
+    done
+  done
+}
 # The suspension-viscosity report: studies/batchelor.lua over the paper's
 # volume fractions, at each resolution in BATCHELOR_ACROSS (sphere diameter /
 # dx), in a cell of BATCHELOR_BOX; phi = 0 first, its measured viscosity
@@ -118,6 +140,7 @@ for r in "$@"; do
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     jeffery_box) jeffery_box; report=jeffery ;;
+    jeffery_integrators) jeffery_integrators; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     flow_field) flow_field ;;

@@ -294,13 +294,22 @@ void Scene<D>::equation_of_state() {
 // with the renormalised kernel gradient the pair virial of the viscous forces
 // equals T (the lattice's M differs from I by ~2% at h = dx).
 template <int D>
-void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump) {
+void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const std::vector<Mat<D>>* minv,
+                              double drho_dt) {
   const int n = static_cast<int>(x_.size());
   const double eta = config_.fluid.viscosity;
   const bool keep_gradient = !G_.empty();
+  // imex: M^-1 depends on the positions only, so a solve passes it in; with
+  // drho_dt > 0 the pass also gives the pressure change of moving by
+  // drho_dt u (pressure_correction, fused: one pass over the pairs less).
+  const bool density_change = drho_dt > 0;
+  if (density_change) dp_.resize(x_.size());
+  const auto& f = config_.fluid;
+  const double c2 = c0_ * c0_;
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     Mat<D> A = Mat<D>::Zero(), M = Mat<D>::Zero();
+    double mdiv = 0;  // sum_j m_j (u_j - u_i) . grad_i W_ij
     const auto& nl = neighbours_;
     for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
       const int j = nl.index[s];
@@ -310,13 +319,36 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump) {
       Vec<D> uji = u[j] - u[i];
       uji[0] += nl.image[s] * jump;
       A.noalias() += Vj * uji * gradW.transpose();
-      M.noalias() -= Vj * d * gradW.transpose();
+      if (!minv) M.noalias() -= Vj * d * gradW.transpose();
+      if (density_change) mdiv += m_[j] * uji.dot(gradW);
     }
-    const Mat<D> Minv = M.inverse();
+    const Mat<D> Minv = minv ? (*minv)[i] : Mat<D>(M.inverse());
     const Mat<D> G = A * Minv;
     const Mat<D> T = eta * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
     S_[i] = T * Minv.transpose() / (rho_[i] * rho_[i]);
     if (keep_gradient) G_[i] = G;
+    if (density_change) {
+      const double dpdrho =
+          f.eos == EquationOfState::linear ? c2 : c2 * std::pow(rho_[i] / f.density, f.tait_gamma - 1);
+      dp_[i] = -dpdrho * drho_dt * mdiv;
+    }
+  }
+}
+
+// imex: the renormalisation matrices M_i^-1 of viscous_stress at the current positions.
+template <int D>
+void Scene<D>::renormalisation(std::vector<Mat<D>>& minv) const {
+  const int n = static_cast<int>(x_.size());
+  minv.resize(x_.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    Mat<D> M = Mat<D>::Zero();
+    const auto& nl = neighbours_;
+    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      const Vec<D>& d = nl.d[s];
+      M.noalias() -= (m_[nl.index[s]] / rho_[nl.index[s]]) * d * (nl.f[s] * d).transpose();
+    }
+    minv[i] = M.inverse();
   }
 }
 
@@ -329,6 +361,9 @@ template <ViscosityModel Model, bool Virial, ForcePart Part>
 double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out) {
   static_assert(!Virial || Part == ForcePart::all);
   constexpr bool pressure = Part != ForcePart::viscous, viscous = Part != ForcePart::pressure;
+  // ForcePart::implicit: the viscous forces plus the pressure forces of dp_
+  // (the pressure change of the imex solve), in one pass.
+  const std::vector<double>& press = Part == ForcePart::implicit ? dp_ : p_;
   const int n = static_cast<int>(x_.size());
   const bool keep_pressure = Part == ForcePart::all && !a_p_.empty();
   const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
@@ -345,7 +380,7 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
   {
 #pragma omp for schedule(static) reduction(max : amax2)
     for (int i = 0; i < n; ++i) {
-      const double pi = p_[i] / (rho_[i] * rho_[i]);
+      const double pi = pressure ? press[i] / (rho_[i] * rho_[i]) : 0.0;
       double qi = 0;
       if constexpr (Model == ViscosityModel::central) qi = viscous_pressure_[i] / (rho_[i] * rho_[i]);
       Vec<D> ap = Vec<D>::Zero(), av = Vec<D>::Zero();
@@ -359,7 +394,7 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
         const Vec<D> gradW = nl.f[s] * d;
         Vec<D> fp = Vec<D>::Zero(), fv = Vec<D>::Zero();
         if constexpr (pressure) {
-          const double pj = p_[j] / (rho_[j] * rho_[j]);
+          const double pj = press[j] / (rho_[j] * rho_[j]);
           fp = -m_[j] * (pi + pj) * gradW;
         }
         Vec<D> vij = u[i] - u[j];
@@ -445,6 +480,24 @@ void Scene<D>::evaluate(bool virial) {
       viscous_divergence(v_est_, jump);
       run_forces.template operator()<ViscosityModel::central>();
       break;
+  }
+}
+
+// imex: the viscous accelerations of an increment u plus the pressure
+// forces of moving by dt u, two passes (stress models) instead of four.
+template <int D>
+bool Scene<D>::fused_increment_accelerations(const std::vector<Vec<D>>& u, const std::vector<Mat<D>>& minv, double dt,
+                                             std::vector<Vec<D>>& out) {
+  switch (config_.fluid.viscosity_model) {
+    case ViscosityModel::stabilised:
+      viscous_stress(u, 0.0, &minv, dt);
+      forces<ViscosityModel::stabilised, false, ForcePart::implicit>(u, 0.0, out);
+      return true;
+    case ViscosityModel::stress_tensor:
+      viscous_stress(u, 0.0, &minv, dt);
+      forces<ViscosityModel::stress_tensor, false, ForcePart::implicit>(u, 0.0, out);
+      return true;
+    default: return false;
   }
 }
 

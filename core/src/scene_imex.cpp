@@ -265,6 +265,11 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
   };
 
   std::vector<Vec<D>> u(static_cast<size_t>(n)), w(static_cast<size_t>(n));
+  std::vector<Mat<D>> minv;
+  if (config_.fluid.viscosity_model == ViscosityModel::stabilised ||
+      config_.fluid.viscosity_model == ViscosityModel::stress_tensor) {
+    renormalisation(minv);
+  }
   int applications = 0;
   // Member velocities from a body's (V, omega); `absolute`: the members'
   // wrapped images get the Lees-Edwards jump (an increment has none).
@@ -306,7 +311,7 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
       const double* zb = z.data() + nf + static_cast<long>(B) * b;
       set_members(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), false, u);
     }
-    implicit_accelerations(u, 0.0, nullptr, dt, w);
+    if (!fused_increment_accelerations(u, minv, dt, w)) implicit_accelerations(u, 0.0, nullptr, dt, w);
     ++applications;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {

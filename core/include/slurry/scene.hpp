@@ -89,7 +89,9 @@ enum class ViscosityModel { stabilised, stress_tensor, morris, central };
 enum class Integrator { explicit_kdk, imex };
 
 // Which part of the pair forces a force pass computes.
-enum class ForcePart { all, pressure, viscous };
+// (implicit: the viscous ones plus the pressure forces of the imex solve's
+// pressure change, in one pass.)
+enum class ForcePart { all, pressure, viscous, implicit };
 
 const char* to_string(KernelType k);
 const char* to_string(ViscosityModel m);
@@ -412,7 +414,11 @@ class Scene {
   void density_summation(double w0);
   void viscous_divergence(const std::vector<Vec<D>>& u, double jump);
   void equation_of_state();
-  void viscous_stress(const std::vector<Vec<D>>& u, double jump);
+  void viscous_stress(const std::vector<Vec<D>>& u, double jump, const std::vector<Mat<D>>* minv = nullptr,
+                      double drho_dt = 0);
+  void renormalisation(std::vector<Mat<D>>& minv) const;
+  bool fused_increment_accelerations(const std::vector<Vec<D>>& u, const std::vector<Mat<D>>& minv, double dt,
+                                     std::vector<Vec<D>>& out);
   template <ViscosityModel M, bool Virial, ForcePart Part>
   double forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
   void check_state(double dt) const;
