@@ -355,6 +355,14 @@ int scene_run(lua_State* L) {
       m << ". Limits: acoustic " << l.acoustic << " s, viscous " << l.viscous << " s, force " << l.force << " s";
       if (dt) {
         m << "; the step is the given run.dt";
+      } else if (l.implicit) {
+        m << "; integrator \"imex\": the step is set by "
+          << (l.force <= std::min(l.acoustic_factor * l.acoustic, l.advective)
+                  ? "the force limit 0.25 sqrt(h/|a|max)"
+                  : l.advective <= l.acoustic_factor * l.acoustic
+                        ? "the advective limit 0.25 h/v_ref"
+                        : "implicit_acoustic_factor x the acoustic limit 0.25 h/c0 (a larger factor gives longer, "
+                          "costlier steps; docs/integrators.md)");
       } else if (l.viscous <= l.acoustic && l.viscous <= l.force) {
         // The viscous limit grows linearly with the density: density scaling
         // (the paper's) is valid while the particle Reynolds number stays small.
@@ -372,7 +380,12 @@ int scene_run(lua_State* L) {
         } else {
           m << ". Remedy: a coarser h (the viscous limit grows as h^2)";
         }
-        m << "; an implicit viscous step would remove this limit (not implemented yet)";
+        // The imex integrator has no viscous limit (docs/integrators.md).
+        const double imex_dt = c.dt_safety * std::min({SceneConfig<std::decay_t<decltype(s)>::dimension>{}
+                                                                   .implicit_acoustic_factor * l.acoustic,
+                                                               0.25 * c.h / s.reference_speed(), l.force});
+        m << "; or integrator = \"imex\" (implicit viscosity and pressure, no viscous limit): about "
+          << (t_end - now) / imex_dt << " steps of " << imex_dt << " s at the default implicit_acoustic_factor";
       } else if (l.acoustic <= l.force) {
         m << "; the step is set by the acoustic limit 0.25 h/c0 (c0 = " << s.sound_speed()
           << " m/s): a lower fluid.sound_speed (keeping Mach = v_max/c0 <= 0.1) or a coarser h";

@@ -194,7 +194,8 @@ def extreme_section():
         "| case | outcome |",
         "|---|---|",
         "| tiny Reynolds number (Jeffery set-up scaled 1/100, eta 3, rho 1000, Re_p 3e-7) | refused before starting: 5.7e9 steps, "
-        "~540 h, viscous limit named, fluid.density = 3.7e8 for Re ~0.1 (1.6e4 steps) |",
+        "~540 h, viscous limit named, fluid.density = 3.7e8 for Re ~0.1 (1.6e4 steps); with `integrator = \"imex\"` it "
+        "runs at the real density (below) |",
         "| body centred on the Lees-Edwards boundary | **bug found and fixed** (wrap round-off remapped the centre by the "
         "velocity jump: blow-up at step 86); now matches the centred body to 6e-14 rad over strain 2, shape 1e-14 dx, "
         "peculiar momentum 5e-15 |",
@@ -228,7 +229,41 @@ def extreme_section():
             "1e-14 dx in tests/unit/test_extreme.cpp)." % ", ".join("%.4f" % x for x in res.get("half_turns", [])),
             "",
         ]
+    lines += tiny_reynolds_section()
     return lines
+
+
+def tiny_reynolds_section():
+    """The tiny Reynolds number run with the imex integrator (studies/tiny_reynolds.lua)."""
+    summary = read_summary("tiny_reynolds_summary.json")
+    res = summary.get("results") or {}
+    if not res:
+        return []
+    par = summary.get("parameters", {})
+    return [
+        "### Tiny Reynolds number with the implicit step (issue 7, part 3)",
+        "",
+        "`studies/tiny_reynolds.lua` (revision `%s`): the scene the explicit step refuses above (Jeffery set-up "
+        "scaled 1/100, eta 3 Pa s, rho0 = %.0f kg/m^3, Re_p = %.2g, %d particles, the ellipse %.1f particles across "
+        "its minor axis) with `integrator = \"imex\"`, implicit_acoustic_factor %g, over %g Jeffery periods:" % (
+            summary.get("revision", "?"), res["density"], res["Re_p"], res["particles"], res["across_minor"],
+            par.get("implicit_acoustic_factor", float("nan")), par.get("periods", float("nan"))),
+        "",
+        "| quantity | value |",
+        "|---|---|",
+        "| steps (explicit estimate) | %d (%.3g) |" % (res["steps"], res["explicit_steps_estimate"]),
+        "| dt [s] / explicit viscous limit | %.3g / %.3g = %.3g |" % (res["dt"], res["dt_viscous_explicit"],
+                                                                  res["dt_over_viscous"]),
+        "| operator applications per step | %.1f |" % res["operator_applications_per_step"],
+        "| wall time [s] (1 thread) | %.0f |" % res["wall_time_s"],
+        "| density range / rho0 | %.4f .. %.4f |" % (res["rho_min"], res["rho_max"]),
+        "| max angle error against Jeffery [deg] | %.2f |" % res["max_angle_error_deg"],
+        "",
+        "The angle error is the coarse body's (12 particles): a 10x smaller step (factor 100 against 1000) moved "
+        "the angle at 0.1 period by 0.004 deg, so it is not the time step. CI runs 0.05 periods "
+        "(`tiny_reynolds_imex`).",
+        "",
+    ]
 
 
 def extreme():

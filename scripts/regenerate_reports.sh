@@ -145,6 +145,7 @@ for r in "$@"; do
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     flow_field) flow_field ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
+    tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua --threads 1 --quiet; report=extreme ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac
   scripts/make_reports.py "$report"

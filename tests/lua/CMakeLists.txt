@@ -67,6 +67,15 @@ slurry_lua_test(lua_fuzz_options ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_options.lua)
 # The coarse Jeffery orbit (h = 0.2 mm, ~20 s on one thread), judged against the report's numbers.
 slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_coarse.lua)
+# The imex integrator (issue 7 part 3) on the Jeffery scene at a real density (~30 s),
+# against the explicit step's committed t90 error.
+slurry_lua_test(jeffery_coarse_imex ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
+  ARGS h=0.2e-3 Re=0.0042 integrator=imex implicit_acoustic_factor=30 periods=0.55
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_imex.lua)
+# A tiny Reynolds number without density scaling, which the explicit step refuses (~8 s).
+slurry_lua_test(tiny_reynolds_imex ${CMAKE_SOURCE_DIR}/studies/tiny_reynolds.lua
+  ARGS periods=0.05
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_tiny_reynolds.lua)
 # Suspension viscosity in a small cell (issue 6, ~5 s), judged against the report's numbers.
 slurry_lua_test(batchelor_small ${CMAKE_SOURCE_DIR}/studies/batchelor.lua
   ARGS n=3 box=0.96e-3 h=0.08e-3 strain=0.6 transient=0.2
@@ -92,7 +101,7 @@ slurry_lua_test(lua_sample_grid_unknown_key ${D}/sample_grid_unknown_key.lua
 slurry_lua_test(flow_field_small ${CMAKE_SOURCE_DIR}/studies/flow_field.lua ARGS angles=10 n=20)
 # Extreme cases (issue 7, part 2): a run the explicit viscous limit makes impossible is refused before it starts.
 slurry_lua_test(lua_tiny_reynolds ${D}/tiny_reynolds.lua
-  EXPECT_ERROR "tiny_reynolds.lua:10: run would need about 5.7.e\\+09 steps .* of wall time at the .* s a step took here\\).*the step is set by the explicit viscous limit 0.125 h\\^2 rho0/eta .* particle Reynolds number rate a\\^2 rho0/eta 2.7.e-07\\. Remedy: density scaling; fluid.density = 3.6.e\\+08 kg/m\\^3 .* gives Re ~0.1 and about .* steps.*implicit viscous step")
+  EXPECT_ERROR "tiny_reynolds.lua:10: run would need about 5.7.e\\+09 steps .* of wall time at the .* s a step took here\\).*the step is set by the explicit viscous limit 0.125 h\\^2 rho0/eta .* particle Reynolds number rate a\\^2 rho0/eta 2.7.e-07\\. Remedy: density scaling; fluid.density = 3.6.e\\+08 kg/m\\^3 .* gives Re ~0.1 and about .* steps.*integrator = \"imex\" .implicit viscosity and pressure, no viscous limit.: about .* steps")
 # The anisotropy study (issue 8), reduced: 27 spheres at 22%, h = d/4 (dx 8.25 um), strain 0.6
 # (~15 s on one thread): mean angle 45 within 3 sigma, spin -rate/2, placement
 # reproducible from the seed. A "resumed run equals the uninterrupted one" test

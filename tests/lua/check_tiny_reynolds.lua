@@ -1,0 +1,25 @@
+-- Checks the summary.json of studies/tiny_reynolds.lua periods=0.05 (Re_p
+-- 4e-7 at rho0 = 1000, integrator "imex"): it runs, at a step ~7e5x the
+-- explicit viscous limit, with the density bounded. Measured: 380 steps,
+-- density 0.987 .. 1.006, max angle error 5.3 deg against Jeffery (a body 3.6
+-- particles across its minor axis: the error is the shape's; factor 100
+-- instead of 1000 changed the angle at 0.1 period by 0.004 deg). Bounds ~1.5x.
+local path = param("summary", "", "path to summary.json")
+local f = assert(io.open(path, "r"), "cannot open " .. path)
+local text = f:read("a")
+f:close()
+local function number(key)
+  local v = text:match('"' .. key .. '": ([-%d.eE+]+)')
+  if not v then error("summary.json has no " .. key) end
+  return tonumber(v)
+end
+local checks = {
+  { "1e5 / dt_over_viscous", 1e5 / number("dt_over_viscous"), 1 },
+  { "steps", number("steps"), 600 },
+  { "1 - rho_min", 1 - number("rho_min"), 0.02 },
+  { "rho_max - 1", number("rho_max") - 1, 0.01 },
+  { "max_angle_error_deg", number("max_angle_error_deg"), 8 },
+}
+for _, c in ipairs(checks) do
+  if not (c[2] <= c[3]) then error(string.format("%s = %.4g exceeds %.4g", c[1], c[2], c[3])) end
+end
