@@ -33,23 +33,49 @@ jeffery() {
 }
 # Explicit against imex on the Jeffery scene at a slurry's real density
 # (Re = 0.0042, rho0 = 994 kg/m^3: no density scaling). JEFFERY_INTEGRATOR_RUNS
-# lists h:periods (0.55 periods give t90 and the half period; the explicit
-# run at h = 0.1 mm over 0.3 periods takes ~30 min on one core, over 0.55 ~1 h).
+# lists h:periods:runs (0.55 periods give t90 and the half period; the
+# explicit run at h = 0.1 mm over 0.3 periods takes ~30 min on one core).
+# explicit08 repeats the explicit run at dt_safety 0.8: the scatter of a
+# measure under a change that should not matter.
 jeffery_integrators() {
   local dir=reports/data/jeffery/integrators
   mkdir -p "$dir"
-  for hp in ${JEFFERY_INTEGRATOR_RUNS:-0.2e-3:0.55 0.1e-3:0.3}; do
+  local -A params=([explicit]=integrator=explicit [explicit08]=integrator=explicit,dt_safety=0.8
+                   [imex10]=integrator=imex,implicit_acoustic_factor=10
+                   [imex30]=integrator=imex,implicit_acoustic_factor=30)
+  for spec in ${JEFFERY_INTEGRATOR_RUNS:-0.2e-3:0.55:explicit,explicit08,imex10,imex30 0.1e-3:0.3:explicit,imex10,imex30}; do
+    local h periods tags
+    IFS=: read -r h periods tags <<< "$spec"
+    for tag in ${tags//,/ }; do
+      local p=${params[$tag]} out=out/report_jeffery_integrators/${tag}_h$h
+      # shellcheck disable=SC2086
+      "$build"/slurry run studies/jeffery.lua h="$h" Re=0.0042 periods="$periods" ${p//,/ } \
+        --threads 1 --out "$out" --quiet
+      cp "$out/orientation.csv" "$dir/orientation_${tag}_h$h.csv"
+      cp "$out/summary.json" "$dir/summary_${tag}_h$h.json"
+    done
+  done
+}
+# The cost per step of the same runs, timed alone (nothing else on the
+# machine): short windows, one thread; make_reports.py multiplies by the long
+# runs' step counts (cost.csv: h, tag, steps, wall_time_s).
+jeffery_integrator_cost() {
+  local dir=reports/data/jeffery/integrators
+  mkdir -p "$dir"
+  echo "h,tag,periods,steps,wall_time_s,operator_applications_per_step" > "$dir/cost.csv"
+  for hp in ${JEFFERY_COST_RUNS:-0.2e-3:0.1 0.1e-3:0.03}; do
     local h=${hp%%:*} periods=${hp##*:}
     for run in explicit:integrator=explicit imex10:integrator=imex,implicit_acoustic_factor=10 \
                imex30:integrator=imex,implicit_acoustic_factor=30; do
       local tag=${run%%:*} params out
       params=${run#*:}
-      out=out/report_jeffery_integrators/${tag}_h$h
+      out=out/report_jeffery_integrator_cost/${tag}_h$h
       # shellcheck disable=SC2086
       "$build"/slurry run studies/jeffery.lua h="$h" Re=0.0042 periods="$periods" ${params//,/ } \
         --threads 1 --out "$out" --quiet
-      cp "$out/orientation.csv" "$dir/orientation_${tag}_h$h.csv"
-      cp "$out/summary.json" "$dir/summary_${tag}_h$h.json"
+      python3 -c "import json; r = json.load(open('$out/summary.json'))['results']; \
+print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('operator_applications_per_step', 0)))" \
+        >> "$dir/cost.csv"
     done
   done
 }
@@ -141,6 +167,7 @@ for r in "$@"; do
     jeffery) jeffery ;;
     jeffery_box) jeffery_box; report=jeffery ;;
     jeffery_integrators) jeffery_integrators; report=jeffery ;;
+    jeffery_integrator_cost) jeffery_integrator_cost; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     flow_field) flow_field ;;
