@@ -392,7 +392,7 @@ def jeffery():
                   "Mach number (the sound speed comes from the viscous criterion, fixed, while the wall speed",
                   "grows with the cell). A sweep that separates the images needs the body placed at the same",
                   "lattice registry and the sound speed scaled with the cell; not done yet."]
-    lines += _jeffery_integrators()
+    lines += _jeffery_integrators(runs)
     lines += [
         "",
         "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
@@ -407,7 +407,7 @@ def jeffery():
         f.write("\n".join(lines))
 
 
-def _jeffery_integrators():
+def _jeffery_integrators(main_runs=()):
     """Explicit against imex at a real density (reports/data/jeffery/integrators/)."""
     import glob
     d = os.path.join(DATA, "jeffery", "integrators")
@@ -426,18 +426,40 @@ def _jeffery_integrators():
     if not runs:
         return []
     runs.sort(key=lambda r: (-r["h"], r["integrator"] != "explicit", r["factor"] or 0, -r["dt_safety"]))
+    # Cost per step timed alone (cost.csv), when present: the long runs shared
+    # the 2-core machine with other jobs, so their own wall times carry that.
+    cost = {}
+    cpath = os.path.join(d, "cost.csv")
+    if os.path.exists(cpath):
+        with open(cpath) as f:
+            for row in csv.DictReader(f):
+                cost[(round(float(row["h"]), 9), row["tag"])] = (float(row["wall_time_s"]) / float(row["steps"]),
+                                                                 float(row["operator_applications_per_step"]))
+    def tag_of(r):  # the explicit step costs the same per step at any dt_safety
+        return "explicit" if r["factor"] is None else r["tag"]
+    def quiet_time(r):
+        # imex: the cost of a step is the operator applications (~85% of it in
+        # their two passes, perf), so the short window's cost per step is
+        # scaled by the long run's applications per step over the window's.
+        c = cost.get((round(r["h"], 9), tag_of(r)))
+        if not c:
+            return None
+        scale = 1.0
+        if r["factor"] is not None and c[1] > 0:
+            scale = r["res"].get("operator_applications_per_step", c[1]) / c[1]
+        return c[0] * r["res"]["steps"] * scale
     p = plt()
     fig, (a1, a2) = p.subplots(1, 2, figsize=(11, 4.2))
     markers = {}
     for r in runs:
         label = "%s, h = %.2g mm" % (("explicit" if r["dt_safety"] == 0.9 else "explicit, dt_safety %g" % r["dt_safety"])
                                      if r["factor"] is None else "imex x%g" % r["factor"], r["h"] * 1e3)
-        wall = r["res"]["wall_time_s"]
+        wall = quiet_time(r) or r["res"]["wall_time_s"]
         a1.loglog([wall], [abs(r["res"]["t90_error"])], "o" if r["factor"] is None else "s", label=label)
         a2.loglog([wall], [r["res"]["max_angle_error_deg"]], "o" if r["factor"] is None else "s", label=label)
-    a1.set_xlabel("wall time [s] (1 thread)")
+    a1.set_xlabel("wall time [s] (1 thread; steps x cost per step alone where timed)")
     a1.set_ylabel("|t90 error|")
-    a2.set_xlabel("wall time [s] (1 thread)")
+    a2.set_xlabel("wall time [s] (1 thread; steps x cost per step alone where timed)")
     a2.set_ylabel("max angle error over the window [deg]")
     for a in (a1, a2):
         a.grid(True, which="both", alpha=0.3)
@@ -454,23 +476,11 @@ def _jeffery_integrators():
              "window shown (a fraction of a period, to keep the explicit runs affordable); errors are over that window",
              "(`scripts/regenerate_reports.sh jeffery_integrators`).", "",
              "![error against run time per integrator](figures/jeffery_integrators.png)", "",
-             "Wall time: as measured in the run (other jobs shared the machine), and steps x the cost per step timed",
-             "alone over a short window (`jeffery_integrator_cost`, cost.csv); speed-ups use the latter where present.", "",
+             "Wall time: as measured in the run (other jobs shared the 2-core machine for some), and steps x the cost",
+             "per step timed alone over a short window (`jeffery_integrator_cost`, cost.csv; for imex scaled by the",
+             "run's operator applications per step over the window's); speed-ups use the latter where present.", "",
              "| h [mm] | integrator | window [periods] | steps | mean dt [s] | operator applications / step | t90 error | half-period error | max angle error [deg] | wall time [s] | wall time, cost alone [s] | speed-up |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    # Cost per step timed alone (cost.csv), when present: the long runs shared
-    # the 2-core machine with other jobs, so their own wall times carry that.
-    cost = {}
-    cpath = os.path.join(d, "cost.csv")
-    if os.path.exists(cpath):
-        with open(cpath) as f:
-            for row in csv.DictReader(f):
-                cost[(round(float(row["h"]), 9), row["tag"])] = float(row["wall_time_s"]) / float(row["steps"])
-    def tag_of(r):
-        return r["tag"]
-    def quiet_time(r):
-        c = cost.get((round(r["h"], 9), tag_of(r)))
-        return c * r["res"]["steps"] if c else None
     base, qbase = {}, {}
     for r in runs:
         if r["factor"] is None and r["dt_safety"] == 0.9:
@@ -497,6 +507,7 @@ def _jeffery_integrators():
         if not ex or not im:
             continue
         ref = [r for r in ex if r["dt_safety"] == 0.9] or ex
+        e = ref[0]["res"]
         # The explicit runs' range (two dt_safety where present: the measure's own
         # scatter), widened by the target's 0.2 points.
         def inside(r, key):
@@ -511,18 +522,35 @@ def _jeffery_integrators():
         def cost_of(r):
             return quiet_time(r) or r["res"]["wall_time_s"]
         ok = [r for r in im if inside(r, "t90_error") and inside(r, "t180_error")]
-        text = "At h = %.2g mm the explicit runs give t90 %s and half period %s." % (h * 1e3, span("t90_error"),
-                                                                                      span("t180_error"))
+        text = "At h = %.2g mm the explicit run%s give%s t90 %s%s." % (
+            h * 1e3, "s" if len(ex) > 1 else "", "" if len(ex) > 1 else "s", span("t90_error"),
+            "" if span("t180_error") == "-" else " and half period " + span("t180_error"))
         if ok:
             best = min(ok, key=cost_of)
-            text += (" imex with factor %g lies within 0.2 points of that range (t90 %+.2f%%, half period %s) in %.1fx"
+            text += (" imex with factor %g lies within 0.2 points of that (t90 %+.2f%%%s) in %.1fx"
                      " less wall time than the explicit run at dt_safety 0.9." % (
                          best["factor"], 100 * best["res"]["t90_error"],
-                         "-" if best["res"].get("t180_error") is None else "%+.2f%%" % (100 * best["res"]["t180_error"]),
+                         "" if best["res"].get("t180_error") is None else
+                         ", half period %+.2f%%" % (100 * best["res"]["t180_error"]),
                          cost_of(ref[0]) / cost_of(best)))
+            off = [r for r in im if r not in ok]
+            for r in off:
+                text += " Factor %g: t90 %+.2f%%%s, outside it (%.1fx less wall time)." % (
+                    r["factor"], 100 * r["res"]["t90_error"],
+                    "" if r["res"].get("t180_error") is None else ", half period %+.2f%%" % (100 * r["res"]["t180_error"]),
+                    cost_of(ref[0]) / cost_of(r))
         else:
             text += " No imex run lies within 0.2 points of that range."
         lines += ["", text]
+        for mh, msm, _ in main_runs:
+            if abs(mh - h) < 1e-12 and msm["results"].get("t90_error") is not None:
+                lines += ["", ("The same explicit step at Re %g (density scaled to %.0f kg/m^3, the table at the top) gave t90 "
+                               "%+.2f%% at this h, against %+.2f%% here: the density scaling moves the orbit by %.1f points. "
+                               "Two things change with it: inertia (Re) and, through the automatic sound speed "
+                               "(c0 ~ rho0^-1/2), the Mach number (%.3f there, %.3f here).") % (
+                    msm["parameters"]["Re"], msm["results"]["density"], 100 * msm["results"]["t90_error"],
+                    100 * e["t90_error"], 100 * abs(msm["results"]["t90_error"] - e["t90_error"]),
+                    msm["results"]["Mach"], e["Mach"])]
     return lines
 
 
