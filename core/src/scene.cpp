@@ -762,6 +762,21 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
                            "(physics.md section 1); raise fluid.sound_speed to at least " +
                            fmt(std::sqrt(1e3 * config_.fluid.viscosity * rate / config_.fluid.density)) + " m/s");
     }
+    if (config_.integrator == Integrator::imex && !dt_user) {
+      // Measured (reports/jeffery.md, docs/integrators.md): imex orbits match
+      // the explicit step's up to ~250x its viscous limit and drift from it
+      // beyond (Jeffery ellipse, h = 0.1 mm: t90 0.4 points off at 330x,
+      // 1.8 at 500x; h = 0.2 mm: none at 250x, 1.1 at 660x).
+      const auto l = limits();
+      const double ratio = config_.dt_safety * l.chosen() / l.viscous;
+      if (ratio > 250) {
+        p.warnings.push_back("imex dt = " + fmt(config_.dt_safety * l.chosen()) + " s is " + fmt(ratio) +
+                             "x the explicit viscous limit: beyond ~250x the Jeffery orbit drifted from the explicit "
+                             "step's (t90 0.4 points at 330x, 1.8 at 500x, docs/integrators.md); a lower "
+                             "implicit_acoustic_factor (" + fmt(config_.implicit_acoustic_factor * 250 / ratio) +
+                             " here) keeps dt below 250x");
+      }
+    }
     if (dt_user) {
       const double limit = limits().chosen();
       if (*dt_user > limit) {

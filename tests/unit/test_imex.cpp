@@ -138,7 +138,12 @@ BOOST_AUTO_TEST_CASE(jittered_cell_at_high_viscosity_stays_bounded) {
   auto c = fluid_cell(16, 10.0);
   c.jitter = 0.05;
   Scene<2> s(c);
-  s.run(0.02, std::nullopt, 0, nullptr);
+  std::vector<std::string> warnings;
+  s.run(0.02, std::nullopt, 0, nullptr, &warnings);
+  // ~600x the viscous limit: the accuracy warning (beyond 250x) is given.
+  bool warned = false;
+  for (const auto& w : warnings) warned = warned || w.find("x the explicit viscous limit") != std::string::npos;
+  BOOST_TEST(warned);
   const double noise = s.velocity_noise() / (kRate * kL / 2);
   const auto [lo, hi] = s.density_range();
   BOOST_TEST_MESSAGE("jittered, eta 10: noise / wall speed " << noise << ", density " << lo << " .. " << hi << ", "
