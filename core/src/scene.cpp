@@ -287,6 +287,14 @@ void Scene<D>::equation_of_state() {
   }
 }
 
+// dp/drho of the equation of state at rho (the imex solve's linearised pressure).
+template <int D>
+double Scene<D>::pressure_slope(double rho) const {
+  const auto& f = config_.fluid;
+  const double c2 = c0_ * c0_;
+  return f.eos == EquationOfState::linear ? c2 : c2 * std::pow(rho / f.density, f.tait_gamma - 1);
+}
+
 // T_i = eta (G + G^T - 2/d tr G I), G = A M^-1 with
 // A = sum_j V_j (v_j - v_i) (x) grad_i W_ij and M = sum_j V_j (x_j - x_i) (x) grad_i W_ij:
 // the renormalised gradient, exact for linear velocity fields, so a rigid
@@ -304,8 +312,6 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
   // drho_dt u (pressure_correction, fused: one pass over the pairs less).
   const bool density_change = drho_dt > 0;
   if (density_change) dp_.resize(x_.size());
-  const auto& f = config_.fluid;
-  const double c2 = c0_ * c0_;
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     Mat<D> A = Mat<D>::Zero(), M = Mat<D>::Zero();
@@ -328,9 +334,7 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
     S_[i] = T * Minv.transpose() / (rho_[i] * rho_[i]);
     if (keep_gradient) G_[i] = G;
     if (density_change) {
-      const double dpdrho =
-          f.eos == EquationOfState::linear ? c2 : c2 * std::pow(rho_[i] / f.density, f.tait_gamma - 1);
-      dp_[i] = -dpdrho * drho_dt * mdiv;
+      dp_[i] = -pressure_slope(rho_[i]) * drho_dt * mdiv;
     }
   }
 }
@@ -535,8 +539,6 @@ void Scene<D>::pressure_correction(const std::vector<Vec<D>>& w, double dt, std:
   // The density change of density summation when the particles move by dt w:
   // d rho_i = dt sum_j m_j (w_i - w_j) . grad_i W_ij, and d p_i = (dp/drho)_i d rho_i.
   const int n = static_cast<int>(x_.size());
-  const auto& f = config_.fluid;
-  const double c2 = c0_ * c0_;
   const auto& nl = neighbours_;
   dp_.resize(x_.size());
 #pragma omp parallel for schedule(static)
@@ -546,8 +548,7 @@ void Scene<D>::pressure_correction(const std::vector<Vec<D>>& w, double dt, std:
       const int j = nl.index[s];
       drho += m_[j] * nl.f[s] * (w[i] - w[j]).dot(nl.d[s]);
     }
-    const double dpdrho = f.eos == EquationOfState::linear ? c2 : c2 * std::pow(rho_[i] / f.density, f.tait_gamma - 1);
-    dp_[i] = dpdrho * dt * drho;
+    dp_[i] = pressure_slope(rho_[i]) * dt * drho;
   }
   // The pressure forces of d p (the pressure pass on the swapped array).
   std::swap(p_, dp_);

@@ -166,8 +166,10 @@ void Scene<D>::bodies_place(double half) {
   }
 }
 
+// F, tau over the members from a_ (total = false: only the pressure parts
+// Fp, taup, from a_p_, which the imex step needs before a_ is known).
 template <int D>
-void Scene<D>::body_sums() {
+void Scene<D>::body_sums(bool total) {
   const int nb = static_cast<int>(bodies_.size());
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < nb; ++b) {
@@ -182,17 +184,21 @@ void Scene<D>::body_sums() {
     for (size_t k = 0; k < body.members.size(); ++k) {
       const int i = body.members[k];
       const Vec<D> off = body.rigid.offset(k);
-      const Vec<D> f = m_[i] * a_[i];
-      F += f;
-      tau += cross<D>(off, f);
+      if (total) {
+        const Vec<D> f = m_[i] * a_[i];
+        F += f;
+        tau += cross<D>(off, f);
+      }
       if (split) {
         const Vec<D> fp = m_[i] * a_p_[i];
         Fp += fp;
         taup += cross<D>(off, fp);
       }
     }
-    body.F = F;
-    body.tau = tau;
+    if (total) {
+      body.F = F;
+      body.tau = tau;
+    }
     body.Fp = Fp;
     body.taup = taup;
   }
@@ -278,7 +284,7 @@ Mat<D> Scene<D>::body_stresslet(size_t b) const {
   template size_t Scene<D>::add_body(const Shape<D>&, std::optional<double>, std::vector<std::string>*); \
   template void Scene<D>::set_body_velocity(size_t, const Vec<D>&, const Angular<D>&);                 \
   template void Scene<D>::bodies_place(double);                                                        \
-  template void Scene<D>::body_sums();                                                                 \
+  template void Scene<D>::body_sums(bool);                                                                 \
   template void Scene<D>::prepare_bodies();                                                            \
   template void Scene<D>::bodies_kick_drift(double, double);                                           \
   template void Scene<D>::bodies_finish(double);                                                       \

@@ -111,19 +111,7 @@ void Scene<D>::step_imex(double dt) {
   v_est_ = v_;
   // 2. pressure at the predicted positions
   evaluate_pressure();
-  for (int b = 0; b < nb; ++b) {
-    auto& body = bodies_[b];
-    Vec<D> Fp = Vec<D>::Zero();
-    Angular<D> taup{};
-    if constexpr (D == 3) taup = Vec<3>::Zero();
-    for (size_t k = 0; k < body.members.size(); ++k) {
-      const Vec<D> f = m_[body.members[k]] * a_p_[body.members[k]];
-      Fp += f;
-      taup += cross<D>(body.rigid.offset(k), f);
-    }
-    body.Fp = Fp;
-    body.taup = taup;
-  }
+  if (bodies) body_sums(false);
   // 3. the implicit velocity update; 4. the corrector drift
   std::vector<Vec<D>> V_old(static_cast<size_t>(nb));
   std::vector<Angular<D>> w_old(static_cast<size_t>(nb));

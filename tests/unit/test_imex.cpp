@@ -42,12 +42,7 @@ double startup_error(double eta, int n, double t_over_tau, double dt) {
   s.run(t_over_tau * tau, dt, 0, nullptr);
   double err = 0;
   for (auto [y, vx] : s.velocity_profile(n)) {
-    double w = 0;
-    for (int m = 1; m < 2000; ++m) {
-      const double k = 2 * std::numbers::pi * m / Ly;
-      w += kRate * Ly * ((m % 2) ? -1.0 : 1.0) / (std::numbers::pi * m) * std::sin(k * (y - Ly / 2)) *
-           std::exp(-nu * k * k * s.time());
-    }
+    const double w = testing::startup_deviation(y, s.time(), kRate, Ly, nu);
     err = std::max(err, std::fabs(vx - (kRate * (y - Ly / 2) + w)));
   }
   return err / (kRate * Ly / 2);

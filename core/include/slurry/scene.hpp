@@ -364,7 +364,7 @@ class Scene {
   void bodies_kick_drift(double half, double dt);
   void bodies_place(double half);
   void bodies_finish(double half);
-  void body_sums();
+  void body_sums(bool total = true);
   void shift_particles(double dt);
 
   // The IMEX step (scene_imex.cpp).
@@ -414,6 +414,7 @@ class Scene {
   void density_summation(double w0);
   void viscous_divergence(const std::vector<Vec<D>>& u, double jump);
   void equation_of_state();
+  double pressure_slope(double rho) const;
   void viscous_stress(const std::vector<Vec<D>>& u, double jump, const std::vector<Mat<D>>* minv = nullptr,
                       double drho_dt = 0);
   void renormalisation(std::vector<Mat<D>>& minv) const;
