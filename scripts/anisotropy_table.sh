@@ -7,6 +7,12 @@
 #                                          ~5-8 min per aspect ratio on one thread
 #   scripts/anisotropy_table.sh --full     the paper's: 180 bodies, h = 4 um (~290k
 #                                          particles; days on 2 cores: see reports/table3.md)
+#   scripts/anisotropy_table.sh --convergence
+#                                          the reduced runs again on finer lattices (CELLS,
+#                                          default "20 24" spacings across the cell instead
+#                                          of 17), h/dx kept at the reduced runs' 1.061:
+#                                          is sim - Jeffery resolution error or physics?
+#                                          CONV_RUNS (default "1.5:2 1.25:2 1.0:1", aspect:seed)
 # SEEDS (default "1 2", the committed data) repeats every aspect ratio with
 # other placements; ASPECTS (default "1.0 1.25 1.5") picks aspect ratios.
 # DILUTE_ASPECTS (default "1.25 1.5"; "" for none) adds, per seed, a dilute
@@ -22,8 +28,10 @@ params=(n=27 h=8.75e-6 strain=16)
 if [ "${1:-}" = "--full" ]; then
   config=full
   params=(n=180 h=4e-6 strain=16)
+elif [ "${1:-}" = "--convergence" ]; then
+  config=convergence
 elif [ $# -gt 0 ]; then
-  echo "anisotropy_table: unknown argument $1 (only --full)" >&2
+  echo "anisotropy_table: unknown argument $1 (only --full or --convergence)" >&2
   exit 2
 fi
 dest=reports/data/anisotropy
@@ -39,6 +47,20 @@ run() {  # tag aspect seed [params...]
   cp "$out/summary.json" "$dest/summary_$tag.json"
   echo "anisotropy_table: $tag done"
 }
+if [ "$config" = convergence ]; then
+  # The reduced cell: L = (27 (pi/6) d^3 / 0.22)^(1/3) with d = 35 um; the reduced
+  # lattice has 17 spacings across it and h = 8.75 um, so h/dx = 8.75 um / (L/17).
+  for cells in ${CELLS:-20 24}; do
+    read -r dx h < <(awk -v c="$cells" 'BEGIN { pi = atan2(0, -1); d = 35e-6;
+      L = (27 * pi / 6 * d^3 / 0.22)^(1 / 3); dx = L / c;
+      printf "%.15g %.15g\n", dx, dx * 8.75e-6 / (L / 17) }')
+    for run_spec in ${CONV_RUNS:-1.5:2 1.25:2 1.0:1}; do
+      r=${run_spec%%:*} seed=${run_spec##*:}
+      run "conv_c${cells}_r${r}_s${seed}" "$r" "$seed" n=27 strain=16 h="$h" dx="$dx"
+    done
+  done
+  exit 0
+fi
 for seed in ${SEEDS:-1 2}; do
   for r in ${ASPECTS:-1.0 1.25 1.5}; do
     run "${config}_r${r}_s${seed}" "$r" "$seed" "${params[@]}"
