@@ -47,6 +47,13 @@ local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints
                                { min = 0 })
 
 if transient >= strain then error(string.format("transient = %g must be below strain = %g", transient, strain)) end
+-- Samples fall at strain k / samples_per_strain; the averages need two in the window.
+local first_sample, last_sample = math.ceil(transient * per_strain - 1e-9), math.floor(strain * per_strain + 1e-9)
+if last_sample - first_sample < 1 then
+  error(string.format("the averaging window [transient, strain] = [%g, %g] holds %d orientation sample(s) at "
+                      .. "samples_per_strain = %g; it needs at least 2: raise strain or samples_per_strain",
+                      transient, strain, math.max(0, last_sample - first_sample + 1), per_strain))
+end
 local R = slurry.reference
 
 -- Geometry ---------------------------------------------------------------------

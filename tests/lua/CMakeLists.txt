@@ -106,6 +106,10 @@ slurry_lua_test(lua_tiny_reynolds ${D}/tiny_reynolds.lua
 # (~15 s on one thread): mean angle 45 within 3 sigma, spin -rate/2, placement
 # reproducible from the seed. A "resumed run equals the uninterrupted one" test
 # belongs with checkpoint/resume (being built separately), not here.
+# An averaging window without two samples is refused before the run (it gave NaN averages).
+slurry_lua_test(anisotropy_empty_window ${CMAKE_SOURCE_DIR}/studies/anisotropy.lua
+  ARGS n=27 h=8.75e-6 strain=0.06 transient=0.03
+  EXPECT_ERROR "anisotropy.lua:[0-9]+: the averaging window \\[transient, strain\\] = \\[0.03, 0.06\\] holds 0 orientation sample.* needs at least 2")
 slurry_lua_test(anisotropy_reduced ${CMAKE_SOURCE_DIR}/studies/anisotropy.lua
   ARGS aspect=1.0 n=27 h=8.75e-6 strain=0.6 transient=0.3 seed=1 --threads 1
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_anisotropy_reduced.lua)
