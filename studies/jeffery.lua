@@ -23,6 +23,8 @@ local integrator = param("integrator", "explicit", "time integrator (imex: impli
                          { choices = { "explicit", "imex" } })
 local dt_safety = param("dt_safety", 0.9, "dt = dt_safety * the smallest stable limit", { min = 1e-6, max = 1 })
 local acoustic_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
+local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
+                          { min = 0 })
 local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 
 local r = a / b
@@ -40,7 +42,7 @@ end
 
 local sim = slurry.scene{
   dim = dim, box = { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
-  fluid = { viscosity = eta, density = rho },
+  fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
   shear_rate = rate, shifting = shifting, integrator = integrator, dt_safety = dt_safety,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
