@@ -393,6 +393,7 @@ def jeffery():
                   "grows with the cell). A sweep that separates the images needs the body placed at the same",
                   "lattice registry and the sound speed scaled with the cell; not done yet."]
     lines += _jeffery_integrators(runs)
+    lines += _jeffery_sound_speed()
     lines += [
         "",
         "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
@@ -405,6 +406,82 @@ def jeffery():
     ]
     with open(os.path.join(ROOT, "reports", "jeffery.md"), "w") as f:
         f.write("\n".join(lines))
+
+
+def _jeffery_sound_speed():
+    """The orbit against the artificial sound speed (reports/data/jeffery/sound_speed/)."""
+    import glob
+    d = os.path.join(DATA, "jeffery", "sound_speed")
+    runs = []
+    for path in glob.glob(os.path.join(d, "summary_*.json")):
+        with open(path) as f:
+            sm = json.load(f)
+        tag = os.path.basename(path)[len("summary_"):-len(".json")]
+        with open(os.path.join(d, "orientation_%s.csv" % tag)) as f:
+            series = list(csv.DictReader(f))
+        par = sm["parameters"]
+        runs.append({"Re": float(par["Re"]), "c0_given": float(par.get("sound_speed", 0)), "sm": sm,
+                     "res": sm["results"], "series": series, "par": par})
+    if not runs:
+        return []
+    runs.sort(key=lambda r: (-r["Re"], r["res"]["Mach"]))
+    groups = sorted({r["Re"] for r in runs}, reverse=True)
+    p = plt()
+    fig, axes = p.subplots(1, len(groups), figsize=(5.5 * len(groups), 4.0), squeeze=False)
+    for ax, re in zip(axes[0], groups):
+        for r in [x for x in runs if x["Re"] == re]:
+            t = [float(x["t"]) for x in r["series"]]
+            e = [float(x["phi_sim"]) - float(x["phi_ref"]) for x in r["series"]]
+            ax.plot(t, e, lw=1.0, label="Mach %.4f%s" % (r["res"]["Mach"], " (automatic c0)" if r["c0_given"] == 0 else ""))
+        ax.axhline(0, color="k", lw=0.8)
+        ax.set_title("Re = %g (rho0 = %.0f kg/m^3), %s" % (re, runs[[x["Re"] for x in runs].index(re)]["res"]["density"],
+                     "explicit" if all(x["par"].get("integrator") == "explicit" for x in runs if x["Re"] == re) else "imex"))
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel("phi_sim - phi_Jeffery [deg]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG, "jeffery_sound_speed.png"), dpi=110)
+    lines = ["", "## The orbit against the artificial sound speed", "",
+             "The same ellipse at h = 0.2 mm over 0.55 periods with c0 set by hand (`sound_speed`), at the paper's",
+             "density scaling (Re = 0.1, explicit step) and at the real density (Re = 0.0042, imex with",
+             "`implicit_acoustic_factor` scaled with c0 so that every run has the same dt, below the 250x threshold of",
+             "docs/integrators.md). The automatic c0 is max(10 v_ref, sqrt(1e3 eta rate / rho0)): it falls as the density",
+             "is scaled up, so density scaling also raises the Mach number. `scripts/regenerate_reports.sh jeffery_sound_speed`.",
+             "",
+             "![angle error against time for each sound speed](figures/jeffery_sound_speed.png)", "",
+             "| Re | rho0 [kg/m^3] | integrator | c0 [m/s] | Mach | dt [s] | steps | t90 error | half-period error | max angle error [deg] | fitted rate / rate | fitted aspect (true %.3f) | density range | wall time [s] |"
+             % (float(runs[0]["par"]["a"]) / float(runs[0]["par"]["b"])),
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in runs:
+        x, par = r["res"], r["par"]
+        c0 = x["Mach"] and (float(par["rate"]) * float(par["box"]) / 2 / x["Mach"])
+        half = x.get("t180_error")
+        lines.append("| %g | %.0f | %s | %.3g%s | %.4f | %.3g | %d | %+.2f%% | %s | %.2f | %s | %s | %.3f .. %.3f | %.0f |" % (
+            r["Re"], x["density"], "explicit" if par.get("integrator") == "explicit" else
+            "imex, factor %g" % par.get("implicit_acoustic_factor", 10), c0, " (auto)" if r["c0_given"] == 0 else "",
+            x["Mach"], x["dt"], x["steps"], 100 * x["t90_error"], "-" if half is None else "%+.2f%%" % (100 * half),
+            x["max_angle_error_deg"], "%.3f" % (x["fitted_rate"] / float(par["rate"])) if "fitted_rate" in x else "-",
+            "%.3f" % x["fitted_aspect"] if "fitted_aspect" in x else "-", x["rho_min"], x["rho_max"], x["wall_time_s"]))
+    lines.append("")
+    for re in groups:
+        g = [r for r in runs if r["Re"] == re]
+        t90 = [100 * r["res"]["t90_error"] for r in g]
+        fa = [r["res"]["fitted_aspect"] for r in g if "fitted_aspect" in r["res"]]
+        lines.append("- Re = %g: over Mach %.4f .. %.4f, t90 error %+.2f%% .. %+.2f%% (spread %.1f points)%s." % (
+            re, min(r["res"]["Mach"] for r in g), max(r["res"]["Mach"] for r in g), min(t90), max(t90),
+            max(t90) - min(t90), ", fitted aspect %.3f .. %.3f" % (min(fa), max(fa)) if fa else ""))
+    lines += ["",
+              "Read with the integrators section: a change of c0 moves the orbit by as much as the density scaling",
+              "did, and not monotonically, so at this resolution a single run's t90 or fitted aspect is one sample of",
+              "an error that depends on every detail of the run (c0, dt beyond the imex threshold, the cell), not a",
+              "converged discretisation error."]
+    low = min(runs, key=lambda r: r["res"]["Mach"])
+    lines.append("Lower Mach is not better by itself: the lowest, %.4f (Re = %g), gives t90 %+.2f%%%s; why is not known"
+                 " (the density range narrows as c0 grows, so it is not larger density noise)." % (
+                     low["res"]["Mach"], low["Re"], 100 * low["res"]["t90_error"],
+                     ", fitted aspect %.3f" % low["res"]["fitted_aspect"] if "fitted_aspect" in low["res"] else ""))
+    return lines
 
 
 def _jeffery_integrators(main_runs=()):
@@ -1292,6 +1369,63 @@ def table3():
                 add("| %.2f | %d | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f | %s | %s |" % (
                     r["aspect"], r["seed"], x["bodies"], x["phi_nominal"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
                     x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"], same, change))
+        conv = [r for r in runs if r["config"] == "conv"]
+        if conv:
+            add("")
+            add("### Resolution: the reduced runs on finer lattices")
+            add("")
+            add("The same 27 bodies (same seed, so the same centres and axes), cell, phi, Re and rate, with 17, 20 "
+                "and 24 lattice spacings across the cell and h/dx kept at %.3f (`scripts/anisotropy_table.sh "
+                "--convergence`). A deviation that is the lattice bodies' resolution error shrinks as the lattice "
+                "refines; one that is physics (hydrodynamic interaction, crowding) stays."
+                % (r0["sm"]["parameters"]["h"] / r0["res"]["dx"]))
+            add("")
+            add("| r_e | seed | spacings across the cell | across b | h [um] | particles | sim | Jeffery, same axes | "
+                "sim − Jeffery (paired) | spin / (−rate/2) | closest centres / b | steps | wall time [s] |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+            series = {}
+            for r in conv:
+                series.setdefault((r["aspect"], r["seed"]), []).append(r)
+            for key in sorted(series):
+                base = [c for c in sims.get(key[0], []) if c["seed"] == key[1]]
+                rows = sorted(base + series[key], key=lambda r: r["res"]["cells_across"])
+                series[key] = rows
+                for r in rows:
+                    x = r["res"]
+                    add("| %.2f | %d | %d | %.1f | %.2f | %d | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f | %.2f | %d | %.0f |" % (
+                        r["aspect"], r["seed"], x["cells_across"], x["lattice_across_b"], r["sm"]["parameters"]["h"] * 1e6,
+                        x["particles"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"], x["phi_theory_err"],
+                        x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"], x["closest_pair_over_b"],
+                        x["steps"], x["wall_time_s"]))
+            add("")
+            for key in sorted(series):
+                rows = series[key]
+                if len(rows) < 2:
+                    continue
+                c, f_ = rows[0]["res"], rows[-1]["res"]
+                change = f_["sim_minus_theory"] - c["sim_minus_theory"]
+                err = math.hypot(f_["sim_minus_theory_err"], c["sim_minus_theory_err"])
+                add("- r = %.2f, seed %d: sim − Jeffery %+.2f° at %d spacings, %+.2f° at %d: a change of %+.2f ± %.2f° "
+                    "(%.1f of its error)." % (key[0], key[1], c["sim_minus_theory"], c["cells_across"],
+                                              f_["sim_minus_theory"], f_["cells_across"], change, err,
+                                              abs(change) / err if err > 0 else float("nan")))
+            p_ = plt()
+            fig, ax = p_.subplots(figsize=(5.2, 3.8))
+            for k, key in enumerate(sorted(series)):
+                rows = series[key]
+                ax.errorbar([1.0 / r["res"]["cells_across"] for r in rows], [r["res"]["sim_minus_theory"] for r in rows],
+                            yerr=[r["res"]["sim_minus_theory_err"] for r in rows], fmt="o-", color="C%d" % k, capsize=3,
+                            label="r = %.2f, seed %d" % key)
+            ax.axhline(0, color="k", lw=0.8)
+            ax.set_xlim(left=0)
+            ax.set_xlabel("dx / cell edge (1 / spacings across)")
+            ax.set_ylabel("sim − Jeffery, same axes [deg]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+            fig.tight_layout()
+            fig.savefig(os.path.join(FIG, "table3_resolution.png"), dpi=110)
+            add("")
+            add("![sim − Jeffery against the lattice spacing](figures/table3_resolution.png)")
         probe0 = read_summary(os.path.join("anisotropy", "probe_full.json")).get("results", {})
         if main_config == "reduced" and probe0:
             add("")

@@ -7,6 +7,12 @@
 --    axis) moves it. 3 sigma: the error is itself estimated from 27 bodies
 --    (about 14% uncertain), and 3 sigma leaves a 0.3% false alarm for a
 --    correct code (the run is deterministic: a failure is a change, not luck).
+-- 1b. Paired with Jeffery from the same initial axes over the same window
+--    (sim_minus_theory_paired, its error the standard error of the 27
+--    per-body differences): within 3 of its errors. This cancels the
+--    sampling of the initial axes that makes check 1 wide (+-5.8 deg), so
+--    it sees a spin or axis-tracking error of a few percent. Measured
+--    -0.03 +- 0.29 deg.
 -- 2. The spheres spin at -rate/2: the body-averaged omega_z over the window
 --    in [0.8, 1.2] of -rate/2. Measured 1.025 (docs/bodies.md: a single
 --    sphere 1.022 over strain 0.3 .. 1.2, 0.82 .. 0.98 later); a sphere that
@@ -43,6 +49,9 @@ end
 local phi_sim, err = number("phi_sim"), number("phi_sim_err")
 check("mean angle", err > 0 and math.abs(phi_sim - 45) <= 3 * err,
       string.format("phi_sim = %.3f +- %.3f deg, more than 3 sigma from 45", phi_sim, err))
+local paired, paired_err = number("sim_minus_theory_paired"), number("sim_minus_theory_err")
+check("paired with Jeffery", paired_err > 0 and math.abs(paired) <= 3 * paired_err,
+      string.format("sim - Jeffery (same axes) = %.3f +- %.3f deg, more than 3 sigma from 0", paired, paired_err))
 local spin = number("spin_ratio")
 check("spin", spin >= 0.8 and spin <= 1.2, string.format("spin_ratio = %.3f outside [0.8, 1.2]", spin))
 local zz_sim, zz0 = number("zz", block("tensor_sim")), number("zz", block("tensor_initial"))
@@ -90,4 +99,4 @@ check("placement", differs == #used, string.format("seed %d repeats %d of %d bod
 local first = read_csv("orientation.csv")[1]
 check("initial axes", math.abs(first.mean_angle_deg - mean0) < 1e-6,
       string.format("first sample %.8f deg, placement axes %.8f deg", first.mean_angle_deg, mean0))
-slurry.result{ phi_sim = phi_sim, phi_sim_err = err, spin_ratio = spin }
+slurry.result{ phi_sim = phi_sim, phi_sim_err = err, sim_minus_theory_paired = paired, spin_ratio = spin }
