@@ -56,23 +56,26 @@ jeffery_integrators() {
     done
   done
 }
-# The Jeffery orbit against the artificial sound speed c0 (h = 0.2 mm, 0.55
-# periods): at the paper's density scaling (Re = 0.1, explicit; c0 = 0 is the
+# The Jeffery orbit against the artificial sound speed c0 (h = 0.2 mm unless
+# given, 0.55 periods): at the paper's density scaling (Re = 0.1, explicit; c0 = 0 is the
 # automatic one) and at the real density (Re = 0.0042, imex with the acoustic
 # factor scaled with c0 so that dt stays 4.7e-5 s, below the 250x threshold).
-# JEFFERY_SOUND_RUNS lists Re:c0:acoustic_factor (0: explicit).
+# JEFFERY_SOUND_RUNS lists Re:c0:acoustic_factor[:h] (factor 0: explicit; h
+# default 0.2e-3; the h = 0.1 mm run takes ~10 min on one core).
 jeffery_sound_speed() {
   local dir=reports/data/jeffery/sound_speed
   mkdir -p "$dir"
-  for spec in ${JEFFERY_SOUND_RUNS:-0.1:0:0 0.1:4.75:0 0.1:9.5:0 0.1:19:0 0.1:47.5:0 0.0042:1.95:2 0.0042:4.75:5 0.0042:0:10 0.0042:19:20}; do
-    local re c0 factor p tag out
-    IFS=: read -r re c0 factor <<< "$spec"
+  for spec in ${JEFFERY_SOUND_RUNS:-0.1:0:0 0.1:4.75:0 0.1:9.5:0 0.1:19:0 0.1:47.5:0 0.0042:1.2:1.25 0.0042:1.95:2 0.0042:2.8:3 0.0042:4.75:5 0.0042:0:10 0.0042:19:20 0.0042:1.95:2:0.1e-3}; do
+    local re c0 factor h p tag out
+    IFS=: read -r re c0 factor h <<< "$spec"
+    h=${h:-0.2e-3}
     p="integrator=explicit"
     [ "$factor" != 0 ] && p="integrator=imex implicit_acoustic_factor=$factor"
     tag="Re${re}_c${c0}"
+    [ "$h" != 0.2e-3 ] && tag="${tag}_h$h"
     out=out/report_jeffery_sound_speed/$tag
     # shellcheck disable=SC2086
-    "$build"/slurry run studies/jeffery.lua h=0.2e-3 Re="$re" sound_speed="$c0" periods=0.55 $p \
+    "$build"/slurry run studies/jeffery.lua h="$h" Re="$re" sound_speed="$c0" periods=0.55 $p \
       --threads 1 --out "$out" --quiet
     cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
     cp "$out/summary.json" "$dir/summary_$tag.json"
