@@ -81,6 +81,21 @@ jeffery_sound_speed() {
     cp "$out/summary.json" "$dir/summary_$tag.json"
   done
 }
+# The best configuration found so far: the real density (no density scaling)
+# and a low stiffness K = rho0 c0^2 / (eta rate) = 42 (c0 = 1.95 m/s), imex with
+# acoustic factor 2 (dt 4.6e-5 s at h = 0.2 mm), one full period per h in
+# JEFFERY_LOW_K_H (h = 0.1 mm: ~30 min on one core).
+jeffery_low_stiffness() {
+  local dir=reports/data/jeffery/low_stiffness
+  mkdir -p "$dir"
+  for h in ${JEFFERY_LOW_K_H:-0.2e-3 0.1e-3}; do
+    local out=out/report_jeffery_low_stiffness/h$h
+    "$build"/slurry run studies/jeffery.lua h="$h" Re=0.0042 sound_speed=1.95 integrator=imex \
+      implicit_acoustic_factor=2 periods=1 --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_h$h.csv"
+    cp "$out/summary.json" "$dir/summary_h$h.json"
+  done
+}
 # The cost per step of the same runs, timed alone (nothing else on the
 # machine): short windows, one thread; make_reports.py multiplies by the long
 # runs' step counts (cost.csv: h, tag, steps, wall_time_s).
@@ -194,6 +209,7 @@ for r in "$@"; do
     jeffery_integrators) jeffery_integrators; report=jeffery ;;
     jeffery_integrator_cost) jeffery_integrator_cost; report=jeffery ;;
     jeffery_sound_speed) jeffery_sound_speed; report=jeffery ;;
+    jeffery_low_stiffness) jeffery_low_stiffness; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     flow_field) flow_field ;;
