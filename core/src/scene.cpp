@@ -758,10 +758,15 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
     const double rate = std::fabs(config_.shear_rate);
     const double viscous_compression = config_.fluid.viscosity * rate / (config_.fluid.density * c0_ * c0_);
     if (viscous_compression > 1e-3) {
+      // Not an accuracy verdict: in the Jeffery sound-speed sweep (reports/jeffery.md)
+      // the most accurate orbits had eta rate / (rho0 c0^2) = 1/42 .. 1/16.
       p.warnings.push_back("eta rate / (rho0 c0^2) = " + fmt(viscous_compression) +
                            " > 1e-3: the viscous stress compresses the fluid near bodies by about that fraction "
-                           "(physics.md section 1); raise fluid.sound_speed to at least " +
-                           fmt(std::sqrt(1e3 * config_.fluid.viscosity * rate / config_.fluid.density)) + " m/s");
+                           "(physics.md section 1); fluid.sound_speed >= " +
+                           fmt(std::sqrt(1e3 * config_.fluid.viscosity * rate / config_.fluid.density)) +
+                           " m/s keeps it below 1e-3. Measured on the Jeffery ellipse (reports/jeffery.md, sound "
+                           "speed sweep): the orbit was most accurate at 1/42 .. 1/16, not below 1e-3, so check "
+                           "what your study measures against c0");
     }
     if (config_.integrator == Integrator::imex && !dt_user) {
       // Measured (reports/jeffery.md, docs/integrators.md): imex orbits match

@@ -72,6 +72,11 @@ slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
 slurry_lua_test(jeffery_coarse_imex ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   ARGS h=0.2e-3 Re=0.0042 integrator=imex implicit_acoustic_factor=30 periods=0.55
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_imex.lua)
+# The same scene at a low stiffness K = rho0 c0^2 / (eta rate) = 42 (~50 s), where the orbit
+# was most accurate in the sound-speed sweep of reports/jeffery.md.
+slurry_lua_test(jeffery_low_stiffness ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
+  ARGS h=0.2e-3 Re=0.0042 sound_speed=1.95 integrator=imex implicit_acoustic_factor=2 periods=0.55
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_low_k.lua)
 # A tiny Reynolds number without density scaling, which the explicit step refuses (~8 s).
 slurry_lua_test(tiny_reynolds_imex ${CMAKE_SOURCE_DIR}/studies/tiny_reynolds.lua
   ARGS periods=0.05
