@@ -424,17 +424,44 @@ def _jeffery_sound_speed():
                      "res": sm["results"], "series": series, "par": par})
     if not runs:
         return []
-    runs.sort(key=lambda r: (-r["Re"], r["res"]["Mach"]))
+    runs.sort(key=lambda r: (-float(r["par"]["h"]), -r["Re"], r["res"]["Mach"]))
     groups = sorted({r["Re"] for r in runs}, reverse=True)
+
+    def sound_speed_of(r):  # the given c0, else the automatic one (docs/lua-api.md)
+        par, x = r["par"], r["res"]
+        if r["c0_given"] > 0:
+            return r["c0_given"]
+        rate, eta = float(par["rate"]), float(par["viscosity"])
+        return max(10 * rate * float(par["box"]) / 2, math.sqrt(1e3 * eta * rate / x["density"]))
+
+    def stiffness(r):  # K = rho0 c0^2 / (eta rate): the bulk modulus over the viscous stress scale
+        par = r["par"]
+        return r["res"]["density"] * sound_speed_of(r) ** 2 / (float(par["viscosity"]) * float(par["rate"]))
+
+    def pressure_range(r):  # c0^2 rho0 (rho_max - rho_min) / rho0 over the viscous stress scale eta rate
+        x, par = r["res"], r["par"]
+        return sound_speed_of(r) ** 2 * x["density"] * (x["rho_max"] - x["rho_min"]) / (
+            float(par["viscosity"]) * float(par["rate"]))
     p = plt()
-    fig, axes = p.subplots(1, len(groups), figsize=(5.5 * len(groups), 4.0), squeeze=False)
+    fig, axes = p.subplots(1, len(groups) + 1, figsize=(5.2 * (len(groups) + 1), 4.0), squeeze=False)
+    kax = axes[0][-1]
+    for k, re in enumerate(groups):
+        for hh, mk in ((0.2e-3, "o"), (0.1e-3, "s")):
+            g = [r for r in runs if r["Re"] == re and abs(float(r["par"]["h"]) - hh) < 1e-9]
+            if g:
+                kax.loglog([stiffness(r) for r in g], [r["res"]["max_angle_error_deg"] for r in g], mk, color="C%d" % k,
+                           label="Re = %g, h = %.2g mm" % (re, hh * 1e3))
+    kax.set_xlabel("K = rho0 c0^2 / (eta rate)")
+    kax.set_ylabel("max angle error over the window [deg]")
+    kax.grid(True, which="both", alpha=0.3)
+    kax.legend(fontsize=7)
     for ax, re in zip(axes[0], groups):
-        for r in [x for x in runs if x["Re"] == re]:
+        for r in [x for x in runs if x["Re"] == re and abs(float(x["par"]["h"]) - 0.2e-3) < 1e-9]:
             t = [float(x["t"]) for x in r["series"]]
             e = [float(x["phi_sim"]) - float(x["phi_ref"]) for x in r["series"]]
             ax.plot(t, e, lw=1.0, label="Mach %.4f%s" % (r["res"]["Mach"], " (automatic c0)" if r["c0_given"] == 0 else ""))
         ax.axhline(0, color="k", lw=0.8)
-        ax.set_title("Re = %g (rho0 = %.0f kg/m^3), %s" % (re, runs[[x["Re"] for x in runs].index(re)]["res"]["density"],
+        ax.set_title("h = 0.2 mm, Re = %g (rho0 = %.0f kg/m^3), %s" % (re, runs[[x["Re"] for x in runs].index(re)]["res"]["density"],
                      "explicit" if all(x["par"].get("integrator") == "explicit" for x in runs if x["Re"] == re) else "imex"))
         ax.set_xlabel("t [s]")
         ax.set_ylabel("phi_sim - phi_Jeffery [deg]")
@@ -450,37 +477,76 @@ def _jeffery_sound_speed():
              "is scaled up, so density scaling also raises the Mach number. `scripts/regenerate_reports.sh jeffery_sound_speed`.",
              "",
              "![angle error against time for each sound speed](figures/jeffery_sound_speed.png)", "",
-             "| Re | rho0 [kg/m^3] | integrator | c0 [m/s] | Mach | dt [s] | steps | t90 error | half-period error | max angle error [deg] | fitted rate / rate | fitted aspect (true %.3f) | density range | wall time [s] |"
+             "| h [mm] | Re | rho0 [kg/m^3] | integrator | c0 [m/s] | K | Mach | dt [s] | steps | t90 error | half-period error | max angle error [deg] | fitted rate / rate | fitted aspect (true %.3f) | density range | pressure range / (eta rate) | wall time [s] |"
              % (float(runs[0]["par"]["a"]) / float(runs[0]["par"]["b"])),
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         x, par = r["res"], r["par"]
-        c0 = x["Mach"] and (float(par["rate"]) * float(par["box"]) / 2 / x["Mach"])
+        c0 = sound_speed_of(r)
         half = x.get("t180_error")
-        lines.append("| %g | %.0f | %s | %.3g%s | %.4f | %.3g | %d | %+.2f%% | %s | %.2f | %s | %s | %.3f .. %.3f | %.0f |" % (
-            r["Re"], x["density"], "explicit" if par.get("integrator") == "explicit" else
+        lines.append("| %.2g | %g | %.0f | %s | %.3g%s | %.0f | %.4f | %.3g | %d | %+.2f%% | %s | %.2f | %s | %s | %.3f .. %.3f | %.0f | %.0f |" % (
+            float(par["h"]) * 1e3, r["Re"], x["density"], "explicit" if par.get("integrator") == "explicit" else
             "imex, factor %g" % par.get("implicit_acoustic_factor", 10), c0, " (auto)" if r["c0_given"] == 0 else "",
-            x["Mach"], x["dt"], x["steps"], 100 * x["t90_error"], "-" if half is None else "%+.2f%%" % (100 * half),
+            stiffness(r), x["Mach"], x["dt"], x["steps"], 100 * x["t90_error"], "-" if half is None else "%+.2f%%" % (100 * half),
             x["max_angle_error_deg"], "%.3f" % (x["fitted_rate"] / float(par["rate"])) if "fitted_rate" in x else "-",
-            "%.3f" % x["fitted_aspect"] if "fitted_aspect" in x else "-", x["rho_min"], x["rho_max"], x["wall_time_s"]))
+            "%.3f" % x["fitted_aspect"] if "fitted_aspect" in x else "-", x["rho_min"], x["rho_max"], pressure_range(r),
+            x["wall_time_s"]))
     lines.append("")
     for re in groups:
-        g = [r for r in runs if r["Re"] == re]
+        g = [r for r in runs if r["Re"] == re and abs(float(r["par"]["h"]) - 0.2e-3) < 1e-9]
         t90 = [100 * r["res"]["t90_error"] for r in g]
         fa = [r["res"]["fitted_aspect"] for r in g if "fitted_aspect" in r["res"]]
-        lines.append("- Re = %g: over Mach %.4f .. %.4f, t90 error %+.2f%% .. %+.2f%% (spread %.1f points)%s." % (
+        lines.append("- h = 0.2 mm, Re = %g: over Mach %.4f .. %.4f, t90 error %+.2f%% .. %+.2f%% (spread %.1f points)%s." % (
             re, min(r["res"]["Mach"] for r in g), max(r["res"]["Mach"] for r in g), min(t90), max(t90),
             max(t90) - min(t90), ", fitted aspect %.3f .. %.3f" % (min(fa), max(fa)) if fa else ""))
+    h2 = sorted([r for r in runs if abs(float(r["par"]["h"]) - 0.2e-3) < 1e-9], key=stiffness)
+    lines += ["", "Against K = rho0 c0^2 / (eta rate), the bulk modulus over the viscous stress scale (physics.md"
+              " section 1 asks for K well above 1e3; the automatic c0 gives K = 1e3 wherever its viscous criterion"
+              " sets c0), at h = 0.2 mm: " + "; ".join(
+                  "K = %.0f (Re %g): max angle error %.1f deg, fitted aspect %s" % (
+                      stiffness(r), r["Re"], r["res"]["max_angle_error_deg"],
+                      "%.3f" % r["res"]["fitted_aspect"] if "fitted_aspect" in r["res"] else "-") for r in h2) + "."]
+    low = [r for r in h2 if stiffness(r) < 100]
+    high = [r for r in h2 if stiffness(r) >= 999]
+    if low and high:
+        rng = lambda v, f="%.1f": (f + " .. " + f) % (min(v), max(v))
+        lines.append("")
+        lines.append("K < 100 (%d runs): max angle error %s deg, fitted aspect %s; K >= 1000 (%d runs, the automatic c0"
+                     " and above): %s deg, %s." % (
+                         len(low), rng([r["res"]["max_angle_error_deg"] for r in low]),
+                         rng([r["res"]["fitted_aspect"] for r in low if "fitted_aspect" in r["res"]], "%.3f"),
+                         len(high), rng([r["res"]["max_angle_error_deg"] for r in high]),
+                         rng([r["res"]["fitted_aspect"] for r in high if "fitted_aspect" in r["res"]], "%.3f")))
+        same = [(a, b) for a in h2 for b in h2 if a["Re"] > b["Re"] and abs(stiffness(a) / stiffness(b) - 1) < 0.05]
+        for a, b in same:
+            lines.append("At the same K = %.0f, Re %g and Re %g give max angle errors %.1f and %.1f deg and fitted"
+                         " aspects %.3f and %.3f, while t90 differs (%+.2f%% and %+.2f%%): the density scaling's own"
+                         " inertia moves the single-time measure, the stiffness sets the size of the error." % (
+                             stiffness(a), a["Re"], b["Re"], a["res"]["max_angle_error_deg"],
+                             b["res"]["max_angle_error_deg"], a["res"].get("fitted_aspect", float("nan")),
+                             b["res"].get("fitted_aspect", float("nan")), 100 * a["res"]["t90_error"],
+                             100 * b["res"]["t90_error"]))
+    for r in [x for x in runs if abs(float(x["par"]["h"]) - 0.2e-3) > 1e-9]:
+        x = r["res"]
+        lines.append("At h = %.2g mm, K = %.0f (Re %g): t90 %+.2f%%, half period %s, max angle error %.1f deg, fitted"
+                     " aspect %s." % (float(r["par"]["h"]) * 1e3, stiffness(r), r["Re"], 100 * x["t90_error"],
+                                      "-" if x.get("t180_error") is None else "%+.2f%%" % (100 * x["t180_error"]),
+                                      x["max_angle_error_deg"],
+                                      "%.3f" % x["fitted_aspect"] if "fitted_aspect" in x else "-"))
     lines += ["",
               "Read with the integrators section: a change of c0 moves the orbit by as much as the density scaling",
               "did, and not monotonically, so at this resolution a single run's t90 or fitted aspect is one sample of",
               "an error that depends on every detail of the run (c0, dt beyond the imex threshold, the cell), not a",
               "converged discretisation error."]
     low = min(runs, key=lambda r: r["res"]["Mach"])
-    lines.append("Lower Mach is not better by itself: the lowest, %.4f (Re = %g), gives t90 %+.2f%%%s; why is not known"
-                 " (the density range narrows as c0 grows, so it is not larger density noise)." % (
+    lines.append("Lower Mach is not better by itself: the lowest, %.4f (Re = %g), gives t90 %+.2f%%%s. The density"
+                 " range narrows as c0 grows, but not as fast as c0^2 rises, so the pressure fluctuations grow against"
+                 " the viscous stress (last columns: %.0f eta rate there against %.0f at the automatic c0 of the same"
+                 " Re); that they are what moves the orbit is a hypothesis, not shown." % (
                      low["res"]["Mach"], low["Re"], 100 * low["res"]["t90_error"],
-                     ", fitted aspect %.3f" % low["res"]["fitted_aspect"] if "fitted_aspect" in low["res"] else ""))
+                     ", fitted aspect %.3f" % low["res"]["fitted_aspect"] if "fitted_aspect" in low["res"] else "",
+                     pressure_range(low), pressure_range(min([r for r in runs if r["Re"] == low["Re"]],
+                                                             key=lambda r: (r["c0_given"] != 0, r["res"]["Mach"])))))
     return lines
 
 
