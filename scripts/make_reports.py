@@ -351,6 +351,15 @@ def jeffery():
                           "error. Candidates, to be separated by the sweeps still missing: the periodic images",
                           "(the cell is only 3.85 major axes wide; the paper blamed its 1.7% on that), the",
                           "particle shifting near the body, and the fluid's compressibility at this sound speed."]
+    low_k = read_summary(os.path.join("jeffery", "low_stiffness", "summary_h0.2e-3.json")).get("results")
+    if low_k:
+        lines += ["", "The sound-speed sweep and the best configuration at the end of this report point at the last:",
+                  "the stiffness K = rho0 c0^2 / (eta rate), 1000 with the automatic c0 at any density. At the real",
+                  "density and K = %.0f the same ellipse at h = 0.2 mm has period %+.2f%%, fitted rate %.2f, fitted aspect"
+                  % (low_k["stiffness_K"], 100 * low_k["period_error"], low_k["fitted_rate"]),
+                  "%.3f and max angle error %.2f deg over one period (the table above: %+.2f%% half period at K = 1000)."
+                  % (low_k["fitted_aspect"], low_k["max_angle_error_deg"],
+                     100 * runs[0][1]["results"].get("t180_error", float("nan")) if runs else float("nan"))]
     # Box-size sweep: the same ellipse in larger cells (reports/data/jeffery/box/).
     box = []
     for path in glob.glob(os.path.join(DATA, "jeffery", "box", "summary_h*_L*.json")):
@@ -394,12 +403,14 @@ def jeffery():
                   "lattice registry and the sound speed scaled with the cell; not done yet."]
     lines += _jeffery_integrators(runs)
     lines += _jeffery_sound_speed()
+    lines += _jeffery_low_stiffness()
     lines += [
         "",
         "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
         ("" if any(L != 5e-3 for _, L, _ in box) else
          "the box-size sweep (5, 7.5, 10 mm) separating the periodic images from the resolution error, ") +
-        "and the best configuration (h/dx, kernel, operator) next to the paper's. The period alone is a weak",
+        "and a search of h/dx, kernel and operator at the low stiffness above (only c0, the density and the",
+        "integrator were varied for the best configuration so far). The period alone is a weak",
         "measure (a circle's period is only 6% off this ellipse's): read the fitted aspect ratio and the",
         "angle errors.",
         "",
@@ -547,6 +558,90 @@ def _jeffery_sound_speed():
                      ", fitted aspect %.3f" % low["res"]["fitted_aspect"] if "fitted_aspect" in low["res"] else "",
                      pressure_range(low), pressure_range(min([r for r in runs if r["Re"] == low["Re"]],
                                                              key=lambda r: (r["c0_given"] != 0, r["res"]["Mach"])))))
+    return lines
+
+
+def _jeffery_low_stiffness():
+    """Full periods at the real density and K = 42 (reports/data/jeffery/low_stiffness/)."""
+    import glob
+    d = os.path.join(DATA, "jeffery", "low_stiffness")
+    runs = []
+    for path in glob.glob(os.path.join(d, "summary_h*.json")):
+        with open(path) as f:
+            sm = json.load(f)
+        tag = os.path.basename(path)[len("summary_"):-len(".json")]
+        with open(os.path.join(d, "orientation_%s.csv" % tag)) as f:
+            series = list(csv.DictReader(f))
+        runs.append({"h": float(sm["parameters"]["h"]), "sm": sm, "res": sm["results"], "series": series})
+    if not runs:
+        return []
+    runs.sort(key=lambda r: -r["h"])
+    par0 = runs[0]["sm"]["parameters"]
+    r_true = float(par0["a"]) / float(par0["b"])
+    p = plt()
+    fig, (a1, a2) = p.subplots(1, 2, figsize=(11, 4.2))
+    for k, r in enumerate(runs):
+        t = [float(x["t"]) for x in r["series"]]
+        a1.plot(t, [float(x["phi_sim"]) for x in r["series"]], color="C%d" % k, lw=1.2, label="h = %.2g mm" % (r["h"] * 1e3))
+        a2.plot(t, [float(x["phi_sim"]) - float(x["phi_ref"]) for x in r["series"]], color="C%d" % k, lw=1.0,
+                label="h = %.2g mm" % (r["h"] * 1e3))
+    t = [float(x["t"]) for x in runs[0]["series"]]
+    a1.plot(t, [float(x["phi_ref"]) for x in runs[0]["series"]], "k--", lw=1.0, label="Jeffery")
+    a1.set_ylabel("phi [deg]")
+    a2.set_ylabel("phi_sim - phi_Jeffery [deg]")
+    a2.axhline(0, color="k", lw=0.8)
+    for a in (a1, a2):
+        a.set_xlabel("t [s]")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    fig.suptitle("Jeffery ellipse at rho0 = %.0f kg/m^3, K = rho0 c0^2 / (eta rate) = %.0f, imex"
+                 % (runs[0]["res"]["density"], runs[0]["res"].get("stiffness_K", float("nan"))))
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG, "jeffery_low_stiffness.png"), dpi=110)
+    lines = ["", "## Best configuration so far: real density, low stiffness", "",
+             "One full period at rho0 = %.0f kg/m^3 (Re = %g, no density scaling) with c0 = %g m/s, i.e. K = %.0f and"
+             " Mach %.3f, `integrator = \"imex\"` with implicit_acoustic_factor %g, h = dx, cubic spline, stabilised"
+             " operator, the paper's 5 mm cell (`scripts/regenerate_reports.sh jeffery_low_stiffness`)." % (
+                 runs[0]["res"]["density"], float(par0["Re"]), float(par0["sound_speed"]),
+                 runs[0]["res"].get("stiffness_K", float("nan")), runs[0]["res"]["Mach"],
+                 float(par0["implicit_acoustic_factor"])), "",
+             "![angle and its error against time, K = 42](figures/jeffery_low_stiffness.png)", "",
+             "| h [mm] | particles | in the body | period error | t90 error | half-period error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | operator applications / step | wall time [s] | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in runs:
+        x = r["res"]
+        fa = x.get("fitted_aspect")
+        lines.append("| %.3g | %d | %d | %s | %+.2f%% | %s | %s | %s | %.2f | %.2f | %d | %.1f | %.0f | `%s` |" % (
+            r["h"] * 1e3, x["particles"], x["body_particles"],
+            "-" if x.get("period_error") is None else "%+.2f%%" % (100 * x["period_error"]), 100 * x["t90_error"],
+            "-" if x.get("t180_error") is None else "%+.2f%%" % (100 * x["t180_error"]),
+            "%.2f" % x["fitted_rate"] if "fitted_rate" in x else "-",
+            "-" if fa is None else "%.3f (%+.1f%%)" % (fa, 100 * (fa / r_true - 1)),
+            x["max_angle_error_deg"], x["rms_angle_error_deg"], x["steps"],
+            x.get("operator_applications_per_step", float("nan")), x["wall_time_s"], r["sm"].get("revision", "?")))
+    if len(runs) >= 2:
+        c, f_ = runs[0], runs[-1]
+        ratio = c["h"] / f_["h"]
+        def order(key, transform=lambda v: abs(v)):
+            a, b = c["res"].get(key), f_["res"].get(key)
+            if a is None or b is None or transform(b) == 0:
+                return "-"
+            return "%.2f" % (math.log(transform(a) / transform(b)) / math.log(ratio))
+        lines += ["", "Observed order between h = %.2g and %.2g mm: max angle error %s, rms angle error %s, fitted aspect"
+                  " error %s, period error %s (from two resolutions, with the run-to-run sensitivity of the sections above"
+                  " unmeasured at this K: an indication, not a measured order)." % (
+                      c["h"] * 1e3, f_["h"] * 1e3, order("max_angle_error_deg"), order("rms_angle_error_deg"),
+                      order("fitted_aspect", lambda v: abs(v / r_true - 1)), order("period_error"))]
+    lines += ["", "Against the issue's targets for the best configuration (period under 1%, max angle deviation under",
+              "2 deg, fitted aspect within 2%): " + "; ".join(
+                  "h = %.2g mm: period %s, max angle %s, aspect %s" % (
+                      r["h"] * 1e3,
+                      "-" if r["res"].get("period_error") is None else
+                      ("met" if abs(r["res"]["period_error"]) < 0.01 else "missed"),
+                      "met" if r["res"]["max_angle_error_deg"] < 2 else "missed",
+                      "-" if r["res"].get("fitted_aspect") is None else
+                      ("met" if abs(r["res"]["fitted_aspect"] / r_true - 1) < 0.02 else "missed")) for r in runs) + ".",
+              "The 0.5% target after extrapolating the box effect away needs the box sweep at this K: not run."]
     return lines
 
 
