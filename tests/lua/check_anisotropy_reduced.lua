@@ -26,21 +26,10 @@
 --    lengths and seed; another seed gives other centres and axes; and the
 --    first orientation sample is the mean projected angle of those axes (the
 --    bodies start on the placement's axes).
-local path = param("summary", "", "path to summary.json")
-local dir = path:gsub("summary%.json$", "")
-local f = assert(io.open(path, "r"), "cannot open " .. path)
-local text = f:read("a")
-f:close()
-local function number(key, where)
-  local v = (where or text):match('"' .. key .. '": ([-%d.eE+]+)')
-  if not v then error("summary.json has no " .. key) end
-  return tonumber(v)
-end
-local function block(key)
-  local b = text:match('"' .. key .. '": (%b{})')
-  if not b then error("summary.json has no " .. key) end
-  return b
-end
+local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
+local summary = dofile(here .. "summary_reader.lua").open(param("summary", "", "path to summary.json"))
+local number, block, text = summary.number, summary.block, summary.text
+local dir = summary.path:gsub("summary%.json$", "")
 assert(text:find('"status": "ok"', 1, true), "the run did not finish")
 local function check(name, ok, msg)
   if not ok then error(name .. ": " .. msg) end

@@ -6,15 +6,10 @@
 -- pair term adds at most 6.2 phi = 0.36 at this fraction; [1.3, 2.1] is that
 -- band with 0.3 of room for the short average. A lost constraint term gives
 -- ~0.3, a sign error below 0.
-local path = param("summary", "", "path to summary.json")
-local f = assert(io.open(path, "r"), "cannot open " .. path)
-local text = f:read("a")
-f:close()
-local function number(key)
-  local v = text:match('"' .. key .. '": ([-%d.eE+]+)')
-  if not v then error("summary.json has no " .. key) end
-  return tonumber(v)
-end
+local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
+local reader = dofile(here .. "summary_reader.lua")
+local summary = reader.open(param("summary", "", "path to summary.json"))
+local number = summary.number
 local eta_rel, phi_eff, phi_nom = number("eta_rel"), number("phi_effective"), number("phi_nominal")
 assert(number("bodies") == 3, "expected 3 spheres")
 assert(math.abs(phi_nom - 3 * math.pi / 6 * 0.32e-3^3 / 0.96e-3^3) < 1e-12, "phi_nominal")

@@ -4,21 +4,14 @@
 -- +3.81% at 0.1 mm, fitted aspect 1.522 (+5.4% on the geometric 1.444),
 -- max angle error 10.7 deg. Bounds ~1.5x those: a regression past them is a
 -- physics change to investigate, not noise (the run is deterministic).
-local path = param("summary", "", "path to summary.json")
-local f = assert(io.open(path, "r"), "cannot open " .. path)
-local text = f:read("a")
-f:close()
-local function number(key)
-  local v = text:match('"' .. key .. '": ([-%d.eE+]+)')
-  if not v then error("summary.json has no " .. key) end
-  return tonumber(v)
-end
+local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
+local reader = dofile(here .. "summary_reader.lua")
+local summary = reader.open(param("summary", "", "path to summary.json"))
+local number = summary.number
 local checks = {
   { "t180_error", math.abs(number("t180_error")), 0.06 },
   { "t90_error", math.abs(number("t90_error")), 0.10 },
   { "fitted_aspect / 1.444 - 1", math.abs(number("fitted_aspect") / (1.3 / 0.9) - 1), 0.08 },
   { "max_angle_error_deg", number("max_angle_error_deg"), 16 },
 }
-for _, c in ipairs(checks) do
-  if not (c[2] <= c[3]) then error(string.format("%s = %.4g exceeds %.4g", c[1], c[2], c[3])) end
-end
+reader.check_bounds(checks)

@@ -6,20 +6,13 @@
 -- imex here +2.65%. The half-period error is not a sharp measure at this
 -- resolution: two explicit runs at dt_safety 0.9 and 0.8 gave +3.01% and
 -- +1.90%, imex +2.56% (factor 30) .. +4.06% (factor 1), so only a coarse bound.
-local path = param("summary", "", "path to summary.json")
-local f = assert(io.open(path, "r"), "cannot open " .. path)
-local text = f:read("a")
-f:close()
-local function number(key)
-  local v = text:match('"' .. key .. '": ([-%d.eE+]+)')
-  if not v then error("summary.json has no " .. key) end
-  return tonumber(v)
-end
+local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
+local reader = dofile(here .. "summary_reader.lua")
+local summary = reader.open(param("summary", "", "path to summary.json"))
+local number = summary.number
 local checks = {
   { "|t90_error - explicit 0.0274|", math.abs(number("t90_error") - 0.0274), 0.003 },
   { "|t180_error|", math.abs(number("t180_error")), 0.06 },
   { "steps", number("steps"), 2500 },
 }
-for _, c in ipairs(checks) do
-  if not (c[2] <= c[3]) then error(string.format("%s = %.4g exceeds %.4g", c[1], c[2], c[3])) end
-end
+reader.check_bounds(checks)

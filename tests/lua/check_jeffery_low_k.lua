@@ -8,15 +8,10 @@
 -- 3.3 .. 7.6 deg at K = 16 and 87. The bounds (2.5 deg, 0.04) sit between
 -- this run and its neighbours, so a change that loses the low-K accuracy, or
 -- a sound_speed that does not reach the scene, fails.
-local path = param("summary", "", "path to summary.json")
-local f = assert(io.open(path, "r"), "cannot open " .. path)
-local text = f:read("a")
-f:close()
-local function number(key)
-  local v = text:match('"' .. key .. '": ([-%d.eE+]+)')
-  if not v then error("summary.json has no " .. key) end
-  return tonumber(v)
-end
+local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
+local reader = dofile(here .. "summary_reader.lua")
+local summary = reader.open(param("summary", "", "path to summary.json"))
+local number = summary.number
 local checks = {
   { "|sound_speed - 1.95|", math.abs(number("sound_speed") - 1.95), 1e-12 },
   { "|stiffness_K - rho0 c0^2 / (3 Pa s * 30 /s)|",
@@ -25,8 +20,6 @@ local checks = {
   { "max_angle_error_deg", number("max_angle_error_deg"), 2.5 },
   { "|fitted_aspect - 1.4444|", math.abs(number("fitted_aspect") - 1.3 / 0.9), 0.04 },
 }
-for _, c in ipairs(checks) do
-  if not (c[2] <= c[3]) then error(string.format("%s = %.4g exceeds %.4g", c[1], c[2], c[3])) end
-end
+reader.check_bounds(checks)
 slurry.result{ max_angle_error_deg = number("max_angle_error_deg"), fitted_aspect = number("fitted_aspect"),
                stiffness_K = number("stiffness_K") }

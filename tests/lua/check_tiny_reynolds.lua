@@ -4,15 +4,10 @@
 -- density 0.987 .. 1.006, max angle error 5.3 deg against Jeffery (a body 3.6
 -- particles across its minor axis: the error is the shape's; factor 100
 -- instead of 1000 changed the angle at 0.1 period by 0.004 deg). Bounds ~1.5x.
-local path = param("summary", "", "path to summary.json")
-local f = assert(io.open(path, "r"), "cannot open " .. path)
-local text = f:read("a")
-f:close()
-local function number(key)
-  local v = text:match('"' .. key .. '": ([-%d.eE+]+)')
-  if not v then error("summary.json has no " .. key) end
-  return tonumber(v)
-end
+local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
+local reader = dofile(here .. "summary_reader.lua")
+local summary = reader.open(param("summary", "", "path to summary.json"))
+local number = summary.number
 local checks = {
   { "1e5 / dt_over_viscous", 1e5 / number("dt_over_viscous"), 1 },
   { "steps", number("steps"), 600 },
@@ -20,6 +15,4 @@ local checks = {
   { "rho_max - 1", number("rho_max") - 1, 0.01 },
   { "max_angle_error_deg", number("max_angle_error_deg"), 8 },
 }
-for _, c in ipairs(checks) do
-  if not (c[2] <= c[3]) then error(string.format("%s = %.4g exceeds %.4g", c[1], c[2], c[3])) end
-end
+reader.check_bounds(checks)
