@@ -13,6 +13,13 @@
 #                                          of 17), h/dx kept at the reduced runs' 1.061:
 #                                          is sim - Jeffery resolution error or physics?
 #                                          CONV_RUNS (default "1.5:2 1.25:2 1.0:1", aspect:seed)
+#   scripts/anisotropy_table.sh --low-stiffness
+#                                          the reduced (and dilute) runs at c0 = 0.0215 m/s,
+#                                          K = rho0 c0^2 / (eta rate) = 42 instead of ~800
+#                                          (Mach 0.2): the stiffness that made the 2D Jeffery
+#                                          orbit most accurate (reports/jeffery.md).
+#                                          LOWK_RUNS (default "reduced:1.5:2 reduced:1.25:2
+#                                          dilute:1.5:2", configuration:aspect:seed)
 # SEEDS (default "1 2", the committed data) repeats every aspect ratio with
 # other placements; ASPECTS (default "1.0 1.25 1.5") picks aspect ratios.
 # DILUTE_ASPECTS (default "1.25 1.5"; "" for none) adds, per seed, a dilute
@@ -30,8 +37,10 @@ if [ "${1:-}" = "--full" ]; then
   params=(n=180 h=4e-6 strain=16)
 elif [ "${1:-}" = "--convergence" ]; then
   config=convergence
+elif [ "${1:-}" = "--low-stiffness" ]; then
+  config=lowk
 elif [ $# -gt 0 ]; then
-  echo "anisotropy_table: unknown argument $1 (only --full or --convergence)" >&2
+  echo "anisotropy_table: unknown argument $1 (only --full, --convergence or --low-stiffness)" >&2
   exit 2
 fi
 dest=reports/data/anisotropy
@@ -47,6 +56,15 @@ run() {  # tag aspect seed [params...]
   cp "$out/summary.json" "$dest/summary_$tag.json"
   echo "anisotropy_table: $tag done"
 }
+if [ "$config" = lowk ]; then
+  for run_spec in ${LOWK_RUNS:-reduced:1.5:2 reduced:1.25:2 dilute:1.5:2}; do
+    IFS=: read -r kind r seed <<< "$run_spec"
+    n=27 phi=0.22
+    [ "$kind" = dilute ] && n=4 phi=0.032592592592592592
+    run "lowk${kind}_r${r}_s${seed}" "$r" "$seed" n=$n phi=$phi h=8.75e-6 strain=16 sound_speed=0.0215
+  done
+  exit 0
+fi
 if [ "$config" = convergence ]; then
   # The reduced cell: L = (27 (pi/6) d^3 / 0.22)^(1/3) with d = 35 um; the reduced
   # lattice has 17 spacings across it and h = 8.75 um, so h/dx = 8.75 um / (L/17).

@@ -43,6 +43,8 @@ local shifting   = param("shifting", 0.5, "fluid particle shifting strength A (0
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })
 local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
+local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
+                          { min = 0 })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; 0: none)",
                                { min = 0 })
 
@@ -77,7 +79,7 @@ local placement = slurry.random_placement{ dim = 3, box = { L, L, L }, shape = "
                                            n = n, orientation = "random", seed = seed }
 local sim = slurry.scene{
   dim = 3, box = { L, L, L }, dx = dx_used, h = h, viscosity_model = "stabilised",
-  fluid = { viscosity = eta, density = rho },
+  fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
   shear_rate = rate, shifting = shifting, integrator = integrator,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
 }
@@ -283,6 +285,8 @@ local results = {
   axes = { a_len, b_len }, lattice_across_b = b_len / dx_used, dx = dx_used, cells_across = cells,
   steps = stats.steps, wall_time_s = stats.wall_time_s, particle_steps_per_s = stats.particle_steps_per_s,
   dt = info.dt, Re = Re, Re_cell = stats.Re, Mach = stats.Mach, density = rho,
+  -- K = rho0 c0^2 / (eta rate): bulk modulus over the viscous stress scale (reports/jeffery.md).
+  sound_speed = info.sound_speed, stiffness_K = rho * info.sound_speed^2 / (eta * rate),
   rho_min = stats.rho_min, rho_max = stats.rho_max,
   phi_target = phi, phi_nominal = phi_nominal, phi_effective = phi_effective, placement_phi = placement.phi,
   integrator = integrator,
