@@ -1587,6 +1587,40 @@ def table3():
             fig.savefig(os.path.join(FIG, "table3_resolution.png"), dpi=110)
             add("")
             add("![sim − Jeffery against the lattice spacing](figures/table3_resolution.png)")
+        lowk = sorted([r for r in runs if r["config"].startswith("lowk")], key=lambda r: (r["config"], r["aspect"], r["seed"]))
+        if lowk:
+            add("")
+            add("### Stiffness: the same runs at K = rho0 c0^2 / (eta rate) = 42")
+            add("")
+            add("The 2D Jeffery ellipse was most accurate at K = 16 .. 42 and 4-10x worse at the automatic c0's K ~ 1000 "
+                "(reports/jeffery.md, sound-speed sweep). Here the same placements, lattice and density (Re = 0.1) with "
+                "c0 lowered to give K = 42, which at this density means Mach ~0.2 (a warning: above 0.1) "
+                "(`scripts/anisotropy_table.sh --low-stiffness`). If the dilute bodies' own error falls at low K while "
+                "the concentrated runs keep their deviation, that deviation is the suspension's.")
+            add("")
+            add("| configuration | r_e | seed | K | Mach | sim − Jeffery (paired) | at the automatic c0 (K) | change | spin / (−rate/2) | closest centres / b | density range |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+            for r in lowk:
+                x = r["res"]
+                base_cfg = r["config"][len("lowk"):]
+                base = [b for b in runs if b["config"] == base_cfg and b["aspect"] == r["aspect"] and b["seed"] == r["seed"]]
+                kb = ""
+                ch = "-"
+                if base:
+                    bx = base[0]["res"]
+                    k_base = bx.get("stiffness_K")
+                    if k_base is None:  # runs from before K was written: the automatic c0
+                        pb = base[0]["sm"]["parameters"]
+                        c0 = max(10 * float(pb["rate"]) * bx["cell"] / 2,
+                                 math.sqrt(1e3 * float(pb["viscosity"]) * float(pb["rate"]) / bx["density"]))
+                        k_base = bx["density"] * c0 ** 2 / (float(pb["viscosity"]) * float(pb["rate"]))
+                    kb = "%+.2f ± %.2f° (%.0f)" % (bx["sim_minus_theory"], bx["sim_minus_theory_err"], k_base)
+                    ch = "%+.2f ± %.2f°" % (x["sim_minus_theory"] - bx["sim_minus_theory"],
+                                             math.hypot(x["sim_minus_theory_err"], bx["sim_minus_theory_err"]))
+                add("| %s | %.2f | %d | %.0f | %.3f | %+.2f ± %.2f° | %s | %s | %.3f | %.2f | %.3f .. %.3f |" % (
+                    base_cfg, r["aspect"], r["seed"], x.get("stiffness_K", float("nan")), x["Mach"],
+                    x["sim_minus_theory"], x["sim_minus_theory_err"], kb or "-", ch, x["spin_ratio"],
+                    x["closest_pair_over_b"], x["rho_min"], x["rho_max"]))
         probe0 = read_summary(os.path.join("anisotropy", "probe_full.json")).get("results", {})
         if main_config == "reduced" and probe0:
             add("")
