@@ -404,6 +404,7 @@ def jeffery():
     lines += _jeffery_integrators(runs)
     lines += _jeffery_sound_speed()
     lines += _jeffery_low_stiffness()
+    lines += _jeffery_spheroid()
     lines += [
         "",
         "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
@@ -642,6 +643,40 @@ def _jeffery_low_stiffness():
                       "-" if r["res"].get("fitted_aspect") is None else
                       ("met" if abs(r["res"]["fitted_aspect"] / r_true - 1) < 0.02 else "missed")) for r in runs) + ".",
               "The 0.5% target after extrapolating the box effect away needs the box sweep at this K: not run."]
+    return lines
+
+
+def _jeffery_spheroid():
+    """The 3D spheroid against the 2D ellipse at the same settings (reports/data/jeffery/spheroid/)."""
+    import glob
+    rows = []
+    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spheroid", "summary_h*.json"))):
+        with open(path) as f:
+            rows.append(("3D spheroid", json.load(f)))
+    if not rows:
+        return []
+    two_d = read_summary(os.path.join("jeffery", "sound_speed", "summary_Re0.1_c0.json"))
+    if two_d.get("results"):
+        rows.insert(0, ("2D ellipse", two_d))
+    lines = ["", "## The 3D spheroid in the flow-gradient plane", "",
+             "A prolate spheroid (1.3 x 0.9 x 0.9 mm) with its axis starting along y in a cubic Lees-Edwards cell of the",
+             "same edge (`studies/jeffery.lua dim=3`, `scripts/regenerate_reports.sh jeffery_3d`): its axis stays in the",
+             "flow-gradient plane and follows the ellipse's phi(t). Same settings as the 2D run of the sound-speed sweep",
+             "(Re 0.1, automatic c0, explicit, 0.55 periods).", "",
+             "| body | h [mm] | particles | in the body | t90 error | half-period error | fitted rate | fitted aspect | max angle error [deg] | rms angle error [deg] | steps | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, sm in rows:
+        x = sm["results"]
+        lines.append("| %s | %.3g | %d | %d | %s | %s | %s | %s | %.2f | %.2f | %d | %.0f |" % (
+            name, float(sm["parameters"]["h"]) * 1e3, x["particles"], x["body_particles"],
+            "-" if x.get("t90_error") is None else "%+.2f%%" % (100 * x["t90_error"]),
+            "-" if x.get("t180_error") is None else "%+.2f%%" % (100 * x["t180_error"]),
+            "%.2f" % x["fitted_rate"] if "fitted_rate" in x else "-",
+            "%.3f" % x["fitted_aspect"] if "fitted_aspect" in x else "-",
+            x["max_angle_error_deg"], x["rms_angle_error_deg"], x["steps"], x["wall_time_s"]))
+    lines += ["", "The 3D body at h = 0.2 mm has 4.5 particles across its minor axes in two directions instead of one;"
+              " the issue's target (the same period as the 2D case within its error at equal resolution) is read from the"
+              " two rows above."]
     return lines
 
 

@@ -96,6 +96,20 @@ jeffery_low_stiffness() {
     cp "$out/summary.json" "$dir/summary_h$h.json"
   done
 }
+# The 3D spheroid with its axis in the flow-gradient plane (issue 5), at the
+# 2D runs' defaults (Re 0.1, automatic c0, explicit) over 0.55 periods, next
+# to the 2D ellipse of the sound-speed sweep with the same settings
+# (JEFFERY_3D_H, default 0.2e-3: ~15 min on one core).
+jeffery_3d() {
+  local dir=reports/data/jeffery/spheroid
+  mkdir -p "$dir"
+  for h in ${JEFFERY_3D_H:-0.2e-3}; do
+    local out=out/report_jeffery_3d/h$h
+    "$build"/slurry run studies/jeffery.lua dim=3 h="$h" periods=0.55 --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_h$h.csv"
+    cp "$out/summary.json" "$dir/summary_h$h.json"
+  done
+}
 # The cost per step of the same runs, timed alone (nothing else on the
 # machine): short windows, one thread; make_reports.py multiplies by the long
 # runs' step counts (cost.csv: h, tag, steps, wall_time_s).
@@ -210,6 +224,7 @@ for r in "$@"; do
     jeffery_integrator_cost) jeffery_integrator_cost; report=jeffery ;;
     jeffery_sound_speed) jeffery_sound_speed; report=jeffery ;;
     jeffery_low_stiffness) jeffery_low_stiffness; report=jeffery ;;
+    jeffery_3d) jeffery_3d; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     flow_field) flow_field ;;

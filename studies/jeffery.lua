@@ -4,12 +4,14 @@
 -- phi(t) = atan(r tan(rate t / (r + 1/r))) (physics.md section 4).
 -- Writes orientation.csv (t, phi_sim, phi_ref) and the period, the times to
 -- 90 and 180 degrees and the angle errors as results.
-local dim      = param("dim", 2, "dimension (2: elliptic cylinder)", { choices = { 2 } })
+local dim      = param("dim", 2, "dimension (2: elliptic cylinder; 3: prolate spheroid, axis in the flow-gradient plane)",
+                       { choices = { 2, 3 } })
 local h        = param("h", 0.2e-3, "smoothing length [m]")
 local dx       = param("dx", h, "lattice spacing [m] (default h)")
 local a        = param("a", 1.3e-3, "major axis, full length [m]")
 local b        = param("b", 0.9e-3, "minor axis, full length [m]")
 local L        = param("box", 5e-3, "cell edge [m]")
+local Lz       = param("box_z", L, "3D: cell edge along the vorticity direction z [m]")
 local rate     = param("rate", 30.0, "shear rate [1/s]", { min = 0 })
 local eta      = param("viscosity", 3.0, "dynamic viscosity [Pa s]")
 local Re       = param("Re", 0.1, "particle Reynolds number rate (a/2)^2 rho / eta (sets the density)")
@@ -41,7 +43,7 @@ local function jeffery_deg(t)
 end
 
 local sim = slurry.scene{
-  dim = dim, box = { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
+  dim = dim, box = dim == 3 and { L, L, Lz } or { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
   shear_rate = rate, shifting = shifting, integrator = integrator, dt_safety = dt_safety,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
@@ -49,7 +51,12 @@ local sim = slurry.scene{
 }
 -- Major axis along y: phi(0) = 0. The body starts with the rigid motion
 -- closest to the imposed shear (for an ellipse that is Jeffery's initial rate).
-local body = sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
+-- 3D: a prolate spheroid (a, b, b) whose axis starts along y stays in the
+-- flow-gradient plane and follows the same phi(t) as the ellipse (Jeffery
+-- 1922, orbit constant infinite; physics.md section 4).
+local body = dim == 3
+  and sim:add_body(slurry.shape.ellipsoid{ axes = { a, b, b }, center = { L / 2, L / 2, Lz / 2 }, axis = { 0, 1, 0 } })
+  or sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
 local info = sim:info()
 slurry.log(string.format("jeffery: %d particles (%d in the body), r = %.3f, rho = %.4g kg/m^3, c0 = %.3g m/s (K = rho c0^2 / (eta rate) = %.3g), dt = %.3g s, T_ref = %.4g s",
                          sim:particle_count(), body:particle_count(), r, rho, info.sound_speed,
@@ -104,8 +111,9 @@ if reference and reference.fit_shear_rate and #ts > 3 then
   if ok2 then results.fitted_aspect = fa.aspect end
 end
 slurry.result(results)
-slurry.log(string.format("jeffery: period %.4g s (ref %.4g, %+.2f%%), t90 %s, t180 %s, max |dphi| %.2f deg, %d steps in %.1f s",
-                         period_sim or 0 / 0, T_ref, 100 * (results.period_error or 0 / 0),
+slurry.log(string.format("jeffery: period %s (ref %.4g s), t90 %s, t180 %s, max |dphi| %.2f deg, %d steps in %.1f s",
+                         period_sim and string.format("%.4g s, %+.2f%%", period_sim, 100 * results.period_error)
+                           or "- (the run did not reach 180 deg)", T_ref,
                          t90 and string.format("%+.2f%%", 100 * results.t90_error) or "-",
                          t180 and string.format("%+.2f%%", 100 * results.t180_error) or "-",
                          max_err, stats.steps, stats.wall_time_s))

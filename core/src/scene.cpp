@@ -757,7 +757,7 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
     }
     const double rate = std::fabs(config_.shear_rate);
     const double viscous_compression = config_.fluid.viscosity * rate / (config_.fluid.density * c0_ * c0_);
-    if (viscous_compression > 1e-3) {
+    if (viscous_compression > 1e-3 * (1 + 1e-9)) {  // the automatic c0 sits exactly at 1e-3
       // Not an accuracy verdict: in the Jeffery sound-speed sweep (reports/jeffery.md)
       // the most accurate orbits had eta rate / (rho0 c0^2) = 1/42 .. 1/16.
       p.warnings.push_back("eta rate / (rho0 c0^2) = " + fmt(viscous_compression) +
