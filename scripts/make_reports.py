@@ -532,8 +532,9 @@ def _jeffery_sound_speed():
         same = [(a, b) for a in h2 for b in h2 if a["Re"] > b["Re"] and abs(stiffness(a) / stiffness(b) - 1) < 0.05]
         for a, b in same:
             lines.append("At the same K = %.0f, Re %g and Re %g give max angle errors %.1f and %.1f deg and fitted"
-                         " aspects %.3f and %.3f, while t90 differs (%+.2f%% and %+.2f%%): the density scaling's own"
-                         " inertia moves the single-time measure, the stiffness sets the size of the error." % (
+                         " aspects %.3f and %.3f, while t90 differs (%+.2f%% and %+.2f%%): in this pair the size of the"
+                         " error follows K, not the density; the density scaling's inertia shows in the single-time"
+                         " measure." % (
                              stiffness(a), a["Re"], b["Re"], a["res"]["max_angle_error_deg"],
                              b["res"]["max_angle_error_deg"], a["res"].get("fitted_aspect", float("nan")),
                              b["res"].get("fitted_aspect", float("nan")), 100 * a["res"]["t90_error"],
