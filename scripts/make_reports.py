@@ -1602,10 +1602,13 @@ def table3():
                 c, f_ = rows[0]["res"], rows[-1]["res"]
                 change = f_["sim_minus_theory"] - c["sim_minus_theory"]
                 err = math.hypot(f_["sim_minus_theory_err"], c["sim_minus_theory_err"])
-                add("- r = %.2f, seed %d: sim − Jeffery %+.2f° at %d spacings, %+.2f° at %d: a change of %+.2f ± %.2f° "
-                    "(%.1f of its error)." % (key[0], key[1], c["sim_minus_theory"], c["cells_across"],
-                                              f_["sim_minus_theory"], f_["cells_across"], change, err,
-                                              abs(change) / err if err > 0 else float("nan")))
+                devs = [r["res"]["sim_minus_theory"] for r in rows]
+                falls = all(abs(devs[k + 1]) < abs(devs[k]) for k in range(len(devs) - 1))
+                add("- r = %.2f, seed %d: sim − Jeffery %s at %s spacings; finest − coarsest %+.2f ± %.2f° (%.1f of its "
+                    "error): %s." % (key[0], key[1], ", ".join("%+.2f°" % v for v in devs),
+                                     ", ".join("%d" % r["res"]["cells_across"] for r in rows), change, err,
+                                     abs(change) / err if err > 0 else float("nan"),
+                                     "it falls at every refinement" if falls else "it does not fall steadily"))
             p_ = plt()
             fig, ax = p_.subplots(figsize=(5.2, 3.8))
             for k, key in enumerate(sorted(series)):
