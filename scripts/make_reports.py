@@ -1686,8 +1686,10 @@ def table3():
         if any(r["sm"].get("revision", "").endswith("-dirty") for r in runs):
             add("")
             add("A `-dirty` revision is a binary built while the study, its test or this report were being written "
-                "(uncommitted); the SPH solver (core/src) is that of ba34616 in every run, and every binary had the "
-                "placement change of 2a9a7b6 (random axes for equal lengths). "
+                "(uncommitted); the SPH solver (core/src) of those runs is that of ba34616, and every binary had the "
+                "placement change of 2a9a7b6 (random axes for equal lengths). Runs at a later, clean revision (the "
+                "resolution series at 3c7ac9b) have the session-3 restructuring of the force passes for imex, which "
+                "left the explicit step's results unchanged on the shear cell (docs/integrators.md). "
                 "Wall times are on 2 cores shared with other work (load 3 to 11): particle-steps/s vary by 2x.")
         probe = read_summary(os.path.join("anisotropy", "probe_full.json"))
         if probe.get("status") == "ok":
