@@ -1689,7 +1689,7 @@ def table3():
                 "(uncommitted); the SPH solver (core/src) of those runs is that of ba34616, and every binary had the "
                 "placement change of 2a9a7b6 (random axes for equal lengths). Runs at a later, clean revision (the "
                 "resolution series at 3c7ac9b) have the session-3 restructuring of the force passes for imex, which "
-                "left the explicit step's results unchanged on the shear cell (docs/integrators.md). "
+                "left the explicit step's results unchanged on the shear cell (n = 40, compared in that session). "
                 "Wall times are on 2 cores shared with other work (load 3 to 11): particle-steps/s vary by 2x.")
         probe = read_summary(os.path.join("anisotropy", "probe_full.json"))
         if probe.get("status") == "ok":
