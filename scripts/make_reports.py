@@ -574,19 +574,22 @@ def _jeffery_low_stiffness():
         tag = os.path.basename(path)[len("summary_"):-len(".json")]
         with open(os.path.join(d, "orientation_%s.csv" % tag)) as f:
             series = list(csv.DictReader(f))
-        runs.append({"h": float(sm["parameters"]["h"]), "sm": sm, "res": sm["results"], "series": series})
+        runs.append({"h": float(sm["parameters"]["h"]), "L": float(sm["parameters"]["box"]), "sm": sm,
+                     "res": sm["results"], "series": series})
     if not runs:
         return []
-    runs.sort(key=lambda r: -r["h"])
+    runs.sort(key=lambda r: (r["L"], -r["h"]))
+    L0 = runs[0]["L"]
+    series_h = [r for r in runs if r["L"] == L0]
     par0 = runs[0]["sm"]["parameters"]
     r_true = float(par0["a"]) / float(par0["b"])
     p = plt()
     fig, (a1, a2) = p.subplots(1, 2, figsize=(11, 4.2))
     for k, r in enumerate(runs):
         t = [float(x["t"]) for x in r["series"]]
-        a1.plot(t, [float(x["phi_sim"]) for x in r["series"]], color="C%d" % k, lw=1.2, label="h = %.2g mm" % (r["h"] * 1e3))
+        a1.plot(t, [float(x["phi_sim"]) for x in r["series"]], color="C%d" % k, lw=1.2, label="h = %.2g mm, cell %.3g mm" % (r["h"] * 1e3, r["L"] * 1e3))
         a2.plot(t, [float(x["phi_sim"]) - float(x["phi_ref"]) for x in r["series"]], color="C%d" % k, lw=1.0,
-                label="h = %.2g mm" % (r["h"] * 1e3))
+                label="h = %.2g mm, cell %.3g mm" % (r["h"] * 1e3, r["L"] * 1e3))
     t = [float(x["t"]) for x in runs[0]["series"]]
     a1.plot(t, [float(x["phi_ref"]) for x in runs[0]["series"]], "k--", lw=1.0, label="Jeffery")
     a1.set_ylabel("phi [deg]")
@@ -603,26 +606,27 @@ def _jeffery_low_stiffness():
     lines = ["", "## Best configuration so far: real density, low stiffness", "",
              "One full period at rho0 = %.0f kg/m^3 (Re = %g, no density scaling) with c0 = %g m/s, i.e. K = %.0f and"
              " Mach %.3f, `integrator = \"imex\"` with implicit_acoustic_factor %g, h = dx, cubic spline, stabilised"
-             " operator, the paper's 5 mm cell (`scripts/regenerate_reports.sh jeffery_low_stiffness`)." % (
+             " operator, the paper's 5 mm cell and larger ones (`scripts/regenerate_reports.sh jeffery_low_stiffness`;"
+             " c0 is kept in the larger cells, so K stays and Mach grows with the wall speed)." % (
                  runs[0]["res"]["density"], float(par0["Re"]), float(par0["sound_speed"]),
                  runs[0]["res"].get("stiffness_K", float("nan")), runs[0]["res"]["Mach"],
                  float(par0["implicit_acoustic_factor"])), "",
              "![angle and its error against time, K = 42](figures/jeffery_low_stiffness.png)", "",
-             "| h [mm] | particles | in the body | period error | t90 error | half-period error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | operator applications / step | wall time [s] | revision |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| h [mm] | cell [mm] | Mach | particles | in the body | period error | t90 error | half-period error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | operator applications / step | wall time [s] | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         x = r["res"]
         fa = x.get("fitted_aspect")
-        lines.append("| %.3g | %d | %d | %s | %+.2f%% | %s | %s | %s | %.2f | %.2f | %d | %.1f | %.0f | `%s` |" % (
-            r["h"] * 1e3, x["particles"], x["body_particles"],
+        lines.append("| %.3g | %.3g | %.3f | %d | %d | %s | %+.2f%% | %s | %s | %s | %.2f | %.2f | %d | %.1f | %.0f | `%s` |" % (
+            r["h"] * 1e3, r["L"] * 1e3, x["Mach"], x["particles"], x["body_particles"],
             "-" if x.get("period_error") is None else "%+.2f%%" % (100 * x["period_error"]), 100 * x["t90_error"],
             "-" if x.get("t180_error") is None else "%+.2f%%" % (100 * x["t180_error"]),
             "%.2f" % x["fitted_rate"] if "fitted_rate" in x else "-",
             "-" if fa is None else "%.3f (%+.1f%%)" % (fa, 100 * (fa / r_true - 1)),
             x["max_angle_error_deg"], x["rms_angle_error_deg"], x["steps"],
             x.get("operator_applications_per_step", float("nan")), x["wall_time_s"], r["sm"].get("revision", "?")))
-    if len(runs) >= 2:
-        c, f_ = runs[0], runs[-1]
+    if len(series_h) >= 2:
+        c, f_ = series_h[0], series_h[-1]
         ratio = c["h"] / f_["h"]
         def order(key, transform=lambda v: abs(v)):
             a, b = c["res"].get(key), f_["res"].get(key)
@@ -634,16 +638,27 @@ def _jeffery_low_stiffness():
                   " unmeasured at this K: an indication, not a measured order)." % (
                       c["h"] * 1e3, f_["h"] * 1e3, order("max_angle_error_deg"), order("rms_angle_error_deg"),
                       order("fitted_aspect", lambda v: abs(v / r_true - 1)), order("period_error"))]
+        if abs(f_["res"].get("period_error", 0)) >= abs(c["res"].get("period_error", 0)):
+            lines.append("The period error does not fall from h = %.2g to %.2g mm at this K: what is left is not"
+                         " resolution error; the first candidate is the cell's periodic images (the paper blamed its"
+                         " 1.7%% on them)." % (c["h"] * 1e3, f_["h"] * 1e3))
+    cells = sorted([r for r in runs if abs(r["h"] - 0.2e-3) < 1e-9], key=lambda r: r["L"])
+    if len(cells) >= 2:
+        lines += ["", "Period error against the cell at h = 0.2 mm: %s (fitted aspect %s)." % (
+            ", ".join("%+.2f%% at %.3g mm" % (100 * r["res"]["period_error"], r["L"] * 1e3) for r in cells
+                      if r["res"].get("period_error") is not None),
+            ", ".join("%.3f" % r["res"]["fitted_aspect"] for r in cells if "fitted_aspect" in r["res"]))]
     lines += ["", "Against the issue's targets for the best configuration (period under 1%, max angle deviation under",
               "2 deg, fitted aspect within 2%): " + "; ".join(
-                  "h = %.2g mm: period %s, max angle %s, aspect %s" % (
-                      r["h"] * 1e3,
+                  "h = %.2g mm, cell %.3g mm: period %s, max angle %s, aspect %s" % (
+                      r["h"] * 1e3, r["L"] * 1e3,
                       "-" if r["res"].get("period_error") is None else
                       ("met" if abs(r["res"]["period_error"]) < 0.01 else "missed"),
                       "met" if r["res"]["max_angle_error_deg"] < 2 else "missed",
                       "-" if r["res"].get("fitted_aspect") is None else
                       ("met" if abs(r["res"]["fitted_aspect"] / r_true - 1) < 0.02 else "missed")) for r in runs) + ".",
-              "The 0.5% target after extrapolating the box effect away needs the box sweep at this K: not run."]
+              "The 0.5% target after extrapolating the box effect away: " +
+              ("read the cell series above." if len(cells) >= 2 else "needs the box sweep at this K, not run.")]
     return lines
 
 

@@ -84,7 +84,7 @@ jeffery_sound_speed() {
 # The best configuration found so far: the real density (no density scaling)
 # and a low stiffness K = rho0 c0^2 / (eta rate) = 42 (c0 = 1.95 m/s), imex with
 # acoustic factor 2 (dt 4.6e-5 s at h = 0.2 mm), one full period per h in
-# JEFFERY_LOW_K_H (h = 0.1 mm: ~30 min on one core).
+# JEFFERY_LOW_K_H (h = 0.1 mm: ~30 min on one core), then larger cells.
 jeffery_low_stiffness() {
   local dir=reports/data/jeffery/low_stiffness
   mkdir -p "$dir"
@@ -94,6 +94,15 @@ jeffery_low_stiffness() {
       implicit_acoustic_factor=2 periods=1 --threads 1 --out "$out" --quiet
     cp "$out/orientation.csv" "$dir/orientation_h$h.csv"
     cp "$out/summary.json" "$dir/summary_h$h.json"
+  done
+  # Larger cells at h = 0.2 mm (JEFFERY_LOW_K_BOX): the periodic images' share
+  # of the period error (c0 is kept, so K stays 42 and Mach grows with the cell).
+  for L in ${JEFFERY_LOW_K_BOX:-7.6e-3 10e-3}; do
+    local out=out/report_jeffery_low_stiffness/h0.2e-3_L$L
+    "$build"/slurry run studies/jeffery.lua h=0.2e-3 box="$L" Re=0.0042 sound_speed=1.95 integrator=imex \
+      implicit_acoustic_factor=2 periods=1 --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_h0.2e-3_L$L.csv"
+    cp "$out/summary.json" "$dir/summary_h0.2e-3_L$L.json"
   done
 }
 # The 3D spheroid with its axis in the flow-gradient plane (issue 5), at the
