@@ -676,7 +676,7 @@ def _jeffery_spheroid():
         rows.insert(0, ("2D ellipse", two_d))
     lines = ["", "## The 3D spheroid in the flow-gradient plane", "",
              "A prolate spheroid (1.3 x 0.9 x 0.9 mm) with its axis starting along y in a cubic Lees-Edwards cell of the",
-             "same edge (`studies/jeffery.lua dim=3`, `scripts/regenerate_reports.sh jeffery_3d`): its axis stays in the",
+             "same edge (`studies/jeffery.lua dim=3`, `scripts/regenerate_reports.sh jeffery_3d`): by the z -> -z symmetry its axis stays in the",
              "flow-gradient plane and follows the ellipse's phi(t). Same settings as the 2D run of the sound-speed sweep",
              "(Re 0.1, automatic c0, explicit, 0.55 periods).", "",
              "| body | h [mm] | particles | in the body | t90 error | half-period error | fitted rate | fitted aspect | max angle error [deg] | rms angle error [deg] | steps | wall time [s] |",
