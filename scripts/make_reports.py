@@ -1675,6 +1675,19 @@ def table3():
                     base_cfg, r["aspect"], r["seed"], x.get("stiffness_K", float("nan")), x["Mach"],
                     x["sim_minus_theory"], x["sim_minus_theory_err"], kb or "-", ch, x["spin_ratio"],
                     x["closest_pair_over_b"], x["rho_min"], x["rho_max"]))
+            add("")
+            bases = [b for r in lowk for b in runs if b["config"] == r["config"][len("lowk"):]
+                     and b["aspect"] == r["aspect"] and b["seed"] == r["seed"]]
+            swing = lambda rs: 100 * max(max(r["res"]["rho_max"] - 1, 1 - r["res"]["rho_min"]) for r in rs)
+            add("At this density K = 42 needs Mach ~0.2, and the fluid then compresses by up to %.0f%% (density range "
+                "above, against %.0f%% in the same runs at the automatic c0) and the bodies come closer (closest "
+                "centres %.2f .. %.2f b): "
+                "a change of sim − Jeffery here mixes the stiffness with that compressibility, so it does not by itself "
+                "say which part of the deviation is physics. The clean test is the real density at low K and low Mach, "
+                "which needs the imex solve at dt ~1e3 times the viscous limit in 3D (estimated): too slow with the "
+                "present preconditioner (docs/integrators.md, 'In 3D at a real density')." % (
+                    swing(lowk), swing(bases) if bases else float("nan"),
+                    min(r["res"]["closest_pair_over_b"] for r in lowk), max(r["res"]["closest_pair_over_b"] for r in lowk)))
         probe0 = read_summary(os.path.join("anisotropy", "probe_full.json")).get("results", {})
         if main_config == "reduced" and probe0:
             add("")
