@@ -97,7 +97,10 @@ jeffery_low_stiffness() {
   done
   # Larger cells at h = 0.2 mm (JEFFERY_LOW_K_BOX): the periodic images' share
   # of the period error (c0 is kept, so K stays 42 and Mach grows with the cell).
-  for L in ${JEFFERY_LOW_K_BOX:-7.6e-3 10e-3}; do
+  # 5, 7.4 and 9.8 mm are 25, 37 and 49 spacings: the centre L/2 falls on the
+  # same lattice registry, so the lattice cuts the same ellipse (23 particles);
+  # 7.6 mm (38 spacings) re-cuts it (20 particles) and shows what that alone does.
+  for L in ${JEFFERY_LOW_K_BOX:-7.4e-3 9.8e-3 7.6e-3}; do
     local out=out/report_jeffery_low_stiffness/h0.2e-3_L$L
     "$build"/slurry run studies/jeffery.lua h=0.2e-3 box="$L" Re=0.0042 sound_speed=1.95 integrator=imex \
       implicit_acoustic_factor=2 periods=1 --threads 1 --out "$out" --quiet
