@@ -644,10 +644,14 @@ def _jeffery_low_stiffness():
                          " 1.7%% on them)." % (c["h"] * 1e3, f_["h"] * 1e3))
     cells = sorted([r for r in runs if abs(r["h"] - 0.2e-3) < 1e-9], key=lambda r: r["L"])
     if len(cells) >= 2:
-        lines += ["", "Period error against the cell at h = 0.2 mm: %s (fitted aspect %s)." % (
-            ", ".join("%+.2f%% at %.3g mm" % (100 * r["res"]["period_error"], r["L"] * 1e3) for r in cells
-                      if r["res"].get("period_error") is not None),
-            ", ".join("%.3f" % r["res"]["fitted_aspect"] for r in cells if "fitted_aspect" in r["res"]))]
+        lines += ["", "Period error against the cell at h = 0.2 mm: %s. Cells of an odd number of spacings (5, 7.4, 9.8"
+                  " mm) put the body's centre on the same lattice registry, so the lattice cuts the same ellipse and only"
+                  " the images change; 7.6 mm re-cuts it, so 7.4 against 7.6 mm shows what the body's lattice shape"
+                  " alone does." % (
+            "; ".join("%+.2f%% at %.3g mm (%d body particles, fitted aspect %s, max angle error %.1f deg)" % (
+                100 * r["res"]["period_error"], r["L"] * 1e3, r["res"]["body_particles"],
+                "%.3f" % r["res"]["fitted_aspect"] if "fitted_aspect" in r["res"] else "-",
+                r["res"]["max_angle_error_deg"]) for r in cells if r["res"].get("period_error") is not None))]
     lines += ["", "Against the issue's targets for the best configuration (period under 1%, max angle deviation under",
               "2 deg, fitted aspect within 2%): " + "; ".join(
                   "h = %.2g mm, cell %.3g mm: period %s, max angle %s, aspect %s" % (
