@@ -260,4 +260,19 @@ BOOST_AUTO_TEST_CASE(mach_number_checks) {
   const std::string refused = run(3.0, w_3);
   BOOST_TEST_MESSAGE("Mach 3: " << refused);
   BOOST_TEST(refused.find("Mach number v_ref/c0 = 3 >= 1") != std::string::npos);
+  // Where the viscous criterion sets the automatic c0 it sits exactly at
+  // eta rate / (rho0 c0^2) = 1e-3; with the Jeffery study's values (eta 3,
+  // rate 30, rho0 for Re 0.1) round-off put it at 1.0000000000000002e-3 and
+  // drew the warning in every default Jeffery run.
+  SceneConfig<2> j;
+  j.dx = j.h = 0.5e-3;
+  j.box = Vec<2>::Constant(5e-3);
+  j.fluid.viscosity = 3.0;
+  j.fluid.density = 0.1 * 3.0 / (30.0 * 0.65e-3 * 0.65e-3);
+  j.shear_rate = 30.0;
+  Scene<2> js(j);
+  std::vector<std::string> w_jeffery;
+  js.run(2e-9, 1e-9, 0, nullptr, &w_jeffery);
+  BOOST_TEST(w_jeffery.empty());
+  for (const auto& w : w_jeffery) BOOST_TEST_MESSAGE("automatic c0: " << w);
 }
