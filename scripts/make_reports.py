@@ -645,13 +645,25 @@ def _jeffery_low_stiffness():
     cells = sorted([r for r in runs if abs(r["h"] - 0.2e-3) < 1e-9], key=lambda r: r["L"])
     if len(cells) >= 2:
         lines += ["", "Period error against the cell at h = 0.2 mm: %s. Cells of an odd number of spacings (5, 7.4, 9.8"
-                  " mm) put the body's centre on the same lattice registry, so the lattice cuts the same ellipse and only"
-                  " the images change; 7.6 mm re-cuts it, so 7.4 against 7.6 mm shows what the body's lattice shape"
-                  " alone does." % (
+                  " mm) put the body's centre on the same lattice registry, so the lattice cuts the same ellipse and the"
+                  " images change (and, c0 being kept, the Mach number); 7.6 mm re-cuts it, so 7.4 against 7.6 mm shows"
+                  " what the body's lattice shape alone does." % (
             "; ".join("%+.2f%% at %.3g mm (%d body particles, fitted aspect %s, max angle error %.1f deg)" % (
                 100 * r["res"]["period_error"], r["L"] * 1e3, r["res"]["body_particles"],
                 "%.3f" % r["res"]["fitted_aspect"] if "fitted_aspect" in r["res"] else "-",
                 r["res"]["max_angle_error_deg"]) for r in cells if r["res"].get("period_error") is not None))]
+    # Jeffery's period for the fitted aspect: T(r) ~ r + 1/r, so the period error a body
+    # that turns like an ellipse of aspect r_fit would have.
+    tr = lambda r: r + 1 / r
+    implied = ["%s: %+.2f%% (measured %+.2f%%)" % ("h = %.2g mm, cell %.3g mm" % (r["h"] * 1e3, r["L"] * 1e3),
+                                                  100 * (tr(r["res"]["fitted_aspect"]) / tr(r_true) - 1),
+                                                  100 * r["res"]["period_error"])
+               for r in runs if "fitted_aspect" in r["res"] and r["res"].get("period_error") is not None]
+    if implied:
+        lines += ["", "The period error that the fitted aspect alone implies (Jeffery's T ~ r + 1/r): " + "; ".join(implied)
+                  + ". A fit of the aspect at the nominal rate also absorbs part of a uniform slow-down, so this"
+                  " does not by itself separate the lattice body's effective shape from its rotation rate; a joint fit"
+                  " of rate and aspect would (not in the reference module yet)."]
     lines += ["", "Against the issue's targets for the best configuration (period under 1%, max angle deviation under",
               "2 deg, fitted aspect within 2%): " + "; ".join(
                   "h = %.2g mm, cell %.3g mm: period %s, max angle %s, aspect %s" % (
