@@ -420,17 +420,25 @@ def jeffery():
         f.write("\n".join(lines))
 
 
-def _jeffery_sound_speed():
-    """The orbit against the artificial sound speed (reports/data/jeffery/sound_speed/)."""
+def _summary_runs(subdir, pattern="summary_*.json"):
+    """(tag, summary, orientation rows) for each summary_<tag>.json in reports/data/<subdir>/ with its
+    orientation_<tag>.csv (the Jeffery run sets)."""
     import glob
-    d = os.path.join(DATA, "jeffery", "sound_speed")
-    runs = []
-    for path in glob.glob(os.path.join(d, "summary_*.json")):
+    d = os.path.join(DATA, subdir)
+    out = []
+    for path in glob.glob(os.path.join(d, pattern)):
         with open(path) as f:
             sm = json.load(f)
         tag = os.path.basename(path)[len("summary_"):-len(".json")]
         with open(os.path.join(d, "orientation_%s.csv" % tag)) as f:
-            series = list(csv.DictReader(f))
+            out.append((tag, sm, list(csv.DictReader(f))))
+    return out
+
+
+def _jeffery_sound_speed():
+    """The orbit against the artificial sound speed (reports/data/jeffery/sound_speed/)."""
+    runs = []
+    for _, sm, series in _summary_runs(os.path.join("jeffery", "sound_speed")):
         par = sm["parameters"]
         runs.append({"Re": float(par["Re"]), "c0_given": float(par.get("sound_speed", 0)), "sm": sm,
                      "res": sm["results"], "series": series, "par": par})
@@ -565,15 +573,8 @@ def _jeffery_sound_speed():
 
 def _jeffery_low_stiffness():
     """Full periods at the real density and K = 42 (reports/data/jeffery/low_stiffness/)."""
-    import glob
-    d = os.path.join(DATA, "jeffery", "low_stiffness")
     runs = []
-    for path in glob.glob(os.path.join(d, "summary_h*.json")):
-        with open(path) as f:
-            sm = json.load(f)
-        tag = os.path.basename(path)[len("summary_"):-len(".json")]
-        with open(os.path.join(d, "orientation_%s.csv" % tag)) as f:
-            series = list(csv.DictReader(f))
+    for _, sm, series in _summary_runs(os.path.join("jeffery", "low_stiffness"), "summary_h*.json"):
         runs.append({"h": float(sm["parameters"]["h"]), "L": float(sm["parameters"]["box"]), "sm": sm,
                      "res": sm["results"], "series": series})
     if not runs:
@@ -714,15 +715,9 @@ def _jeffery_spheroid():
 
 def _jeffery_integrators(main_runs=()):
     """Explicit against imex at a real density (reports/data/jeffery/integrators/)."""
-    import glob
     d = os.path.join(DATA, "jeffery", "integrators")
     runs = []
-    for path in glob.glob(os.path.join(d, "summary_*_h*.json")):
-        with open(path) as f:
-            sm = json.load(f)
-        tag = os.path.basename(path)[len("summary_"):-len(".json")]
-        with open(os.path.join(d, "orientation_%s.csv" % tag)) as f:
-            series = list(csv.DictReader(f))
+    for tag, sm, series in _summary_runs(os.path.join("jeffery", "integrators"), "summary_*_h*.json"):
         par, res = sm["parameters"], sm["results"]
         factor = par.get("implicit_acoustic_factor", 1.0) if par.get("integrator") == "imex" else None
         runs.append({"h": float(par["h"]), "integrator": par.get("integrator", "explicit"), "factor": factor,

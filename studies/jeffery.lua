@@ -58,9 +58,12 @@ local body = dim == 3
   and sim:add_body(slurry.shape.ellipsoid{ axes = { a, b, b }, center = { L / 2, L / 2, Lz / 2 }, axis = { 0, 1, 0 } })
   or sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
 local info = sim:info()
+-- K = rho0 c0^2 / (eta rate): bulk modulus over the viscous stress scale. The orbit's error
+-- grows with it (reports/jeffery.md, "The orbit against the artificial sound speed").
+local stiffness_K = rho * info.sound_speed^2 / (eta * rate)
 slurry.log(string.format("jeffery: %d particles (%d in the body), r = %.3f, rho = %.4g kg/m^3, c0 = %.3g m/s (K = rho c0^2 / (eta rate) = %.3g), dt = %.3g s, T_ref = %.4g s",
                          sim:particle_count(), body:particle_count(), r, rho, info.sound_speed,
-                         rho * info.sound_speed^2 / (eta * rate), info.dt, T_ref))
+                         stiffness_K, info.dt, T_ref))
 
 local csv = slurry.csv("orientation.csv", { "t", "phi_sim", "phi_ref" })
 local ts, phis = {}, {}
@@ -100,9 +103,7 @@ local results = {
   steps = stats.steps, wall_time_s = stats.wall_time_s, Re = Re, Re_cell = stats.Re, Mach = stats.Mach,
   density = rho, aspect = r, shifting = shifting, rho_min = stats.rho_min, rho_max = stats.rho_max,
   integrator = integrator, dt = stats.dt_max, operator_applications_per_step = stats.operator_applications_per_step,
-  -- K = rho0 c0^2 / (eta rate): bulk modulus over the viscous stress scale. The orbit's error
-  -- grows with it (reports/jeffery.md, "The orbit against the artificial sound speed").
-  sound_speed = info.sound_speed, stiffness_K = rho * info.sound_speed^2 / (eta * rate),
+  sound_speed = info.sound_speed, stiffness_K = stiffness_K,
 }
 if reference and reference.fit_shear_rate and #ts > 3 then
   local ok, fit = pcall(reference.fit_shear_rate, ts, phis, r)
