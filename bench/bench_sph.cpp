@@ -11,6 +11,7 @@
 //   bench_sph --model stabilised   another viscous operator
 //   bench_sph --steps-scale 0.02   fewer steps (for callgrind instruction counts)
 //   bench_sph --only 2             one dimension
+//   bench_sph --repeat 5           best of 5 runs per figure (default 3)
 #include <omp.h>
 
 #include <chrono>
@@ -81,10 +82,22 @@ Result run_case(int n, int steps, int threads, ViscosityModel model) {
   return r;
 }
 
+// Best of `repeat` runs: this machine class shares its cores, and the
+// slowest runs measure the neighbours, not the code.
 template <int D>
-void report(int n, int steps, ViscosityModel model, double lammps_per_core) {
-  Result r1 = run_case<D>(n, steps, 1, model);
-  Result r2 = run_case<D>(n, steps, 2, model);
+Result best_case(int n, int steps, int threads, ViscosityModel model, int repeat) {
+  Result best;
+  for (int k = 0; k < repeat; ++k) {
+    Result r = run_case<D>(n, steps, threads, model);
+    if (r.mps > best.mps) best = r;
+  }
+  return best;
+}
+
+template <int D>
+void report(int n, int steps, ViscosityModel model, double lammps_per_core, int repeat) {
+  Result r1 = best_case<D>(n, steps, 1, model, repeat);
+  Result r2 = best_case<D>(n, steps, 2, model, repeat);
   std::printf("%dD  %8zu  %5.1f  %8.3f  %8.3f  %8.3f  %6.2fx  %8.5f  %8.5f  %6.2fx\n", D, r1.n, r1.neighbours,
               r1.mps, r2.mps, r2.mps / 2, r2.mps / r1.mps, r1.ke_ratio, r1.ke_analytic,
               lammps_per_core > 0 ? r1.mps / lammps_per_core : 0.0);
@@ -96,13 +109,15 @@ void report(int n, int steps, ViscosityModel model, double lammps_per_core) {
 int main(int argc, char** argv) {
   bool large = false;
   double scale = 1.0;
-  int only = 0;
+  int only = 0, repeat = 3;
   ViscosityModel model = ViscosityModel::morris;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--large")) {
       large = true;
     } else if (!std::strcmp(argv[i], "--steps-scale") && i + 1 < argc) {
       scale = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
       only = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--model") && i + 1 < argc) {
@@ -112,7 +127,7 @@ int main(int argc, char** argv) {
               : m == "central" ? ViscosityModel::central
                                : ViscosityModel::morris;
     } else {
-      std::fprintf(stderr, "usage: bench_sph [--large] [--only 2|3] [--steps-scale S] [--model morris|stabilised|stress_tensor|central]\n");
+      std::fprintf(stderr, "usage: bench_sph [--large] [--only 2|3] [--steps-scale S] [--repeat N] [--model morris|stabilised|stress_tensor|central]\n");
       return 2;
     }
   }
@@ -120,11 +135,11 @@ int main(int argc, char** argv) {
               to_string(model));
   std::printf("dim N         nbrs  Mps/s(1t) Mps/s(2t) per-core  speedup  KE/KE0    analytic  vs LAMMPS/core\n");
   auto steps = [&](int n) { return std::max(1, static_cast<int>(n * scale)); };
-  if (only != 3) report<2>(100, steps(500), model, 2.83);
-  if (only != 2) report<3>(40, steps(100), model, 1.12);
+  if (only != 3) report<2>(100, steps(500), model, 2.83, repeat);
+  if (only != 2) report<3>(40, steps(100), model, 1.12, repeat);
   if (large) {
-    if (only != 3) report<2>(1000, steps(20), model, 0);
-    if (only != 2) report<3>(100, steps(10), model, 0);
+    if (only != 3) report<2>(1000, steps(20), model, 0, repeat);
+    if (only != 2) report<3>(100, steps(10), model, 0, repeat);
   }
   return 0;
 }

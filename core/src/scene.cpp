@@ -241,10 +241,12 @@ template <int D>
 void Scene<D>::density_summation(double w0) {
   const int n = static_cast<int>(x_.size());
   const auto& nl = neighbours_;
+  const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int o = 0; o < n; ++o) {
+    const int i = order[o];
     double rho = m_[i] * w0;
-    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) rho += m_[nl.index[s]] * nl.w[s];
+    for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) rho += m_[nl.index[s]] * nl.w[s];
     rho_[i] = rho;
   }
 }
@@ -257,10 +259,12 @@ void Scene<D>::viscous_divergence(const std::vector<Vec<D>>& u, double jump) {
   const int n = static_cast<int>(x_.size());
   const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
   const auto& nl = neighbours_;
+  const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int o = 0; o < n; ++o) {
+    const int i = order[o];
     double mdiv = 0;
-    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+    for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
       const int j = nl.index[s];
       Vec<D> uji = u[j] - u[i];
       uji[0] += nl.image[s] * jump;
@@ -312,12 +316,14 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
   // drho_dt u (pressure_correction, fused: one pass over the pairs less).
   const bool density_change = drho_dt > 0;
   if (density_change) dp_.resize(x_.size());
+  const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int o = 0; o < n; ++o) {
+    const int i = order[o];
     Mat<D> A = Mat<D>::Zero(), M = Mat<D>::Zero();
     double mdiv = 0;  // sum_j m_j (u_j - u_i) . grad_i W_ij
     const auto& nl = neighbours_;
-    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+    for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
       const int j = nl.index[s];
       const Vec<D>& d = nl.d[s];
       const Vec<D> gradW = nl.f[s] * d;
@@ -344,11 +350,13 @@ template <int D>
 void Scene<D>::renormalisation(std::vector<Mat<D>>& minv) const {
   const int n = static_cast<int>(x_.size());
   minv.resize(x_.size());
+  const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int o = 0; o < n; ++o) {
+    const int i = order[o];
     Mat<D> M = Mat<D>::Zero();
     const auto& nl = neighbours_;
-    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+    for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
       const Vec<D>& d = nl.d[s];
       M.noalias() -= (m_[nl.index[s]] / rho_[nl.index[s]]) * d * (nl.f[s] * d).transpose();
     }
@@ -380,17 +388,19 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
     particle_virial_.resize(x_.size());
     pressure_virial_.resize(x_.size());
   }
+  const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel
   {
 #pragma omp for schedule(static) reduction(max : amax2)
-    for (int i = 0; i < n; ++i) {
+    for (int o = 0; o < n; ++o) {
+      const int i = order[o];
       const double pi = pressure ? press[i] / (rho_[i] * rho_[i]) : 0.0;
       double qi = 0;
       if constexpr (Model == ViscosityModel::central) qi = viscous_pressure_[i] / (rho_[i] * rho_[i]);
       Vec<D> ap = Vec<D>::Zero(), av = Vec<D>::Zero();
       [[maybe_unused]] Mat<D> local_vi = Mat<D>::Zero(), local_pi = Mat<D>::Zero();
       const auto& nl = neighbours_;
-      for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const int j = nl.index[s];
         const int image = nl.image[s];
         const Vec<D>& d = nl.d[s];
@@ -541,10 +551,12 @@ void Scene<D>::pressure_correction(const std::vector<Vec<D>>& w, double dt, std:
   const int n = static_cast<int>(x_.size());
   const auto& nl = neighbours_;
   dp_.resize(x_.size());
+  const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int o = 0; o < n; ++o) {
+    const int i = order[o];
     double drho = 0;
-    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+    for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
       const int j = nl.index[s];
       drho += m_[j] * nl.f[s] * (w[i] - w[j]).dot(nl.d[s]);
     }
@@ -612,11 +624,13 @@ void Scene<D>::shift_particles(double dt) {
   const double cap = 0.05 * config_.dx;
   std::vector<Vec<D>> shift(n, Vec<D>::Zero());
   const auto& nl = neighbours_;
+  const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
+  for (int o = 0; o < n; ++o) {
+    const int i = order[o];
     if (!body_of_.empty() && body_of_[i] >= 0) continue;
     Vec<D> s = Vec<D>::Zero();
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+    for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
       const int j = nl.index[k];
       const double q = nl.w[k] / w_dx;
       s += (m_[j] / rho_[j]) * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
@@ -926,7 +940,7 @@ double Scene<D>::min_pair_distance() const {
   const int n = static_cast<int>(x_.size());
 #pragma omp parallel for schedule(static) reduction(min : dmin2)
   for (int i = 0; i < n; ++i) {
-    for (int s = neighbours_.start[i]; s < neighbours_.start[i + 1]; ++s) {
+    for (int s = neighbours_.list_begin[i]; s < neighbours_.list_end[i]; ++s) {
       dmin2 = std::min(dmin2, neighbours_.d[s].squaredNorm());
     }
   }

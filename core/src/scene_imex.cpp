@@ -213,7 +213,7 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
       off[k] = r.offset(k);
       const int i = body.members[k];
       bool touches = false;
-      for (int s = neighbours_.start[i]; s < neighbours_.start[i + 1] && !touches; ++s) {
+      for (int s = neighbours_.list_begin[i]; s < neighbours_.list_end[i] && !touches; ++s) {
         touches = body_of_[neighbours_.index[s]] != b;
       }
       const double r2 = off[k].squaredNorm();

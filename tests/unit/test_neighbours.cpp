@@ -44,9 +44,9 @@ template <int D>
 std::set<std::tuple<int, int, int>> listed_pairs(const NeighbourList<D>& nl, const CubicSpline<D>& kernel) {
   std::set<std::tuple<int, int, int>> listed;
   const double rc = kernel.support();
-  const int n = static_cast<int>(nl.start.size()) - 1;
+  const int n = static_cast<int>(nl.list_begin.size());
   for (int i = 0; i < n; ++i)
-    for (int s = nl.start[i]; s < nl.start[i + 1]; ++s) {
+    for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
       BOOST_TEST(nl.d[s].norm() < rc);
       BOOST_TEST(std::abs(nl.w[s] - kernel.W(nl.d[s].norm())) < 1e-12 * kernel.W(0));
       listed.insert({i, nl.index[s], nl.image[s]});
@@ -68,13 +68,18 @@ void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> 
     for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
   CubicSpline<D> kernel(0.11);
   const double rc = kernel.support();
-  NeighbourList<D> nl;
-  nl.build(x, cell, kernel);
-
   const auto brute = brute_force_pairs(x, cell, rc);
-  const auto listed = listed_pairs(nl, kernel);
   BOOST_TEST(brute.size() > static_cast<size_t>(n));  // the test has pairs to compare
-  BOOST_TEST((listed == brute));
+  // Cells of the support (1) and finer (the default 2, and 3): the finer
+  // stencils cut corner cells and merge x runs, which must lose no pair.
+  for (int sub : {1, 2, 3}) {
+    NeighbourList<D> nl;
+    nl.subdivision = sub;
+    nl.build(x, cell, kernel);
+    const auto listed = listed_pairs(nl, kernel);
+    BOOST_TEST((listed == brute), "subdivision " << sub);
+    BOOST_TEST(nl.pairs() == brute.size());
+  }
 }
 
 BOOST_AUTO_TEST_CASE(lees_edwards_2d) {
@@ -135,7 +140,7 @@ void drifting_list(double shear_rate, Vec<D> L, int n, unsigned seed) {
     for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
   CubicSpline<D> kernel(0.11);
   const double rc = kernel.support();
-  NeighbourList<D> nl;
+  NeighbourList<D> nl;  // one object: its regions are resized as the pair count changes
   const int calls = 40;
   double t = 0;
   for (int c = 0; c < calls; ++c) {
@@ -160,3 +165,26 @@ BOOST_AUTO_TEST_CASE(drifting_list_2d) {
 }
 
 BOOST_AUTO_TEST_CASE(drifting_list_3d) { drifting_list<3>(-2.0, Vec<3>(0.8, 0.7, 0.6), 500, 23); }
+
+// One list object rebuilt for more particles, then fewer: the pair regions
+// sized from the previous build overflow and are resized, and the list is
+// still exactly the brute-force one.
+BOOST_AUTO_TEST_CASE(list_regions_grow_and_shrink) {
+  Cell<3> cell;
+  cell.L = Vec<3>(0.8, 0.7, 0.6);
+  cell.shear_rate = 1.0;
+  cell.offset = 0.33;
+  CubicSpline<3> kernel(0.11);
+  NeighbourList<3> nl;
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int n : {150, 900, 300}) {
+    std::vector<Vec<3>> x(n);
+    for (auto& p : x)
+      for (int k = 0; k < 3; ++k) p[k] = u(rng) * cell.L[k];
+    nl.build(x, cell, kernel);
+    const auto brute = brute_force_pairs(x, cell, kernel.support());
+    BOOST_TEST((listed_pairs(nl, kernel) == brute), n << " particles");
+    BOOST_TEST(nl.pairs() == brute.size());
+  }
+}

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,17 +21,27 @@ namespace slurry {
 template <int D>
 class NeighbourList {
  public:
-  // Neighbours of i are the entries start[i] .. start[i+1]. For each entry:
+  // Neighbours of i are the entries list_begin[i] .. list_end[i]. For each entry:
   // the neighbour j, its Lees-Edwards image (-1, 0, +1), the minimum-image
   // displacement d = x_i - x_j, W(r) and F = (dW/dr)/r, so that
   // grad_i W_ij = F d. Computed once per step, read by every pass.
-  std::vector<int> start;
+  std::vector<int> list_begin, list_end;
   std::vector<int> index;
   std::vector<signed char> image;
   std::vector<Vec<D>> d;
   std::vector<double> w, f;
 
-  size_t pairs() const { return index.size(); }
+  size_t pairs() const { return pairs_; }
+
+  // The particles in the order their lists are stored (cell by cell): a pass
+  // over the pairs that visits particles in this order reads the pair arrays
+  // front to back (in index order it jumps between cells' lists).
+  const std::vector<int>& order() const { return sorted_; }
+
+  // Cell edge = at least cutoff / subdivision (1: the classic cutoff-sized cells).
+  // 1 measured fastest (bench_sph, 2D and 3D): finer cells scan fewer
+  // candidates but spend more on short loops over nearly empty cells.
+  int subdivision = 2;
 
   template <class Kernel>
   void build(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel) {
@@ -42,7 +53,10 @@ class NeighbourList {
                                  " m) is shorter than twice the kernel support (" +
                                  std::to_string(2 * cutoff) + " m): enlarge the box or lower h");
       }
-      nc_[k] = std::max(1, static_cast<int>(std::floor(cell.L[k] / cutoff)));
+      // Cells of at least cutoff / subdivision: finer cells cut the
+      // candidates scanned per particle (a 3 x 3 x 3 block of cutoff-sized
+      // cells holds 27 rc^3 of candidates around a sphere of 4.2 rc^3).
+      nc_[k] = std::max(1, static_cast<int>(std::floor(cell.L[k] * subdivision / cutoff)));
       cs_[k] = cell.L[k] / nc_[k];
     }
     int ncells = 1;
@@ -63,134 +77,200 @@ class NeighbourList {
     xs_.resize(n);
 #pragma omp parallel for schedule(static)
     for (int s = 0; s < n; ++s) xs_[s] = x[sorted_[s]];
-    // Each cell's stencil, once per step (the Lees-Edwards rows move with the
-    // offset): neighbour cells with the image shift that applies to every
-    // particle in them, so the pair loop needs no minimum-image branches.
-    stencil_start_.assign(ncells + 1, 0);
-    stencil_.clear();
-    {
-      std::vector<StencilEntry> entries;
-      for (int c = 0; c < ncells; ++c) {
-        stencil(c, cell, cutoff, entries);
-        stencil_.insert(stencil_.end(), entries.begin(), entries.end());
-        stencil_start_[c + 1] = static_cast<int>(stencil_.size());
-      }
-    }
-    // One pass: each thread lists a contiguous block of particles into its own
-    // (persistent) buffers, then copies them into place. The order of each
-    // particle's list is set by the cell structure alone, so it is the same
-    // for any thread count.
+    // One pass over the cells, each thread taking a contiguous block of
+    // cells (about n / threads particles) and computing each cell's stencil
+    // -- neighbour cells with the image shift that applies to every particle
+    // in them, so the pair loop needs no minimum-image branches -- when it
+    // gets there. Each thread writes its particles' lists straight into its
+    // own region of the pair arrays, sized from the previous build with some
+    // slack; a region that overflows (the first build, or a denser state)
+    // makes the pass run again with the regions resized. Particle i's list
+    // is list_begin[i] .. list_end[i]; the gaps between regions are never
+    // read. (A list built in per-thread buffers and then copied into
+    // index order moved three times the bytes: the build is bound by memory
+    // traffic as much as by the distance tests.) The order within a list is
+    // set by the cell structure alone, so it is the same for any thread count.
     const double rc2 = cutoff * cutoff;
-    start.assign(n + 1, 0);
-    buffers_.resize(static_cast<size_t>(omp_get_max_threads()));
-#pragma omp parallel
-    {
-      const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-      const int lo = static_cast<int>(static_cast<long long>(n) * tid / nt);
-      const int hi = static_cast<int>(static_cast<long long>(n) * (tid + 1) / nt);
-      Buffer& buf = buffers_[static_cast<size_t>(tid)];
-      buf.j.clear();
-      buf.image.clear();
-      buf.d.clear();
-      for (int i = lo; i < hi; ++i) {
-        const int c = cell_of_[i];
-        const Vec<D> xi = x[i];
-        const size_t before = buf.j.size();
-        for (int k = stencil_start_[c]; k < stencil_start_[c + 1]; ++k) {
-          const StencilEntry& e = stencil_[k];
-          const Vec<D> xi_shifted = xi - e.shift;  // x_i - (x_j + shift) = xi_shifted - x_j
-          for (int s = cell_start_[e.cell]; s < cell_start_[e.cell + 1]; ++s) {
-            const Vec<D> dij = xi_shifted - xs_[s];
-            if (dij.squaredNorm() < rc2) {
-              const int j = sorted_[s];
-              if (j == i) continue;
-              buf.j.push_back(j);
-              buf.image.push_back(e.image);
-              buf.d.push_back(dij);
+    list_begin.resize(n);
+    list_end.resize(n);
+    const int nt_max = omp_get_max_threads();
+    if (static_cast<int>(region_.size()) != nt_max) region_.assign(static_cast<size_t>(nt_max), Region{});
+    // (Raw pointers and local bounds: the writes through int arrays could
+    // otherwise alias the cell arrays and force their reloads per candidate.)
+    const int* const cstart = cell_start_.data();
+    const Vec<D>* const xs = xs_.data();
+    const int* const sorted = sorted_.data();
+    for (;;) {
+      size_t total = 0;
+      for (Region& r : region_) {
+        r.offset = total;
+        total += r.capacity;
+      }
+      index.resize(total);
+      image.resize(total);
+      d.resize(total);
+      w.resize(total);
+      f.resize(total);
+      bool overflow = false;
+#pragma omp parallel reduction(|| : overflow)
+      {
+        const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
+        auto first_cell = [&](int t) {
+          const int slot = static_cast<int>(static_cast<long long>(n) * t / nt);
+          return static_cast<int>(std::lower_bound(cell_start_.begin(), cell_start_.end() - 1, slot) -
+                                  cell_start_.begin());
+        };
+        const int clo = first_cell(tid), chi = tid + 1 == nt ? ncells : first_cell(tid + 1);
+        Region& region = region_[static_cast<size_t>(tid)];
+        const size_t end = region.offset + region.capacity;
+        size_t at = region.offset;
+        int* const index_ = index.data();
+        signed char* const image_ = image.data();
+        Vec<D>* const d_ = d.data();
+        double* const w_ = w.data();
+        double* const f_ = f.data();
+        int rows_for = -1;
+        for (int c = clo; c < chi; ++c) {
+          const int s_begin = cstart[c], s_end = cstart[c + 1];
+          if (s_begin == s_end) continue;
+          const int cx = c % nc_[0], row_of_cells = c / nc_[0];
+          if (row_of_cells != rows_for) {
+            rows_for = row_of_cells;
+            stencil_rows(row_of_cells % nc_[1], D == 3 ? row_of_cells / nc_[1] : 0, cell, cutoff, region.rows);
+          }
+          stencil(cx, region.rows, cell, region.stencil);
+          for (int si = s_begin; si < s_end; ++si) {
+            const int i = sorted[si];
+            const Vec<D> xi = xs[si];
+            list_begin[i] = static_cast<int>(std::min(at, end));
+            for (const StencilEntry& e : region.stencil) {
+              const Vec<D> xi_shifted = xi - e.shift;  // x_i - (x_j + shift) = xi_shifted - x_j
+              const int lo = cstart[e.cell], hi = cstart[e.cell_end];
+              for (int s = lo; s < hi; ++s) {
+                const Vec<D> dij = xi_shifted - xs[s];
+                const double r2 = dij.squaredNorm();
+                if (r2 < rc2 && s != si) {
+                  if (at < end) {
+                    const double r = std::sqrt(r2);
+                    index_[at] = sorted[s];
+                    image_[at] = e.image;
+                    d_[at] = dij;
+                    w_[at] = kernel.W(r);
+                    f_[at] = kernel.dWdr(r) / r;
+                  }
+                  ++at;
+                }
+              }
             }
+            list_end[i] = static_cast<int>(std::min(at, end));
           }
         }
-        start[i + 1] = static_cast<int>(buf.j.size() - before);
+        region.used = at - region.offset;
+        overflow = region.used > region.capacity;
       }
-#pragma omp barrier
-#pragma omp single
-      {
-        for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-        index.resize(start[n]);
-        image.resize(start[n]);
-        d.resize(start[n]);
-        w.resize(start[n]);
-        f.resize(start[n]);
-      }
-      const size_t at = static_cast<size_t>(start[lo]);
-      std::copy(buf.j.begin(), buf.j.end(), index.begin() + at);
-      std::copy(buf.image.begin(), buf.image.end(), image.begin() + at);
-      std::copy(buf.d.begin(), buf.d.end(), d.begin() + at);
-      for (size_t k = at; k < at + buf.j.size(); ++k) {
-        const double r = d[k].norm();
-        w[k] = kernel.W(r);
-        f[k] = kernel.dWdr(r) / r;
-      }
+      pairs_ = 0;
+      for (const Region& r : region_) pairs_ += std::min(r.used, r.capacity);
+      if (!overflow) break;
+      for (Region& r : region_) r.capacity = r.used + r.used / 8 + 1024;
+    }
+    if (index.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
+      throw std::runtime_error("neighbour list: more than 2^31 pairs");
     }
   }
 
-  // One neighbour cell of a stencil: the images of its particles sit at
-  // x_j + shift; `image` is the Lees-Edwards image index (velocity jump).
+  // A run of neighbour cells along x, cell .. cell_end - 1, of a stencil:
+  // the images of their particles sit at x_j + shift; `image` is the
+  // Lees-Edwards image index (velocity jump).
   struct StencilEntry {
-    int cell;
+    int cell, cell_end;
     signed char image;
     Vec<D> shift;
   };
 
-  // Cells holding all particles within `cutoff` of any point in cell c,
-  // including the Lees-Edwards shifted row across the y boundaries. Since
-  // every edge is at least twice the cutoff, at most one image of a particle
-  // lies within the cutoff, so an entry listed with two shifts is harmless.
-  void stencil(int c, const Cell<D>& cell, double cutoff, std::vector<StencilEntry>& out) const {
+  // One row (dy, dz) of the stencil of the cells at height (cy, cz): the
+  // neighbour cells cx + lo .. cx + hi of row `base` (cell index of cx = 0),
+  // their images shifted by `shift` (x: the Lees-Edwards offset only).
+  struct StencilRow {
+    int base, lo, hi;
+    signed char image;
+    Vec<D> shift;
+  };
+
+  // The rows (dy, dz) within reach of the cells at (cy, cz), including the
+  // Lees-Edwards shifted rows across the y boundaries, and in each the x
+  // range whose cell boxes come within the cutoff of the cell's box (the
+  // row's remaining radius). The same for every cx, so computed once per row
+  // of cells.
+  void stencil_rows(int cy0, int cz0, const Cell<D>& cell, double cutoff, std::vector<StencilRow>& out) const {
     out.clear();
-    std::array<int, D> ci;
-    int rest = c;
-    for (int k = 0; k < D; ++k) {
-      ci[k] = rest % nc_[k];
-      rest /= nc_[k];
-    }
-    auto wrap = [](int raw, int n, int& k) {
-      k = raw >= 0 ? raw / n : -((-raw + n - 1) / n);
-      return raw - k * n;
-    };
-    const int zr = (D == 3) ? 1 : 0;
-    for (int dz = -zr; dz <= zr; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
+    // Cells a whole number of cutoffs away only hold particles at r >= cutoff
+    // (pairs listed need r < cutoff): the 1e-9 keeps round-off from adding them.
+    auto reach = [&](int k) { return static_cast<int>(std::ceil(cutoff / cs_[k] - 1e-9)); };
+    auto gap = [&](int k, int dk) { return std::max(0, std::abs(dk) - 1) * cs_[k]; };
+    const int ry = reach(1), rz = (D == 3) ? reach(2) : 0;
+    for (int dz = -rz; dz <= rz; ++dz) {
+      const double gz = (D == 3) ? gap(2, dz) : 0.0;
+      for (int dy = -ry; dy <= ry; ++dy) {
+        const double gy = gap(1, dy);
+        const double rem = cutoff * cutoff - gy * gy - gz * gz;
+        if (rem <= 0) continue;
+        const double rx = std::sqrt(rem);
         int ky;
-        const int cy = wrap(ci[1] + dy, nc_[1], ky);
-        const int image = cell.sheared() ? ky : 0;
-        int xlo = ci[0] - 1, xhi = ci[0] + 1;
-        if (image != 0) {
-          // j's image is displaced by image*offset: x_j in [x_i - image*offset +- cutoff].
-          const double lo = ci[0] * cs_[0] - image * cell.offset - cutoff;
-          const double hi = (ci[0] + 1) * cs_[0] - image * cell.offset + cutoff;
-          xlo = static_cast<int>(std::floor(lo / cs_[0]));
-          xhi = static_cast<int>(std::floor(hi / cs_[0]));
+        const int cy = wrap(cy0 + dy, nc_[1], ky);
+        StencilRow row;
+        row.image = static_cast<signed char>(cell.sheared() ? ky : 0);
+        // j's image is displaced by image*offset: x_j - cx cs in
+        // [-image*offset - rx, cs - image*offset + rx].
+        const double shift_x = row.image * cell.offset;
+        row.lo = static_cast<int>(std::floor((-shift_x - rx) / cs_[0] + 1e-9));
+        row.hi = static_cast<int>(std::ceil((cs_[0] - shift_x + rx) / cs_[0] - 1e-9)) - 1;
+        row.base = nc_[0] * cy;
+        row.shift = Vec<D>::Zero();
+        row.shift[0] = shift_x;
+        row.shift[1] = ky * cell.L[1];
+        if constexpr (D == 3) {
+          int kz;
+          const int cz = wrap(cz0 + dz, nc_[2], kz);
+          row.base += nc_[0] * nc_[1] * cz;
+          row.shift[2] = kz * cell.L[2];
         }
-        for (int cx = xlo; cx <= xhi; ++cx) {
-          int kx;
-          const int wx = wrap(cx, nc_[0], kx);
-          StencilEntry e;
-          e.cell = wx + nc_[0] * cy;
-          e.image = static_cast<signed char>(image);
-          e.shift = Vec<D>::Zero();
-          e.shift[0] = kx * cell.L[0] + image * cell.offset;
-          e.shift[1] = ky * cell.L[1];
-          if constexpr (D == 3) {
-            int kz;
-            const int cz = wrap(ci[2] + dz, nc_[2], kz);
-            e.cell += nc_[0] * nc_[1] * cz;
-            e.shift[2] = kz * cell.L[2];
-          }
-          out.push_back(e);
-        }
+        out.push_back(row);
       }
     }
+  }
+
+  // The stencil of the cell at cx in the rows' row of cells. The cells of a
+  // row with the same x image are consecutive cell indices, so their
+  // particles are one contiguous range of slots: one entry. Since every edge
+  // is at least twice the cutoff, at most one image of a particle lies
+  // within the cutoff, so a cell listed with two shifts is harmless.
+  void stencil(int cx0, const std::vector<StencilRow>& rows, const Cell<D>& cell,
+               std::vector<StencilEntry>& out) const {
+    out.clear();
+    for (const StencilRow& row : rows) {
+      const int xhi = cx0 + row.hi;
+      for (int cx = cx0 + row.lo; cx <= xhi;) {
+        int kx;
+        const int wx = wrap(cx, nc_[0], kx);
+        const int run = std::min(xhi - cx + 1, nc_[0] - wx);
+        StencilEntry e;
+        e.cell = row.base + wx;
+        e.cell_end = e.cell + run;
+        e.image = row.image;
+        e.shift = row.shift;
+        e.shift[0] += kx * cell.L[0];
+        out.push_back(e);
+        cx += run;
+      }
+    }
+  }
+
+  // The stencil of cell c (tests and tools; build() goes row by row).
+  void stencil(int c, const Cell<D>& cell, double cutoff, std::vector<StencilEntry>& out) const {
+    std::vector<StencilRow> rows;
+    const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = D == 3 ? c / (nc_[0] * nc_[1]) : 0;
+    stencil_rows(cy, cz, cell, cutoff, rows);
+    stencil(cx, rows, cell, out);
   }
 
  private:
@@ -198,14 +278,29 @@ class NeighbourList {
   std::array<double, D> cs_{};
   std::vector<int> cell_of_, cell_start_, sorted_;
   std::vector<Vec<D>> xs_;
-  std::vector<int> stencil_start_;
-  std::vector<StencilEntry> stencil_;
-  struct Buffer {
-    std::vector<int> j;
-    std::vector<signed char> image;
-    std::vector<Vec<D>> d;
+  // One thread's part of the pair arrays.
+  struct Region {
+    size_t offset = 0, capacity = 0, used = 0;
+    std::vector<StencilEntry> stencil;
+    std::vector<StencilRow> rows;
   };
-  std::vector<Buffer> buffers_;
+
+  // raw = wrapped + k n, wrapped in [0, n). Stencils reach at most one or
+  // two cells beyond an edge: branches, not an integer division per entry.
+  static int wrap(int raw, int n, int& k) {
+    k = 0;
+    while (raw < 0) {
+      raw += n;
+      --k;
+    }
+    while (raw >= n) {
+      raw -= n;
+      ++k;
+    }
+    return raw;
+  }
+  std::vector<Region> region_;
+  size_t pairs_ = 0;
 
   int cell_index(const Vec<D>& p) const {
     int id = 0, stride = 1;
