@@ -59,17 +59,31 @@ size_t Scene<D>::add_body(const Shape<D>& shape, std::optional<double> density, 
   for (int i = 0; i < n; ++i) {
     int found = 0;
     Vec<D> xi_u = Vec<D>::Zero(), vi_u = Vec<D>::Zero();
+    // The whole-cell shifts s = -1, 0, 1 (bit s + 1) that put each component
+    // inside the shape's box: most particles have none, and are skipped
+    // before any of the 3^D images is formed (180 bodies in a 287k-particle
+    // cell spent seconds here).
+    std::array<int, D> fits{};
+    bool any = true;
+    for (int k = 0; k < D && any; ++k) {
+      for (int s = -1; s <= 1; ++s) {
+        const double pk = x_[i][k] + s * cell_.L[k];
+        if (pk >= shape.lo[k] && pk <= shape.hi[k]) fits[k] |= 1 << (s + 1);
+      }
+      any = fits[k] != 0;
+    }
+    if (!any) continue;
     for (int c = 0; c < kImages; ++c) {
       Vec<D> p = x_[i];
       int rest = c, ny = 0;
+      bool in_box = true;
       for (int k = 0; k < D; ++k) {
         const int s = rest % 3 - 1;
         rest /= 3;
         p[k] += s * cell_.L[k];
         if (k == 1) ny = s;
+        in_box = in_box && (fits[k] >> (s + 1) & 1);
       }
-      bool in_box = true;
-      for (int k = 0; k < D; ++k) in_box = in_box && p[k] >= shape.lo[k] && p[k] <= shape.hi[k];
       if (!in_box || !shape.inside(p)) continue;
       ++found;
       xi_u = p;
