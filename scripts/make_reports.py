@@ -404,6 +404,7 @@ def jeffery():
     lines += _jeffery_integrators(runs)
     lines += _jeffery_sound_speed()
     lines += _jeffery_low_stiffness()
+    lines += _jeffery_low_stiffness_variants()
     lines += _jeffery_spheroid()
     lines += [
         "",
@@ -568,6 +569,48 @@ def _jeffery_sound_speed():
                      ", fitted aspect %.3f" % low["res"]["fitted_aspect"] if "fitted_aspect" in low["res"] else "",
                      pressure_range(low), pressure_range(min([r for r in runs if r["Re"] == low["Re"]],
                                                              key=lambda r: (r["c0_given"] != 0, r["res"]["Mach"])))))
+    return lines
+
+
+def _jeffery_low_stiffness_variants():
+    """The K = 42 configuration with one setting changed at a time
+    (reports/data/jeffery/low_stiffness_variants/)."""
+    runs = _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))
+    if not runs:
+        return []
+    order = {"base": 0}
+    runs.sort(key=lambda r: (-float(r[1]["parameters"]["dx"]), order.get(r[0], 1), r[0]))
+    lines = ["", "### One setting changed at a time", "",
+             "The configuration above (real density, K = 42, imex factor 2, one period) with one setting changed"
+             " (`scripts/regenerate_reports.sh jeffery_low_stiffness_variants`). Targets for the best"
+             " configuration: period under 1%, max angle error under 2 deg, fitted aspect within 2%.", "",
+             "| run | h [mm] | h/dx | kernel | operator | shifting | dt_safety | period error | t90 error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for tag, sm, _ in runs:
+        par, x = sm["parameters"], sm["results"]
+        r_true = float(par["a"]) / float(par["b"])
+        fa = x.get("fitted_aspect")
+        lines.append("| %s | %.3g | %.2f | %s | %s | %g | %g | %s | %+.2f%% | %s | %s | %.2f | %.2f | %d | %.0f |" % (
+            tag, float(par["h"]) * 1e3, float(par["h"]) / float(par["dx"]), par["kernel"], par["viscosity_model"],
+            float(par["shifting"]), float(par["dt_safety"]),
+            "-" if x.get("period_error") is None else "%+.2f%%" % (100 * x["period_error"]), 100 * x["t90_error"],
+            "%.2f" % x["fitted_rate"] if "fitted_rate" in x else "-",
+            "-" if fa is None else "%.4f (%+.2f%%)" % (fa, 100 * (fa / r_true - 1)),
+            x["max_angle_error_deg"], x["rms_angle_error_deg"], x["steps"], x["wall_time_s"]))
+    tags = {tag: sm["results"] for tag, sm, _ in runs}
+    if "base" in tags and "dthalf" in tags:
+        b, q = tags["base"], tags["dthalf"]
+        lines += ["", "Halving dt (`dthalf` against `base`) moves the max angle error from %.2f to %.2f deg and the"
+                  " period error from %+.2f%% to %+.2f%%: at implicit_acoustic_factor 2 the orbit is not converged"
+                  " in the time step, and the max angle error, which follows irregular jumps of the body's rate"
+                  " (see the integrators section), changes by more than the differences between most variants."
+                  % (b["max_angle_error_deg"], q["max_angle_error_deg"], 100 * b["period_error"], 100 * q["period_error"])]
+    best = min(runs, key=lambda r: r[1]["results"]["max_angle_error_deg"])
+    bx = best[1]["results"]
+    lines += ["", "Smallest max angle error: `%s`, %.2f deg (period %s, fitted aspect %s)." % (
+        best[0], bx["max_angle_error_deg"],
+        "-" if bx.get("period_error") is None else "%+.2f%%" % (100 * bx["period_error"]),
+        "-" if bx.get("fitted_aspect") is None else "%.4f" % bx["fitted_aspect"])]
     return lines
 
 
@@ -913,6 +956,61 @@ def _intrinsic(points, key):
     return k, err, err * max(1.0, math.sqrt(chi2 / dof) if dof > 0 else 1.0), chi2, dof
 
 
+def _batchelor_stiffness(base, load):
+    """The dilute one-sphere cell against the stiffness K = rho0 c0^2 / (eta rate)
+    (reports/data/batchelor/dilute_stiffness/, scripts/regenerate_reports.sh batchelor_stiffness)."""
+    import glob
+    runs = []
+    for path in glob.glob(os.path.join(base, "dilute_stiffness", "summary_across*_c*.json")):
+        sm, _ = load(path)
+        r = sm["results"]
+        runs.append({"across": r["across"], "K": r["stiffness_K"], "c0": r["sound_speed"], "r": r,
+                     "c_eff": (r["eta_rel"] - 1) / r["phi_effective"], "c_err": r["eta_rel_err"] / r["phi_effective"]})
+    if not runs:
+        return [], []
+    runs.sort(key=lambda q: (q["across"], q["K"]))
+    lines = ["## The dilute limit against the fluid's stiffness", "",
+             "The Jeffery orbit's error follows the stiffness K = rho0 c0^2 / (eta_s rate) of the artificial",
+             "fluid, and a low K (42) gave the best orbit (reports/jeffery.md). The same one-sphere cell as",
+             "above (3 diameters, strain 1, averaged from 0.2, Re 0.1), with c0 set by hand",
+             "(`scripts/regenerate_reports.sh batchelor_stiffness`; the automatic c0 gives K = 1000):", "",
+             "| d / dx | c0 [m/s] | K | Mach | density range / rho0 | eta_rel | (eta_rel-1)/phi effective | steps | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for q in runs:
+        r = q["r"]
+        lines.append("| %.0f | %.4g | %.0f | %.3f | %.4f .. %.4f | %.4f +- %.4f | %.3f +- %.3f | %d | %.0f |" % (
+            q["across"], q["c0"], q["K"], r["Mach"], r["rho_min"], r["rho_max"], r["eta_rel"], r["eta_rel_err"],
+            q["c_eff"], q["c_err"], r["steps"], r["wall_time_s"]))
+    lines.append("")
+    by_k = {}
+    for q in runs:
+        by_k.setdefault(round(q["K"]), []).append(q)
+    extrap = []
+    for K, qs in sorted(by_k.items()):
+        if len(qs) < 2:
+            continue
+        a, b, sa, _ = _linear_fit([1.0 / q["across"] for q in qs], [q["c_eff"] for q in qs],
+                                  [1.0 / max(q["c_err"], 1e-3) ** 2 for q in qs])
+        extrap.append("- K = %d: %s; a line in dx/d through them (weighted) gives **%.2f +- %.2f** at dx -> 0." % (
+            K, ", ".join("%.3f at %.0f across" % (q["c_eff"], q["across"]) for q in qs), a, sa))
+    lines += extrap
+    coarse = [q for q in runs if q["across"] == runs[0]["across"]]
+    lo, hi = coarse[0], coarse[-1]
+    rises = hi["c_eff"] > lo["c_eff"]
+    summary = ("- Stiffness (one sphere, %.0f across): the dilute coefficient %s with K, from %.2f at K = %.0f to"
+               " %.2f at K = %.0f%s; its statistical error grows with c0 (pressure noise), %.3f to %.3f."
+               % (lo["across"], "grows" if rises else "falls", lo["c_eff"], lo["K"], hi["c_eff"], hi["K"],
+                  ", the opposite of the Jeffery orbit, which is best at K = 42" if rises else "",
+                  lo["c_err"], hi["c_err"]))
+    if rises:
+        lines += ["", "So a low K, which suits the orbit, lowers the stresslet: the stiffness is one part of the",
+                  "dilute coefficient's shortfall, and no single K suits both studies. Whether the K",
+                  "dependence vanishes as dx -> 0 is what the extrapolated values above say.", ""]
+    else:
+        lines.append("")
+    return lines, [summary]
+
+
 def batchelor():
     import glob
     base = os.path.join(DATA, "batchelor")
@@ -963,7 +1061,7 @@ def batchelor():
         "# Suspension viscosity against Batchelor's law (the paper's Fig. 5)",
         "",
         "Generated by `scripts/make_reports.py batchelor` from `reports/data/batchelor/`, written by",
-        "`studies/batchelor.lua` (`scripts/regenerate_reports.sh batchelor batchelor_dilute`). Do not edit by hand.",
+        "`studies/batchelor.lua` (`scripts/regenerate_reports.sh batchelor batchelor_dilute batchelor_stiffness`). Do not edit by hand.",
         "",
         "Rigid spheres made of SPH particles (d = 0.32 mm), placed at random without overlap (minimum gap dx)",
         "in a Lees-Edwards cell, eta_s = 4 Pa s, rate 5 1/s, Re = rate (d/2)^2 rho / eta = 0.1 (density",
@@ -1027,6 +1125,8 @@ def batchelor():
         fig.tight_layout()
         fig.savefig(os.path.join(FIG, "batchelor_dilute.png"), dpi=110)
         lines += ["", "![dilute coefficient against resolution](figures/batchelor_dilute.png)", ""]
+    k_lines, k_summary = _batchelor_stiffness(base, load)
+    lines += k_lines
     dilute_two_point = dilute_line = "n/a"
     if len(sweeps) >= 2 and dilute:
         a1, a2 = sorted(sweeps)[-2:]
@@ -1226,6 +1326,7 @@ def batchelor():
                        " fraction: `BATCHELOR_BOX=2.5e-3 BATCHELOR_ACROSS=6.4 scripts/regenerate_reports.sh batchelor`."
                        % (("%.0f%%" % (100 * (1 - min(dilute, key=lambda r: abs(r["across"] - across))["c_eff"] / 2.5)))
                           if dilute else "?"))
+    summary += k_summary
     summary.append("")
     at = lines.index("## The dilute limit: one sphere, resolution series") if "## The dilute limit: one sphere, resolution series" in lines else len(lines)
     lines[at:at] = summary

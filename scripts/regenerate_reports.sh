@@ -108,6 +108,24 @@ jeffery_low_stiffness() {
     cp "$out/summary.json" "$dir/summary_h0.2e-3_L$L.json"
   done
 }
+# The low-stiffness configuration with one thing changed at a time (kernel,
+# h/dx, shifting, viscous operator, dt), one period each (~2 min at h = 0.2 mm,
+# ~15 min at 0.1 mm on one core). JEFFERY_LOW_K_VARIANTS lists
+# tag:name=value,name=value.
+jeffery_low_stiffness_variants() {
+  local dir=reports/data/jeffery/low_stiffness_variants
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_LOW_K_VARIANTS:-base:h=0.2e-3 wendland:h=0.2e-3,kernel=wendland_c2 hdx1.3:h=0.26e-3,dx=0.2e-3 noshift:h=0.2e-3,shifting=0 stress:h=0.2e-3,viscosity_model=stress_tensor central:h=0.2e-3,viscosity_model=central dthalf:h=0.2e-3,dt_safety=0.45 wendland_h0.1:h=0.1e-3,kernel=wendland_c2}; do
+    local tag=${spec%%:*} params out
+    params=${spec#*:}
+    out=out/report_jeffery_low_stiffness_variants/$tag
+    # shellcheck disable=SC2086
+    "$build"/slurry run studies/jeffery.lua Re=0.0042 sound_speed=1.95 integrator=imex implicit_acoustic_factor=2 \
+      periods=1 ${params//,/ } --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
+    cp "$out/summary.json" "$dir/summary_$tag.json"
+  done
+}
 # The 3D spheroid with its axis in the flow-gradient plane (issue 5), at the
 # 2D runs' defaults (Re 0.1, automatic c0, explicit) over 0.55 periods, next
 # to the 2D ellipse of the sound-speed sweep with the same settings
@@ -190,6 +208,25 @@ batchelor_dilute() {
     cp "$out/summary.json" "$dir/summary_across$across.json"
   done
 }
+# The dilute coefficient against the stiffness K = rho0 c0^2 / (eta rate):
+# one sphere as in batchelor_dilute, with c0 set by hand (0: automatic, K =
+# 1000 at Re 0.1). BATCHELOR_K_RUNS lists across:c0 (8 across: ~5-10 min each
+# on one core; the rest seconds to a minute).
+batchelor_stiffness() {
+  local d=0.32e-3 dir=reports/data/batchelor/dilute_stiffness
+  mkdir -p "$dir"
+  for spec in ${BATCHELOR_K_RUNS:-4:0.008 4:0.0164 4:0.0253 4:0 4:0.16 4:0.32 6:0 6:0.16 6:0.32 8:0 8:0.16}; do
+    local across c0 h box out
+    IFS=: read -r across c0 <<< "$spec"
+    h=$(python3 -c "print($d / $across)")
+    box=$(python3 -c "print(3 * $d)")
+    out=out/report_batchelor/dilute_stiffness/across${across}_c$c0
+    "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain=1 transient=0.2 sound_speed="$c0" \
+      --threads 1 --out "$out" --quiet
+    cp "$out/stress.csv" "$dir/stress_across${across}_c$c0.csv"
+    cp "$out/summary.json" "$dir/summary_across${across}_c$c0.json"
+  done
+}
 # The paper's Fig. 3: studies/flow_field.lua samples the velocity and shear
 # rate around the Jeffery ellipse at phi = 45 and 180 deg (h = 0.2 mm, ~15 s);
 # the grid (FLOW_FIELD_N, default 64) and 7 digits keep the CSV small.
@@ -236,9 +273,11 @@ for r in "$@"; do
     jeffery_integrator_cost) jeffery_integrator_cost; report=jeffery ;;
     jeffery_sound_speed) jeffery_sound_speed; report=jeffery ;;
     jeffery_low_stiffness) jeffery_low_stiffness; report=jeffery ;;
+    jeffery_low_stiffness_variants) jeffery_low_stiffness_variants; report=jeffery ;;
     jeffery_3d) jeffery_3d; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
+    batchelor_stiffness) batchelor_stiffness; report=batchelor ;;
     flow_field) flow_field ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua --threads 1 --quiet; report=extreme ;;

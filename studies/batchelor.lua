@@ -34,6 +34,8 @@ local model   = param("viscosity_model", "stabilised", "viscous operator",
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })
+local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
+                          { min = 0 })
 local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local checkpoint_every = param("checkpoint_every", 0,
   "steps between checkpoints (checkpoint.slcp in the output folder, for --resume; 0: none)", { min = 0 })
@@ -43,7 +45,7 @@ local rho = Re > 0 and Re * eta / (rate * (d / 2)^2) or 1000.0
 local V = L^3
 local sim = slurry.scene{
   dim = 3, box = { L, L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
-  fluid = { viscosity = eta, density = rho }, shear_rate = rate, shifting = shifting, integrator = integrator,
+  fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil }, shear_rate = rate, shifting = shifting, integrator = integrator,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
 }
 
@@ -143,6 +145,8 @@ local results = {
   min_gap_over_d = smallest_gap < math.huge and smallest_gap or nil,
   particles = sim:particle_count(), steps = stats.steps, wall_time_s = stats.wall_time_s,
   Re = Re, Mach = stats.Mach, rho_min = stats.rho_min, rho_max = stats.rho_max, density = rho,
+  -- the stiffness K = rho0 c0^2 / (eta rate): what sets the Jeffery orbit's error (reports/jeffery.md)
+  sound_speed = info.sound_speed, stiffness_K = rho * info.sound_speed^2 / (eta * rate),
 }
 results.batchelor_error = results.eta_rel / results.eta_batchelor - 1
 results.batchelor_error_stresslet = results.eta_rel_stresslet / results.eta_batchelor - 1
