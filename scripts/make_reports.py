@@ -985,7 +985,7 @@ def _batchelor_stiffness(base, load):
     by_k = {}
     for q in runs:
         by_k.setdefault(round(q["K"]), []).append(q)
-    extrap = []
+    extrap, limits = [], []
     for K, qs in sorted(by_k.items()):
         if len(qs) < 2:
             continue
@@ -993,6 +993,8 @@ def _batchelor_stiffness(base, load):
                                   [1.0 / max(q["c_err"], 1e-3) ** 2 for q in qs])
         extrap.append("- K = %d: %s; a line in dx/d through them (weighted) gives **%.2f +- %.2f** at dx -> 0." % (
             K, ", ".join("%.3f at %.0f across" % (q["c_eff"], q["across"]) for q in qs), a, sa))
+        if len(qs) >= 3:
+            limits.append("%.2f +- %.2f at K = %d" % (a, sa, K))
     lines += extrap
     coarse = [q for q in runs if q["across"] == runs[0]["across"]]
     lo, hi = coarse[0], coarse[-1]
@@ -1002,6 +1004,9 @@ def _batchelor_stiffness(base, load):
                % (lo["across"], "grows" if rises else "falls", lo["c_eff"], lo["K"], hi["c_eff"], hi["K"],
                   ", the opposite of the Jeffery orbit, which is best at K = 42" if rises else "",
                   lo["c_err"], hi["c_err"]))
+    if limits:
+        summary += (" Extrapolated in dx over three or more resolutions: %s (Einstein 2.5): at these K the stiffness"
+                    " moves the coefficient at a finite resolution, not its limit." % ", ".join(limits))
     if rises:
         lines += ["", "So a low K, which suits the orbit, lowers the stresslet: the stiffness is one part of the",
                   "dilute coefficient's shortfall, and no single K suits both studies. Whether the K",
