@@ -360,6 +360,21 @@ def jeffery():
                   "%.3f and max angle error %.2f deg over one period (the table above: %+.2f%% half period at K = 1000)."
                   % (low_k["fitted_aspect"], low_k["max_angle_error_deg"],
                      100 * runs[0][1]["results"].get("t180_error", float("nan")) if runs else float("nan"))]
+        variants = {tag: sm["results"] for tag, sm, _ in _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))}
+        if "wendland_h0.1" in variants:
+            w = variants["wendland_h0.1"]
+            h2 = [v["max_angle_error_deg"] for t, v in variants.items()
+                  if t == "wendland" or (t.startswith("wendland_") and "h0.1" not in t)]
+            meets = (abs(w["period_error"]) < 0.01 and w["max_angle_error_deg"] < 2
+                     and abs(w["fitted_aspect"] / w["aspect"] - 1) < 0.02)
+            lines += ["With the Wendland C2 kernel at h = 0.1 mm the same configuration %s:"
+                      % ("meets the issue's three targets" if meets else "gives"),
+                      "period %+.2f%%, fitted rate %.2f, fitted aspect %.4f, max angle error %.2f deg."
+                      % (100 * w["period_error"], w["fitted_rate"], w["fitted_aspect"], w["max_angle_error_deg"]),
+                      "But at h = 0.2 mm the same settings give a max angle error of %.1f to %.1f deg as dt changes"
+                      % (min(h2), max(h2)) if len(h2) > 1 else "",
+                      "(\"One setting changed at a time\"), so one run at one dt is not yet a converged result."
+                      if len(h2) > 1 else ""]
     # Box-size sweep: the same ellipse in larger cells (reports/data/jeffery/box/).
     box = []
     for path in glob.glob(os.path.join(DATA, "jeffery", "box", "summary_h*_L*.json")):
@@ -584,27 +599,48 @@ def _jeffery_low_stiffness_variants():
              "The configuration above (real density, K = 42, imex factor 2, one period) with one setting changed"
              " (`scripts/regenerate_reports.sh jeffery_low_stiffness_variants`). Targets for the best"
              " configuration: period under 1%, max angle error under 2 deg, fitted aspect within 2%.", "",
-             "| run | h [mm] | h/dx | kernel | operator | shifting | dt_safety | period error | t90 error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | wall time [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| run | h [mm] | h/dx | kernel | operator | shifting | imex factor | dt_safety | dt [s] | period error | t90 error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for tag, sm, _ in runs:
         par, x = sm["parameters"], sm["results"]
         r_true = float(par["a"]) / float(par["b"])
         fa = x.get("fitted_aspect")
-        lines.append("| %s | %.3g | %.2f | %s | %s | %g | %g | %s | %+.2f%% | %s | %s | %.2f | %.2f | %d | %.0f |" % (
+        lines.append("| %s | %.3g | %.2f | %s | %s | %g | %g | %g | %.3g | %s | %+.2f%% | %s | %s | %.2f | %.2f | %d | %.0f |" % (
             tag, float(par["h"]) * 1e3, float(par["h"]) / float(par["dx"]), par["kernel"], par["viscosity_model"],
-            float(par["shifting"]), float(par["dt_safety"]),
+            float(par["shifting"]), float(par["implicit_acoustic_factor"]), float(par["dt_safety"]), x["dt"],
             "-" if x.get("period_error") is None else "%+.2f%%" % (100 * x["period_error"]), 100 * x["t90_error"],
             "%.2f" % x["fitted_rate"] if "fitted_rate" in x else "-",
             "-" if fa is None else "%.4f (%+.2f%%)" % (fa, 100 * (fa / r_true - 1)),
             x["max_angle_error_deg"], x["rms_angle_error_deg"], x["steps"], x["wall_time_s"]))
-    tags = {tag: sm["results"] for tag, sm, _ in runs}
-    if "base" in tags and "dthalf" in tags:
-        b, q = tags["base"], tags["dthalf"]
-        lines += ["", "Halving dt (`dthalf` against `base`) moves the max angle error from %.2f to %.2f deg and the"
-                  " period error from %+.2f%% to %+.2f%%: at implicit_acoustic_factor 2 the orbit is not converged"
-                  " in the time step, and the max angle error, which follows irregular jumps of the body's rate"
-                  " (see the integrators section), changes by more than the differences between most variants."
-                  % (b["max_angle_error_deg"], q["max_angle_error_deg"], 100 * b["period_error"], 100 * q["period_error"])]
+    # Time-step series: the same settings at several dt_safety.
+    groups = {}
+    for tag, sm, _ in runs:
+        par = sm["parameters"]
+        key = (par["h"], par["dx"], par["kernel"], par["viscosity_model"], par["shifting"])
+        groups.setdefault(key, []).append(sm)
+    for key, sms in groups.items():
+        if len(sms) < 2:
+            continue
+        sms.sort(key=lambda sm: -sm["results"]["dt"])
+        lines += ["", "Time step, %s at h = %.3g mm: dt = %s s gives period %s, max angle error %s deg, fitted"
+                  " aspect %s." % (key[2], float(key[0]) * 1e3,
+                                   " / ".join("%.3g" % sm["results"]["dt"] for sm in sms),
+                                   " / ".join("%+.2f%%" % (100 * sm["results"]["period_error"]) for sm in sms),
+                                   " / ".join("%.2f" % sm["results"]["max_angle_error_deg"] for sm in sms),
+                                   " / ".join("%.4f" % sm["results"]["fitted_aspect"] for sm in sms))]
+    spreads = [max(sm["results"]["max_angle_error_deg"] for sm in v) - min(sm["results"]["max_angle_error_deg"] for sm in v)
+               for v in groups.values() if len(v) >= 2]
+    def monotone(v):
+        e = [sm["results"]["max_angle_error_deg"] for sm in sorted(v, key=lambda sm: sm["results"]["dt"])]
+        return all(a <= b for a, b in zip(e, e[1:])) or all(a >= b for a, b in zip(e, e[1:]))
+    non_monotone = any(not monotone(v) for v in groups.values() if len(v) >= 3)
+    if spreads and max(spreads) > 0.5:
+        lines += ["", "The orbit is not converged in the time step: the max angle error, which follows irregular"
+                  " jumps of the body's rate (see the integrators section), moves by up to %.1f deg with dt%s,"
+                  " as much as the variants differ, so their ranking at one dt is not a converged result."
+                  % (max(spreads), ", not monotonically" if non_monotone else "")]
+    elif spreads:
+        lines += ["", "The max angle error moves by at most %.2f deg with dt." % max(spreads)]
     best = min(runs, key=lambda r: r[1]["results"]["max_angle_error_deg"])
     bx = best[1]["results"]
     lines += ["", "Smallest max angle error: `%s`, %.2f deg (period %s, fitted aspect %s)." % (

@@ -109,19 +109,28 @@ jeffery_low_stiffness() {
   done
 }
 # The low-stiffness configuration with one thing changed at a time (kernel,
-# h/dx, shifting, viscous operator, dt), one period each (~2 min at h = 0.2 mm,
-# ~15 min at 0.1 mm on one core). JEFFERY_LOW_K_VARIANTS lists
-# tag:name=value,name=value.
+# h/dx, shifting, viscous operator, dt, the imex acoustic factor), one period
+# each (~2 min at h = 0.2 mm, ~17 min at 0.1 mm, ~35 min at 0.1 mm with half
+# the step, on one core). JEFFERY_LOW_K_VARIANTS lists
+# tag:name=value,name=value; implicit_acoustic_factor is 2 unless given.
 jeffery_low_stiffness_variants() {
   local dir=reports/data/jeffery/low_stiffness_variants
   mkdir -p "$dir"
-  for spec in ${JEFFERY_LOW_K_VARIANTS:-base:h=0.2e-3 wendland:h=0.2e-3,kernel=wendland_c2 hdx1.3:h=0.26e-3,dx=0.2e-3 noshift:h=0.2e-3,shifting=0 stress:h=0.2e-3,viscosity_model=stress_tensor central:h=0.2e-3,viscosity_model=central dthalf:h=0.2e-3,dt_safety=0.45 wendland_h0.1:h=0.1e-3,kernel=wendland_c2}; do
+  local w=kernel=wendland_c2
+  for spec in ${JEFFERY_LOW_K_VARIANTS:-base:h=0.2e-3 wendland:h=0.2e-3,$w hdx1.3:h=0.26e-3,dx=0.2e-3 \
+      noshift:h=0.2e-3,shifting=0 stress:h=0.2e-3,viscosity_model=stress_tensor \
+      central:h=0.2e-3,viscosity_model=central dthalf:h=0.2e-3,dt_safety=0.45 \
+      dtquarter:h=0.2e-3,dt_safety=0.225 fac4:h=0.2e-3,implicit_acoustic_factor=4 \
+      wendland_dthalf:h=0.2e-3,$w,dt_safety=0.45 wendland_dtquarter:h=0.2e-3,$w,dt_safety=0.225 \
+      wendland_fac4:h=0.2e-3,$w,implicit_acoustic_factor=4 wendland_h0.1:h=0.1e-3,$w \
+      wendland_h0.1_dthalf:h=0.1e-3,$w,dt_safety=0.45}; do
     local tag=${spec%%:*} params out
     params=${spec#*:}
+    [[ ",$params," == *",implicit_acoustic_factor="* ]] || params="implicit_acoustic_factor=2,$params"
     out=out/report_jeffery_low_stiffness_variants/$tag
     # shellcheck disable=SC2086
-    "$build"/slurry run studies/jeffery.lua Re=0.0042 sound_speed=1.95 integrator=imex implicit_acoustic_factor=2 \
-      periods=1 ${params//,/ } --threads 1 --out "$out" --quiet
+    "$build"/slurry run studies/jeffery.lua Re=0.0042 sound_speed=1.95 integrator=imex periods=1 ${params//,/ } \
+      --threads 1 --out "$out" --quiet
     cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
     cp "$out/summary.json" "$dir/summary_$tag.json"
   done
