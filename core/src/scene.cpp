@@ -34,6 +34,10 @@ double TimeStepLimits::chosen() const {
 
 namespace {
 using detail::fmt;
+// The viscous compressibility criterion eta rate / (rho0 c0^2) of physics.md
+// section 1: the automatic c0 meets it with equality, a given c0 above it
+// draws a warning.
+constexpr double kViscousCompression = 1e-3;
 }  // namespace
 
 template <int D>
@@ -189,7 +193,7 @@ template <int D>
 double Scene<D>::automatic_sound_speed(double rho0) const {
   const double vmax = v_ref_;
   double rate = cell_.sheared() ? std::fabs(config_.shear_rate) : 2 * std::numbers::pi * vmax / cell_.L.minCoeff();
-  return std::max(10.0 * vmax, std::sqrt(1e3 * config_.fluid.viscosity * rate / rho0));
+  return std::max(10.0 * vmax, std::sqrt((1.0 / kViscousCompression) * config_.fluid.viscosity * rate / rho0));
 }
 
 template <int D>
@@ -771,15 +775,16 @@ RunStats Scene<D>::run(double t_end, std::optional<double> dt_user, double sampl
     }
     const double rate = std::fabs(config_.shear_rate);
     const double viscous_compression = config_.fluid.viscosity * rate / (config_.fluid.density * c0_ * c0_);
-    if (viscous_compression > 1e-3 * (1 + 1e-9)) {  // the automatic c0 sits exactly at 1e-3
+    if (viscous_compression > kViscousCompression * (1 + 1e-9)) {  // round-off: the automatic c0 sits exactly on it
       // Not an accuracy verdict: in the Jeffery sound-speed sweep (reports/jeffery.md)
       // the most accurate orbits had eta rate / (rho0 c0^2) = 1/42 .. 1/16.
       p.warnings.push_back("eta rate / (rho0 c0^2) = " + fmt(viscous_compression) +
                            " > 1e-3: the viscous stress compresses the fluid near bodies by about that fraction "
                            "(physics.md section 1); fluid.sound_speed >= " +
-                           fmt(std::sqrt(1e3 * config_.fluid.viscosity * rate / config_.fluid.density)) +
+                           fmt(std::sqrt((1.0 / kViscousCompression) * config_.fluid.viscosity * rate / config_.fluid.density)) +
                            " m/s keeps it below 1e-3. Measured on the Jeffery ellipse (reports/jeffery.md, sound "
-                           "speed sweep): the orbit was most accurate at 1/42 .. 1/16, not below 1e-3, so check "
+                           "speed sweep): the orbit was most accurate at 1/42 .. 1/16, not below 1e-3, while a "
+                           "sphere's dilute stresslet falls with a softer fluid (reports/batchelor.md), so check "
                            "what your study measures against c0");
     }
     if (config_.integrator == Integrator::imex && !dt_user) {
