@@ -371,7 +371,12 @@ def jeffery():
                       % ("meets the issue's three targets" if meets else "gives"),
                       "period %+.2f%%, fitted rate %.2f, fitted aspect %.4f, max angle error %.2f deg."
                       % (100 * w["period_error"], w["fitted_rate"], w["fitted_aspect"], w["max_angle_error_deg"]),
-                      "But at h = 0.2 mm the same settings give a max angle error of %.1f to %.1f deg as dt changes"
+                      ("At half the step (dt_safety 0.45) the same run gives period %+.2f%%, fitted aspect %.4f, max"
+                       " angle error %.2f deg." % (100 * variants["wendland_h0.1_dthalf"]["period_error"],
+                                                   variants["wendland_h0.1_dthalf"]["fitted_aspect"],
+                                                   variants["wendland_h0.1_dthalf"]["max_angle_error_deg"]))
+                      if "wendland_h0.1_dthalf" in variants else "",
+                      "At h = 0.2 mm the same settings give a max angle error of %.1f to %.1f deg as dt changes"
                       % (min(h2), max(h2)) if len(h2) > 1 else "",
                       "(\"One setting changed at a time\"), so one run at one dt is not yet a converged result."
                       if len(h2) > 1 else ""]

@@ -119,7 +119,8 @@ jeffery_low_stiffness_variants() {
   local w=kernel=wendland_c2
   for spec in ${JEFFERY_LOW_K_VARIANTS:-base:h=0.2e-3 wendland:h=0.2e-3,$w hdx1.3:h=0.26e-3,dx=0.2e-3 \
       noshift:h=0.2e-3,shifting=0 stress:h=0.2e-3,viscosity_model=stress_tensor \
-      central:h=0.2e-3,viscosity_model=central dthalf:h=0.2e-3,dt_safety=0.45 \
+      central:h=0.2e-3,viscosity_model=central dt0.89:h=0.2e-3,dt_safety=0.89 dt0.91:h=0.2e-3,dt_safety=0.91 \
+      dthalf:h=0.2e-3,dt_safety=0.45 \
       dtquarter:h=0.2e-3,dt_safety=0.225 fac4:h=0.2e-3,implicit_acoustic_factor=4 \
       wendland_dthalf:h=0.2e-3,$w,dt_safety=0.45 wendland_dtquarter:h=0.2e-3,$w,dt_safety=0.225 \
       wendland_fac4:h=0.2e-3,$w,implicit_acoustic_factor=4 wendland_h0.1:h=0.1e-3,$w \
