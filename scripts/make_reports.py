@@ -1885,15 +1885,24 @@ def table3():
             total = x["particles"] * steps_per_strain * strain
             red = [r["res"]["particle_steps_per_s"] for r in runs if r["config"] == "reduced"]
             add("")
-            add("Full configuration (the paper's: %d bodies, dx = %.4g um, h = 4 um): a probe of %d steps (`probe_full.json`, "
+            text = ("Full configuration (the paper's: %d bodies, dx = %.4g um, h = 4 um): a probe of %d steps (`probe_full.json`, "
                 "r = %s) set it up at %d particles (%d in bodies), dt = %.3g s, i.e. %.0f steps per unit strain and "
                 "%.3g particle-steps per strain %g run; it ran at %.3g particle-steps/s on one thread "
-                "(reduced runs: %.3g to %.3g). One aspect ratio would take ~%.0f h on one thread, ~%.0f h on both "
-                "cores if they scaled perfectly (they are shared here), %.0f h for the three. Not run."
+                "(reduced runs: %.3g to %.3g). One aspect ratio would take ~%.0f h on one thread"
                 % (x["bodies"], x["dx"] * 1e6, x["steps"], pp["aspect"], x["particles"], x["body_particles"], x["dt"],
                    steps_per_strain, total, strain, x["particle_steps_per_s"], min(red or [0]), max(red or [0]),
-                   total / x["particle_steps_per_s"] / 3600, total / x["particle_steps_per_s"] / 3600 / 2,
-                   3 * total / x["particle_steps_per_s"] / 3600))
+                   total / x["particle_steps_per_s"] / 3600))
+            probe2 = read_summary(os.path.join("anisotropy", "probe_full_threads2.json"))
+            if probe2.get("status") == "ok":
+                x2 = probe2["results"]
+                add(text + ", ~%.0f h on two (measured: %.3g particle-steps/s, %.2fx; `scripts/regenerate_reports.sh"
+                    " anisotropy_probe`), %.0f h for the three. Not run." % (
+                        total / x2["particle_steps_per_s"] / 3600, x2["particle_steps_per_s"],
+                        x2["particle_steps_per_s"] / x["particle_steps_per_s"],
+                        3 * total / x2["particle_steps_per_s"] / 3600))
+            else:
+                add(text + ", ~%.0f h on both cores if they scaled perfectly, %.0f h for the three. Not run." % (
+                    total / x["particle_steps_per_s"] / 3600 / 2, 3 * total / x["particle_steps_per_s"] / 3600))
     add("")
     if tsum:
         res = tsum.get("results", {})

@@ -271,11 +271,25 @@ jeffery_box() {
     done
   done
 }
+# The full configuration's cost (180 spheroids, 287k particles, r = 1.5): 24
+# steps on one thread and on two (~20 s each; needs an otherwise idle machine
+# to mean anything).
+anisotropy_probe() {
+  local dir=reports/data/anisotropy
+  mkdir -p "$dir"
+  for t in 1 2; do
+    local out=out/report_anisotropy_probe/threads$t
+    "$build"/slurry run studies/anisotropy.lua aspect=1.5 strain=0.004 transient=0 samples_per_strain=500 seed=1 \
+      --threads "$t" --out "$out" --quiet
+    if [ "$t" = 1 ]; then cp "$out/summary.json" "$dir/probe_full.json"; else cp "$out/summary.json" "$dir/probe_full_threads$t.json"; fi
+  done
+}
 for r in "$@"; do
   report=$r
   case $r in
     table3_theory) table3_theory; report=table3 ;;
     anisotropy) anisotropy; report=table3 ;;
+    anisotropy_probe) anisotropy_probe; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     jeffery_box) jeffery_box; report=jeffery ;;
