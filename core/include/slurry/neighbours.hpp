@@ -1,7 +1,8 @@
 // Cell-linked-list neighbour search, O(N) per step, across periodic and
-// Lees-Edwards images. Produces a full neighbour list in CSR form (each pair
-// appears for both particles), so every pass writes only to particle i:
-// no atomics, and sums in a fixed order whatever the thread count.
+// Lees-Edwards images. Produces a full neighbour list (each pair appears for
+// both particles; each particle's list is one contiguous range of the pair
+// arrays), so every pass writes only to particle i: no atomics, and sums in a
+// fixed order whatever the thread count.
 #pragma once
 
 #include <algorithm>
