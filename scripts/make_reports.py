@@ -380,6 +380,15 @@ def jeffery():
                       % (min(h2), max(h2)) if len(h2) > 1 else "",
                       "(\"One setting changed at a time\"), so one run at one dt is not yet a converged result."
                       if len(h2) > 1 else ""]
+            jit = [v for t, v in variants.items() if t.startswith("jitter_s")]
+            if len(jit) >= 2:
+                lines += ["From a lattice jittered by 1%% of dx, the cubic-spline configuration at h = 0.2 mm gives a max"
+                          " angle error of %.1f to %.1f deg and a period of %+.2f%% to %+.2f%% over %d seeds, against"
+                          " %.2f deg and %+.2f%% from the exact lattice." % (
+                              min(v["max_angle_error_deg"] for v in jit), max(v["max_angle_error_deg"] for v in jit),
+                              100 * min(v["period_error"] for v in jit), 100 * max(v["period_error"] for v in jit),
+                              len(jit), variants["base"]["max_angle_error_deg"] if "base" in variants else float("nan"),
+                              100 * variants["base"]["period_error"] if "base" in variants else float("nan"))]
     # Box-size sweep: the same ellipse in larger cells (reports/data/jeffery/box/).
     box = []
     for path in glob.glob(os.path.join(DATA, "jeffery", "box", "summary_h*_L*.json")):
@@ -621,6 +630,8 @@ def _jeffery_low_stiffness_variants():
     groups = {}
     for tag, sm, _ in runs:
         par = sm["parameters"]
+        if float(par.get("jitter", 0)) > 0:
+            continue  # the jittered starts are the sensitivity ensemble below
         key = (par["h"], par["dx"], par["kernel"], par["viscosity_model"], par["shifting"])
         groups.setdefault(key, []).append(sm)
     for key, sms in groups.items():
@@ -646,6 +657,26 @@ def _jeffery_low_stiffness_variants():
                   % (max(spreads), ", not monotonically" if non_monotone else "")]
     elif spreads:
         lines += ["", "The max angle error moves by at most %.2f deg with dt." % max(spreads)]
+    jit = [sm for tag, sm, _ in runs if tag.startswith("jitter_s")]
+    if len(jit) >= 2:
+        def spread(key, scale=1.0):
+            v = [scale * sm["results"][key] for sm in jit]
+            m = sum(v) / len(v)
+            sd = math.sqrt(sum((a - m) ** 2 for a in v) / (len(v) - 1))
+            return m, sd, min(v), max(v)
+        ma, pe, fa = spread("max_angle_error_deg"), spread("period_error", 100.0), spread("fitted_aspect")
+        lines += ["", "Sensitivity to the start: %d runs of `base` from a lattice jittered by %g dx (seeds %s) give a"
+                  " max angle error of %.2f +- %.2f deg (%.2f .. %.2f), period %+.2f +- %.2f%%, fitted aspect"
+                  " %.4f +- %.4f (mean +- standard deviation over the seeds)." % (
+                      len(jit), float(jit[0]["parameters"]["jitter"]),
+                      ", ".join(str(sm["parameters"]["seed"]) for sm in jit),
+                      ma[0], ma[1], ma[2], ma[3], pe[0], pe[1], fa[0], fa[1])]
+        if "base" in {t for t, _, _ in runs}:
+            b = [sm for t, sm, _ in runs if t == "base"][0]["results"]
+            lines[-1] += (" The exact lattice start (`base`) gave %.2f deg, %+.2f%%, %.4f: %s." % (
+                b["max_angle_error_deg"], 100 * b["period_error"], b["fitted_aspect"],
+                "it is a favourable start, well outside the jittered spread, so the ensemble, not `base`, is this"
+                " configuration's error" if b["max_angle_error_deg"] < ma[2] else "within the jittered spread"))
     best = min(runs, key=lambda r: r[1]["results"]["max_angle_error_deg"])
     bx = best[1]["results"]
     lines += ["", "Smallest max angle error: `%s`, %.2f deg (period %s, fitted aspect %s)." % (

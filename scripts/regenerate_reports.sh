@@ -109,7 +109,8 @@ jeffery_low_stiffness() {
   done
 }
 # The low-stiffness configuration with one thing changed at a time (kernel,
-# h/dx, shifting, viscous operator, dt, the imex acoustic factor), one period
+# h/dx, shifting, viscous operator, dt, the imex acoustic factor, a start
+# jittered by 1% of dx with four seeds), one period
 # each (~2 min at h = 0.2 mm, ~17 min at 0.1 mm, ~35 min at 0.1 mm with half
 # the step, on one core). JEFFERY_LOW_K_VARIANTS lists
 # tag:name=value,name=value; implicit_acoustic_factor is 2 unless given.
@@ -124,7 +125,9 @@ jeffery_low_stiffness_variants() {
       dtquarter:h=0.2e-3,dt_safety=0.225 fac4:h=0.2e-3,implicit_acoustic_factor=4 \
       wendland_dthalf:h=0.2e-3,$w,dt_safety=0.45 wendland_dtquarter:h=0.2e-3,$w,dt_safety=0.225 \
       wendland_fac4:h=0.2e-3,$w,implicit_acoustic_factor=4 wendland_h0.1:h=0.1e-3,$w \
-      wendland_h0.1_dthalf:h=0.1e-3,$w,dt_safety=0.45}; do
+      wendland_h0.1_dthalf:h=0.1e-3,$w,dt_safety=0.45 \
+      jitter_s1:h=0.2e-3,jitter=0.01,seed=1 jitter_s2:h=0.2e-3,jitter=0.01,seed=2 \
+      jitter_s3:h=0.2e-3,jitter=0.01,seed=3 jitter_s4:h=0.2e-3,jitter=0.01,seed=4}; do
     local tag=${spec%%:*} params out
     params=${spec#*:}
     [[ ",$params," == *",implicit_acoustic_factor="* ]] || params="implicit_acoustic_factor=2,$params"

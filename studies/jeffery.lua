@@ -28,6 +28,9 @@ local acoustic_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to 
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
 local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
+local jitter   = param("jitter", 0.0, "random displacement of the initial lattice, fraction of dx (0: none; with seed, an ensemble of starts)",
+                       { min = 0, max = 0.3 })
+local seed     = param("seed", 1, "seed of the jitter", { min = 0 })
 
 local r = a / b
 local rho = Re * eta / (rate * (a / 2)^2)
@@ -46,6 +49,7 @@ local sim = slurry.scene{
   dim = dim, box = dim == 3 and { L, L, Lz } or { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
   shear_rate = rate, shifting = shifting, integrator = integrator, dt_safety = dt_safety,
+  jitter = jitter, seed = seed,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
 }
