@@ -380,6 +380,14 @@ def jeffery():
                       % (min(h2), max(h2)) if len(h2) > 1 else "",
                       "(\"One setting changed at a time\"), so one run at one dt is not yet a converged result."
                       if len(h2) > 1 else ""]
+            wj = [v for t, v in variants.items() if t.startswith("wendland_h0.1_jitter_s")]
+            if wj:
+                lines += ["From %d start%s jittered by 1%% of dx, Wendland at h = 0.1 mm gives a max angle error of %s"
+                          " deg, period %s, fitted aspect %s (exact lattice: %.2f deg)." % (
+                              len(wj), "s" if len(wj) > 1 else "",
+                              " / ".join("%.2f" % v["max_angle_error_deg"] for v in wj),
+                              " / ".join("%+.2f%%" % (100 * v["period_error"]) for v in wj),
+                              " / ".join("%.4f" % v["fitted_aspect"] for v in wj), w["max_angle_error_deg"])]
             jit = [v for t, v in variants.items() if t.startswith("jitter_s")]
             if len(jit) >= 2:
                 lines += ["From a lattice jittered by 1%% of dx, the cubic-spline configuration at h = 0.2 mm gives a max"

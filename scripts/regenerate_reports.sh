@@ -127,7 +127,8 @@ jeffery_low_stiffness_variants() {
       wendland_fac4:h=0.2e-3,$w,implicit_acoustic_factor=4 wendland_h0.1:h=0.1e-3,$w \
       wendland_h0.1_dthalf:h=0.1e-3,$w,dt_safety=0.45 \
       jitter_s1:h=0.2e-3,jitter=0.01,seed=1 jitter_s2:h=0.2e-3,jitter=0.01,seed=2 \
-      jitter_s3:h=0.2e-3,jitter=0.01,seed=3 jitter_s4:h=0.2e-3,jitter=0.01,seed=4}; do
+      jitter_s3:h=0.2e-3,jitter=0.01,seed=3 jitter_s4:h=0.2e-3,jitter=0.01,seed=4 \
+      wendland_h0.1_jitter_s1:h=0.1e-3,$w,jitter=0.01,seed=1 wendland_h0.1_jitter_s2:h=0.1e-3,$w,jitter=0.01,seed=2}; do
     local tag=${spec%%:*} params out
     params=${spec#*:}
     [[ ",$params," == *",implicit_acoustic_factor="* ]] || params="implicit_acoustic_factor=2,$params"
