@@ -209,17 +209,24 @@ batchelor() {
 # The dilute limit behind it: one sphere in a cell of 3 diameters at each
 # resolution in BATCHELOR_DILUTE (diameter / dx): the Einstein coefficient's
 # convergence in dx (~40 min on 1 core with 10 across).
+# One sphere in a cell of 3 diameters, strain 1 from 0.2 (d / dx = across):
+# dilute_sphere DIR TAG ACROSS [name=value ...], writing DIR/{stress,summary}_TAG.
+dilute_sphere() {
+  local dir=$1 tag=$2 across=$3 d=0.32e-3 h box out
+  shift 3
+  h=$(python3 -c "print($d / $across)")
+  box=$(python3 -c "print(3 * $d)")
+  out=out/report_batchelor/$(basename "$dir")/$tag
+  "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain=1 transient=0.2 "$@" \
+    --threads 1 --out "$out" --quiet
+  cp "$out/stress.csv" "$dir/stress_$tag.csv"
+  cp "$out/summary.json" "$dir/summary_$tag.json"
+}
 batchelor_dilute() {
-  local d=0.32e-3 dir=reports/data/batchelor/dilute
+  local dir=reports/data/batchelor/dilute
   mkdir -p "$dir"
   for across in ${BATCHELOR_DILUTE:-4 5 6 8 10}; do
-    local h box out=out/report_batchelor/dilute/across$across
-    h=$(python3 -c "print($d / $across)")
-    box=$(python3 -c "print(3 * $d)")
-    "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain=1 transient=0.2 \
-      --threads 1 --out "$out" --quiet
-    cp "$out/stress.csv" "$dir/stress_across$across.csv"
-    cp "$out/summary.json" "$dir/summary_across$across.json"
+    dilute_sphere "$dir" "across$across" "$across"
   done
 }
 # The dilute coefficient against the stiffness K = rho0 c0^2 / (eta rate):
@@ -227,18 +234,12 @@ batchelor_dilute() {
 # 1000 at Re 0.1). BATCHELOR_K_RUNS lists across:c0 (8 across: ~5-10 min each
 # on one core; the rest seconds to a minute).
 batchelor_stiffness() {
-  local d=0.32e-3 dir=reports/data/batchelor/dilute_stiffness
+  local dir=reports/data/batchelor/dilute_stiffness
   mkdir -p "$dir"
   for spec in ${BATCHELOR_K_RUNS:-4:0.008 4:0.0164 4:0.0253 4:0 4:0.16 4:0.32 6:0 6:0.16 6:0.32 8:0 8:0.16}; do
-    local across c0 h box out
+    local across c0
     IFS=: read -r across c0 <<< "$spec"
-    h=$(python3 -c "print($d / $across)")
-    box=$(python3 -c "print(3 * $d)")
-    out=out/report_batchelor/dilute_stiffness/across${across}_c$c0
-    "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain=1 transient=0.2 sound_speed="$c0" \
-      --threads 1 --out "$out" --quiet
-    cp "$out/stress.csv" "$dir/stress_across${across}_c$c0.csv"
-    cp "$out/summary.json" "$dir/summary_across${across}_c$c0.json"
+    dilute_sphere "$dir" "across${across}_c$c0" "$across" sound_speed="$c0"
   done
 }
 # The paper's Fig. 3: studies/flow_field.lua samples the velocity and shear

@@ -40,8 +40,8 @@ class NeighbourList {
   const std::vector<int>& order() const { return sorted_; }
 
   // Cell edge = at least cutoff / subdivision (1: the classic cutoff-sized cells).
-  // 1 measured fastest (bench_sph, 2D and 3D): finer cells scan fewer
-  // candidates but spend more on short loops over nearly empty cells.
+  // 2 measured fastest (bench_sph, 2D and 3D): it scans about half the
+  // candidates of 1; 3 and 4 spend more on short loops over nearly empty cells.
   int subdivision = 2;
 
   template <class Kernel>
@@ -106,6 +106,9 @@ class NeighbourList {
       for (Region& r : region_) {
         r.offset = total;
         total += r.capacity;
+      }
+      if (total > static_cast<size_t>(std::numeric_limits<int>::max())) {
+        throw std::runtime_error("neighbour list: more than 2^31 pairs");
       }
       index.resize(total);
       image.resize(total);
@@ -173,9 +176,6 @@ class NeighbourList {
       for (const Region& r : region_) pairs_ += std::min(r.used, r.capacity);
       if (!overflow) break;
       for (Region& r : region_) r.capacity = r.used + r.used / 8 + 1024;
-    }
-    if (index.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
-      throw std::runtime_error("neighbour list: more than 2^31 pairs");
     }
   }
 
@@ -264,14 +264,6 @@ class NeighbourList {
         cx += run;
       }
     }
-  }
-
-  // The stencil of cell c (tests and tools; build() goes row by row).
-  void stencil(int c, const Cell<D>& cell, double cutoff, std::vector<StencilEntry>& out) const {
-    std::vector<StencilRow> rows;
-    const int cx = c % nc_[0], cy = (c / nc_[0]) % nc_[1], cz = D == 3 ? c / (nc_[0] * nc_[1]) : 0;
-    stencil_rows(cy, cz, cell, cutoff, rows);
-    stencil(cx, rows, cell, out);
   }
 
  private:
