@@ -254,6 +254,11 @@ int scene_sample_grid(lua_State* L) {
 int scene_run(lua_State* L) {
   check_scene(L);
   Study& study = study_of(L);
+  if (const int signo = study.interrupted()) {
+    // A pcall in the script caught the interruption; Ctrl-C must still end the study.
+    throw ScriptError(std::string("sim:run: the study was interrupted by ") + signal_name(signo) +
+                      " during an earlier run (the script caught that error); no further run starts");
+  }
   study.enter_compute(L);
   luaL_checktype(L, 2, LUA_TTABLE);
   lua_settop(L, 2);

@@ -18,6 +18,7 @@
 #include "json.hpp"
 #include "luax.hpp"
 #include "options.hpp"
+#include "run_control.hpp"
 #include "slurry_revision.hpp"
 
 namespace slurry::lua {
@@ -669,6 +670,11 @@ int Study::run() {
       error = e.what();
       rc = LUA_ERRRUN;
     }
+  }
+  if (rc == LUA_OK && interrupted_) {
+    error = options_.script.string() + ": interrupted by " + signal_name(interrupted_) +
+            " (the script caught the interrupted run's error and ended without starting another run)";
+    rc = LUA_ERRRUN;
   }
   if (rc == LUA_OK && replaying()) {
     error = options_.script.string() + ": --resume " + resume_->file.string() + ": the script ended before sim:run call " +

@@ -96,6 +96,9 @@ class Study {
   size_t open_csv(const std::string& path, bool& continues);
   // A signal stopped the run (exit status 128 + signo, summary "interrupted").
   void set_interrupted(int signo) { interrupted_ = signo; }
+  // The signal that stopped a run, if any (0: none). It stays set: a script
+  // that catches the interrupted run's error (pcall) starts no further run.
+  int interrupted() const { return interrupted_; }
 
   const StudyOptions& options() const { return options_; }
   const std::filesystem::path& out_dir() const { return out_dir_; }
