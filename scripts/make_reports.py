@@ -176,9 +176,113 @@ def stability():
         "Cases where the automatic step is not inside the measured stable region: %d." % outside,
         "",
     ]
+    lines += stability_imex_section()
     lines += extreme_section()
     with open(os.path.join(ROOT, "reports", "stability.md"), "w") as f:
         f.write("\n".join(lines))
+
+
+def stability_imex_section():
+    """The imex integrator's stable dt against the viscosity (studies/stability_imex.lua)."""
+    rows = read_csv("stability_imex.csv") if os.path.exists(os.path.join(DATA, "stability_imex.csv")) else []
+    summary = read_summary("stability_imex_summary.json")
+    cases = (summary.get("results") or {}).get("cases", [])
+    if not rows or not cases:
+        return []
+    params = summary.get("parameters", {})
+    names = {1: "shear cell", 2: "Jeffery ellipse"}
+    p = plt()
+    fig, (a1, a2) = p.subplots(1, 2, figsize=(12, 4.6))
+    labels = []
+    for r in rows:
+        lab = "%s %sD, eta %g" % (names[int(float(r["scene_index"]))], r["dim"], float(r["viscosity"]))
+        if lab not in labels:
+            labels.append(lab)
+        y = labels.index(lab)
+        out = int(float(r["outcome"]))
+        style = {1: ("tab:green", "o"), 0: ("tab:red", "x"), -1: ("tab:grey", "s")}[out]
+        a1.scatter(float(r["dt"]), y, c=style[0], marker=style[1], s=36)
+        a1.scatter(float(r["dt_viscous"]), y, c="k", marker="|", s=160)
+        if out == 1:
+            marker = "s" if int(float(r["scene_index"])) == 2 else "^" if r["dim"] == "3" else "o"
+            a2.loglog(float(r["dt"]) / float(r["dt_viscous"]), float(r["applications_per_step"]), marker,
+                      color="C%d" % (y % 10), label=lab if lab not in a2.get_legend_handles_labels()[1] else None)
+    a1.set_yticks(range(len(labels)))
+    a1.set_yticklabels(labels, fontsize=7)
+    a1.set_xscale("log")
+    a1.set_xlabel("dt [s]")
+    a1.set_title("imex: green bounded, red stopped or growing, grey solve not converged;\n|: the explicit viscous limit",
+                 fontsize=9)
+    a2.set_xlabel("dt / explicit viscous limit")
+    a2.set_ylabel("operator applications per step")
+    a2.set_title("cost of the implicit solve (bounded runs)", fontsize=9)
+    a2.legend(fontsize=6)
+    a2.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG, "stability_imex.png"), dpi=100)
+    lines = [
+        "## The imex integrator: stable time step against the viscosity (issue 7)",
+        "",
+        "`studies/stability_imex.lua` (`scripts/regenerate_reports.sh stability_imex`, revision `%s`): the same jittered shear"
+        % summary.get("revision", "?"),
+        "cell (sound speed fixed at %s m/s) and the Jeffery ellipse (h = dx = 0.2 mm, rho0 = 994 kg/m^3, c0 = %s m/s, exact"
+        % (params.get("cell_sound_speed", "?"), params.get("jeffery_sound_speed", "?")),
+        "lattice), each at several viscosities with `integrator = \"imex\"`, %s steps at a fixed dt, a multiple of the acoustic"
+        % params.get("steps", "?"),
+        "limit 0.25 h/c0, which the fixed c0 keeps the same for every viscosity while the explicit viscous limit falls as 1/eta.",
+        "Stable: as above (not stopped, peculiar kinetic energy grew < 10x); a solve that does not converge in",
+        "%s BiCGSTAB iterations stops the run and is counted apart (a cost limit, not an instability)."
+        % params.get("implicit_max_iterations", "?"),
+        "",
+        "![imex stability map](figures/stability_imex.png)",
+        "",
+        "| scene | dim | eta [Pa s] | explicit viscous limit [s] | acoustic limit [s] | advective 0.25 h/v_ref [s] | largest stable dt [s] | / acoustic | / viscous | first unstable (x acoustic) | first not converged (x acoustic) | applications / step there |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    apps = {}
+    for r in rows:
+        if int(float(r["outcome"])) == 1:
+            apps[(int(float(r["scene_index"])), int(float(r["dim"])), float(r["viscosity"]), float(r["factor"]))] = \
+                float(r["applications_per_step"])
+    for c in cases:
+        si = 1 if c["scene"] == "cell" else 2
+        a = apps.get((si, int(c["dim"]), float(c["viscosity"]), float(c["largest_stable_factor"])))
+        lines.append("| %s | %d | %g | %.3g | %.3g | %.3g | %.3g | %g | %.3g | %s | %s | %s |" % (
+            names[si], c["dim"], c["viscosity"], c["dt_viscous"], c["dt_acoustic"], c["dt_advective"],
+            c["largest_stable_dt"], c["largest_stable_factor"], c["largest_stable_over_viscous"],
+            "%g" % c["first_unstable_factor"] if c.get("first_unstable_factor") is not None else "none",
+            "%g" % c["first_unconverged_factor"] if c.get("first_unconverged_factor") is not None else "none",
+            "%.0f" % a if a is not None else "-"))
+    lines += ["", "The factor grid: %s x the acoustic limit." % params.get("factors", "?")]
+    for si, dim in sorted({(1 if c["scene"] == "cell" else 2, int(c["dim"])) for c in cases}):
+        sel = [c for c in cases if (1 if c["scene"] == "cell" else 2) == si and int(c["dim"]) == dim]
+        if len(sel) < 2:
+            continue
+        etas = [c["viscosity"] for c in sel]
+        dts = [c["largest_stable_dt"] for c in sel]
+        spread = max(dts) / min(dts) if min(dts) > 0 else float("inf")
+        lines.append("- %s %dD: over eta = %g .. %g Pa s the explicit viscous limit falls %.0fx; the largest stable imex dt"
+                     " is %.3g .. %.3g s (%s), %.3g .. %.3g x the explicit limit." % (
+                         names[si], dim, min(etas), max(etas), max(etas) / min(etas), min(dts), max(dts),
+                         "the same at every viscosity on this grid" if spread == 1 else "a spread of %.3gx" % spread,
+                         min(c["largest_stable_over_viscous"] for c in sel),
+                         max(c["largest_stable_over_viscous"] for c in sel)))
+    reasons = sorted({st["reason"] for c in cases for st in c.get("stopped", [])})
+    if reasons:
+        lines += ["", "Why stopped runs stopped: %s." % "; ".join(reasons)]
+    grew = [r for r in rows if int(float(r["outcome"])) == 0 and float(r["energy_growth"]) > 0]
+    if grew:
+        lines += ["", "Counted unstable by the energy growth alone (ran all %s steps, not stopped by the blow-up detection):"
+                  " %s. The criterion is relative to the level after the first tenth of the steps, so it does not tell a"
+                  " slow instability from a rise above a very small damped level; the table counts them unstable." % (
+                      params.get("steps", "?"), "; ".join(
+                          "%s %sD eta %g at %gx (%.0fx growth)" % (
+                              names[int(float(r["scene_index"]))], r["dim"], float(r["viscosity"]), float(r["factor"]),
+                              float(r["energy_growth"])) for r in grew))]
+    lines += ["",
+              "Stable is not accurate: beyond ~250x the explicit viscous limit the Jeffery orbit drifts from the explicit",
+              "step's (docs/integrators.md), and the cost per step grows with dt / viscous limit (right panel).", ""]
+    return lines
 
 
 def extreme_section():
@@ -339,18 +443,33 @@ def jeffery():
             h * 1e3, sm["parameters"]["b"] / h, r["particles"], r["body_particles"], 100 * r["t180_error"],
             100 * r["t90_error"], r.get("fitted_rate", float("nan")), r.get("fitted_aspect", float("nan")),
             r["max_angle_error_deg"], r["rms_angle_error_deg"], r["steps"], r["wall_time_s"]))
-    if len(runs) >= 2:
-        (h1, s1, _), (h2, s2, _) = runs[-2], runs[-1]
+    orders = []
+    for (h1, s1, _), (h2, s2, _) in zip(runs, runs[1:]):
         e1, e2 = abs(s1["results"]["t180_error"]), abs(s2["results"]["t180_error"])
         if e1 > 0 and e2 > 0:
-            order = math.log(e1 / e2) / math.log(h1 / h2)
-            lines += ["", "Observed order of the half-period error between h = %.2g and %.2g mm: %.2f."
-                      % (h1 * 1e3, h2 * 1e3, order)]
-            if order < 0.5:
-                lines += ["The error does not fall with h here, so at these resolutions it is not resolution",
-                          "error. Candidates, to be separated by the sweeps still missing: the periodic images",
-                          "(the cell is only 3.85 major axes wide; the paper blamed its 1.7% on that), the",
-                          "particle shifting near the body, and the fluid's compressibility at this sound speed."]
+            orders.append((h1, h2, math.log(e1 / e2) / math.log(h1 / h2)))
+    if orders:
+        lines += ["", "Observed order of the half-period error: %s." % "; ".join(
+            "%.2f between h = %.2g and %.2g mm" % (o, h1 * 1e3, h2 * 1e3) for h1, h2, o in orders)]
+        if orders[-1][2] < 0.5:
+            lines += ["The error does not fall with h between the two finest resolutions (order %.2f), so there it is"
+                      % orders[-1][2],
+                      "not resolution error. Candidates, to be separated by the sweeps still missing: the periodic images",
+                      "(the cell is only 3.85 major axes wide; the paper blamed its 1.7% on that), the",
+                      "particle shifting near the body, and the fluid's compressibility at this sound speed."]
+    paper_h = [sm for h, sm, _ in runs if abs(h - 0.05e-3) < 1e-9]
+    if paper_h:
+        r = paper_h[0]["results"]
+        slow = 30.0 / r["fitted_rate"] - 1
+        lines += ["", "At the paper's h = 0.05 mm and set-up (Re 0.1 by density scaling, h = dx, cubic spline): fitted rate"
+                  " %.2f 1/s for 30 (the paper: 29.51), i.e. a period %+.2f%% long by the fit (the paper: +1.66%%);"
+                  " half-period error %+.2f%%, t90 error %+.2f%%, fitted aspect %.3f (true %.3f), max angle error %.2f deg."
+                  " The issue's target for this set-up (at most the paper's 1.66%%) is %s." % (
+                      r["fitted_rate"], 100 * slow, 100 * r["t180_error"], 100 * r["t90_error"],
+                      r["fitted_aspect"], r["aspect"], r["max_angle_error_deg"],
+                      "met" if slow <= 0.0166 and abs(r["t180_error"]) <= 0.0166 else
+                      "missed (by the fitted rate: %s; by the half period: %s)" % (
+                          "met" if slow <= 0.0166 else "missed", "met" if abs(r["t180_error"]) <= 0.0166 else "missed"))]
     low_k = read_summary(os.path.join("jeffery", "low_stiffness", "summary_h0.2e-3.json")).get("results")
     if low_k:
         lines += ["", "The sound-speed sweep and the best configuration at the end of this report point at the last:",
@@ -380,7 +499,9 @@ def jeffery():
                       % (min(h2), max(h2)) if len(h2) > 1 else "",
                       "(\"One setting changed at a time\"), so one run at one dt is not yet a converged result."
                       if len(h2) > 1 else ""]
-            wj = [v for t, v in variants.items() if t.startswith("wendland_h0.1_jitter_s")]
+            ensembles = {ref: [sm["results"] for sm in ens] for ref, ens in _jitter_ensembles(
+                _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))).items()}
+            wj = ensembles.get("wendland_h0.1", [])
             if wj:
                 lines += ["From %d start%s jittered by 1%% of dx, Wendland at h = 0.1 mm gives a max angle error of %s"
                           " deg, period %s, fitted aspect %s (exact lattice: %.2f deg)." % (
@@ -388,7 +509,7 @@ def jeffery():
                               " / ".join("%.2f" % v["max_angle_error_deg"] for v in wj),
                               " / ".join("%+.2f%%" % (100 * v["period_error"]) for v in wj),
                               " / ".join("%.4f" % v["fitted_aspect"] for v in wj), w["max_angle_error_deg"])]
-            jit = [v for t, v in variants.items() if t.startswith("jitter_s")]
+            jit = ensembles.get("base", [])
             if len(jit) >= 2:
                 lines += ["From a lattice jittered by 1%% of dx, the cubic-spline configuration at h = 0.2 mm gives a max"
                           " angle error of %.1f to %.1f deg and a period of %+.2f%% to %+.2f%% over %d seeds, against"
@@ -397,6 +518,23 @@ def jeffery():
                               100 * min(v["period_error"] for v in jit), 100 * max(v["period_error"] for v in jit),
                               len(jit), variants["base"]["max_angle_error_deg"] if "base" in variants else float("nan"),
                               100 * variants["base"]["period_error"] if "base" in variants else float("nan"))]
+            k1 = ensembles.get("k1000", [])
+            if len(jit) >= 2 and len(k1) >= 2:
+                a42 = _spread([v["max_angle_error_deg"] for v in jit])
+                a1k = _spread([v["max_angle_error_deg"] for v in k1])
+                p42 = _spread([100 * v["period_error"] for v in jit])
+                p1k = _spread([100 * v["period_error"] for v in k1])
+                if a42[3] < a1k[2]:
+                    verdict = "every K = 42 start beats every K = 1000 start: the stiffness finding survives the jitter"
+                elif a1k[0] - a42[0] > a42[1] + a1k[1]:
+                    verdict = "K = 42 is better on average, by more than the spreads"
+                else:
+                    verdict = "the two overlap: from jittered starts the stiffness finding does not hold"
+                lines += ["At the same density and dt with the automatic c0 (K = 1000), %d jittered starts give a max angle"
+                          " error of %.2f +- %.2f deg (%.2f .. %.2f) and a period of %+.2f +- %.2f%%, against %.2f +- %.2f deg"
+                          " and %+.2f +- %.2f%% at K = 42: %s." % (
+                              len(k1), a1k[0], a1k[1], a1k[2], a1k[3], p1k[0], p1k[1], a42[0], a42[1], p42[0], p42[1],
+                              verdict)]
     # Box-size sweep: the same ellipse in larger cells (reports/data/jeffery/box/).
     box = []
     for path in glob.glob(os.path.join(DATA, "jeffery", "box", "summary_h*_L*.json")):
@@ -445,13 +583,14 @@ def jeffery():
     lines += _jeffery_spheroid()
     lines += [
         "",
-        "Not in this report yet: h = 0.05 mm (one period takes hours on 2 cores with the explicit step),",
-        ("" if any(L != 5e-3 for _, L, _ in box) else
-         "the box-size sweep (5, 7.5, 10 mm) separating the periodic images from the resolution error, ") +
-        "and a search of h/dx, kernel and operator at the low stiffness above (only c0, the density and the",
-        "integrator were varied for the best configuration so far). The period alone is a weak",
-        "measure (a circle's period is only 6% off this ellipse's): read the fitted aspect ratio and the",
-        "angle errors.",
+        "Not in this report yet: " + ", ".join(
+            ([] if paper_h else ["h = 0.05 mm at the paper's set-up (one period takes about an hour on one core)"]) +
+            ([] if any(L != 5e-3 for _, L, _ in box) else
+             ["the box-size sweep (5, 7.5, 10 mm) separating the periodic images from the resolution error"]) +
+            ["the best configuration (K = 42) at h = 0.05 mm (about 4 h on one core)",
+             "ensembles of jittered starts for the committed single runs other than those marked as such"]) + ".",
+        "The period alone is a weak measure (a circle's period is only 6% off this ellipse's): read the fitted",
+        "aspect ratio and the angle errors.",
         "",
     ]
     with open(os.path.join(ROOT, "reports", "jeffery.md"), "w") as f:
@@ -609,6 +748,25 @@ def _jeffery_sound_speed():
     return lines
 
 
+def _jitter_ensembles(runs):
+    """Runs tagged PREFIX_jitter_sN (PREFIX empty: `base`'s), grouped by the
+    exact-lattice run they repeat: {exact tag: [summary, ...]}."""
+    import re
+    out = {}
+    for tag, sm, _ in runs:
+        m = re.fullmatch(r"(?:(.+)_)?jitter_s\d+", tag)
+        if m:
+            out.setdefault(m.group(1) or "base", []).append(sm)
+    return out
+
+
+def _spread(values):
+    """mean, standard deviation (n - 1), min, max."""
+    m = sum(values) / len(values)
+    sd = math.sqrt(sum((a - m) ** 2 for a in values) / (len(values) - 1)) if len(values) > 1 else float("nan")
+    return m, sd, min(values), max(values)
+
+
 def _jeffery_low_stiffness_variants():
     """The K = 42 configuration with one setting changed at a time
     (reports/data/jeffery/low_stiffness_variants/)."""
@@ -621,15 +779,16 @@ def _jeffery_low_stiffness_variants():
              "The configuration above (real density, K = 42, imex factor 2, one period) with one setting changed"
              " (`scripts/regenerate_reports.sh jeffery_low_stiffness_variants`). Targets for the best"
              " configuration: period under 1%, max angle error under 2 deg, fitted aspect within 2%.", "",
-             "| run | h [mm] | h/dx | kernel | operator | shifting | imex factor | dt_safety | dt [s] | period error | t90 error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | wall time [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| run | h [mm] | h/dx | kernel | operator | shifting | K | imex factor | dt_safety | dt [s] | period error | t90 error | fitted rate | fitted aspect (error) | max angle error [deg] | rms angle error [deg] | steps | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for tag, sm, _ in runs:
         par, x = sm["parameters"], sm["results"]
         r_true = float(par["a"]) / float(par["b"])
         fa = x.get("fitted_aspect")
-        lines.append("| %s | %.3g | %.2f | %s | %s | %g | %g | %g | %.3g | %s | %+.2f%% | %s | %s | %.2f | %.2f | %d | %.0f |" % (
+        lines.append("| %s | %.3g | %.2f | %s | %s | %g | %.0f | %g | %g | %.3g | %s | %+.2f%% | %s | %s | %.2f | %.2f | %d | %.0f |" % (
             tag, float(par["h"]) * 1e3, float(par["h"]) / float(par["dx"]), par["kernel"], par["viscosity_model"],
-            float(par["shifting"]), float(par["implicit_acoustic_factor"]), float(par["dt_safety"]), x["dt"],
+            float(par["shifting"]), x.get("stiffness_K", float("nan")), float(par["implicit_acoustic_factor"]),
+            float(par["dt_safety"]), x["dt"],
             "-" if x.get("period_error") is None else "%+.2f%%" % (100 * x["period_error"]), 100 * x["t90_error"],
             "%.2f" % x["fitted_rate"] if "fitted_rate" in x else "-",
             "-" if fa is None else "%.4f (%+.2f%%)" % (fa, 100 * (fa / r_true - 1)),
@@ -640,7 +799,7 @@ def _jeffery_low_stiffness_variants():
         par = sm["parameters"]
         if float(par.get("jitter", 0)) > 0:
             continue  # the jittered starts are the sensitivity ensemble below
-        key = (par["h"], par["dx"], par["kernel"], par["viscosity_model"], par["shifting"])
+        key = (par["h"], par["dx"], par["kernel"], par["viscosity_model"], par["shifting"], par.get("sound_speed"))
         groups.setdefault(key, []).append(sm)
     for key, sms in groups.items():
         if len(sms) < 2:
@@ -665,26 +824,26 @@ def _jeffery_low_stiffness_variants():
                   % (max(spreads), ", not monotonically" if non_monotone else "")]
     elif spreads:
         lines += ["", "The max angle error moves by at most %.2f deg with dt." % max(spreads)]
-    jit = [sm for tag, sm, _ in runs if tag.startswith("jitter_s")]
-    if len(jit) >= 2:
-        def spread(key, scale=1.0):
-            v = [scale * sm["results"][key] for sm in jit]
-            m = sum(v) / len(v)
-            sd = math.sqrt(sum((a - m) ** 2 for a in v) / (len(v) - 1))
-            return m, sd, min(v), max(v)
-        ma, pe, fa = spread("max_angle_error_deg"), spread("period_error", 100.0), spread("fitted_aspect")
-        lines += ["", "Sensitivity to the start: %d runs of `base` from a lattice jittered by %g dx (seeds %s) give a"
-                  " max angle error of %.2f +- %.2f deg (%.2f .. %.2f), period %+.2f +- %.2f%%, fitted aspect"
-                  " %.4f +- %.4f (mean +- standard deviation over the seeds)." % (
-                      len(jit), float(jit[0]["parameters"]["jitter"]),
-                      ", ".join(str(sm["parameters"]["seed"]) for sm in jit),
+    exact = {tag: sm["results"] for tag, sm, _ in runs}
+    for ref, ens in sorted(_jitter_ensembles(runs).items()):
+        if len(ens) < 2:
+            continue
+        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in ens])
+        pe = _spread([100 * sm["results"]["period_error"] for sm in ens])
+        fa = _spread([sm["results"]["fitted_aspect"] for sm in ens])
+        lines += ["", "Sensitivity to the start, `%s` (K = %.0f, h = %.3g mm): %d runs from a lattice jittered by %g dx"
+                  " (seeds %s) give a max angle error of %.2f +- %.2f deg (%.2f .. %.2f), period %+.2f +- %.2f%%, fitted"
+                  " aspect %.4f +- %.4f (mean +- standard deviation over the seeds)." % (
+                      ref, ens[0]["results"].get("stiffness_K", float("nan")), float(ens[0]["parameters"]["h"]) * 1e3,
+                      len(ens), float(ens[0]["parameters"]["jitter"]),
+                      ", ".join(str(sm["parameters"]["seed"]) for sm in ens),
                       ma[0], ma[1], ma[2], ma[3], pe[0], pe[1], fa[0], fa[1])]
-        if "base" in {t for t, _, _ in runs}:
-            b = [sm for t, sm, _ in runs if t == "base"][0]["results"]
-            lines[-1] += (" The exact lattice start (`base`) gave %.2f deg, %+.2f%%, %.4f: %s." % (
+        if ref in exact:
+            b = exact[ref]
+            lines[-1] += (" The exact lattice start gave %.2f deg, %+.2f%%, %.4f: %s." % (
                 b["max_angle_error_deg"], 100 * b["period_error"], b["fitted_aspect"],
-                "it is a favourable start, well outside the jittered spread, so the ensemble, not `base`, is this"
-                " configuration's error" if b["max_angle_error_deg"] < ma[2] else "within the jittered spread"))
+                "a favourable start, below the jittered spread, so the ensemble is this configuration's error"
+                if b["max_angle_error_deg"] < ma[2] else "within the jittered spread"))
     best = min(runs, key=lambda r: r[1]["results"]["max_angle_error_deg"])
     bx = best[1]["results"]
     lines += ["", "Smallest max angle error: `%s`, %.2f deg (period %s, fitted aspect %s)." % (
@@ -833,6 +992,39 @@ def _jeffery_spheroid():
     lines += ["", "The 3D body at h = 0.2 mm has 4.5 particles across its minor axes in two directions instead of one;"
               " the issue's target (the same period as the 2D case within its error at equal resolution) is read from the"
               " two rows above."]
+    low = []
+    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spheroid_low_stiffness", "summary_h*.json"))):
+        with open(path) as f:
+            low.append(("3D spheroid", json.load(f)))
+    if low:
+        base = read_summary(os.path.join("jeffery", "low_stiffness_variants", "summary_base.json"))
+        jit = [sm["results"] for tag, sm, _ in _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))
+               if tag.startswith("jitter_s")]
+        if base.get("results"):
+            low.insert(0, ("2D ellipse (`base`)", base))
+        lines += ["", "At the best 2D configuration (real density, K = 42, imex factor 2, one period, exact lattice;"
+                  " `scripts/regenerate_reports.sh jeffery_3d_low_stiffness`):", "",
+                  "| body | h [mm] | particles | in the body | period error | t90 error | half-period error | fitted rate |"
+                  " fitted aspect | max angle error [deg] | rms angle error [deg] | steps | operator applications / step |"
+                  " wall time [s] |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for name, sm in low:
+            x = sm["results"]
+            pct = lambda k: "-" if x.get(k) is None else "%+.2f%%" % (100 * x[k])
+            lines.append("| %s | %.3g | %d | %d | %s | %s | %s | %.2f | %.4f | %.2f | %.2f | %d | %.1f | %.0f |" % (
+                name, float(sm["parameters"]["h"]) * 1e3, x["particles"], x["body_particles"], pct("period_error"),
+                pct("t90_error"), pct("t180_error"), x["fitted_rate"], x["fitted_aspect"], x["max_angle_error_deg"],
+                x["rms_angle_error_deg"], x["steps"], x.get("operator_applications_per_step", float("nan")),
+                x["wall_time_s"]))
+        if len(low) == 2:
+            e3, e2 = 100 * low[1][1]["results"]["period_error"], 100 * low[0][1]["results"]["period_error"]
+            text = ("The 3D period error is %+.2f%% against the ellipse's %+.2f%% from the same exact lattice start: |3D| is"
+                    " %s the 2D case's error." % (e3, e2, "within" if abs(e3) <= abs(e2) else "outside"))
+            if jit:
+                worst = max(abs(100 * v["period_error"]) for v in jit)
+                text += (" From %d jittered starts the ellipse's period error reaches %.2f%%; against that, |3D| is %s." % (
+                    len(jit), worst, "within" if abs(e3) <= worst else "outside"))
+            lines += ["", text]
     return lines
 
 

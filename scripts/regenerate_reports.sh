@@ -110,14 +110,17 @@ jeffery_low_stiffness() {
 }
 # The low-stiffness configuration with one thing changed at a time (kernel,
 # h/dx, shifting, viscous operator, dt, the imex acoustic factor, a start
-# jittered by 1% of dx with four seeds), one period
+# jittered by 1% of dx with four seeds; the automatic c0, K = 1000, likewise), one period
 # each (~2 min at h = 0.2 mm, ~17 min at 0.1 mm, ~35 min at 0.1 mm with half
 # the step, on one core). JEFFERY_LOW_K_VARIANTS lists
-# tag:name=value,name=value; implicit_acoustic_factor is 2 unless given.
+# tag:name=value,name=value; implicit_acoustic_factor is 2 and sound_speed
+# 1.95 m/s unless given.
 jeffery_low_stiffness_variants() {
   local dir=reports/data/jeffery/low_stiffness_variants
   mkdir -p "$dir"
   local w=kernel=wendland_c2
+  # The automatic c0 (K = 1000) at the same dt (imex factor 10): the stiffness alone, from exact and jittered starts.
+  local k1000=sound_speed=0,implicit_acoustic_factor=10
   for spec in ${JEFFERY_LOW_K_VARIANTS:-base:h=0.2e-3 wendland:h=0.2e-3,$w hdx1.3:h=0.26e-3,dx=0.2e-3 \
       noshift:h=0.2e-3,shifting=0 stress:h=0.2e-3,viscosity_model=stress_tensor \
       central:h=0.2e-3,viscosity_model=central dt0.89:h=0.2e-3,dt_safety=0.89 dt0.91:h=0.2e-3,dt_safety=0.91 \
@@ -128,13 +131,17 @@ jeffery_low_stiffness_variants() {
       wendland_h0.1_dthalf:h=0.1e-3,$w,dt_safety=0.45 \
       jitter_s1:h=0.2e-3,jitter=0.01,seed=1 jitter_s2:h=0.2e-3,jitter=0.01,seed=2 \
       jitter_s3:h=0.2e-3,jitter=0.01,seed=3 jitter_s4:h=0.2e-3,jitter=0.01,seed=4 \
-      wendland_h0.1_jitter_s1:h=0.1e-3,$w,jitter=0.01,seed=1 wendland_h0.1_jitter_s2:h=0.1e-3,$w,jitter=0.01,seed=2}; do
+      wendland_h0.1_jitter_s1:h=0.1e-3,$w,jitter=0.01,seed=1 wendland_h0.1_jitter_s2:h=0.1e-3,$w,jitter=0.01,seed=2 \
+      k1000:h=0.2e-3,$k1000 k1000_jitter_s1:h=0.2e-3,$k1000,jitter=0.01,seed=1 \
+      k1000_jitter_s2:h=0.2e-3,$k1000,jitter=0.01,seed=2 k1000_jitter_s3:h=0.2e-3,$k1000,jitter=0.01,seed=3 \
+      k1000_jitter_s4:h=0.2e-3,$k1000,jitter=0.01,seed=4}; do
     local tag=${spec%%:*} params out
     params=${spec#*:}
     [[ ",$params," == *",implicit_acoustic_factor="* ]] || params="implicit_acoustic_factor=2,$params"
+    [[ ",$params," == *",sound_speed="* ]] || params="sound_speed=1.95,$params"
     out=out/report_jeffery_low_stiffness_variants/$tag
     # shellcheck disable=SC2086
-    "$build"/slurry run studies/jeffery.lua Re=0.0042 sound_speed=1.95 integrator=imex periods=1 ${params//,/ } \
+    "$build"/slurry run studies/jeffery.lua Re=0.0042 integrator=imex periods=1 ${params//,/ } \
       --threads 1 --out "$out" --quiet
     cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
     cp "$out/summary.json" "$dir/summary_$tag.json"
@@ -150,6 +157,21 @@ jeffery_3d() {
   for h in ${JEFFERY_3D_H:-0.2e-3}; do
     local out=out/report_jeffery_3d/h$h
     "$build"/slurry run studies/jeffery.lua dim=3 h="$h" periods=0.55 --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_h$h.csv"
+    cp "$out/summary.json" "$dir/summary_h$h.json"
+  done
+}
+# The 3D spheroid at the 2D best configuration (real density, K = 42, imex
+# factor 2, one period, exact lattice), next to the 2D ellipse's `base` run of
+# jeffery_low_stiffness_variants (JEFFERY_3D_LOW_K_H, default 0.2e-3: ~1 h on
+# one core).
+jeffery_3d_low_stiffness() {
+  local dir=reports/data/jeffery/spheroid_low_stiffness
+  mkdir -p "$dir"
+  for h in ${JEFFERY_3D_LOW_K_H:-0.2e-3}; do
+    local out=out/report_jeffery_3d_low_stiffness/h$h
+    "$build"/slurry run studies/jeffery.lua dim=3 h="$h" Re=0.0042 sound_speed=1.95 integrator=imex \
+      implicit_acoustic_factor=2 periods=1 --threads 1 --out "$out" --quiet
     cp "$out/orientation.csv" "$dir/orientation_h$h.csv"
     cp "$out/summary.json" "$dir/summary_h$h.json"
   done
@@ -304,11 +326,13 @@ for r in "$@"; do
     jeffery_low_stiffness) jeffery_low_stiffness; report=jeffery ;;
     jeffery_low_stiffness_variants) jeffery_low_stiffness_variants; report=jeffery ;;
     jeffery_3d) jeffery_3d; report=jeffery ;;
+    jeffery_3d_low_stiffness) jeffery_3d_low_stiffness; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     batchelor_stiffness) batchelor_stiffness; report=batchelor ;;
     flow_field) flow_field ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
+    stability_imex) run_study stability_imex studies/stability_imex.lua --threads 1 --quiet; report=stability ;;
     tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua --threads 1 --quiet; report=extreme ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac
