@@ -134,7 +134,11 @@ jeffery_low_stiffness_variants() {
       wendland_h0.1_jitter_s1:h=0.1e-3,$w,jitter=0.01,seed=1 wendland_h0.1_jitter_s2:h=0.1e-3,$w,jitter=0.01,seed=2 \
       k1000:h=0.2e-3,$k1000 k1000_jitter_s1:h=0.2e-3,$k1000,jitter=0.01,seed=1 \
       k1000_jitter_s2:h=0.2e-3,$k1000,jitter=0.01,seed=2 k1000_jitter_s3:h=0.2e-3,$k1000,jitter=0.01,seed=3 \
-      k1000_jitter_s4:h=0.2e-3,$k1000,jitter=0.01,seed=4}; do
+      k1000_jitter_s4:h=0.2e-3,$k1000,jitter=0.01,seed=4 \
+      jitter_s5:h=0.2e-3,jitter=0.01,seed=5 jitter_s6:h=0.2e-3,jitter=0.01,seed=6 \
+      jitter_s7:h=0.2e-3,jitter=0.01,seed=7 jitter_s8:h=0.2e-3,jitter=0.01,seed=8 \
+      k1000_jitter_s5:h=0.2e-3,$k1000,jitter=0.01,seed=5 k1000_jitter_s6:h=0.2e-3,$k1000,jitter=0.01,seed=6 \
+      k1000_jitter_s7:h=0.2e-3,$k1000,jitter=0.01,seed=7 k1000_jitter_s8:h=0.2e-3,$k1000,jitter=0.01,seed=8}; do
     local tag=${spec%%:*} params out
     params=${spec#*:}
     [[ ",$params," == *",implicit_acoustic_factor="* ]] || params="implicit_acoustic_factor=2,$params"
