@@ -434,14 +434,17 @@ def jeffery():
         "",
         "![orientation against time and error against run time](figures/jeffery.png)",
         "",
-        "| h [mm] | particles across b | particles | body particles | half-period error | t90 error | fitted rate [1/s] | fitted aspect | max angle error [deg] | RMS angle error [deg] | steps | wall time [s] |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| h [mm] | particles across b | particles | body particles | period error | half-period error | t90 error | fitted rate [1/s] | fitted aspect | max angle error [deg] | RMS angle error [deg] | steps | wall time [s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for h, sm, _ in runs:
         r = sm["results"]
-        lines.append("| %.3g | %.1f | %d | %d | %+.2f%% | %+.2f%% | %.3f | %.3f | %.2f | %.2f | %d | %.0f |" % (
-            h * 1e3, sm["parameters"]["b"] / h, r["particles"], r["body_particles"], 100 * r["t180_error"],
-            100 * r["t90_error"], r.get("fitted_rate", float("nan")), r.get("fitted_aspect", float("nan")),
+        # period_from "2 t180": the run ended before the body reached 360 deg.
+        lines.append("| %.3g | %.1f | %d | %d | %s | %+.2f%% | %+.2f%% | %.3f | %.3f | %.2f | %.2f | %d | %.0f |" % (
+            h * 1e3, sm["parameters"]["b"] / h, r["particles"], r["body_particles"],
+            "-" if r.get("period_error") is None else "%+.2f%%%s" % (
+                100 * r["period_error"], "" if r.get("period_from") == "t360" else " (2 t180)"),
+            100 * r["t180_error"], 100 * r["t90_error"], r.get("fitted_rate", float("nan")), r.get("fitted_aspect", float("nan")),
             r["max_angle_error_deg"], r["rms_angle_error_deg"], r["steps"], r["wall_time_s"]))
     orders = []
     for (h1, s1, _), (h2, s2, _) in zip(runs, runs[1:]):
@@ -461,18 +464,28 @@ def jeffery():
     if paper_h:
         r = paper_h[0]["results"]
         slow = 30.0 / r["fitted_rate"] - 1
+        measures = [("the fitted rate", slow), ("the half period", r["t180_error"])]
+        if r.get("period_from") == "t360":
+            measures.insert(0, ("the period", r["period_error"]))
         lines += ["", "At the paper's h = 0.05 mm and set-up (Re 0.1 by density scaling, h = dx, cubic spline): fitted rate"
                   " %.2f 1/s for 30 (the paper: 29.51), i.e. a period %+.2f%% long by the fit (the paper: +1.66%%);"
-                  " half-period error %+.2f%%, t90 error %+.2f%%, fitted aspect %.3f (true %.3f), max angle error %.2f deg."
-                  " The issue's target for this set-up (at most the paper's 1.66%%) is %s." % (
-                      r["fitted_rate"], 100 * slow, 100 * r["t180_error"], 100 * r["t90_error"],
-                      r["fitted_aspect"], r["aspect"], r["max_angle_error_deg"],
-                      "met" if slow <= 0.0166 and abs(r["t180_error"]) <= 0.0166 else
-                      "missed (by the fitted rate: %s; by the half period: %s)" % (
-                          "met" if slow <= 0.0166 else "missed", "met" if abs(r["t180_error"]) <= 0.0166 else "missed"))]
+                  " %shalf-period error %+.2f%%, t90 error %+.2f%%, fitted aspect %.3f (true %.3f), max angle error %.2f deg."
+                  " Against the issue's target for this set-up (at most the paper's 1.66%%): %s." % (
+                      r["fitted_rate"], 100 * slow,
+                      "period (the 360-degree time) %+.2f%%, " % (100 * r["period_error"])
+                      if r.get("period_from") == "t360" else "",
+                      100 * r["t180_error"], 100 * r["t90_error"], r["fitted_aspect"], r["aspect"], r["max_angle_error_deg"],
+                      "; ".join("%s %s" % (name, "met" if abs(e) <= 0.0166 else "missed") for name, e in measures)),
+                  "Against the targets for the best configuration (period under 1%%, max angle error under 2 deg, fitted"
+                  " aspect within 2%%): %s, %s, %s." % (
+                      "period met" if abs(r["period_error"]) < 0.01 else "period missed",
+                      "max angle missed (%.2f deg)" % r["max_angle_error_deg"] if r["max_angle_error_deg"] >= 2
+                      else "max angle met",
+                      "aspect met" if abs(r["fitted_aspect"] / r["aspect"] - 1) < 0.02 else "aspect missed")]
     low_k = read_summary(os.path.join("jeffery", "low_stiffness", "summary_h0.2e-3.json")).get("results")
     if low_k:
-        lines += ["", "The sound-speed sweep and the best configuration at the end of this report point at the last:",
+        lines += ["", "The sound-speed sweep and the best configuration at the end of this report point at %s:"
+                  % ("the last" if orders and orders[-1][2] < 0.5 else "the fluid's compressibility at the coarser h"),
                   "the stiffness K = rho0 c0^2 / (eta rate), 1000 with the automatic c0 at any density. At the real",
                   "density and K = %.0f the same ellipse at h = 0.2 mm has period %+.2f%%, fitted rate %.2f, fitted aspect"
                   % (low_k["stiffness_K"], 100 * low_k["period_error"], low_k["fitted_rate"]),
