@@ -697,6 +697,18 @@ void Scene<D>::check_state(double dt) const {
     const double ke = peculiar_kinetic_energy();
     if (!std::isfinite(ke) || ke > config_.runaway_factor * ref) {
       problem = "runaway kinetic energy: " + fmt(ke) + " J against the reference " + fmt(ref) + " J";
+      // Early, inside the step limits and well below c0, it is more likely the
+      // start than the step: a disordered start's density error ~ jitter is
+      // released as sound of speed ~ c0 x that error, which a low viscosity does
+      // not damp (measured: 5% jitter, c0 = 100 m/s, eta = 1 Pa s: 0.2 m/s = 50
+      // v_ref at step 16, with dt at the acoustic limit; studies/stability_imex.lua).
+      const double rms = std::sqrt(2.0 * ke / (m_[0] * static_cast<double>(x_.size())));
+      if (std::isfinite(ke) && steps_ <= 64 && rms < 0.1 * c0_ && dt <= limits().chosen() * (1 + 1e-9)) {
+        problem += " (rms peculiar speed " + fmt(rms) + " m/s = " + fmt(rms / c0_) + " c0, at step " +
+                   std::to_string(steps_) + " with dt inside its limits: more likely sound released by the initial "
+                   "state, e.g. a jittered lattice's density error at this sound speed, than a time-step "
+                   "instability; a smaller jitter, a lower fluid.sound_speed or a higher viscosity damps it)";
+      }
     }
   }
   if (problem.empty() && steps_ % 16 == 0) {

@@ -149,6 +149,28 @@ BOOST_AUTO_TEST_CASE(jittered_cell_at_high_viscosity_stays_bounded) {
   BOOST_TEST(hi < 1.01);
 }
 
+BOOST_AUTO_TEST_CASE(sound_from_a_jittered_start_is_diagnosed_as_the_start) {
+  // studies/stability_imex.lua: at c0 = 100 m/s and eta = 1 Pa s a 5% jittered
+  // lattice releases sound of ~0.2 m/s (50 v_ref) that the blow-up detection
+  // stops at step 16 although dt is at the acoustic limit: the stop must say
+  // that the start, not the step, is the likelier cause.
+  auto c = fluid_cell(12, 1.0);
+  c.jitter = 0.05;
+  c.seed = 7;
+  c.fluid.sound_speed = 100.0;
+  Scene<2> s(c);
+  const double dt = s.limits().acoustic;
+  std::string what;
+  try {
+    s.run(200 * dt, dt, 0, nullptr);
+  } catch (const SimulationError& e) {
+    what = e.what();
+  }
+  BOOST_TEST_MESSAGE(what);
+  BOOST_TEST(what.find("runaway kinetic energy") != std::string::npos);
+  BOOST_TEST(what.find("more likely sound released by the initial state") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_CASE(disk_spins_at_half_the_vorticity_at_tiny_reynolds) {
   // Re_p = 1e-2 (the viscosity 100x the explicit test's): a torque-free
   // disk spins at -rate/2. Measured: 1.011 of -rate/2 over strain 0.3 .. 0.6 at dt = 85x the explicit
