@@ -460,6 +460,36 @@ def jeffery():
                       "not resolution error. Candidates, to be separated by the sweeps still missing: the periodic images",
                       "(the cell is only 3.85 major axes wide; the paper blamed its 1.7% on that), the",
                       "particle shifting near the body, and the fluid's compressibility at this sound speed."]
+    jittered = {}
+    for path in glob.glob(os.path.join(DATA, "jeffery", "jitter", "summary_h*_s*.json")):
+        with open(path) as f:
+            sm = json.load(f)
+        jittered.setdefault(round(float(sm["parameters"]["h"]), 9), []).append(sm["results"])
+    if jittered:
+        lines += ["", "From starts jittered by 1% of dx (`scripts/regenerate_reports.sh jeffery_jitter`; mean +- standard"
+                  " deviation over the seeds, range, and the exact lattice's value above):", ""]
+        exact = {round(h, 9): sm["results"] for h, sm, _ in runs}
+        for hh in sorted(jittered, reverse=True):
+            ens = jittered[hh]
+            e = exact.get(hh, {})
+            def item(key, label, scale, f, unit):
+                m, sd, lo, hi = _spread([scale * v[key] for v in ens])
+                return ("%s " + f + " +- %s%s (" + f + " .. " + f + "; exact %s)") % (
+                    label, m, (f.replace("+", "")) % sd, unit, lo, hi,
+                    (f + "%s") % (scale * e[key], unit) if key in e else "-")
+            lines.append("- h = %.3g mm, %d seeds: %s; %s; %s." % (
+                hh * 1e3, len(ens), item("t180_error", "half period", 100, "%+.2f", "%"),
+                item("max_angle_error_deg", "max angle error", 1, "%.2f", " deg"),
+                item("fitted_aspect", "fitted aspect", 1, "%.3f", "")))
+        sds = {hh: _spread([100 * v["t180_error"] for v in ens])[1] for hh, ens in jittered.items() if len(ens) > 1}
+        steps = [abs(100 * (exact[a]["t180_error"] - exact[b]["t180_error"])) for a, b in
+                 zip(sorted(exact, reverse=True), sorted(exact, reverse=True)[1:])]
+        if sds and steps and max(sds.values()) > min(steps):
+            lines += ["", "The seeds' spread of the half-period error (standard deviation %s) is larger than some of the"
+                      " changes between resolutions of the exact-lattice runs (%s points), so the orders above, from one"
+                      " run per h, are not measured convergence orders." % (
+                          ", ".join("%.2f points at h = %.3g mm" % (sd, hh * 1e3) for hh, sd in sorted(sds.items(), reverse=True)),
+                          ", ".join("%.2f" % d for d in steps))]
     paper_h = [sm for h, sm, _ in runs if abs(h - 0.05e-3) < 1e-9]
     if paper_h:
         r = paper_h[0]["results"]
@@ -482,6 +512,13 @@ def jeffery():
                       "max angle missed (%.2f deg)" % r["max_angle_error_deg"] if r["max_angle_error_deg"] >= 2
                       else "max angle met",
                       "aspect met" if abs(r["fitted_aspect"] / r["aspect"] - 1) < 0.02 else "aspect missed")]
+        coarse = [(hh, _spread([100 * v["t180_error"] for v in ens])[1]) for hh, ens in jittered.items()
+                  if len(ens) > 1 and hh > 0.05e-3 and 0.05e-3 not in jittered]
+        if coarse:
+            hh, sd = min(coarse)
+            lines[-1] += (" This is one run from the exact lattice: at h = %.3g mm, starts jittered by 1%% of dx scatter the"
+                          " half-period error by %.2f points (standard deviation); whether the scatter shrinks at 0.05 mm"
+                          " is not measured (about 1.7 h per run)." % (hh * 1e3, sd))
     low_k = read_summary(os.path.join("jeffery", "low_stiffness", "summary_h0.2e-3.json")).get("results")
     if low_k:
         lines += ["", "The sound-speed sweep and the best configuration at the end of this report point at %s:"

@@ -31,6 +31,19 @@ jeffery() {
     cp "out/report_jeffery/h$h/summary.json" "reports/data/jeffery/summary_h$h.json"
   done
 }
+# The main table's runs from starts jittered by 1% of dx: JEFFERY_JITTER_RUNS
+# lists h:seed (h = 0.2 mm: ~20 s each; 0.1 mm: ~5 min; 0.05 mm: ~1.7 h).
+jeffery_jitter() {
+  local dir=reports/data/jeffery/jitter
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_JITTER_RUNS:-0.2e-3:1 0.2e-3:2 0.2e-3:3 0.2e-3:4 0.1e-3:1 0.1e-3:2 0.1e-3:3 0.1e-3:4 0.1e-3:5}; do
+    local h=${spec%%:*} seed=${spec##*:} out
+    out=out/report_jeffery_jitter/h${h}_s$seed
+    "$build"/slurry run studies/jeffery.lua h="$h" jitter=0.01 seed="$seed" --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_h${h}_s$seed.csv"
+    cp "$out/summary.json" "$dir/summary_h${h}_s$seed.json"
+  done
+}
 # Explicit against imex on the Jeffery scene at a slurry's real density
 # (Re = 0.0042, rho0 = 994 kg/m^3: no density scaling). JEFFERY_INTEGRATOR_RUNS
 # lists h:periods:runs (0.55 periods give t90 and the half period; the
@@ -323,6 +336,7 @@ for r in "$@"; do
     anisotropy_probe) anisotropy_probe; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
+    jeffery_jitter) jeffery_jitter; report=jeffery ;;
     jeffery_box) jeffery_box; report=jeffery ;;
     jeffery_integrators) jeffery_integrators; report=jeffery ;;
     jeffery_integrator_cost) jeffery_integrator_cost; report=jeffery ;;
