@@ -1081,6 +1081,15 @@ def _jeffery_spheroid():
                 worst = max(abs(100 * v["period_error"]) for v in jit)
                 text += (" From %d jittered starts the ellipse's period error reaches %.2f%%; against that, |3D| is %s." % (
                     len(jit), worst, "within" if abs(e3) <= worst else "outside"))
+            k1000_3d = [sm for name, sm in rows if name == "3D spheroid"]
+            if k1000_3d and "fitted_aspect" in k1000_3d[0]["results"]:
+                fa1, fa2 = k1000_3d[0]["results"]["fitted_aspect"], low[1][1]["results"]["fitted_aspect"]
+                text += (" The 3D fitted aspect is %.3f at K = 1000 (table above) and %.3f at K = 42, for a true %.3f:"
+                         " the stiffness that moves the 2D orbit leaves the 3D one %s, which points at the coarse lattice"
+                         " body (%d particles) rather than the fluid as the source of the 3D error." % (
+                             fa1, fa2, low[1][1]["results"]["aspect"],
+                             "where it is" if abs(fa1 - fa2) < 0.02 else "moved too",
+                             low[1][1]["results"]["body_particles"]))
             lines += ["", text]
     return lines
 
