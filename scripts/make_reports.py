@@ -461,9 +461,7 @@ def jeffery():
                       "(the cell is only 3.85 major axes wide; the paper blamed its 1.7% on that), the",
                       "particle shifting near the body, and the fluid's compressibility at this sound speed."]
     jittered = {}
-    for path in glob.glob(os.path.join(DATA, "jeffery", "jitter", "summary_h*_s*.json")):
-        with open(path) as f:
-            sm = json.load(f)
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "jitter"), "summary_h*_s*.json"):
         jittered.setdefault(round(float(sm["parameters"]["h"]), 9), []).append(sm["results"])
     if jittered:
         lines += ["", "From starts jittered by 1% of dx (`scripts/regenerate_reports.sh jeffery_jitter`; mean +- standard"
@@ -529,7 +527,8 @@ def jeffery():
                   "%.3f and max angle error %.2f deg over one period (the table above: %+.2f%% half period at K = 1000)."
                   % (low_k["fitted_aspect"], low_k["max_angle_error_deg"],
                      100 * runs[0][1]["results"].get("t180_error", float("nan")) if runs else float("nan"))]
-        variants = {tag: sm["results"] for tag, sm, _ in _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))}
+        variant_runs = _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))
+        variants = {tag: sm["results"] for tag, sm, _ in variant_runs}
         if "wendland_h0.1" in variants:
             w = variants["wendland_h0.1"]
             h2 = [v["max_angle_error_deg"] for t, v in variants.items()
@@ -549,8 +548,7 @@ def jeffery():
                       % (min(h2), max(h2)) if len(h2) > 1 else "",
                       "(\"One setting changed at a time\"), so one run at one dt is not yet a converged result."
                       if len(h2) > 1 else ""]
-            ensembles = {ref: [sm["results"] for sm in ens] for ref, ens in _jitter_ensembles(
-                _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))).items()}
+            ensembles = {ref: [sm["results"] for sm in ens] for ref, ens in _jitter_ensembles(variant_runs).items()}
             wj = ensembles.get("wendland_h0.1", [])
             if wj:
                 lines += ["From %d start%s jittered by 1%% of dx, Wendland at h = 0.1 mm gives a max angle error of %s"
@@ -819,9 +817,9 @@ def _jitter_ensembles(runs):
 
 def _spread(values):
     """mean, standard deviation (n - 1), min, max."""
-    m = sum(values) / len(values)
-    sd = math.sqrt(sum((a - m) ** 2 for a in values) / (len(values) - 1)) if len(values) > 1 else float("nan")
-    return m, sd, min(values), max(values)
+    import statistics
+    sd = statistics.stdev(values) if len(values) > 1 else float("nan")
+    return statistics.mean(values), sd, min(values), max(values)
 
 
 def _jeffery_low_stiffness_variants():
@@ -1049,14 +1047,12 @@ def _jeffery_spheroid():
     lines += ["", "The 3D body at h = 0.2 mm has 4.5 particles across its minor axes in two directions instead of one;"
               " the issue's target (the same period as the 2D case within its error at equal resolution) is read from the"
               " two rows above."]
-    low = []
-    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spheroid_low_stiffness", "summary_h*.json"))):
-        with open(path) as f:
-            low.append(("3D spheroid", json.load(f)))
+    low = [("3D spheroid", sm) for _, sm, _ in
+           sorted(_summary_runs(os.path.join("jeffery", "spheroid_low_stiffness"), "summary_h*.json"))]
     if low:
         base = read_summary(os.path.join("jeffery", "low_stiffness_variants", "summary_base.json"))
-        jit = [sm["results"] for tag, sm, _ in _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))
-               if tag.startswith("jitter_s")]
+        jit = [sm["results"] for sm in
+               _jitter_ensembles(_summary_runs(os.path.join("jeffery", "low_stiffness_variants"))).get("base", [])]
         if base.get("results"):
             low.insert(0, ("2D ellipse (`base`)", base))
         lines += ["", "At the best 2D configuration (real density, K = 42, imex factor 2, one period, exact lattice;"

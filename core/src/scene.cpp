@@ -702,7 +702,7 @@ void Scene<D>::check_state(double dt) const {
       // released as sound of speed ~ c0 x that error, which a low viscosity does
       // not damp (measured: 5% jitter, c0 = 100 m/s, eta = 1 Pa s: 0.2 m/s = 50
       // v_ref at step 16, with dt at the acoustic limit; studies/stability_imex.lua).
-      const double rms = std::sqrt(2.0 * ke / (m_[0] * static_cast<double>(x_.size())));
+      const double rms = v_ref_ * std::sqrt(ke / ref);  // ref = (1/2) M v_ref^2
       if (std::isfinite(ke) && steps_ <= 64 && rms < 0.1 * c0_ && dt <= limits().chosen() * (1 + 1e-9)) {
         problem += " (rms peculiar speed " + fmt(rms) + " m/s = " + fmt(rms / c0_) + " c0, at step " +
                    std::to_string(steps_) + " with dt inside its limits: more likely sound released by the initial "
