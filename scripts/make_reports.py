@@ -472,11 +472,13 @@ def jeffery():
             e = exact.get(hh, {})
             def item(key, label, scale, f, unit):
                 m, sd, lo, hi = _spread([scale * v[key] for v in ens])
+                ex = (f + "%s") % (scale * e[key], unit) if key in e else "-"
+                if len(ens) == 1:
+                    return ("%s " + f + "%s (exact %s)") % (label, m, unit, ex)
                 return ("%s " + f + " +- %s%s (" + f + " .. " + f + "; exact %s)") % (
-                    label, m, (f.replace("+", "")) % sd, unit, lo, hi,
-                    (f + "%s") % (scale * e[key], unit) if key in e else "-")
-            lines.append("- h = %.3g mm, %d seeds: %s; %s; %s." % (
-                hh * 1e3, len(ens), item("t180_error", "half period", 100, "%+.2f", "%"),
+                    label, m, (f.replace("+", "")) % sd, unit, lo, hi, ex)
+            lines.append("- h = %.3g mm, %d seed%s: %s; %s; %s." % (
+                hh * 1e3, len(ens), "" if len(ens) == 1 else "s", item("t180_error", "half period", 100, "%+.2f", "%"),
                 item("max_angle_error_deg", "max angle error", 1, "%.2f", " deg"),
                 item("fitted_aspect", "fitted aspect", 1, "%.3f", "")))
         sds = {hh: _spread([100 * v["t180_error"] for v in ens])[1] for hh, ens in jittered.items() if len(ens) > 1}
@@ -510,6 +512,15 @@ def jeffery():
                       "max angle missed (%.2f deg)" % r["max_angle_error_deg"] if r["max_angle_error_deg"] >= 2
                       else "max angle met",
                       "aspect met" if abs(r["fitted_aspect"] / r["aspect"] - 1) < 0.02 else "aspect missed")]
+        for v in jittered.get(round(0.05e-3, 9), []):
+            slow_j = 30.0 / v["fitted_rate"] - 1
+            lines[-1] += (" From a start jittered by 1%% of dx: period %+.2f%%, fitted rate %.2f (a period %+.2f%%"
+                          " long by the fit), half period %+.2f%%, t90 %+.2f%%, fitted aspect %.3f, max angle error %.2f deg;"
+                          " the target for this set-up %s." % (
+                              100 * v["period_error"], v["fitted_rate"], 100 * slow_j,
+                              100 * v["t180_error"], 100 * v["t90_error"], v["fitted_aspect"], v["max_angle_error_deg"],
+                              "holds by every measure" if max(abs(v["period_error"]), abs(slow_j), abs(v["t180_error"]))
+                              <= 0.0166 else "is missed by at least one measure"))
         coarse = [(hh, _spread([100 * v["t180_error"] for v in ens])[1]) for hh, ens in jittered.items()
                   if len(ens) > 1 and hh > 0.05e-3 and 0.05e-3 not in jittered]
         if coarse:
@@ -632,6 +643,7 @@ def jeffery():
                   "grows with the cell). A sweep that separates the images needs the body placed at the same",
                   "lattice registry and the sound speed scaled with the cell; not done yet."]
     lines += _jeffery_integrators(runs)
+    lines += _imex_preconditioner()
     lines += _jeffery_sound_speed()
     lines += _jeffery_low_stiffness()
     lines += _jeffery_low_stiffness_variants()
@@ -1228,6 +1240,46 @@ def _jeffery_integrators(main_runs=()):
                     msm["parameters"]["Re"], msm["results"]["density"], 100 * msm["results"]["t90_error"],
                     100 * e["t90_error"], 100 * abs(msm["results"]["t90_error"] - e["t90_error"]),
                     msm["results"]["Mach"], e["Mach"])]
+    return lines
+
+
+def _imex_preconditioner():
+    """The imex solve with the diagonal and the Laplacian preconditioner (integrators/preconditioner.csv)."""
+    path = os.path.join(DATA, "jeffery", "integrators", "preconditioner.csv")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    pairs = {}
+    for r in rows:
+        key = (r["case"], float(r["h"]), float(r["periods"]), int(r["threads"]))
+        pairs.setdefault(key, {})[r["preconditioner"]] = r
+    lines = ["", "### The imex preconditioner", "",
+             "The imex solve with the diagonal preconditioner and with the Laplacian one (the 2D default since",
+             "December 2026; docs/integrators.md): short windows of the Jeffery scene, each run twice",
+             "(`scripts/regenerate_reports.sh imex_preconditioner`). The imex runs in the table above used the",
+             "diagonal one. Wall time of the whole run, set-up included, on this 2-core machine.", "",
+             "| case | h [mm] | window [periods] | threads | steps | applications / step, diagonal | laplacian | "
+             "wall time [s], diagonal | laplacian | speed-up | max angle error difference [deg] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    speedups = []
+    for key in sorted(pairs, key=lambda k: (k[0], -k[1], k[3])):
+        pr = pairs[key]
+        if "diagonal" not in pr or "laplacian" not in pr:
+            continue
+        d, l = pr["diagonal"], pr["laplacian"]
+        sp = float(d["wall_time_s"]) / float(l["wall_time_s"])
+        speedups.append((key[3], sp))
+        lines.append("| %s | %.3g | %g | %d | %s | %.1f | %.1f | %.1f | %.1f | %.2fx | %.1e |" % (
+            key[0].replace("_", " "), key[1] * 1e3, key[2], key[3], d["steps"],
+            float(d["operator_applications_per_step"]), float(l["operator_applications_per_step"]),
+            float(d["wall_time_s"]), float(l["wall_time_s"]), sp,
+            abs(float(d["max_angle_error_deg"]) - float(l["max_angle_error_deg"]))))
+    for threads in sorted({t for t, _ in speedups}):
+        v = [sp for t, sp in speedups if t == threads]
+        lines += ["", "On %d thread%s: %.2fx .. %.2fx faster." % (threads, "" if threads == 1 else "s", min(v), max(v))]
+    lines += ["", "The factorisation and the triangular solves run on one thread, so the gain is smaller on two.",
+              "The orbit moves only within the solve's tolerance (last column)."]
     return lines
 
 
