@@ -88,7 +88,8 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.seed = static_cast<unsigned long>(opt_integer(L, t, opt, "seed"));
   const std::string integrator = opt_choice(L, t, opt, "integrator");
   c.integrator = integrator == "imex" ? Integrator::imex : Integrator::explicit_kdk;
-  for (const char* key : {"implicit_tolerance", "implicit_max_iterations", "implicit_acoustic_factor"}) {
+  for (const char* key :
+       {"implicit_tolerance", "implicit_max_iterations", "implicit_acoustic_factor", "implicit_preconditioner"}) {
     if (has_field(L, t, key) && c.integrator != Integrator::imex) {
       throw ScriptError(std::string("scene.") + key + " applies only to integrator = \"imex\"");
     }
@@ -96,6 +97,10 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.implicit_tolerance = opt_number(L, t, opt, "implicit_tolerance");
   c.implicit_max_iterations = static_cast<int>(opt_integer(L, t, opt, "implicit_max_iterations"));
   c.implicit_acoustic_factor = opt_number(L, t, opt, "implicit_acoustic_factor");
+  const std::string preconditioner = opt_choice(L, t, opt, "implicit_preconditioner");
+  c.implicit_preconditioner = preconditioner == "diagonal"    ? ImplicitPreconditioner::diagonal
+                              : preconditioner == "laplacian" ? ImplicitPreconditioner::nearest_laplacian
+                                                              : ImplicitPreconditioner::automatic;
 
   using Start = typename SceneConfig<D>::Start;
   lua_getfield(L, t, "initial_velocity");

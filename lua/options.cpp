@@ -129,15 +129,19 @@ const OptionTable& scene_options() {
           choice("integrator", "explicit", {"explicit", "imex"},
                  "time integrator: explicit kick-drift-kick, or imex (explicit pressure, implicit viscosity: dt free "
                  "of the viscous limit; docs/integrators.md)"),
-          number("implicit_tolerance", "v_ref", "1e-6", 1e-6, 1e-14, 0.1,
+          number("implicit_tolerance", "v_ref", "1e-8", 1e-8, 1e-14, 0.1,
                  "imex: the viscous solve stops when its largest residual, in velocity units, is below this times v_ref"),
           integer("implicit_max_iterations", "2000", 2000, 1, 1e7,
                   "imex: BiCGSTAB iterations per step before the run stops with a diagnosis"),
           number("implicit_acoustic_factor", "", "10", 10.0, 1e-3, 1e4,
                  "imex: dt may exceed the acoustic limit by this factor (capped by 0.25 h / v_ref and the force limit)"),
+          choice("implicit_preconditioner", "auto", {"auto", "diagonal", "laplacian"},
+                 "imex: preconditioner of the solve; laplacian: a Cholesky factorisation (3D: incomplete) of the "
+                 "nearest-neighbour viscous Laplacian; auto: laplacian (docs/integrators.md)"),
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
-      "with `viscosity_model = \"stabilised\"`; `implicit_tolerance` and `implicit_max_iterations` only with "
+      "with `viscosity_model = \"stabilised\"`; `implicit_tolerance`, `implicit_max_iterations`, "
+      "`implicit_acoustic_factor` and `implicit_preconditioner` only with "
       "`integrator = \"imex\"`."};
   return t;
 }

@@ -216,6 +216,61 @@ print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('op
     done
   done
 }
+# The imex solve's tolerance on the low-stiffness Jeffery orbit (K = 42, real
+# density, factor 2, h = 0.2 mm, one period; ~35 min on one core):
+# JEFFERY_TOLERANCE_RUNS lists tag:params (comma-separated).
+jeffery_tolerance() {
+  local dir=reports/data/jeffery/tolerance
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_TOLERANCE_RUNS:-tol1e-6_diagonal:implicit_tolerance=1e-6,implicit_preconditioner=diagonal \
+              tol1e-6_laplacian:implicit_tolerance=1e-6 tol1e-7_laplacian:implicit_tolerance=1e-7 \
+              tol1e-8_diagonal:implicit_tolerance=1e-8,implicit_preconditioner=diagonal \
+              tol1e-8_laplacian:implicit_tolerance=1e-8 tol1e-10_laplacian:implicit_tolerance=1e-10 \
+              tol1e-8_dt0.89:implicit_tolerance=1e-8,dt_safety=0.89 tol1e-8_dt0.91:implicit_tolerance=1e-8,dt_safety=0.91 \
+              tol1e-8_dt0.45:implicit_tolerance=1e-8,dt_safety=0.45 \
+              tol1e-8_jitter_s1:implicit_tolerance=1e-8,jitter=0.01,seed=1 \
+              tol1e-8_jitter_s2:implicit_tolerance=1e-8,jitter=0.01,seed=2 \
+              tol1e-8_jitter_s3:implicit_tolerance=1e-8,jitter=0.01,seed=3 \
+              tol1e-8_jitter_s4:implicit_tolerance=1e-8,jitter=0.01,seed=4}; do
+    local tag=${spec%%:*} params=${spec#*:} out
+    out=out/report_jeffery_tolerance/$tag
+    # shellcheck disable=SC2086
+    "$build"/slurry run studies/jeffery.lua h=0.2e-3 Re=0.0042 sound_speed=1.95 integrator=imex \
+      implicit_acoustic_factor=2 periods=1 ${params//,/ } --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
+    cp "$out/summary.json" "$dir/summary_$tag.json"
+  done
+}
+# The imex solve's preconditioners (docs/integrators.md) on short windows of
+# the Jeffery scene: IMEX_PRECONDITIONER_RUNS lists label:h:periods:params
+# (params comma-separated), each run with the diagonal and the Laplacian
+# preconditioner on IMEX_PRECONDITIONER_THREADS threads. Timings: take them
+# on an otherwise idle machine (~10 min).
+imex_preconditioner() {
+  local dir=reports/data/jeffery/integrators
+  mkdir -p "$dir"
+  echo "case,h,periods,preconditioner,threads,steps,wall_time_s,operator_applications_per_step,max_angle_error_deg" \
+    > "$dir/preconditioner.csv"
+  for spec in ${IMEX_PRECONDITIONER_RUNS:-K42_factor2_real_density:0.1e-3:0.02:Re=0.0042,sound_speed=1.95,implicit_acoustic_factor=2 \
+              K42_factor2_real_density:0.05e-3:0.005:Re=0.0042,sound_speed=1.95,implicit_acoustic_factor=2 \
+              K1000_factor10_real_density:0.1e-3:0.03:Re=0.0042 \
+              K1000_factor10_real_density:0.05e-3:0.005:Re=0.0042 \
+              K1000_factor10_Re0.1:0.05e-3:0.01:Re=0.1}; do
+    local label h periods params
+    IFS=: read -r label h periods params <<< "$spec"
+    for threads in ${IMEX_PRECONDITIONER_THREADS:-1 2}; do
+      for pc in diagonal laplacian; do
+        local out=out/report_imex_preconditioner/${label}_h${h}_${pc}_t$threads
+        # shellcheck disable=SC2086
+        "$build"/slurry run studies/jeffery.lua h="$h" periods="$periods" integrator=imex \
+          implicit_preconditioner="$pc" ${params//,/ } --threads "$threads" --out "$out" --quiet
+        python3 -c "import json; r = json.load(open('$out/summary.json'))['results']; \
+print('$label,$h,$periods,$pc,$threads,%d,%.4f,%.3f,%.6f' % (r['steps'], r['wall_time_s'], \
+r['operator_applications_per_step'], r['max_angle_error_deg']))" >> "$dir/preconditioner.csv"
+      done
+    done
+  done
+}
 # The suspension-viscosity report: studies/batchelor.lua over the paper's
 # volume fractions, at each resolution in BATCHELOR_ACROSS (sphere diameter /
 # dx), in a cell of BATCHELOR_BOX; phi = 0 first, its measured viscosity
@@ -340,6 +395,8 @@ for r in "$@"; do
     jeffery_box) jeffery_box; report=jeffery ;;
     jeffery_integrators) jeffery_integrators; report=jeffery ;;
     jeffery_integrator_cost) jeffery_integrator_cost; report=jeffery ;;
+    imex_preconditioner) imex_preconditioner; report=jeffery ;;
+    jeffery_tolerance) jeffery_tolerance; report=jeffery ;;
     jeffery_sound_speed) jeffery_sound_speed; report=jeffery ;;
     jeffery_low_stiffness) jeffery_low_stiffness; report=jeffery ;;
     jeffery_low_stiffness_variants) jeffery_low_stiffness_variants; report=jeffery ;;

@@ -42,7 +42,7 @@ local per_strain = param("samples_per_strain", 10, "orientation samples per unit
 local shifting   = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })
-local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
+local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; 0: none)",

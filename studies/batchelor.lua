@@ -36,7 +36,7 @@ local integrator = param("integrator", "explicit", "time integrator (imex: impli
                          { choices = { "explicit", "imex" } })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
-local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
+local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local checkpoint_every = param("checkpoint_every", 0,
   "steps between checkpoints (checkpoint.slcp in the output folder, for --resume; 0: none)", { min = 0 })
 

@@ -27,7 +27,9 @@ local dt_safety = param("dt_safety", 0.9, "dt = dt_safety * the smallest stable 
 local acoustic_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
-local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
+local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
+  { choices = { "auto", "diagonal", "laplacian" } })
+local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local jitter   = param("jitter", 0.0, "random displacement of the initial lattice, fraction of dx (0: none; with seed, an ensemble of starts)",
                        { min = 0, max = 0.3 })
 local seed     = param("seed", 1, "seed of the jitter", { min = 0 })
@@ -52,6 +54,7 @@ local sim = slurry.scene{
   jitter = jitter, seed = seed,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
+  implicit_preconditioner = integrator == "imex" and preconditioner or nil,
 }
 -- Major axis along y: phi(0) = 0. The body starts with the rigid motion
 -- closest to the imposed shear (for an ellipse that is Jeffery's initial rate).

@@ -14,7 +14,7 @@ local kernel    = param("kernel", "cubic_spline", "kernel", { choices = { "cubic
 local h_over_dx = param("h_over_dx", 1.0, "smoothing length / lattice spacing", { min = 0.5, max = 3 })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })
-local implicit_tolerance = param("implicit_tolerance", 1e-6, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
+local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 
 local dx = L / n
 local sim = slurry.scene{

@@ -260,7 +260,8 @@ std::vector<std::pair<std::string, double>> fingerprint(const SceneConfig<D>& c,
       {"shear_rate", c.shear_rate},
       {"shifting", c.fluid.shifting},
       {"integrator", static_cast<double>(c.integrator)},
-      {"implicit_tolerance", c.implicit_tolerance}};
+      {"implicit_tolerance", c.implicit_tolerance},
+      {"implicit_preconditioner", static_cast<double>(resolved_preconditioner(c))}};
   for (int k = 0; k < D; ++k) f.push_back({"box[" + std::to_string(k + 1) + "]", c.box[k]});
   return f;
 }

@@ -37,8 +37,8 @@
 // Lees-Edwards jump, so the operator is linear and the images enter only
 // through the residual of the guess. It is matrix-free BiCGSTAB (van der
 // Vorst 1992; the stabilised operator is not exactly symmetric, so not CG),
-// right-preconditioned by the diagonal estimate m (1 + dt lambda), and
-// stops when the largest residual in velocity units (|r_i| / m_i) is below
+// right-preconditioned (NearestLaplacian below, or the diagonal estimate
+// m (1 + dt lambda); implicit_preconditioner), and stops when the largest residual in velocity units (|r_i| / m_i) is below
 // implicit_tolerance * v_ref: the velocity error is then of that order,
 // since (M - dt A)^-1 is bounded by M^-1 for dissipative A. A maximum, not
 // an RMS over the cell, because the error sits next to the bodies, a small
@@ -46,7 +46,10 @@
 // not depend on the thread count.
 #include <omp.h>
 
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -80,6 +83,105 @@ double fixed_sum(long n, F&& term) {
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
   return fixed_sum(static_cast<long>(a.size()), [&](long k) { return a[k] * b[k]; });
 }
+
+// The preconditioner (implicit_preconditioner = "laplacian", the default):
+// the fluid block of M - dt L replaced by a Morris (1997) Laplacian over each
+// particle's nearest lattice neighbours,
+//   (K z)_i = m_i z_i + dt sum_j c_ij (z_i - z_j),
+//   c_ij = -2 eta m_i m_j F_ij / (rho_i rho_j) * (alpha_i + alpha_j) / 2,
+// the same for each velocity component, rebuilt every step. Why it works:
+// what BiCGSTAB is slow on is the long waves, where every viscous operator is
+// eta lap; the short ones are damped by M anyway. alpha_i = (sum over all
+// neighbours of -F r^2) / (the same over the kept ones) restores each row's
+// second moment, so K has the full operator's viscosity at long waves.
+// Members of bodies enter as fixed (their rows are the bodies' balances,
+// preconditioned by the diagonal): their couplings stay on the diagonal, so
+// K is a symmetric, diagonally dominant M-matrix for any particle
+// arrangement (a particle with no neighbour within the cut gets a diagonal
+// row), which an incomplete Cholesky factorises without breakdown.
+//   2D: neighbours within 1.2 dx (the first shell of the lattice), K solved
+//   exactly by a sparse Cholesky factorisation (AMD ordering). Measured at
+//   h = 0.05 mm: all the neighbours left the iteration count where the
+//   first shell put it (19.4 against 19.7 operator applications per step,
+//   from 71.5 with the diagonal) at 1.6x the cost per step.
+//   3D: the exact factor fills in (a step took 12x longer than with the
+//   diagonal, Jeffery spheroid, h = 0.2 mm), so an incomplete Cholesky of K
+//   over the neighbours within 1.5 dx (the first two shells), unknowns in
+//   the neighbour list's cell order so that the factor sees a local
+//   ordering. Measured on that scene: 32.5 -> 21.1 applications per step,
+//   a step 1.3-1.4x faster; within 1.2 dx 26.0, within 1.8 dx 19.8 but
+//   slower; Eigen's default AMD ordering of the incomplete factor gained
+//   nothing in wall time.
+// The factorisations and the solves are sequential, so the result does not
+// depend on the thread count.
+template <int D>
+class NearestLaplacian {
+ public:
+  // unknown[i]: the row of fluid particle i, -1 for members.
+  void build(const NeighbourList<D>& nl, const std::vector<int>& unknown, int rows, const std::vector<double>& m,
+             const std::vector<double>& rho, double eta, double dt, double dx) {
+    const int n = static_cast<int>(unknown.size());
+    const double cut = (D == 2 ? 1.2 : 1.5) * dx, cut2 = cut * cut;
+    std::vector<double> alpha(static_cast<size_t>(n), 1.0);
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      double all = 0, kept = 0;
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+        const double r2 = nl.d[s].squaredNorm();
+        all -= nl.f[s] * r2;
+        if (r2 < cut2) kept -= nl.f[s] * r2;
+      }
+      alpha[i] = kept > 0 ? all / kept : 1.0;
+    }
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(static_cast<size_t>(rows) * 6);
+    for (int i = 0; i < n; ++i) {
+      if (unknown[i] < 0) continue;
+      double diag = m[i];
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+        const int j = nl.index[s];
+        if (j == i || nl.d[s].squaredNorm() >= cut2) continue;
+        const double c = -dt * eta * m[i] * m[j] * nl.f[s] * (alpha[i] + alpha[j]) / (rho[i] * rho[j]);
+        diag += c;
+        if (unknown[j] >= 0) entries.emplace_back(unknown[i], unknown[j], -c);
+      }
+      entries.emplace_back(unknown[i], unknown[i], diag);
+    }
+    Eigen::SparseMatrix<double> K(rows, rows);
+    K.setFromTriplets(entries.begin(), entries.end());
+    factor_.compute(K);
+    if (factor_.info() != Eigen::Success) {
+      throw SimulationError("implicit solve: the Laplacian preconditioner's Cholesky factorisation failed");
+    }
+    rhs_.resize(rows, D);
+  }
+  // out = K^-1 in over the fluid unknowns (D per particle, interleaved).
+  void solve(const std::vector<int>& unknown, const std::vector<double>& in, std::vector<double>& out) {
+    const int n = static_cast<int>(unknown.size());
+    for (int i = 0; i < n; ++i) {
+      if (unknown[i] < 0) continue;
+      for (int k = 0; k < D; ++k) rhs_(unknown[i], k) = in[D * i + k];
+    }
+    if constexpr (D == 2) {
+      rhs_ = factor_.solve(rhs_).eval();
+    } else {
+      for (int k = 0; k < D; ++k) {
+        column_ = rhs_.col(k);
+        rhs_.col(k) = factor_.solve(column_);
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < D; ++k) out[D * i + k] = unknown[i] < 0 ? 0.0 : rhs_(unknown[i], k);
+    }
+  }
+
+ private:
+  std::conditional_t<D == 2, Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>,
+                     Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
+      factor_;
+  Eigen::MatrixXd rhs_;
+  Eigen::VectorXd column_;
+};
 }  // namespace
 
 template <int D>
@@ -190,6 +292,7 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
   };
 
   // Unknown weights: mass (the residual norm) and the diagonal preconditioner
+  // (of the bodies' rows always, of the fluid's with "diagonal")
   // 1 / (mass (1 + dt lambda)), lambda ~ the viscous operator's diagonal per
   // unit mass on the lattice (0.5 / explicit limit), for a body scaled by the
   // share of its members that touch fluid.
@@ -250,6 +353,28 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
 #pragma omp parallel for schedule(static) reduction(max : worst)
     for (long k = 0; k < N; ++k) worst = std::max(worst, std::fabs(r[k]) * speed[k]);
     return worst;
+  };
+
+  const bool laplacian = resolved_preconditioner(config_) == ImplicitPreconditioner::nearest_laplacian;
+  std::vector<int> unknown;
+  NearestLaplacian<D> nearest;
+  if (laplacian) {
+    unknown.assign(static_cast<size_t>(n), -1);
+    int rows = 0;
+    for (int i : neighbours_.order()) {
+      if (!member(i)) unknown[i] = rows++;
+    }
+    nearest.build(neighbours_, unknown, rows, m_, rho_, config_.fluid.viscosity, dt, config_.dx);
+  }
+  // y = K^-1 z.
+  auto precondition = [&](const std::vector<double>& z, std::vector<double>& y) {
+    if (laplacian) {
+      nearest.solve(unknown, z, y);
+    } else {
+#pragma omp parallel for schedule(static)
+      for (long k = 0; k < nf; ++k) y[k] = precond[k] * z[k];
+    }
+    for (long k = nf; k < N; ++k) y[k] = precond[k] * z[k];
   };
 
   std::vector<Vec<D>> u(static_cast<size_t>(n)), w(static_cast<size_t>(n));
@@ -390,8 +515,8 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
 #pragma omp parallel for schedule(static)
     for (long k = 0; k < N; ++k) {
       p[k] = r[k] + beta * (p[k] - omega * vv[k]);
-      yh[k] = precond[k] * p[k];
     }
+    precondition(p, yh);
     apply(yh, vv);
     alpha = rho / dot(rhat, vv);
 #pragma omp parallel for schedule(static)
@@ -402,8 +527,7 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
     ++iterations;
     res = residual_norm(s);
     if (res <= goal) break;
-#pragma omp parallel for schedule(static)
-    for (long k = 0; k < N; ++k) zh[k] = precond[k] * s[k];
+    precondition(s, zh);
     apply(zh, t);
     const double tt = dot(t, t);
     omega = tt > 0 ? dot(t, s) / tt : 0.0;

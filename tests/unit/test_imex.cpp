@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "shear_cells.hpp"
 #include "slurry/scene.hpp"
@@ -174,7 +175,8 @@ BOOST_AUTO_TEST_CASE(sound_from_a_jittered_start_is_diagnosed_as_the_start) {
 BOOST_AUTO_TEST_CASE(disk_spins_at_half_the_vorticity_at_tiny_reynolds) {
   // Re_p = 1e-2 (the viscosity 100x the explicit test's): a torque-free
   // disk spins at -rate/2. Measured: 1.011 of -rate/2 over strain 0.3 .. 0.6 at dt = 85x the explicit
-  // viscous limit, 29 operator applications per step (the explicit step at Re_p = 1: 0.98).
+  // viscous limit, 22.3 operator applications per step (the Laplacian preconditioner,
+  // tolerance 1e-8; 29 with the diagonal one at 1e-6) (the explicit step at Re_p = 1: 0.98).
   const Spin s = disk_spin(1e-2, 0.6, Integrator::imex);
   BOOST_TEST_MESSAGE("imex disk, Re_p 1e-2: omega / (-rate/2) = " << s.omega_ratio << ", " << s.steps
                                                                   << " steps, dt / viscous limit " << s.dt_over_viscous
@@ -198,7 +200,7 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
   // A periodic cell (no shear) with a moving, spinning ellipse: the pair
   // forces are antisymmetric and the bodies' rows sum their members', so the
   // total momentum changes only by the solves' residuals (tolerance 1e-10
-  // here; measured drift 3.5e-11 of M U over 16 steps).
+  // here; measured drift 5.7e-11 of M U over 16 steps).
   SceneConfig<2> c;
   c.box = Vec<2>::Constant(kL);
   c.dx = kL / 16;
@@ -252,10 +254,81 @@ BOOST_AUTO_TEST_CASE(imex_deterministic_across_thread_counts) {
   BOOST_TEST(same);
 }
 
+BOOST_AUTO_TEST_CASE(laplacian_preconditioner_gives_the_same_steps_in_fewer_applications) {
+  // The preconditioner changes how the solve gets there, not where: with the
+  // diagonal and with the nearest-neighbour Laplacian (2D default), 20 steps
+  // of an ellipse in shear at Re_p 1e-2 (dt ~100x the explicit viscous limit)
+  // end at the same state to the solve's tolerance (1e-10 v_ref here; each
+  // step's velocity error is of that order, and 20 of them stay far below
+  // the bound 1e-7 v_ref). Measured: difference 2.5e-10 v_ref; 88.3 against
+  // 32.2 operator applications per step. The count is deterministic (not a
+  // timing): the bound asks for at least a third fewer.
+  struct Out {
+    std::vector<Vec<2>> v;
+    double omega;
+    double applications;
+    double v_ref;
+  };
+  auto run = [](ImplicitPreconditioner pc) {
+    auto c = testing::body_shear_cell<2>(1e-3, 10, 3.0, kRate, kRho, 1e-2);
+    c.integrator = Integrator::imex;
+    c.implicit_tolerance = 1e-10;
+    c.implicit_preconditioner = pc;
+    Scene<2> s(c);
+    s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>(1e-3, 0.6e-3), Vec<2>(1, 2)));
+    long applications = 0;
+    for (int k = 0; k < 20; ++k) {
+      s.step(c.dt_safety * s.limits().chosen());
+      applications += s.last_operator_applications();
+    }
+    return Out{s.velocities(), s.body(0).angular_velocity(), applications / 20.0, kRate * s.cell().L[1] / 2};
+  };
+  const Out a = run(ImplicitPreconditioner::diagonal), b = run(ImplicitPreconditioner::nearest_laplacian);
+  double diff = 0;
+  for (size_t i = 0; i < a.v.size(); ++i) diff = std::max(diff, (a.v[i] - b.v[i]).norm());
+  BOOST_TEST_MESSAGE("diagonal " << a.applications << ", laplacian " << b.applications
+                                 << " applications/step; max velocity difference " << diff / a.v_ref
+                                 << " v_ref, omega " << a.omega << " / " << b.omega);
+  BOOST_TEST(diff / a.v_ref < 1e-7);
+  BOOST_TEST(std::fabs(a.omega - b.omega) < 1e-7 * kRate);
+  BOOST_TEST(b.applications < 0.67 * a.applications);
+}
+
+BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_gives_the_same_steps) {
+  // 3D (the incomplete factor): a sphere in shear at Re_p 1e-2, 10 steps with
+  // each preconditioner at tolerance 1e-10 end within 1e-7 v_ref of each
+  // other. Measured: 9.2e-11 v_ref; 53.4 against 50.4 applications per step
+  // (a small, coarse cell: 13^3 particles; the gain grows with the cell and
+  // with dt over the viscous limit, reports/jeffery.md). The count is deterministic.
+  auto run = [](ImplicitPreconditioner pc) {
+    auto c = testing::body_shear_cell<3>(1e-3, 5, 2.6, kRate, kRho, 1e-2);
+    c.integrator = Integrator::imex;
+    c.implicit_tolerance = 1e-10;
+    c.implicit_preconditioner = pc;
+    Scene<3> s(c);
+    s.add_body(make_ellipsoid<3>(0.5 * s.cell().L, Vec<3>(1e-3, 0.7e-3, 0.7e-3), Vec<3>(1, 2, 0)));
+    long applications = 0;
+    for (int k = 0; k < 10; ++k) {
+      s.step(c.dt_safety * s.limits().chosen());
+      applications += s.last_operator_applications();
+    }
+    return std::make_tuple(s.velocities(), applications / 10.0, kRate * s.cell().L[1] / 2);
+  };
+  const auto [va, na, v_ref] = run(ImplicitPreconditioner::diagonal);
+  const auto [vb, nb, unused] = run(ImplicitPreconditioner::nearest_laplacian);
+  double diff = 0;
+  for (size_t i = 0; i < va.size(); ++i) diff = std::max(diff, (va[i] - vb[i]).norm());
+  BOOST_TEST_MESSAGE("3D: diagonal " << na << ", laplacian " << nb << " applications/step; max velocity difference "
+                                     << diff / v_ref << " v_ref");
+  BOOST_TEST(diff / v_ref < 1e-7);
+  BOOST_TEST(nb < na);
+}
+
 BOOST_AUTO_TEST_CASE(imex_3d_sphere_spins) {
   // 3D: a sphere (5 across, cell 2.6 d) at Re_p = 1e-2 spins about z at
   // -rate/2; omega_x, omega_y stay zero. Measured: 1.0024 of -rate/2 over strain 0.3 .. 0.5 (200 steps,
-  // 23 operator applications per step), |omega_x|, |omega_y| ~ 1e-15. Bound 5%.
+  // 33.9 operator applications per step), |omega_x|, |omega_y| ~ 1e-9 of rate/2 (the solve's
+  // tolerance: the incomplete factor is not mirror-symmetric; ~1e-15 with the diagonal one). Bound 5%.
   auto c = testing::body_shear_cell<3>(1e-3, 5, 2.6, kRate, kRho, 1e-2);
   c.integrator = Integrator::imex;
   Scene<3> s(c);

@@ -88,6 +88,10 @@ enum class ViscosityModel { stabilised, stress_tensor, morris, central };
 //                advective 0.25 h / v_ref, force), whatever the viscosity.
 enum class Integrator { explicit_kdk, imex };
 
+// imex: the preconditioner of the implicit solve (scene_imex.cpp).
+// automatic: nearest_laplacian.
+enum class ImplicitPreconditioner { automatic, diagonal, nearest_laplacian };
+
 // Which part of the pair forces a force pass computes.
 // (implicit: the viscous ones plus the pressure forces of the imex solve's
 // pressure change, in one pass.)
@@ -157,14 +161,26 @@ struct SceneConfig {
   // imex: the viscous solve stops when its largest residual in velocity
   // units (|r_i| / m_i) is below implicit_tolerance * v_ref (the velocity
   // error is of that order, since (M - dt L)^-1 <= M^-1); more iterations than
-  // implicit_max_iterations stop the run with a diagnosis.
-  double implicit_tolerance = 1e-6;
+  // implicit_max_iterations stop the run with a diagnosis. The errors of the
+  // steps add up over a run (the guess biases them alike): at 1e-6 they moved
+  // the Jeffery ellipse's max angle error by 1-4 deg over one period (K = 42,
+  // h = 0.2 mm: 3.98 and 4.62 deg with two preconditioners, 3.00-3.01 deg at
+  // 1e-8 and 1e-10; reports/jeffery.md, "The solve's tolerance").
+  double implicit_tolerance = 1e-8;
   int implicit_max_iterations = 2000;
   // imex: dt may exceed the acoustic limit by this factor (the pressure is
   // implicit too, so the step stays stable; the accuracy is measured in
   // reports/stability.md).
   double implicit_acoustic_factor = 10.0;
+  ImplicitPreconditioner implicit_preconditioner = ImplicitPreconditioner::automatic;
 };
+
+// The preconditioner a scene's imex solve uses (automatic resolved).
+template <int D>
+ImplicitPreconditioner resolved_preconditioner(const SceneConfig<D>& c) {
+  return c.implicit_preconditioner == ImplicitPreconditioner::automatic ? ImplicitPreconditioner::nearest_laplacian
+                                                                        : c.implicit_preconditioner;
+}
 
 template <int D>
 struct StressParts {
