@@ -647,6 +647,7 @@ def jeffery():
     lines += _jeffery_sound_speed()
     lines += _jeffery_low_stiffness()
     lines += _jeffery_low_stiffness_variants()
+    lines += _jeffery_tolerance()
     lines += _jeffery_spheroid()
     lines += [
         "",
@@ -1243,6 +1244,97 @@ def _jeffery_integrators(main_runs=()):
     return lines
 
 
+def _jeffery_tolerance():
+    """The low-K orbit against the imex solve's tolerance (reports/data/jeffery/tolerance/)."""
+    runs = {}
+    for tag, sm, _ in _summary_runs(os.path.join("jeffery", "tolerance")):
+        runs[tag] = sm
+    if not runs:
+        return []
+    old = {tag: sm for tag, sm, _ in _summary_runs(os.path.join("jeffery", "low_stiffness_variants"))}
+
+    def par(sm, key, default):
+        return sm["parameters"].get(key, default)
+
+    def row_of(tag, sm, where):
+        r = sm["results"]
+        return "| %s | %s | %g | %s | %g | %s | %.1f | %+.2f%% | %.4f | %.2f | %.2f |" % (
+            tag, where, float(par(sm, "implicit_tolerance", 1e-6)), par(sm, "implicit_preconditioner", "diagonal"),
+            float(par(sm, "dt_safety", 0.9)),
+            ("seed %d" % par(sm, "seed", 1)) if float(par(sm, "jitter", 0)) > 0 else "-",
+            r["operator_applications_per_step"], 100 * r["period_error"], r["fitted_aspect"],
+            r["max_angle_error_deg"], r["rms_angle_error_deg"])
+    lines = ["", "## The solve's tolerance", "",
+             "The K = 42 configuration (real density, `sound_speed=1.95 implicit_acoustic_factor=2`, h = 0.2 mm, one",
+             "period) against the imex solve's `implicit_tolerance`, the preconditioner, dt and the start",
+             "(`scripts/regenerate_reports.sh jeffery_tolerance`). The solve stops when its largest residual, in",
+             "velocity units, is below the tolerance times v_ref; the runs in the other sections used 1e-6, the",
+             "default until December 2026 (\"earlier\" rows: the committed variants runs).", "",
+             "| run | set | tolerance | preconditioner | dt_safety | start | applications / step | period error |"
+             " fitted aspect | max angle error [deg] | rms [deg] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    order = sorted(runs, key=lambda t: (float(par(runs[t], "jitter", 0)) > 0, -float(par(runs[t], "implicit_tolerance", 1e-6)),
+                                        -float(par(runs[t], "dt_safety", 0.9)), t))
+    for tag in order:
+        lines.append(row_of(tag, runs[tag], "this section"))
+    for tag in ["base", "dt0.89", "dt0.91", "dthalf", "jitter_s1", "jitter_s2", "jitter_s3", "jitter_s4"]:
+        if tag in old:
+            lines.append(row_of(tag, old[tag], "earlier"))
+
+    def mx(sm):
+        return sm["results"]["max_angle_error_deg"]
+    text = []
+    loose = [runs[t] for t in runs if float(par(runs[t], "implicit_tolerance", 1e-6)) == 1e-6
+             and float(par(runs[t], "jitter", 0)) == 0]
+    tight = [runs[t] for t in runs if float(par(runs[t], "implicit_tolerance", 1e-6)) <= 1e-8
+             and float(par(runs[t], "jitter", 0)) == 0 and float(par(runs[t], "dt_safety", 0.9)) == 0.9]
+    if len(loose) >= 2 and len(tight) >= 2:
+        text.append("At the exact lattice and dt_safety 0.9 the max angle error is %s deg at tolerance 1e-6 (%s) and"
+                    " %s deg at 1e-8 and below (%s): the old default's solve errors, which add up over the %d steps,"
+                    " moved it by %.1f deg, more than the preconditioners' difference at the tight tolerance (%.2f deg)." % (
+                        " and ".join("%.2f" % mx(sm) for sm in loose),
+                        " and ".join(par(sm, "implicit_preconditioner", "diagonal") for sm in loose),
+                        ", ".join("%.2f" % mx(sm) for sm in tight),
+                        ", ".join("%s %g" % (par(sm, "implicit_preconditioner", "diagonal"),
+                                             float(par(sm, "implicit_tolerance", 1e-6))) for sm in tight),
+                        loose[0]["results"]["steps"],
+                        max(abs(mx(a) - mx(b)) for a in loose for b in tight),
+                        max(mx(sm) for sm in tight) - min(mx(sm) for sm in tight)))
+    near = [runs[t] for t in runs if float(par(runs[t], "implicit_tolerance", 1e-6)) == 1e-8
+            and float(par(runs[t], "jitter", 0)) == 0 and par(runs[t], "implicit_preconditioner", "auto") != "diagonal"
+            and abs(float(par(runs[t], "dt_safety", 0.9)) - 0.9) <= 0.011]
+    near_old = [old[t] for t in ("dt0.89", "base", "dt0.91") if t in old]
+    if len(near) >= 2 and near_old:
+        spread = max(mx(sm) for sm in near) - min(mx(sm) for sm in near)
+        spread_old = max(mx(sm) for sm in near_old) - min(mx(sm) for sm in near_old)
+        text.append("dt_safety 0.89, 0.9 and 0.91 give %s deg at 1e-8 (a spread of %.2f deg) against %s deg at 1e-6"
+                    " (%.2f deg): the sensitivity to a 1%% change of dt that the variants section reports was the solve's,"
+                    " not the time step's." % (
+                        ", ".join("%.2f" % mx(sm) for sm in sorted(near, key=lambda sm: float(par(sm, "dt_safety", 0.9)))),
+                        spread, ", ".join("%.2f" % mx(sm) for sm in near_old), spread_old))
+    half = [runs[t] for t in runs if float(par(runs[t], "dt_safety", 0.9)) == 0.45 and float(par(runs[t], "jitter", 0)) == 0]
+    if half and "dthalf" in old:
+        text.append("At half the step (dt_safety 0.45, twice the steps, so twice the accumulated solve error at a given"
+                    " tolerance) the max angle error is %.2f deg at 1e-8 against %.2f deg at 1e-6: most of what looked like"
+                    " a systematic dt dependence was the solve too; what remains (%.2f against %.2f deg at dt_safety 0.9)"
+                    " is of the size a first-order step leaves." % (
+                        mx(half[0]), mx(old["dthalf"]), mx(half[0]),
+                        min(mx(sm) for sm in tight) if tight else float("nan")))
+    jit = [runs[t] for t in runs if float(par(runs[t], "jitter", 0)) > 0]
+    jit_old = [old[t] for t in old if t.startswith("jitter_s") and
+               any(par(sm, "seed", 0) == par(old[t], "seed", -1) for sm in jit)]
+    if len(jit) >= 2 and jit_old:
+        m, sd, lo, hi = _spread([mx(sm) for sm in jit])
+        mo, sdo, loo, hio = _spread([mx(sm) for sm in jit_old])
+        text.append("From the %d jittered starts the max angle error is %.2f +- %.2f deg (%.2f .. %.2f) at 1e-8 against"
+                    " %.2f +- %.2f deg (%.2f .. %.2f) at 1e-6 from the same seeds: the start, not the solve, sets the"
+                    " jittered ensembles' error, which stays about 3x the exact lattice's." % (
+                        len(jit), m, sd, lo, hi, mo, sdo, loo, hio))
+    if text:
+        lines += [""] + [" ".join(text)]
+    return lines
+
+
 def _imex_preconditioner():
     """The imex solve with the diagonal and the Laplacian preconditioner (integrators/preconditioner.csv)."""
     path = os.path.join(DATA, "jeffery", "integrators", "preconditioner.csv")
@@ -1255,12 +1347,13 @@ def _imex_preconditioner():
         key = (r["case"], float(r["h"]), float(r["periods"]), int(r["threads"]))
         pairs.setdefault(key, {})[r["preconditioner"]] = r
     lines = ["", "### The imex preconditioner", "",
-             "The imex solve with the diagonal preconditioner and with the Laplacian one (the 2D default since",
-             "December 2026; docs/integrators.md): short windows of the Jeffery scene, each run twice",
-             "(`scripts/regenerate_reports.sh imex_preconditioner`). The imex runs in the table above used the",
-             "diagonal one. Wall time of the whole run, set-up included, on this 2-core machine.", "",
-             "| case | h [mm] | window [periods] | threads | steps | applications / step, diagonal | laplacian | "
-             "wall time [s], diagonal | laplacian | speed-up | max angle error difference [deg] |",
+             "The imex solve with the diagonal preconditioner and with the Laplacian one (the default since",
+             "December 2026; docs/integrators.md): short windows of the Jeffery scene (2D ellipse),",
+             "and a crowded 3D cell, the reduced anisotropy scene at a real density (27 spheroids at 22%, 4913",
+             "particles), each run twice (`scripts/regenerate_reports.sh imex_preconditioner`). The imex runs in the",
+             "table above used the diagonal one. Wall time of the whole run, set-up included, on this 2-core machine.", "",
+             "| case | h [mm] | window [periods; strain] | threads | steps | applications / step, diagonal | laplacian | "
+             "wall time [s], diagonal | laplacian | speed-up | result difference [deg] |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     speedups = []
     for key in sorted(pairs, key=lambda k: (k[0], -k[1], k[3])):
@@ -1279,7 +1372,8 @@ def _imex_preconditioner():
         v = [sp for t, sp in speedups if t == threads]
         lines += ["", "On %d thread%s: %.2fx .. %.2fx faster." % (threads, "" if threads == 1 else "s", min(v), max(v))]
     lines += ["", "The factorisation and the triangular solves run on one thread, so the gain is smaller on two.",
-              "The orbit moves only within the solve's tolerance (last column)."]
+              "Last column: the change of the max angle error (Jeffery) or of the mean projected angle (anisotropy)",
+              "between the two, i.e. how far the result moves within the solve's tolerance (1e-8 of v_ref)."]
     return lines
 
 

@@ -244,8 +244,8 @@ jeffery_tolerance() {
 # The imex solve's preconditioners (docs/integrators.md) on short windows of
 # the Jeffery scene: IMEX_PRECONDITIONER_RUNS lists label:h:periods:params
 # (params comma-separated), each run with the diagonal and the Laplacian
-# preconditioner on IMEX_PRECONDITIONER_THREADS threads. Timings: take them
-# on an otherwise idle machine (~10 min).
+# preconditioner on IMEX_PRECONDITIONER_THREADS threads, then the crowded 3D
+# anisotropy cell. Timings: take them on an otherwise idle machine (~12 min).
 imex_preconditioner() {
   local dir=reports/data/jeffery/integrators
   mkdir -p "$dir"
@@ -268,6 +268,20 @@ imex_preconditioner() {
 print('$label,$h,$periods,$pc,$threads,%d,%.4f,%.3f,%.6f' % (r['steps'], r['wall_time_s'], \
 r['operator_applications_per_step'], r['max_angle_error_deg']))" >> "$dir/preconditioner.csv"
       done
+    done
+  done
+  # A crowded 3D scene at a real density: the reduced anisotropy cell (27
+  # spheroids, r = 1.5, 22%, 4913 particles, rho0 = 1000 kg/m^3); "periods"
+  # is the strain here and the last column the mean projected angle.
+  for threads in ${IMEX_PRECONDITIONER_THREADS:-1 2}; do
+    for pc in diagonal laplacian; do
+      local out=out/report_imex_preconditioner/anisotropy_${pc}_t$threads
+      "$build"/slurry run studies/anisotropy.lua n=27 h=8.75e-6 aspect=1.5 Re=4.375e-5 integrator=imex \
+        strain=0.004 transient=0 samples_per_strain=1000 implicit_preconditioner="$pc" \
+        --threads "$threads" --out "$out" --quiet
+      python3 -c "import json; r = json.load(open('$out/summary.json'))['results']; \
+print('anisotropy_27_spheroids_real_density,8.75e-6,0.004,$pc,$threads,%d,%.4f,%.3f,%.6f' % (r['steps'], \
+r['wall_time_s'], r['operator_applications_per_step'], r['phi_sim']))" >> "$dir/preconditioner.csv"
     done
   done
 }

@@ -42,6 +42,8 @@ local per_strain = param("samples_per_strain", 10, "orientation samples per unit
 local shifting   = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })
+local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
+  { choices = { "auto", "diagonal", "laplacian" } })
 local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
@@ -82,6 +84,7 @@ local sim = slurry.scene{
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
   shear_rate = rate, shifting = shifting, integrator = integrator,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
+  implicit_preconditioner = integrator == "imex" and preconditioner or nil,
 }
 local bodies, members = {}, 0
 local bcsv = slurry.csv("bodies.csv", { "body", "x", "y", "z", "px", "py", "pz", "members" })
@@ -289,7 +292,7 @@ local results = {
   sound_speed = info.sound_speed, stiffness_K = rho * info.sound_speed^2 / (eta * rate),
   rho_min = stats.rho_min, rho_max = stats.rho_max,
   phi_target = phi, phi_nominal = phi_nominal, phi_effective = phi_effective, placement_phi = placement.phi,
-  integrator = integrator,
+  integrator = integrator, operator_applications_per_step = stats.operator_applications_per_step,
 }
 slurry.result(results)
 slurry.log(string.format("anisotropy: r = %.3g: phi_sim %.3f +- %.3f deg (ensemble %.3f, block %.3f), theory %.3f +- %.3f, " ..

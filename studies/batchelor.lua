@@ -36,6 +36,8 @@ local integrator = param("integrator", "explicit", "time integrator (imex: impli
                          { choices = { "explicit", "imex" } })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
+local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
+  { choices = { "auto", "diagonal", "laplacian" } })
 local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local checkpoint_every = param("checkpoint_every", 0,
   "steps between checkpoints (checkpoint.slcp in the output folder, for --resume; 0: none)", { min = 0 })
@@ -47,6 +49,7 @@ local sim = slurry.scene{
   dim = 3, box = { L, L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil }, shear_rate = rate, shifting = shifting, integrator = integrator,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
+  implicit_preconditioner = integrator == "imex" and preconditioner or nil,
 }
 
 local bodies = {}

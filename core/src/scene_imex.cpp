@@ -94,8 +94,14 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 // eta lap; the short ones are damped by M anyway. alpha_i = (sum over all
 // neighbours of -F r^2) / (the same over the kept ones) restores each row's
 // second moment, so K has the full operator's viscosity at long waves.
-// Members of bodies enter as fixed (their rows are the bodies' balances,
-// preconditioned by the diagonal): their couplings stay on the diagonal, so
+// A body enters K by its translation, one more unknown per component: its
+// members' velocities are V_B there, so a pair of a fluid particle and a
+// member couples the particle to V_B, and a pair of members of two bodies
+// couples the bodies (pairs inside one body move rigidly and carry no
+// viscous force). Its rotation keeps the diagonal estimate: omega x r mixes
+// the components. Without the translation (members held fixed), the crowded
+// 3D scene below needed more applications than the diagonal (116 against
+// 84 per step): there most of the fluid is near a body and moves with it.
 // K is a symmetric, diagonally dominant M-matrix for any particle
 // arrangement (a particle with no neighbour within the cut gets a diagonal
 // row), which an incomplete Cholesky factorises without breakdown.
@@ -111,16 +117,22 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 //   ordering. Measured on that scene: 32.5 -> 21.1 applications per step,
 //   a step 1.3-1.4x faster; within 1.2 dx 26.0, within 1.8 dx 19.8 but
 //   slower; Eigen's default AMD ordering of the incomplete factor gained
-//   nothing in wall time.
+//   nothing in wall time. The reduced anisotropy scene at a real density
+//   (27 spheroids at 22%, 4913 particles, dt ~3e4x the explicit viscous
+//   limit): 83.9 -> 62.7 applications per step, a step 1.2x faster.
 // The factorisations and the solves are sequential, so the result does not
 // depend on the thread count.
 template <int D>
 class NearestLaplacian {
  public:
-  // unknown[i]: the row of fluid particle i, -1 for members.
-  void build(const NeighbourList<D>& nl, const std::vector<int>& unknown, int rows, const std::vector<double>& m,
+  // unknown[i]: the row of fluid particle i (0 .. fluid_rows - 1), -1 for
+  // members; body b's translation is row fluid_rows + b.
+  void build(const NeighbourList<D>& nl, const std::vector<int>& unknown, int fluid_rows,
+             const std::vector<int>& body_of, const std::vector<double>& body_mass, const std::vector<double>& m,
              const std::vector<double>& rho, double eta, double dt, double dx) {
     const int n = static_cast<int>(unknown.size());
+    const int nb = static_cast<int>(body_mass.size());
+    fluid_rows_ = fluid_rows;
     const double cut = (D == 2 ? 1.2 : 1.5) * dx, cut2 = cut * cut;
     std::vector<double> alpha(static_cast<size_t>(n), 1.0);
 #pragma omp parallel for schedule(static)
@@ -133,34 +145,48 @@ class NearestLaplacian {
       }
       alpha[i] = kept > 0 ? all / kept : 1.0;
     }
+    auto row = [&](int i) { return unknown[i] >= 0 ? unknown[i] : fluid_rows + body_of[i]; };
     std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(static_cast<size_t>(rows) * 6);
+    entries.reserve(static_cast<size_t>(fluid_rows) * 6);
+    std::vector<double> body_diag(body_mass);
     for (int i = 0; i < n; ++i) {
-      if (unknown[i] < 0) continue;
-      double diag = m[i];
+      const int bi = unknown[i] >= 0 ? -1 : body_of[i];
+      double diag = unknown[i] >= 0 ? m[i] : 0.0;
       for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const int j = nl.index[s];
-        if (j == i || nl.d[s].squaredNorm() >= cut2) continue;
+        const int bj = unknown[j] >= 0 ? -1 : body_of[j];
+        if (j == i || nl.d[s].squaredNorm() >= cut2 || (bi >= 0 && bi == bj)) continue;
         const double c = -dt * eta * m[i] * m[j] * nl.f[s] * (alpha[i] + alpha[j]) / (rho[i] * rho[j]);
         diag += c;
-        if (unknown[j] >= 0) entries.emplace_back(unknown[i], unknown[j], -c);
+        entries.emplace_back(row(i), row(j), -c);
       }
-      entries.emplace_back(unknown[i], unknown[i], diag);
+      if (bi < 0) {
+        entries.emplace_back(row(i), row(i), diag);
+      } else {
+        body_diag[bi] += diag;
+      }
     }
-    Eigen::SparseMatrix<double> K(rows, rows);
+    for (int b = 0; b < nb; ++b) entries.emplace_back(fluid_rows + b, fluid_rows + b, body_diag[b]);
+    Eigen::SparseMatrix<double> K(fluid_rows + nb, fluid_rows + nb);
     K.setFromTriplets(entries.begin(), entries.end());
     factor_.compute(K);
     if (factor_.info() != Eigen::Success) {
       throw SimulationError("implicit solve: the Laplacian preconditioner's Cholesky factorisation failed");
     }
-    rhs_.resize(rows, D);
+    rhs_.resize(fluid_rows + nb, D);
   }
-  // out = K^-1 in over the fluid unknowns (D per particle, interleaved).
-  void solve(const std::vector<int>& unknown, const std::vector<double>& in, std::vector<double>& out) {
+  // out = K^-1 in over the fluid unknowns (D per particle, interleaved) and
+  // the bodies' translations (D at body_at + stride * b).
+  void solve(const std::vector<int>& unknown, long body_at, int stride, const std::vector<double>& in,
+             std::vector<double>& out) {
     const int n = static_cast<int>(unknown.size());
+    const int nb = static_cast<int>(rhs_.rows()) - fluid_rows_;
     for (int i = 0; i < n; ++i) {
       if (unknown[i] < 0) continue;
       for (int k = 0; k < D; ++k) rhs_(unknown[i], k) = in[D * i + k];
+    }
+    for (int b = 0; b < nb; ++b) {
+      for (int k = 0; k < D; ++k) rhs_(fluid_rows_ + b, k) = in[body_at + static_cast<long>(stride) * b + k];
     }
     if constexpr (D == 2) {
       rhs_ = factor_.solve(rhs_).eval();
@@ -173,9 +199,13 @@ class NearestLaplacian {
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < D; ++k) out[D * i + k] = unknown[i] < 0 ? 0.0 : rhs_(unknown[i], k);
     }
+    for (int b = 0; b < nb; ++b) {
+      for (int k = 0; k < D; ++k) out[body_at + static_cast<long>(stride) * b + k] = rhs_(fluid_rows_ + b, k);
+    }
   }
 
  private:
+  int fluid_rows_ = 0;
   std::conditional_t<D == 2, Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>,
                      Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
       factor_;
@@ -364,17 +394,21 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
     for (int i : neighbours_.order()) {
       if (!member(i)) unknown[i] = rows++;
     }
-    nearest.build(neighbours_, unknown, rows, m_, rho_, config_.fluid.viscosity, dt, config_.dx);
+    std::vector<double> body_mass(static_cast<size_t>(nb));
+    for (int b = 0; b < nb; ++b) body_mass[b] = bodies_[b].rigid.mass();
+    nearest.build(neighbours_, unknown, rows, body_of_, body_mass, m_, rho_, config_.fluid.viscosity, dt, config_.dx);
   }
   // y = K^-1 z.
   auto precondition = [&](const std::vector<double>& z, std::vector<double>& y) {
     if (laplacian) {
-      nearest.solve(unknown, z, y);
+      nearest.solve(unknown, nf, B, z, y);  // fluid and the bodies' translations
+      for (int b = 0; b < nb; ++b) {
+        for (int k = D; k < B; ++k) y[nf + B * b + k] = precond[nf + B * b + k] * z[nf + B * b + k];
+      }
     } else {
 #pragma omp parallel for schedule(static)
-      for (long k = 0; k < nf; ++k) y[k] = precond[k] * z[k];
+      for (long k = 0; k < N; ++k) y[k] = precond[k] * z[k];
     }
-    for (long k = nf; k < N; ++k) y[k] = precond[k] * z[k];
   };
 
   std::vector<Vec<D>> u(static_cast<size_t>(n)), w(static_cast<size_t>(n));

@@ -200,7 +200,8 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
   // A periodic cell (no shear) with a moving, spinning ellipse: the pair
   // forces are antisymmetric and the bodies' rows sum their members', so the
   // total momentum changes only by the solves' residuals (tolerance 1e-10
-  // here; measured drift 5.7e-11 of M U over 16 steps).
+  // here; measured drift 7.6e-16 of M U over 16 steps with the Laplacian
+  // preconditioner, 5.7e-11 with the diagonal one).
   SceneConfig<2> c;
   c.box = Vec<2>::Constant(kL);
   c.dx = kL / 16;
@@ -297,7 +298,7 @@ BOOST_AUTO_TEST_CASE(laplacian_preconditioner_gives_the_same_steps_in_fewer_appl
 BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_gives_the_same_steps) {
   // 3D (the incomplete factor): a sphere in shear at Re_p 1e-2, 10 steps with
   // each preconditioner at tolerance 1e-10 end within 1e-7 v_ref of each
-  // other. Measured: 9.2e-11 v_ref; 53.4 against 50.4 applications per step
+  // other. Measured: 9.2e-11 v_ref; 53.4 against 46.4 applications per step
   // (a small, coarse cell: 13^3 particles; the gain grows with the cell and
   // with dt over the viscous limit, reports/jeffery.md). The count is deterministic.
   auto run = [](ImplicitPreconditioner pc) {
@@ -327,7 +328,7 @@ BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_gives_the_same_steps) {
 BOOST_AUTO_TEST_CASE(imex_3d_sphere_spins) {
   // 3D: a sphere (5 across, cell 2.6 d) at Re_p = 1e-2 spins about z at
   // -rate/2; omega_x, omega_y stay zero. Measured: 1.0024 of -rate/2 over strain 0.3 .. 0.5 (200 steps,
-  // 33.9 operator applications per step), |omega_x|, |omega_y| ~ 1e-9 of rate/2 (the solve's
+  // 27.7 operator applications per step), |omega_x|, |omega_y| ~ 1e-9 of rate/2 (the solve's
   // tolerance: the incomplete factor is not mirror-symmetric; ~1e-15 with the diagonal one). Bound 5%.
   auto c = testing::body_shear_cell<3>(1e-3, 5, 2.6, kRate, kRho, 1e-2);
   c.integrator = Integrator::imex;
