@@ -890,6 +890,10 @@ def _jeffery_low_stiffness_variants():
                   " jumps of the body's rate (see the integrators section), moves by up to %.1f deg with dt%s,"
                   " as much as the variants differ, so their ranking at one dt is not a converged result."
                   % (max(spreads), ", not monotonically" if non_monotone else "")]
+        tols = {float(sm["parameters"].get("implicit_tolerance", 1e-6)) for _, sm, _ in runs}
+        if tols == {1e-6} and _summary_runs(os.path.join("jeffery", "tolerance")):
+            lines[-1] += (" These runs used the solve tolerance 1e-6 of the time, and much of this dt dependence is the"
+                          " solve's accumulated error, not the step's: see \"The solve's tolerance\" below.")
     elif spreads:
         lines += ["", "The max angle error moves by at most %.2f deg with dt." % max(spreads)]
     exact = {tag: sm["results"] for tag, sm, _ in runs}
@@ -1256,10 +1260,14 @@ def _jeffery_tolerance():
     def par(sm, key, default):
         return sm["parameters"].get(key, default)
 
+    def preconditioner(sm):
+        pc = par(sm, "implicit_preconditioner", "diagonal")  # absent: runs before the Laplacian one
+        return "laplacian" if pc == "auto" else pc
+
     def row_of(tag, sm, where):
         r = sm["results"]
         return "| %s | %s | %g | %s | %g | %s | %.1f | %+.2f%% | %.4f | %.2f | %.2f |" % (
-            tag, where, float(par(sm, "implicit_tolerance", 1e-6)), par(sm, "implicit_preconditioner", "diagonal"),
+            tag, where, float(par(sm, "implicit_tolerance", 1e-6)), preconditioner(sm),
             float(par(sm, "dt_safety", 0.9)),
             ("seed %d" % par(sm, "seed", 1)) if float(par(sm, "jitter", 0)) > 0 else "-",
             r["operator_applications_per_step"], 100 * r["period_error"], r["fitted_aspect"],
@@ -1274,7 +1282,7 @@ def _jeffery_tolerance():
              " fitted aspect | max angle error [deg] | rms [deg] |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     order = sorted(runs, key=lambda t: (float(par(runs[t], "jitter", 0)) > 0, -float(par(runs[t], "implicit_tolerance", 1e-6)),
-                                        -float(par(runs[t], "dt_safety", 0.9)), t))
+                                        preconditioner(runs[t]), -float(par(runs[t], "dt_safety", 0.9)), t))
     for tag in order:
         lines.append(row_of(tag, runs[tag], "this section"))
     for tag in ["base", "dt0.89", "dt0.91", "dthalf", "jitter_s1", "jitter_s2", "jitter_s3", "jitter_s4"]:
@@ -1291,17 +1299,18 @@ def _jeffery_tolerance():
     if len(loose) >= 2 and len(tight) >= 2:
         text.append("At the exact lattice and dt_safety 0.9 the max angle error is %s deg at tolerance 1e-6 (%s) and"
                     " %s deg at 1e-8 and below (%s): the old default's solve errors, which add up over the %d steps,"
-                    " moved it by %.1f deg, more than the preconditioners' difference at the tight tolerance (%.2f deg)." % (
+                    " moved it by up to %.1f deg, far more than the preconditioners differ at the tight tolerance"
+                    " (%.2f deg)." % (
                         " and ".join("%.2f" % mx(sm) for sm in loose),
-                        " and ".join(par(sm, "implicit_preconditioner", "diagonal") for sm in loose),
+                        " and ".join(preconditioner(sm) for sm in loose),
                         ", ".join("%.2f" % mx(sm) for sm in tight),
-                        ", ".join("%s %g" % (par(sm, "implicit_preconditioner", "diagonal"),
+                        ", ".join("%s %g" % (preconditioner(sm),
                                              float(par(sm, "implicit_tolerance", 1e-6))) for sm in tight),
                         loose[0]["results"]["steps"],
                         max(abs(mx(a) - mx(b)) for a in loose for b in tight),
                         max(mx(sm) for sm in tight) - min(mx(sm) for sm in tight)))
     near = [runs[t] for t in runs if float(par(runs[t], "implicit_tolerance", 1e-6)) == 1e-8
-            and float(par(runs[t], "jitter", 0)) == 0 and par(runs[t], "implicit_preconditioner", "auto") != "diagonal"
+            and float(par(runs[t], "jitter", 0)) == 0 and preconditioner(runs[t]) != "diagonal"
             and abs(float(par(runs[t], "dt_safety", 0.9)) - 0.9) <= 0.011]
     near_old = [old[t] for t in ("dt0.89", "base", "dt0.91") if t in old]
     if len(near) >= 2 and near_old:
@@ -1316,8 +1325,10 @@ def _jeffery_tolerance():
     if half and "dthalf" in old:
         text.append("At half the step (dt_safety 0.45, twice the steps, so twice the accumulated solve error at a given"
                     " tolerance) the max angle error is %.2f deg at 1e-8 against %.2f deg at 1e-6: most of what looked like"
-                    " a systematic dt dependence was the solve too; what remains (%.2f against %.2f deg at dt_safety 0.9)"
-                    " is of the size a first-order step leaves." % (
+                    " a systematic dt dependence was the solve too. What remains (%.2f deg at half the step against %.2f"
+                    " at dt_safety 0.9) goes the wrong way for a time-discretisation error, which would shrink with dt;"
+                    " not explained yet (a guess: the backward-Euler pressure damps the slow acoustic noise of K = 42"
+                    " less at a smaller step)." % (
                         mx(half[0]), mx(old["dthalf"]), mx(half[0]),
                         min(mx(sm) for sm in tight) if tight else float("nan")))
     jit = [runs[t] for t in runs if float(par(runs[t], "jitter", 0)) > 0]
@@ -1356,6 +1367,10 @@ def _imex_preconditioner():
              "wall time [s], diagonal | laplacian | speed-up | result difference [deg] |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     speedups = []
+
+    def diff_text(d, l):  # the CSV keeps 6 decimals
+        diff = abs(float(d["max_angle_error_deg"]) - float(l["max_angle_error_deg"]))
+        return "< 1e-6" if diff < 5e-7 else "%.1e" % diff
     for key in sorted(pairs, key=lambda k: (k[0], -k[1], k[3])):
         pr = pairs[key]
         if "diagonal" not in pr or "laplacian" not in pr:
@@ -1363,11 +1378,10 @@ def _imex_preconditioner():
         d, l = pr["diagonal"], pr["laplacian"]
         sp = float(d["wall_time_s"]) / float(l["wall_time_s"])
         speedups.append((key[3], sp))
-        lines.append("| %s | %.3g | %g | %d | %s | %.1f | %.1f | %.1f | %.1f | %.2fx | %.1e |" % (
+        lines.append("| %s | %.3g | %g | %d | %s | %.1f | %.1f | %.1f | %.1f | %.2fx | %s |" % (
             key[0].replace("_", " "), key[1] * 1e3, key[2], key[3], d["steps"],
             float(d["operator_applications_per_step"]), float(l["operator_applications_per_step"]),
-            float(d["wall_time_s"]), float(l["wall_time_s"]), sp,
-            abs(float(d["max_angle_error_deg"]) - float(l["max_angle_error_deg"]))))
+            float(d["wall_time_s"]), float(l["wall_time_s"]), sp, diff_text(d, l)))
     for threads in sorted({t for t, _ in speedups}):
         v = [sp for t, sp in speedups if t == threads]
         lines += ["", "On %d thread%s: %.2fx .. %.2fx faster." % (threads, "" if threads == 1 else "s", min(v), max(v))]

@@ -216,6 +216,23 @@ print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('op
     done
   done
 }
+# imex at the main table's own set-up (Re 0.1 by density scaling, automatic
+# c0, h = 0.05 mm, one period), against the explicit run of the table (issue 7's
+# target: its accuracy within 0.2 points in 10x less wall time).
+# JEFFERY_IMEX_PAPER lists tag:params (comma-separated); ~15 min each on one core.
+jeffery_imex_paper() {
+  local dir=reports/data/jeffery/imex_paper
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_IMEX_PAPER:-imex10_h0.05e-3:implicit_acoustic_factor=10 imex30_h0.05e-3:implicit_acoustic_factor=30}; do
+    local tag=${spec%%:*} params=${spec#*:} out
+    out=out/report_jeffery_imex_paper/$tag
+    # shellcheck disable=SC2086
+    "$build"/slurry run studies/jeffery.lua h=0.05e-3 integrator=imex periods=1 ${params//,/ } \
+      --threads 1 --out "$out" --quiet
+    cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
+    cp "$out/summary.json" "$dir/summary_$tag.json"
+  done
+}
 # The imex solve's tolerance on the low-stiffness Jeffery orbit (K = 42, real
 # density, factor 2, h = 0.2 mm, one period; ~35 min on one core):
 # JEFFERY_TOLERANCE_RUNS lists tag:params (comma-separated).
@@ -411,6 +428,7 @@ for r in "$@"; do
     jeffery_integrator_cost) jeffery_integrator_cost; report=jeffery ;;
     imex_preconditioner) imex_preconditioner; report=jeffery ;;
     jeffery_tolerance) jeffery_tolerance; report=jeffery ;;
+    jeffery_imex_paper) jeffery_imex_paper; report=jeffery ;;
     jeffery_sound_speed) jeffery_sound_speed; report=jeffery ;;
     jeffery_low_stiffness) jeffery_low_stiffness; report=jeffery ;;
     jeffery_low_stiffness_variants) jeffery_low_stiffness_variants; report=jeffery ;;
