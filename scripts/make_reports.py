@@ -644,6 +644,7 @@ def jeffery():
                   "lattice registry and the sound speed scaled with the cell; not done yet."]
     lines += _jeffery_integrators(runs)
     lines += _imex_preconditioner()
+    lines += _jeffery_imex_paper(runs)
     lines += _jeffery_sound_speed()
     lines += _jeffery_low_stiffness()
     lines += _jeffery_low_stiffness_variants()
@@ -1245,6 +1246,48 @@ def _jeffery_integrators(main_runs=()):
                     msm["parameters"]["Re"], msm["results"]["density"], 100 * msm["results"]["t90_error"],
                     100 * e["t90_error"], 100 * abs(msm["results"]["t90_error"] - e["t90_error"]),
                     msm["results"]["Mach"], e["Mach"])]
+    return lines
+
+
+def _jeffery_imex_paper(main_runs):
+    """imex at the main table's set-up, h = 0.05 mm (reports/data/jeffery/imex_paper/), against the
+    table's explicit run."""
+    runs = _summary_runs(os.path.join("jeffery", "imex_paper"))
+    ref = [sm for h, sm, _ in main_runs if abs(h - 0.05e-3) < 1e-12]
+    if not runs or not ref:
+        return []
+    e = ref[0]["results"]
+    lines = ["", "### imex at the paper's set-up, h = 0.05 mm", "",
+             "The main table's h = 0.05 mm set-up (Re %g by density scaling, automatic c0, cubic spline, h = dx, one"
+             % ref[0]["parameters"]["Re"],
+             "period) with `integrator=imex` (`scripts/regenerate_reports.sh jeffery_imex_paper`), against the table's",
+             "explicit run. Issue 7's target: the explicit run's accuracy (max angle error and half-period error no",
+             "more than 0.2 points worse) in at least 10x less wall time. Each run on one thread; the imex runs ran",
+             "side by side on the 2-core machine, the explicit one shared it with other jobs.", "",
+             "| run | steps | applications / step | period error | half-period error | t90 error | fitted rate |"
+             " fitted aspect | max angle error [deg] | wall time [s] | wall time / explicit's |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    def row(tag, r):
+        return "| %s | %d | %s | %+.2f%% | %+.2f%% | %+.2f%% | %.2f | %.3f | %.2f | %.0f | %s |" % (
+            tag, r["steps"], "%.1f" % r["operator_applications_per_step"] if r.get("operator_applications_per_step")
+            else "-", 100 * r["period_error"], 100 * r["t180_error"], 100 * r["t90_error"], r["fitted_rate"],
+            r["fitted_aspect"], r["max_angle_error_deg"], r["wall_time_s"],
+            "1" if r is e else "1/%.1f" % (e["wall_time_s"] / r["wall_time_s"]))
+    lines.append(row("explicit (the table)", e))
+    verdicts = []
+    for tag, sm, _ in sorted(runs, key=lambda x: x[1]["parameters"].get("implicit_acoustic_factor", 10)):
+        r = sm["results"]
+        lines.append(row("imex, factor %g" % sm["parameters"].get("implicit_acoustic_factor", 10), r))
+        half_ok = abs(r["t180_error"]) <= abs(e["t180_error"]) + 0.002
+        angle_ok = r["max_angle_error_deg"] <= e["max_angle_error_deg"] + 0.2
+        speed = e["wall_time_s"] / r["wall_time_s"]
+        verdicts.append("factor %g: half period %+.2f%% against %+.2f%% (%s), max angle error %.2f against %.2f deg (%s),"
+                        " %.1fx less wall time (%s)" % (
+                            sm["parameters"].get("implicit_acoustic_factor", 10), 100 * r["t180_error"],
+                            100 * e["t180_error"], "within" if half_ok else "not within",
+                            r["max_angle_error_deg"], e["max_angle_error_deg"], "within" if angle_ok else "not within",
+                            speed, "met" if speed >= 10 else "missed"))
+    lines += ["", "Against the target: " + "; ".join(verdicts) + "."]
     return lines
 
 

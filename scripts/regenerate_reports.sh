@@ -21,6 +21,15 @@ run_study() {  # name script [params...]
   cp "out/report_$name/summary.json" "reports/data/${name}_summary.json"
 }
 if [ $# -eq 0 ]; then set -- taylor_green stability; fi
+# One studies/jeffery.lua run into out/<out>, its orientation.csv and
+# summary.json copied to <dir> as orientation_<tag>.csv, summary_<tag>.json.
+jeffery_run() {  # out dir tag [params...]
+  local out=$1 dir=$2 tag=$3
+  shift 3
+  "$build"/slurry run studies/jeffery.lua "$@" --threads 1 --out "$out" --quiet
+  cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
+  cp "$out/summary.json" "$dir/summary_$tag.json"
+}
 # The Jeffery report: one run of studies/jeffery.lua per resolution (h = dx),
 # JEFFERY_H lists them (the paper's 0.2 0.1 0.05 mm; 0.05 takes hours).
 jeffery() {
@@ -224,13 +233,9 @@ jeffery_imex_paper() {
   local dir=reports/data/jeffery/imex_paper
   mkdir -p "$dir"
   for spec in ${JEFFERY_IMEX_PAPER:-imex10_h0.05e-3:implicit_acoustic_factor=10 imex30_h0.05e-3:implicit_acoustic_factor=30}; do
-    local tag=${spec%%:*} params=${spec#*:} out
-    out=out/report_jeffery_imex_paper/$tag
+    local tag=${spec%%:*} params=${spec#*:}
     # shellcheck disable=SC2086
-    "$build"/slurry run studies/jeffery.lua h=0.05e-3 integrator=imex periods=1 ${params//,/ } \
-      --threads 1 --out "$out" --quiet
-    cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
-    cp "$out/summary.json" "$dir/summary_$tag.json"
+    jeffery_run "out/report_jeffery_imex_paper/$tag" "$dir" "$tag" h=0.05e-3 integrator=imex periods=1 ${params//,/ }
   done
 }
 # The imex solve's tolerance on the low-stiffness Jeffery orbit (K = 42, real
@@ -249,13 +254,10 @@ jeffery_tolerance() {
               tol1e-8_jitter_s2:implicit_tolerance=1e-8,jitter=0.01,seed=2 \
               tol1e-8_jitter_s3:implicit_tolerance=1e-8,jitter=0.01,seed=3 \
               tol1e-8_jitter_s4:implicit_tolerance=1e-8,jitter=0.01,seed=4}; do
-    local tag=${spec%%:*} params=${spec#*:} out
-    out=out/report_jeffery_tolerance/$tag
+    local tag=${spec%%:*} params=${spec#*:}
     # shellcheck disable=SC2086
-    "$build"/slurry run studies/jeffery.lua h=0.2e-3 Re=0.0042 sound_speed=1.95 integrator=imex \
-      implicit_acoustic_factor=2 periods=1 ${params//,/ } --threads 1 --out "$out" --quiet
-    cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
-    cp "$out/summary.json" "$dir/summary_$tag.json"
+    jeffery_run "out/report_jeffery_tolerance/$tag" "$dir" "$tag" h=0.2e-3 Re=0.0042 sound_speed=1.95 \
+      integrator=imex implicit_acoustic_factor=2 periods=1 ${params//,/ }
   done
 }
 # The imex solve's preconditioners (docs/integrators.md) on short windows of

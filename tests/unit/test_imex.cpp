@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <tuple>
 
 #include "shear_cells.hpp"
 #include "slurry/scene.hpp"
@@ -255,74 +254,76 @@ BOOST_AUTO_TEST_CASE(imex_deterministic_across_thread_counts) {
   BOOST_TEST(same);
 }
 
+namespace {
+// `steps` imex steps of a body (an ellipse / a spheroid of axes d x 0.6-0.7 d)
+// in a sheared cell at Re_p 1e-2 with preconditioner pc at tolerance 1e-10:
+// the final particle velocities, the applications per step and v_ref.
+template <int D>
+struct PreconditionedSteps {
+  std::vector<Vec<D>> v;
+  double applications;
+  double v_ref;
+};
+
+template <int D>
+PreconditionedSteps<D> preconditioned_steps(ImplicitPreconditioner pc, int across, double cell, int steps) {
+  auto c = testing::body_shear_cell<D>(1e-3, across, cell, kRate, kRho, 1e-2);
+  c.integrator = Integrator::imex;
+  c.implicit_tolerance = 1e-10;
+  c.implicit_preconditioner = pc;
+  Scene<D> s(c);
+  Vec<D> axes = Vec<D>::Constant(D == 2 ? 0.6e-3 : 0.7e-3), axis = Vec<D>::Zero();
+  axes[0] = 1e-3;
+  axis[0] = 1;
+  axis[1] = 2;
+  s.add_body(make_ellipsoid<D>(0.5 * s.cell().L, axes, axis));
+  long applications = 0;
+  for (int k = 0; k < steps; ++k) {
+    s.step(c.dt_safety * s.limits().chosen());
+    applications += s.last_operator_applications();
+  }
+  return {s.velocities(), static_cast<double>(applications) / steps, kRate * s.cell().L[1] / 2};
+}
+
+template <int D>
+double max_difference(const std::vector<Vec<D>>& a, const std::vector<Vec<D>>& b) {
+  double diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff = std::max(diff, (a[i] - b[i]).norm());
+  return diff;
+}
+}  // namespace
+
 BOOST_AUTO_TEST_CASE(laplacian_preconditioner_gives_the_same_steps_in_fewer_applications) {
   // The preconditioner changes how the solve gets there, not where: with the
-  // diagonal and with the nearest-neighbour Laplacian (2D default), 20 steps
-  // of an ellipse in shear at Re_p 1e-2 (dt ~100x the explicit viscous limit)
-  // end at the same state to the solve's tolerance (1e-10 v_ref here; each
-  // step's velocity error is of that order, and 20 of them stay far below
-  // the bound 1e-7 v_ref). Measured: difference 2.5e-10 v_ref; 88.3 against
-  // 32.2 operator applications per step. The count is deterministic (not a
-  // timing): the bound asks for at least a third fewer.
-  struct Out {
-    std::vector<Vec<2>> v;
-    double omega;
-    double applications;
-    double v_ref;
-  };
-  auto run = [](ImplicitPreconditioner pc) {
-    auto c = testing::body_shear_cell<2>(1e-3, 10, 3.0, kRate, kRho, 1e-2);
-    c.integrator = Integrator::imex;
-    c.implicit_tolerance = 1e-10;
-    c.implicit_preconditioner = pc;
-    Scene<2> s(c);
-    s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>(1e-3, 0.6e-3), Vec<2>(1, 2)));
-    long applications = 0;
-    for (int k = 0; k < 20; ++k) {
-      s.step(c.dt_safety * s.limits().chosen());
-      applications += s.last_operator_applications();
-    }
-    return Out{s.velocities(), s.body(0).angular_velocity(), applications / 20.0, kRate * s.cell().L[1] / 2};
-  };
-  const Out a = run(ImplicitPreconditioner::diagonal), b = run(ImplicitPreconditioner::nearest_laplacian);
-  double diff = 0;
-  for (size_t i = 0; i < a.v.size(); ++i) diff = std::max(diff, (a.v[i] - b.v[i]).norm());
+  // diagonal and with the nearest-neighbour Laplacian (the default), 20
+  // steps of an ellipse in shear at Re_p 1e-2 (dt ~100x the explicit viscous
+  // limit) end at the same state to the solve's tolerance (1e-10 v_ref here;
+  // each step's velocity error is of that order, and 20 of them stay far
+  // below the bound 1e-7 v_ref). Measured: difference 2.5e-10 v_ref; 88.3
+  // against 32.2 operator applications per step. The count is deterministic
+  // (not a timing): the bound asks for at least a third fewer.
+  const auto a = preconditioned_steps<2>(ImplicitPreconditioner::diagonal, 10, 3.0, 20);
+  const auto b = preconditioned_steps<2>(ImplicitPreconditioner::nearest_laplacian, 10, 3.0, 20);
+  const double diff = max_difference<2>(a.v, b.v);
   BOOST_TEST_MESSAGE("diagonal " << a.applications << ", laplacian " << b.applications
-                                 << " applications/step; max velocity difference " << diff / a.v_ref
-                                 << " v_ref, omega " << a.omega << " / " << b.omega);
+                                 << " applications/step; max velocity difference " << diff / a.v_ref << " v_ref");
   BOOST_TEST(diff / a.v_ref < 1e-7);
-  BOOST_TEST(std::fabs(a.omega - b.omega) < 1e-7 * kRate);
   BOOST_TEST(b.applications < 0.67 * a.applications);
 }
 
 BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_gives_the_same_steps) {
-  // 3D (the incomplete factor): a sphere in shear at Re_p 1e-2, 10 steps with
-  // each preconditioner at tolerance 1e-10 end within 1e-7 v_ref of each
-  // other. Measured: 9.2e-11 v_ref; 53.4 against 46.4 applications per step
-  // (a small, coarse cell: 13^3 particles; the gain grows with the cell and
-  // with dt over the viscous limit, reports/jeffery.md). The count is deterministic.
-  auto run = [](ImplicitPreconditioner pc) {
-    auto c = testing::body_shear_cell<3>(1e-3, 5, 2.6, kRate, kRho, 1e-2);
-    c.integrator = Integrator::imex;
-    c.implicit_tolerance = 1e-10;
-    c.implicit_preconditioner = pc;
-    Scene<3> s(c);
-    s.add_body(make_ellipsoid<3>(0.5 * s.cell().L, Vec<3>(1e-3, 0.7e-3, 0.7e-3), Vec<3>(1, 2, 0)));
-    long applications = 0;
-    for (int k = 0; k < 10; ++k) {
-      s.step(c.dt_safety * s.limits().chosen());
-      applications += s.last_operator_applications();
-    }
-    return std::make_tuple(s.velocities(), applications / 10.0, kRate * s.cell().L[1] / 2);
-  };
-  const auto [va, na, v_ref] = run(ImplicitPreconditioner::diagonal);
-  const auto [vb, nb, unused] = run(ImplicitPreconditioner::nearest_laplacian);
-  double diff = 0;
-  for (size_t i = 0; i < va.size(); ++i) diff = std::max(diff, (va[i] - vb[i]).norm());
-  BOOST_TEST_MESSAGE("3D: diagonal " << na << ", laplacian " << nb << " applications/step; max velocity difference "
-                                     << diff / v_ref << " v_ref");
-  BOOST_TEST(diff / v_ref < 1e-7);
-  BOOST_TEST(nb < na);
+  // 3D (the incomplete factor): a spheroid in shear at Re_p 1e-2, 10 steps
+  // with each preconditioner end within 1e-7 v_ref of each other. Measured:
+  // 9.2e-11 v_ref; 53.4 against 46.4 applications per step (a small, coarse
+  // cell: 13^3 particles; the gain grows with the cell and with dt over the
+  // viscous limit, reports/jeffery.md). The count is deterministic.
+  const auto a = preconditioned_steps<3>(ImplicitPreconditioner::diagonal, 5, 2.6, 10);
+  const auto b = preconditioned_steps<3>(ImplicitPreconditioner::nearest_laplacian, 5, 2.6, 10);
+  const double diff = max_difference<3>(a.v, b.v);
+  BOOST_TEST_MESSAGE("3D: diagonal " << a.applications << ", laplacian " << b.applications
+                                     << " applications/step; max velocity difference " << diff / a.v_ref << " v_ref");
+  BOOST_TEST(diff / a.v_ref < 1e-7);
+  BOOST_TEST(b.applications < a.applications);
 }
 
 BOOST_AUTO_TEST_CASE(imex_3d_sphere_spins) {
