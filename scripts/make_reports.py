@@ -1288,6 +1288,16 @@ def _jeffery_imex_paper(main_runs):
                             r["max_angle_error_deg"], e["max_angle_error_deg"], "within" if angle_ok else "not within",
                             speed, "met" if speed >= 10 else "missed"))
     lines += ["", "Against the target: " + "; ".join(verdicts) + "."]
+    best = []
+    for tag, sm, _ in runs:
+        r = sm["results"]
+        if abs(r["period_error"]) < 0.01 and r["max_angle_error_deg"] < 2 and abs(r["fitted_aspect"] / r["aspect"] - 1) < 0.02:
+            best.append("factor %g" % sm["parameters"].get("implicit_acoustic_factor", 10))
+    if best:
+        lines += ["", "The issue 5 targets for the best configuration (period under 1%%, max angle error under 2 deg, fitted"
+                  " aspect within 2%%) are all met by %s. These are single runs from the exact lattice, which at"
+                  " h = 0.1-0.2 mm was not a typical start (the jittered starts above); a jittered imex run has not"
+                  " been made." % " and ".join(best)]
     return lines
 
 
