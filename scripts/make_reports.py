@@ -1275,29 +1275,37 @@ def _jeffery_imex_paper(main_runs):
             "1" if r is e else "1/%.1f" % (e["wall_time_s"] / r["wall_time_s"]))
     lines.append(row("explicit (the table)", e))
     verdicts = []
-    for tag, sm, _ in sorted(runs, key=lambda x: x[1]["parameters"].get("implicit_acoustic_factor", 10)):
+    def name(sm):
+        p = sm["parameters"]
+        return "factor %g%s" % (p.get("implicit_acoustic_factor", 10),
+                                ", start jittered by %g dx (seed %d)" % (p["jitter"], p.get("seed", 1))
+                                if float(p.get("jitter", 0)) > 0 else "")
+    runs.sort(key=lambda x: (float(x[1]["parameters"].get("jitter", 0)), x[1]["parameters"].get("implicit_acoustic_factor", 10)))
+    for tag, sm, _ in runs:
         r = sm["results"]
-        lines.append(row("imex, factor %g" % sm["parameters"].get("implicit_acoustic_factor", 10), r))
+        lines.append(row("imex, " + name(sm), r))
         half_ok = abs(r["t180_error"]) <= abs(e["t180_error"]) + 0.002
         angle_ok = r["max_angle_error_deg"] <= e["max_angle_error_deg"] + 0.2
         speed = e["wall_time_s"] / r["wall_time_s"]
-        verdicts.append("factor %g: half period %+.2f%% against %+.2f%% (%s), max angle error %.2f against %.2f deg (%s),"
+        verdicts.append("%s: half period %+.2f%% against %+.2f%% (%s), max angle error %.2f against %.2f deg (%s),"
                         " %.1fx less wall time (%s)" % (
-                            sm["parameters"].get("implicit_acoustic_factor", 10), 100 * r["t180_error"],
+                            name(sm), 100 * r["t180_error"],
                             100 * e["t180_error"], "within" if half_ok else "not within",
                             r["max_angle_error_deg"], e["max_angle_error_deg"], "within" if angle_ok else "not within",
                             speed, "met" if speed >= 10 else "missed"))
     lines += ["", "Against the target: " + "; ".join(verdicts) + "."]
-    best = []
+    best, jittered = [], False
     for tag, sm, _ in runs:
         r = sm["results"]
+        jittered = jittered or float(sm["parameters"].get("jitter", 0)) > 0
         if abs(r["period_error"]) < 0.01 and r["max_angle_error_deg"] < 2 and abs(r["fitted_aspect"] / r["aspect"] - 1) < 0.02:
-            best.append("factor %g" % sm["parameters"].get("implicit_acoustic_factor", 10))
+            best.append(name(sm))
     if best:
         lines += ["", "The issue 5 targets for the best configuration (period under 1%%, max angle error under 2 deg, fitted"
-                  " aspect within 2%%) are all met by %s. These are single runs from the exact lattice, which at"
-                  " h = 0.1-0.2 mm was not a typical start (the jittered starts above); a jittered imex run has not"
-                  " been made." % " and ".join(best)]
+                  " aspect within 2%%) are all met by %s. %s" % (
+                      " and ".join(best), "Each row is a single run." if jittered else
+                      "These are single runs from the exact lattice, which at h = 0.1-0.2 mm was not a typical start"
+                      " (the jittered starts above); a jittered imex run has not been made.")]
     return lines
 
 
