@@ -47,7 +47,6 @@
 #include <omp.h>
 
 #include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <type_traits>
 #include <cmath>
@@ -84,6 +83,110 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
   return fixed_sum(static_cast<long>(a.size()), [&](long k) { return a[k] * b[k]; });
 }
 
+// The stabilised operator on an increment (jump 0) with its pressure
+// correction: what viscous_stress(u, 0, &minv, dt) and
+// forces<stabilised, false, implicit> compute, term for term, with every
+// factor that depends only on the positions and densities taken once per
+// solve instead of once per application:
+//   pass 1: G_i = sum_j V_j (u_j - u_i) (x) grad_i W_ij M_i^-1,
+//           S_i = eta (G + G^T - 2/d tr G I) M_i^-T / rho_i^2,
+//           pi_i = dp_i / rho_i^2, dp_i = -(dp/drho)_i dt sum_j m_j (u_j - u_i) . grad_i W_ij;
+//   pass 2: a_i = sum_j m_j ((S_i + S_j) - (pi_i + pi_j)) grad_i W_ij
+//               + alpha (d + 2) 2 eta m_j / (rho_i rho_j) (dv . r_ij) / (r^2 + eps^2) grad_i W_ij,
+//           dv = u_i - u_j - (G_i + G_j) r_ij / 2.
+// Per pair: m_j F, V_j F and the stabilisation's coefficient times F; per
+// particle the pass-1 results side by side, so pass 2 reads one record per
+// neighbour. An application is the solve's cost (BiCGSTAB makes two per
+// iteration); at h = 0.05 mm the two passes were 59% of an imex step.
+template <int D>
+class StabilisedIncrement {
+ public:
+  void build(const NeighbourList<D>& nl, const std::vector<double>& m, const std::vector<double>& rho,
+             const std::vector<Mat<D>>& minv, const std::vector<double>& slope, double eta, double alpha, double h,
+             double dt) {
+    const int n = static_cast<int>(m.size());
+    nl_ = &nl;
+    minv_ = &minv;
+    eta_ = eta;
+    pairs_.resize(nl.index.size());
+    rho2_.resize(static_cast<size_t>(n));
+    dp_coef_.resize(static_cast<size_t>(n));
+    state_.resize(static_cast<size_t>(n));
+    const double eps2 = 0.01 * h * h;
+    const double c = alpha * (D + 2) * 2.0 * eta;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      rho2_[i] = rho[i] * rho[i];
+      dp_coef_[i] = -slope[i] * dt / rho2_[i];
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+        const int j = nl.index[s];
+        const double f = nl.f[s];
+        Pair& q = pairs_[s];
+        q.d = nl.d[s];
+        q.mf = m[j] * f;
+        q.vf = m[j] / rho[j] * f;
+        q.cf = c * m[j] / (rho[i] * rho[j]) * f / (nl.d[s].squaredNorm() + eps2);
+      }
+    }
+  }
+  // out = the increment's accelerations; members included (their rows are
+  // the bodies' sums).
+  void apply(const std::vector<Vec<D>>& u, std::vector<Vec<D>>& out) {
+    const NeighbourList<D>& nl = *nl_;
+    const int n = static_cast<int>(state_.size());
+    const int* const order = nl.order().data();
+#pragma omp parallel for schedule(static)
+    for (int o = 0; o < n; ++o) {
+      const int i = order[o];
+      Mat<D> A = Mat<D>::Zero();
+      double mdiv = 0;
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+        const Pair& q = pairs_[s];
+        const Vec<D> uji = u[nl.index[s]] - u[i];
+        A.noalias() += (q.vf * uji) * q.d.transpose();
+        mdiv += q.mf * uji.dot(q.d);
+      }
+      const Mat<D>& Minv = (*minv_)[i];
+      const Mat<D> G = A * Minv;
+      const Mat<D> T = eta_ * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
+      State& st = state_[i];
+      st.S = T * Minv.transpose() / rho2_[i];
+      st.H = 0.5 * G;
+      st.pi = dp_coef_[i] * mdiv;
+    }
+#pragma omp parallel for schedule(static)
+    for (int o = 0; o < n; ++o) {
+      const int i = order[o];
+      const State& si = state_[i];
+      Vec<D> a = Vec<D>::Zero();
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+        const Pair& q = pairs_[s];
+        const int j = nl.index[s];
+        const State& sj = state_[j];
+        const Vec<D> dv = u[i] - u[j] - (si.H + sj.H) * q.d;
+        a.noalias() += q.mf * ((si.S + sj.S) * q.d - (si.pi + sj.pi) * q.d) + (q.cf * dv.dot(q.d)) * q.d;
+      }
+      out[i] = a;
+    }
+  }
+
+ private:
+  struct Pair {
+    Vec<D> d;
+    double mf, vf, cf;  // m_j F, V_j F, the stabilisation's coefficient times F
+  };
+  struct State {
+    Mat<D> S, H;  // S_i, G_i / 2
+    double pi;    // dp_i / rho_i^2
+  };
+  const NeighbourList<D>* nl_ = nullptr;
+  const std::vector<Mat<D>>* minv_ = nullptr;
+  double eta_ = 0;
+  std::vector<Pair> pairs_;
+  std::vector<double> rho2_, dp_coef_;
+  std::vector<State> state_;
+};
+
 // The preconditioner (implicit_preconditioner = "laplacian", the default):
 // the fluid block of M - dt L replaced by a Morris (1997) Laplacian over each
 // particle's nearest lattice neighbours,
@@ -105,21 +208,21 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 // K is a symmetric, diagonally dominant M-matrix for any particle
 // arrangement (a particle with no neighbour within the cut gets a diagonal
 // row), which an incomplete Cholesky factorises without breakdown.
-//   2D: neighbours within 1.2 dx (the first shell of the lattice), K solved
-//   exactly by a sparse Cholesky factorisation (AMD ordering). Measured at
-//   h = 0.05 mm: all the neighbours left the iteration count where the
-//   first shell put it (19.4 against 19.7 operator applications per step,
-//   from 71.5 with the diagonal) at 1.6x the cost per step.
+// The factor: an incomplete Cholesky factorisation of K over the neighbours
+// within 1.5 dx (the first two lattice shells), in 2D and 3D, unknowns in
+// the neighbour list's cell order so that the factor sees a local ordering.
 //   3D: the exact factor fills in (a step took 12x longer than with the
-//   diagonal, Jeffery spheroid, h = 0.2 mm), so an incomplete Cholesky of K
-//   over the neighbours within 1.5 dx (the first two shells), unknowns in
-//   the neighbour list's cell order so that the factor sees a local
-//   ordering. Measured on that scene: 32.5 -> 21.1 applications per step,
-//   a step 1.3-1.4x faster; within 1.2 dx 26.0, within 1.8 dx 19.8 but
-//   slower; Eigen's default AMD ordering of the incomplete factor gained
-//   nothing in wall time. The reduced anisotropy scene at a real density
-//   (27 spheroids at 22%, 4913 particles, dt ~3e4x the explicit viscous
-//   limit): 83.9 -> 62.7 applications per step, a step 1.2x faster.
+//   diagonal, Jeffery spheroid, h = 0.2 mm). Measured on that scene: 32.5 ->
+//   21.1 applications per step, a step 1.3-1.4x faster; within 1.2 dx 26.0,
+//   within 1.8 dx 19.8 but slower; Eigen's default AMD ordering of the
+//   incomplete factor gained nothing in wall time.
+//   2D: an exact factor (sparse LDL^T, AMD ordering) of the first shell
+//   (1.2 dx) was used first. Once the operator cost a third of what it had
+//   (StabilisedIncrement above), the factor's solves and factorisation were
+//   45% of a step, and the incomplete one is faster. Measured at the paper's
+//   Jeffery set-up, h = 0.05 mm, factor 30, 98 steps on one thread: exact
+//   within 1.2 dx 37.5 applications per step, 8.2 s; incomplete within
+//   1.2 dx 57.8, 6.2 s; within 1.5 dx 46.7, 5.2 s; within 2.1 dx 48.4, 6.5 s.
 // The factorisations and the solves are sequential, so the result does not
 // depend on the thread count.
 template <int D>
@@ -133,7 +236,7 @@ class NearestLaplacian {
     const int n = static_cast<int>(unknown.size());
     const int nb = static_cast<int>(body_mass.size());
     fluid_rows_ = fluid_rows;
-    const double cut = (D == 2 ? 1.2 : 1.5) * dx, cut2 = cut * cut;
+    const double cut = 1.5 * dx, cut2 = cut * cut;
     std::vector<double> alpha(static_cast<size_t>(n), 1.0);
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
@@ -171,46 +274,80 @@ class NearestLaplacian {
     K.setFromTriplets(entries.begin(), entries.end());
     factor_.compute(K);
     if (factor_.info() != Eigen::Success) {
-      throw SimulationError("implicit solve: the Laplacian preconditioner's Cholesky factorisation failed");
+      throw SimulationError("implicit solve: the Laplacian preconditioner's incomplete Cholesky factorisation failed");
     }
-    rhs_.resize(fluid_rows + nb, D);
+    const auto& L = factor_.matrixL();
+    for (int c = 0; c < L.outerSize(); ++c) {
+      if (!L.isCompressed() || L.outerIndexPtr()[c] == L.outerIndexPtr()[c + 1] ||
+          L.innerIndexPtr()[L.outerIndexPtr()[c]] != c) {
+        throw SimulationError("implicit solve: the preconditioner's factor is not in the expected column form");
+      }
+    }
+    y_.resize(static_cast<size_t>(D) * (fluid_rows + nb));
   }
   // out = K^-1 in over the fluid unknowns (D per particle, interleaved) and
   // the bodies' translations (D at body_at + stride * b).
   void solve(const std::vector<int>& unknown, long body_at, int stride, const std::vector<double>& in,
              std::vector<double>& out) {
     const int n = static_cast<int>(unknown.size());
-    const int nb = static_cast<int>(rhs_.rows()) - fluid_rows_;
+    const int rows = static_cast<int>(y_.size()) / D;
+    const int nb = rows - fluid_rows_;
     for (int i = 0; i < n; ++i) {
       if (unknown[i] < 0) continue;
-      for (int k = 0; k < D; ++k) rhs_(unknown[i], k) = in[D * i + k];
+      for (int k = 0; k < D; ++k) y_[D * static_cast<long>(unknown[i]) + k] = in[D * i + k];
     }
     for (int b = 0; b < nb; ++b) {
-      for (int k = 0; k < D; ++k) rhs_(fluid_rows_ + b, k) = in[body_at + static_cast<long>(stride) * b + k];
+      for (int k = 0; k < D; ++k) y_[D * static_cast<long>(fluid_rows_ + b) + k] = in[body_at + static_cast<long>(stride) * b + k];
     }
-    if constexpr (D == 2) {
-      rhs_ = factor_.solve(rhs_).eval();
-    } else {
-      for (int k = 0; k < D; ++k) {
-        column_ = rhs_.col(k);
-        rhs_.col(k) = factor_.solve(column_);
-      }
-    }
+    factor_solve_interleaved();
     for (int i = 0; i < n; ++i) {
-      for (int k = 0; k < D; ++k) out[D * i + k] = unknown[i] < 0 ? 0.0 : rhs_(unknown[i], k);
+      for (int k = 0; k < D; ++k) out[D * i + k] = unknown[i] < 0 ? 0.0 : y_[D * static_cast<long>(unknown[i]) + k];
     }
     for (int b = 0; b < nb; ++b) {
-      for (int k = 0; k < D; ++k) out[body_at + static_cast<long>(stride) * b + k] = rhs_(fluid_rows_ + b, k);
+      for (int k = 0; k < D; ++k) out[body_at + static_cast<long>(stride) * b + k] = y_[D * static_cast<long>(fluid_rows_ + b) + k];
     }
   }
 
  private:
+  // y_ = K^-1 y_ from the factor S K S ~ L L^T (S the factor's diagonal
+  // scaling, natural ordering), the D components in one sweep over L:
+  // Eigen's solve sweeps L once per component, and the sweeps are bound by
+  // reading L.
+  void factor_solve_interleaved() {
+    const auto& L = factor_.matrixL();  // lower, column-major, each column's diagonal first
+    const auto& scale = factor_.scalingS();
+    const int* outer = L.outerIndexPtr();
+    const int* inner = L.innerIndexPtr();
+    const double* value = L.valuePtr();
+    const int rows = static_cast<int>(L.outerSize());
+    double* y = y_.data();
+    for (int c = 0; c < rows; ++c) {
+      for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+    }
+    for (int c = 0; c < rows; ++c) {
+      double yc[D];
+      for (int k = 0; k < D; ++k) yc[k] = y[D * c + k] /= value[outer[c]];
+      for (int p = outer[c] + 1; p < outer[c + 1]; ++p) {
+        double* yr = y + D * static_cast<long>(inner[p]);
+        for (int k = 0; k < D; ++k) yr[k] -= value[p] * yc[k];
+      }
+    }
+    for (int c = rows - 1; c >= 0; --c) {
+      double yc[D];
+      for (int k = 0; k < D; ++k) yc[k] = y[D * c + k];
+      for (int p = outer[c] + 1; p < outer[c + 1]; ++p) {
+        const double* yr = y + D * static_cast<long>(inner[p]);
+        for (int k = 0; k < D; ++k) yc[k] -= value[p] * yr[k];
+      }
+      for (int k = 0; k < D; ++k) y[D * c + k] = yc[k] / value[outer[c]];
+    }
+    for (int c = 0; c < rows; ++c) {
+      for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+    }
+  }
   int fluid_rows_ = 0;
-  std::conditional_t<D == 2, Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>,
-                     Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
-      factor_;
-  Eigen::MatrixXd rhs_;
-  Eigen::VectorXd column_;
+  Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>> factor_;
+  std::vector<double> y_;  // D per unknown, interleaved
 };
 }  // namespace
 
@@ -417,6 +554,14 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
       config_.fluid.viscosity_model == ViscosityModel::stress_tensor) {
     renormalisation(minv);
   }
+  const bool stabilised = config_.fluid.viscosity_model == ViscosityModel::stabilised;
+  StabilisedIncrement<D> increment;
+  if (stabilised) {
+    std::vector<double> slope(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) slope[i] = pressure_slope(rho_[i]);
+    increment.build(neighbours_, m_, rho_, minv, slope, config_.fluid.viscosity, config_.fluid.stabilisation, config_.h,
+                    dt);
+  }
   int applications = 0;
   // Member velocities from a body's (V, omega); `absolute`: the members'
   // wrapped images get the Lees-Edwards jump (an increment has none).
@@ -458,7 +603,11 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
       const double* zb = z.data() + nf + static_cast<long>(B) * b;
       set_members(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), false, u);
     }
-    if (!fused_increment_accelerations(u, minv, dt, w)) implicit_accelerations(u, 0.0, nullptr, dt, w);
+    if (stabilised) {
+      increment.apply(u, w);
+    } else if (!fused_increment_accelerations(u, minv, dt, w)) {
+      implicit_accelerations(u, 0.0, nullptr, dt, w);
+    }
     ++applications;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {

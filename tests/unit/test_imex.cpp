@@ -174,7 +174,7 @@ BOOST_AUTO_TEST_CASE(sound_from_a_jittered_start_is_diagnosed_as_the_start) {
 BOOST_AUTO_TEST_CASE(disk_spins_at_half_the_vorticity_at_tiny_reynolds) {
   // Re_p = 1e-2 (the viscosity 100x the explicit test's): a torque-free
   // disk spins at -rate/2. Measured: 1.011 of -rate/2 over strain 0.3 .. 0.6 at dt = 85x the explicit
-  // viscous limit, 22.3 operator applications per step (the Laplacian preconditioner,
+  // viscous limit, 22.9 operator applications per step (the Laplacian preconditioner,
   // tolerance 1e-8; 29 with the diagonal one at 1e-6) (the explicit step at Re_p = 1: 0.98).
   const Spin s = disk_spin(1e-2, 0.6, Integrator::imex);
   BOOST_TEST_MESSAGE("imex disk, Re_p 1e-2: omega / (-rate/2) = " << s.omega_ratio << ", " << s.steps
@@ -199,8 +199,9 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
   // A periodic cell (no shear) with a moving, spinning ellipse: the pair
   // forces are antisymmetric and the bodies' rows sum their members', so the
   // total momentum changes only by the solves' residuals (tolerance 1e-10
-  // here; measured drift 7.6e-16 of M U over 16 steps with the Laplacian
-  // preconditioner, 5.7e-11 with the diagonal one).
+  // here; measured drift 4.8e-11 of M U over 16 steps with the incomplete
+  // Laplacian factor, 7.6e-16 with the exact one it replaced in 2D, 5.7e-11
+  // with the diagonal preconditioner).
   SceneConfig<2> c;
   c.box = Vec<2>::Constant(kL);
   c.dx = kL / 16;
@@ -225,6 +226,81 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
   const double drift = (s.total_momentum() - p0).norm() / scale;
   BOOST_TEST_MESSAGE("momentum drift / (M U) = " << drift << " over " << s.steps() << " steps");
   BOOST_TEST(drift < 1e-8);
+}
+
+namespace {
+// One imex step from a periodic cell (no shear) with a moving, spinning body
+// and a divergent initial flow; returns max over the fluid particles of
+// |v' - v - dt a| / U, where a is the step's final acceleration a_p + L v' +
+// C (v' - v), computed by the scene's own passes after the solve. The solve
+// applies the operator through its precomputed pair coefficients
+// (StabilisedIncrement in core/src/scene_imex.cpp): if those differed from
+// the passes, the solve would converge to another system's solution and this
+// would be of the order of the difference, not of the solve's tolerance.
+template <int D>
+double implicit_equation_residual(int n, double* dt_over_viscous) {
+  constexpr double U = 0.01;
+  SceneConfig<D> c;
+  c.box = Vec<D>::Constant(kL);
+  c.dx = kL / n;
+  c.h = c.dx;
+  c.fluid.viscosity = 1.0;
+  c.fluid.density = kRho;
+  c.fluid.sound_speed = 1.0;
+  c.integrator = Integrator::imex;
+  c.implicit_tolerance = 1e-10;
+  c.fluid.shifting = 0;  // shifting moves v by G dr before the solve, so v' - v would not be the step's
+  c.start = SceneConfig<D>::Start::function;
+  c.initial_velocity = [](const Vec<D>& x) {
+    Vec<D> v = Vec<D>::Zero();
+    v[0] = U * std::sin(2 * std::numbers::pi * x[1] / kL);
+    v[1] = 0.5 * U * std::sin(2 * std::numbers::pi * x[1] / kL + 0.3);  // compresses: the pressure correction acts
+    return v;
+  };
+  Scene<D> s(c);
+  Vec<D> axes = Vec<D>::Constant(0.3 * kL), axis = Vec<D>::Zero();
+  axes[0] = 0.5 * kL;
+  axis[0] = 1;
+  axis[1] = 1;
+  s.add_body(make_ellipsoid<D>(Vec<D>::Constant(0.5 * kL), axes, axis));
+  Angular<D> omega{};
+  if constexpr (D == 2) {
+    omega = 20.0;
+  } else {
+    omega = Vec<3>(0, 0, 20.0);
+  }
+  Vec<D> V = Vec<D>::Zero();
+  V[0] = 0.5 * U;
+  V[1] = -0.3 * U;
+  s.set_body_velocity(0, V, omega);
+  s.prepare_bodies();
+  s.step(s.limits().chosen());  // the first step's guess has no last step to draw on
+  const std::vector<Vec<D>> v0 = s.velocities();
+  const double dt = s.limits().chosen();
+  s.step(dt);
+  *dt_over_viscous = dt / s.limits().viscous;
+  double worst = 0;
+  for (size_t i = 0; i < v0.size(); ++i) {
+    if (s.body_of()[i] >= 0) continue;
+    worst = std::max(worst, (s.velocities()[i] - v0[i] - dt * s.accelerations()[i]).norm() / U);
+  }
+  return worst;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(imex_step_satisfies_its_implicit_equation) {
+  // v' = v + dt (a_p + L v' + C (v' - v)) to the solve's tolerance (1e-10 of
+  // the speed here; BiCGSTAB stops on its recursive residual, which can sit
+  // somewhat below the true one, hence the bound 1e-8), in 2D and 3D.
+  double ratio2 = 0, ratio3 = 0;
+  const double e2 = implicit_equation_residual<2>(16, &ratio2);
+  const double e3 = implicit_equation_residual<3>(8, &ratio3);
+  BOOST_TEST_MESSAGE("implicit equation residual / U: 2D " << e2 << " (dt " << ratio2 << " x the viscous limit), 3D "
+                                                           << e3 << " (dt " << ratio3 << " x)");
+  BOOST_TEST(ratio2 > 10);
+  BOOST_TEST(ratio3 > 10);
+  BOOST_TEST(e2 < 1e-8);
+  BOOST_TEST(e3 < 1e-8);
 }
 
 BOOST_AUTO_TEST_CASE(imex_deterministic_across_thread_counts) {
@@ -299,8 +375,8 @@ BOOST_AUTO_TEST_CASE(laplacian_preconditioner_gives_the_same_steps_in_fewer_appl
   // steps of an ellipse in shear at Re_p 1e-2 (dt ~100x the explicit viscous
   // limit) end at the same state to the solve's tolerance (1e-10 v_ref here;
   // each step's velocity error is of that order, and 20 of them stay far
-  // below the bound 1e-7 v_ref). Measured: difference 2.5e-10 v_ref; 88.3
-  // against 32.2 operator applications per step. The count is deterministic
+  // below the bound 1e-7 v_ref). Measured: difference 3.5e-10 v_ref; 87.4
+  // against 36.3 operator applications per step. The count is deterministic
   // (not a timing): the bound asks for at least a third fewer.
   const auto a = preconditioned_steps<2>(ImplicitPreconditioner::diagonal, 10, 3.0, 20);
   const auto b = preconditioned_steps<2>(ImplicitPreconditioner::nearest_laplacian, 10, 3.0, 20);
