@@ -136,7 +136,7 @@ const OptionTable& scene_options() {
           number("implicit_acoustic_factor", "", "10", 10.0, 1e-3, 1e4,
                  "imex: dt may exceed the acoustic limit by this factor (capped by 0.25 h / v_ref and the force limit)"),
           choice("implicit_preconditioner", "auto", {"auto", "diagonal", "laplacian"},
-                 "imex: preconditioner of the solve; laplacian: a Cholesky factorisation (3D: incomplete) of the "
+                 "imex: preconditioner of the solve; laplacian: an incomplete Cholesky factorisation of the "
                  "nearest-neighbour viscous Laplacian; auto: laplacian (docs/integrators.md)"),
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "

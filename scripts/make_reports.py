@@ -1262,8 +1262,10 @@ def _jeffery_imex_paper(main_runs):
              % ref[0]["parameters"]["Re"],
              "period) with `integrator=imex` (`scripts/regenerate_reports.sh jeffery_imex_paper`), against the table's",
              "explicit run. Issue 7's target: the explicit run's accuracy (max angle error and half-period error no",
-             "more than 0.2 points worse) in at least 10x less wall time. Each run on one thread; the imex runs ran",
-             "side by side on the 2-core machine, the explicit one shared it with other jobs.", "",
+             "more than 0.2 points worse) in at least 10x less wall time. Each run on one thread; the script runs the",
+             "imex runs one after another, while the explicit runs shared the 2-core machine with other jobs. A run",
+             "from a jittered start is set against the explicit run from the same start (the jittered-start",
+             "section), when there is one.", "",
              "| run | steps | applications / step | period error | half-period error | t90 error | fitted rate |"
              " fitted aspect | max angle error [deg] | wall time [s] | wall time / explicit's |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -1281,19 +1283,68 @@ def _jeffery_imex_paper(main_runs):
                                 ", start jittered by %g dx (seed %d)" % (p["jitter"], p.get("seed", 1))
                                 if float(p.get("jitter", 0)) > 0 else "")
     runs.sort(key=lambda x: (float(x[1]["parameters"].get("jitter", 0)), x[1]["parameters"].get("implicit_acoustic_factor", 10)))
+    window = os.path.join(DATA, "jeffery", "imex_paper", "explicit_window.json")
+    explicit_estimate = None  # the explicit period's wall time from its per-step cost measured like the imex runs'
+    if os.path.exists(window):
+        with open(window) as f:
+            w = json.load(f)["results"]
+        explicit_estimate = w["wall_time_s"] / w["steps"] * e["steps"]
+    jittered_explicit = {}  # seed -> the explicit run from that jittered start
+    for tag, sm, _ in _summary_runs(os.path.join("jeffery", "jitter"), "summary_h0.05e-3_s*.json"):
+        jittered_explicit[int(sm["parameters"]["seed"])] = sm
+    for seed in sorted(jittered_explicit):
+        if any(float(sm["parameters"].get("jitter", 0)) > 0 and sm["parameters"].get("seed", 1) == seed
+               for _, sm, _ in runs):
+            lines.append(row("explicit, start jittered by %g dx (seed %d)" % (
+                jittered_explicit[seed]["parameters"]["jitter"], seed), jittered_explicit[seed]["results"]))
     for tag, sm, _ in runs:
         r = sm["results"]
         lines.append(row("imex, " + name(sm), r))
-        half_ok = abs(r["t180_error"]) <= abs(e["t180_error"]) + 0.002
-        angle_ok = r["max_angle_error_deg"] <= e["max_angle_error_deg"] + 0.2
-        speed = e["wall_time_s"] / r["wall_time_s"]
-        verdicts.append("%s: half period %+.2f%% against %+.2f%% (%s), max angle error %.2f against %.2f deg (%s),"
-                        " %.1fx less wall time (%s)" % (
-                            name(sm), 100 * r["t180_error"],
-                            100 * e["t180_error"], "within" if half_ok else "not within",
-                            r["max_angle_error_deg"], e["max_angle_error_deg"], "within" if angle_ok else "not within",
-                            speed, "met" if speed >= 10 else "missed"))
+        p = sm["parameters"]
+        x, against = e, "the table's run"
+        if float(p.get("jitter", 0)) > 0 and p.get("seed", 1) in jittered_explicit:
+            x, against = jittered_explicit[p.get("seed", 1)]["results"], "the explicit run from the same start"
+        half_ok = abs(r["t180_error"]) <= abs(x["t180_error"]) + 0.002
+        angle_ok = r["max_angle_error_deg"] <= x["max_angle_error_deg"] + 0.2
+        speed = x["wall_time_s"] / r["wall_time_s"]
+        if explicit_estimate:
+            like = explicit_estimate / r["wall_time_s"]
+            timing = "%.1fx less wall time than that run took and %.1fx less than the explicit period timed like" \
+                     " this one (%s)" % (speed, like, "met" if like >= 10 else "missed")
+        else:
+            timing = "%.1fx less wall time (%s)" % (speed, "met" if speed >= 10 else "missed")
+        verdicts.append("%s, against %s: half period %+.2f%% against %+.2f%% (%s), max angle error %.2f against"
+                        " %.2f deg (%s), %s" % (
+                            name(sm), against, 100 * r["t180_error"],
+                            100 * x["t180_error"], "within" if half_ok else "not within",
+                            r["max_angle_error_deg"], x["max_angle_error_deg"], "within" if angle_ok else "not within",
+                            timing))
+    if explicit_estimate:
+        lines += ["", "Timing like for like: the explicit runs shared the machine, so the same script times the explicit"
+                  " step after the imex runs (`jeffery_explicit_window`: %d steps in %.1f s, %.2f ms per step), which"
+                  " puts the table's %d steps at %.0f s on an unshared core, against the %.0f s that run took." % (
+                      w["steps"], w["wall_time_s"], 1e3 * w["wall_time_s"] / w["steps"], e["steps"],
+                      explicit_estimate, e["wall_time_s"])]
     lines += ["", "Against the target: " + "; ".join(verdicts) + "."]
+    previous = {tag: sm for tag, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper_4dc4fae"))}
+    moved = []
+    for tag, sm, _ in runs:
+        if tag in previous:
+            a, b = previous[tag]["results"], sm["results"]
+            moved.append("%s: max angle error %.2f -> %.2f deg, half period %+.2f%% -> %+.2f%%, period %+.2f%% ->"
+                         " %+.2f%%, wall time %.0f -> %.0f s" % (
+                             name(sm), a["max_angle_error_deg"], b["max_angle_error_deg"], 100 * a["t180_error"],
+                             100 * b["t180_error"], 100 * a["period_error"], 100 * b["period_error"],
+                             a["wall_time_s"], b["wall_time_s"]))
+    if moved:
+        lines += ["", "The same runs with the solver of 4dc4fae (`reports/data/jeffery/imex_paper_4dc4fae/`: the same"
+                  " operator and tolerance 1e-8, applied without the precomputed pair coefficients and with the exact"
+                  " 2D factor; the two solvers' steps agree to the tolerance) gave: " + "; ".join(moved) + ". So at"
+                  " this set-up differences at the solve's tolerance move a single run's max angle error by up to"
+                  " %.1f deg: the rows above are single samples with that much play, and the comparisons with the"
+                  " explicit runs, single samples too, are no sharper." % max(
+                      abs(previous[t]["results"]["max_angle_error_deg"] - sm["results"]["max_angle_error_deg"])
+                      for t, sm, _ in runs if t in previous)]
     best, jittered = [], False
     for tag, sm, _ in runs:
         r = sm["results"]
@@ -2417,6 +2468,19 @@ def table3():
             else:
                 add(text + ", ~%.0f h on both cores if they scaled perfectly, %.0f h for the three. Not run." % (
                     total / x["particle_steps_per_s"] / 3600 / 2, 3 * total / x["particle_steps_per_s"] / 3600))
+            imex = [read_summary(os.path.join("anisotropy", "probe_full_imex_threads%d.json" % t)) for t in (1, 2)]
+            if all(sm.get("status") == "ok" for sm in imex):
+                x1, x2 = imex[0]["results"], imex[1]["results"]
+                per_strain = 1.0 / (imex[0]["parameters"]["rate"] * x1["dt"])
+                hours = [strain * per_strain * sm["results"]["wall_time_s"] / sm["results"]["steps"] / 3600 for sm in imex]
+                add("")
+                add("With `integrator=imex` (`scripts/regenerate_reports.sh anisotropy_probe_imex`, factor %g, the same Re): "
+                    "dt = %.3g s (%.0fx the explicit step), %.0f steps per unit strain, %.1f operator applications per "
+                    "step, %.1f s per step on one thread and %.1f s on two (set-up included, %d steps). One aspect "
+                    "ratio would take ~%.1f h on one thread and ~%.1f h on two; the issue's target is 2 h. Not run." % (
+                        imex[0]["parameters"].get("implicit_acoustic_factor", 10), x1["dt"], x1["dt"] / x["dt"],
+                        per_strain, x1["operator_applications_per_step"], x1["wall_time_s"] / x1["steps"],
+                        x2["wall_time_s"] / x2["steps"], x1["steps"], hours[0], hours[1]))
     add("")
     if tsum:
         res = tsum.get("results", {})

@@ -228,7 +228,8 @@ print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('op
 # imex at the main table's own set-up (Re 0.1 by density scaling, automatic
 # c0, h = 0.05 mm, one period), against the explicit run of the table (issue 7's
 # target: its accuracy within 0.2 points in 10x less wall time).
-# JEFFERY_IMEX_PAPER lists tag:params (comma-separated); ~15 min each on one core.
+# JEFFERY_IMEX_PAPER lists tag:params (comma-separated); 4-8 min each on one core,
+# run one after another.
 jeffery_imex_paper() {
   local dir=reports/data/jeffery/imex_paper
   mkdir -p "$dir"
@@ -237,6 +238,16 @@ jeffery_imex_paper() {
     # shellcheck disable=SC2086
     jeffery_run "out/report_jeffery_imex_paper/$tag" "$dir" "$tag" h=0.05e-3 integrator=imex periods=1 ${params//,/ }
   done
+  jeffery_explicit_window
+}
+# The explicit step's cost at that set-up, measured where the imex runs were:
+# a window of 0.02 periods (12346 steps, ~2 min on one thread), so that the
+# wall-time ratio does not rest only on the full explicit run's timing.
+jeffery_explicit_window() {
+  local dir=reports/data/jeffery/imex_paper out=out/report_jeffery_imex_paper/explicit_window
+  mkdir -p "$dir"
+  "$build"/slurry run studies/jeffery.lua h=0.05e-3 periods=0.02 --threads 1 --out "$out" --quiet
+  cp "$out/summary.json" "$dir/explicit_window.json"
 }
 # The imex solve's tolerance on the low-stiffness Jeffery orbit (K = 42, real
 # density, factor 2, h = 0.2 mm, one period; ~35 min on one core):
@@ -416,12 +427,25 @@ anisotropy_probe() {
     if [ "$t" = 1 ]; then cp "$out/summary.json" "$dir/probe_full.json"; else cp "$out/summary.json" "$dir/probe_full_threads$t.json"; fi
   done
 }
+# The same full configuration with integrator=imex (factor 10, the study's
+# Re): strain 0.1 (~20 steps) on one and on two threads, for the cost estimate.
+anisotropy_probe_imex() {
+  local dir=reports/data/anisotropy
+  mkdir -p "$dir"
+  for t in 1 2; do
+    local out=out/report_anisotropy_probe_imex/threads$t
+    "$build"/slurry run studies/anisotropy.lua aspect=1.5 strain=0.1 transient=0 samples_per_strain=500 seed=1 \
+      integrator=imex --threads "$t" --out "$out" --quiet
+    cp "$out/summary.json" "$dir/probe_full_imex_threads$t.json"
+  done
+}
 for r in "$@"; do
   report=$r
   case $r in
     table3_theory) table3_theory; report=table3 ;;
     anisotropy) anisotropy; report=table3 ;;
     anisotropy_probe) anisotropy_probe; report=table3 ;;
+    anisotropy_probe_imex) anisotropy_probe_imex; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     jeffery_jitter) jeffery_jitter; report=jeffery ;;
@@ -431,6 +455,7 @@ for r in "$@"; do
     imex_preconditioner) imex_preconditioner; report=jeffery ;;
     jeffery_tolerance) jeffery_tolerance; report=jeffery ;;
     jeffery_imex_paper) jeffery_imex_paper; report=jeffery ;;
+    jeffery_explicit_window) jeffery_explicit_window; report=jeffery ;;
     jeffery_sound_speed) jeffery_sound_speed; report=jeffery ;;
     jeffery_low_stiffness) jeffery_low_stiffness; report=jeffery ;;
     jeffery_low_stiffness_variants) jeffery_low_stiffness_variants; report=jeffery ;;
