@@ -328,13 +328,58 @@ def extreme_section():
             "| max total momentum / (M v_ref) | %s |" % res.get("max_momentum"),
             "",
             "All half-turns [s]: %s. They scatter by about +-5%% about T/2 (the lattice cutting the coarse ellipse "
-            "differently each turn) without a monotone drift; 100 periods were not run (the cost above), so a slow "
-            "drift below that scatter is not excluded. Shape: members are rebuilt from the body frame (exact to "
+            "differently each turn) without a monotone drift; 100 periods were not run with the explicit step (the "
+            "cost above). Shape: members are rebuilt from the body frame (exact to "
             "1e-14 dx in tests/unit/test_extreme.cpp)." % ", ".join("%.4f" % x for x in res.get("half_turns", [])),
             "",
         ]
+    lines += extreme_long_imex_section()
     lines += tiny_reynolds_section()
     return lines
+
+
+def extreme_long_imex_section():
+    """The long Jeffery run with the imex step (studies/extreme.lua integrator=imex, 100 periods)."""
+    summary = read_summary("extreme_imex_summary.json")
+    res = summary.get("results") or {}
+    if "turns" not in res:
+        return []
+    import numpy as np
+    half = np.array(res["half_turns"][1:])  # the first includes the start-up of the flow around the body
+    k = np.arange(len(half))
+    slope, icpt = np.polyfit(k, half, 1)
+    resid = half - (slope * k + icpt)
+    # the slope's standard error from the scatter about the line
+    se = math.sqrt(float(resid @ resid) / max(len(half) - 2, 1) / float(((k - k.mean()) ** 2).sum()))
+    tenth = max(len(half) // 10, 1)
+    first, last = half[:tenth].mean(), half[-tenth:].mean()
+    par = summary.get("parameters", {})
+    return [
+        "Long run with the imex step (`studies/extreme.lua integrator=imex`, factor %g, "
+        "`scripts/regenerate_reports.sh extreme_long_imex`, revision `%s`): the same ellipse for %s periods, %d "
+        "half-turns, %d steps in %.0f s." % (
+            par.get("implicit_acoustic_factor", 30), summary.get("revision", "?"), res["periods"], res["turns"],
+            res["steps"], res["wall_time_s"]),
+        "",
+        "| quantity | value |",
+        "|---|---|",
+        "| reference half-period T/2 [s] | %.4f |" % (res["T_ref"] / 2),
+        "| half-turns 2 .. %d: mean, standard deviation [s] | %.4f, %.4f (%+.2f%% of T/2, sd %.2f%%) |" % (
+            res["turns"], half.mean(), half.std(ddof=1), 100 * (half.mean() / (res["T_ref"] / 2) - 1),
+            100 * half.std(ddof=1) / half.mean()),
+        "| first and last tenth of the half-turns: mean [s] | %.4f, %.4f (%+.2f%%) |" % (first, last,
+                                                                                       100 * (last / first - 1)),
+        "| linear trend of the half-turn over the run | %+.2f%% +- %.2f%% (slope x turns / mean) |" % (
+            100 * slope * len(half) / half.mean(), 100 * se * len(half) / half.mean()),
+        "| total mass change | %s |" % res.get("mass_change"),
+        "| max total momentum / (M v_ref) | %.3g |" % res.get("max_momentum"),
+        "",
+        "The mean half-turn is this coarse body's (6.5 spacings along its major axis at h = 0.2 mm), at "
+        "imex factor 30: its error is the resolution's and the step's, not the run's length (the Jeffery report "
+        "has the accuracy). What the long run tests is drift: the trend row is the change of the half-turn from the "
+        "first to the last turn on a straight line through all of them, with its standard error from the scatter.",
+        "",
+    ]
 
 
 def tiny_reynolds_section():
@@ -1279,10 +1324,13 @@ def _jeffery_imex_paper(main_runs):
     verdicts = []
     def name(sm):
         p = sm["parameters"]
-        return "factor %g%s" % (p.get("implicit_acoustic_factor", 10),
-                                ", start jittered by %g dx (seed %d)" % (p["jitter"], p.get("seed", 1))
-                                if float(p.get("jitter", 0)) > 0 else "")
-    runs.sort(key=lambda x: (float(x[1]["parameters"].get("jitter", 0)), x[1]["parameters"].get("implicit_acoustic_factor", 10)))
+        return "factor %g%s%s" % (p.get("implicit_acoustic_factor", 10),
+                                  ", start jittered by %g dx (seed %d)" % (p["jitter"], p.get("seed", 1))
+                                  if float(p.get("jitter", 0)) > 0 else "",
+                                  ", tolerance %g" % float(p["implicit_tolerance"])
+                                  if float(p.get("implicit_tolerance", 1e-8)) != 1e-8 else "")
+    runs.sort(key=lambda x: (float(x[1]["parameters"].get("jitter", 0)), x[1]["parameters"].get("implicit_acoustic_factor", 10),
+                             -float(x[1]["parameters"].get("implicit_tolerance", 1e-8))))
     window = os.path.join(DATA, "jeffery", "imex_paper", "explicit_window.json")
     explicit_estimate = None  # the explicit period's wall time from its per-step cost measured like the imex runs'
     if os.path.exists(window):

@@ -233,7 +233,9 @@ print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('op
 jeffery_imex_paper() {
   local dir=reports/data/jeffery/imex_paper
   mkdir -p "$dir"
-  for spec in ${JEFFERY_IMEX_PAPER:-imex10_h0.05e-3:implicit_acoustic_factor=10 imex30_h0.05e-3:implicit_acoustic_factor=30}; do
+  for spec in ${JEFFERY_IMEX_PAPER:-imex10_h0.05e-3:implicit_acoustic_factor=10 imex30_h0.05e-3:implicit_acoustic_factor=30 \
+              imex30_jitter_s1_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=1 \
+              imex30_jitter_s1_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=1,implicit_tolerance=1e-10}; do
     local tag=${spec%%:*} params=${spec#*:}
     # shellcheck disable=SC2086
     jeffery_run "out/report_jeffery_imex_paper/$tag" "$dir" "$tag" h=0.05e-3 integrator=imex periods=1 ${params//,/ }
@@ -427,6 +429,20 @@ anisotropy_probe() {
     if [ "$t" = 1 ]; then cp "$out/summary.json" "$dir/probe_full.json"; else cp "$out/summary.json" "$dir/probe_full_threads$t.json"; fi
   done
 }
+# The long Jeffery run of the extreme cases (studies/extreme.lua): the explicit
+# step over 3 periods (~6 min), and imex (factor 30) over 100 periods (~9 min).
+extreme_long() {
+  local out=out/report_extreme_long
+  "$build"/slurry run studies/extreme.lua periods=3 --threads 1 --out "$out" --quiet
+  cp "$out/extreme_long.csv" reports/data/extreme_long.csv
+  cp "$out/summary.json" reports/data/extreme_summary.json
+}
+extreme_long_imex() {
+  local out=out/report_extreme_long_imex
+  "$build"/slurry run studies/extreme.lua periods=100 integrator=imex --threads 1 --out "$out" --quiet
+  cp "$out/extreme_long.csv" reports/data/extreme_long_imex.csv
+  cp "$out/summary.json" reports/data/extreme_imex_summary.json
+}
 # The same full configuration with integrator=imex (factor 10, the study's
 # Re): strain 0.1 (~20 steps) on one and on two threads, for the cost estimate.
 anisotropy_probe_imex() {
@@ -467,6 +483,8 @@ for r in "$@"; do
     flow_field) flow_field ;;
     stability) run_study stability studies/stability.lua --threads 1 --quiet ;;
     stability_imex) run_study stability_imex studies/stability_imex.lua --threads 1 --quiet; report=stability ;;
+    extreme_long) extreme_long; report=extreme ;;
+    extreme_long_imex) extreme_long_imex; report=extreme ;;
     tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua --threads 1 --quiet; report=extreme ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac
