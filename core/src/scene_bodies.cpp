@@ -112,7 +112,7 @@ size_t Scene<D>::add_body(const Shape<D>& shape, std::optional<double> density, 
   }
   const double across = shape.smallest_size > 0 ? shape.smallest_size / config_.dx
                                                 : (hi - lo).minCoeff() / config_.dx + 1.0;
-  if (across < 3.0 && warnings) {
+  if (across < 3.0 * (1 - 1e-9) && warnings) {  // b = 3 dx must not warn for a round-off below 3
     warnings->push_back(name + " is only " + fmt(across) +
                         " particles across its smallest axis (fewer than 3): its shape is poorly resolved (the "
                         "shape is a staircase of lattice particles; measured for comparison: the r = 1.44 "

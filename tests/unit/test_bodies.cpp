@@ -410,6 +410,9 @@ BOOST_AUTO_TEST_CASE(body_setup_errors) {
     s.add_body(make_ellipsoid<2>(Vec<2>(0.3e-3, 0.3e-3), Vec<2>(2.5e-4, 2.5e-4), Vec<2>(0, 1)), std::nullopt,
                &warnings);
     BOOST_TEST(warnings.size() == 1u);
+    // 0.3e-3 / 1e-4 is 2.9999999999999996: exactly 3 across, no warning.
+    s.add_body(make_ellipsoid<2>(Vec<2>(1.6e-3, 0.3e-3), Vec<2>(6e-4, 0.3e-3), Vec<2>(1, 0)), std::nullopt, &warnings);
+    BOOST_TEST(warnings.size() == 1u);
     s.step(1e-7);
     BOOST_TEST(message([&] { s.add_body(make_ellipsoid<2>(Vec<2>(1.6e-3, 1.6e-3), Vec<2>(3e-4, 3e-4), Vec<2>(0, 1))); })
                    .find("before the first step") != std::string::npos);
