@@ -229,18 +229,23 @@ print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('op
 # c0, h = 0.05 mm, one period), against the explicit run of the table (issue 7's
 # target: its accuracy within 0.2 points in 10x less wall time).
 # JEFFERY_IMEX_PAPER lists tag:params (comma-separated); 4-8 min each on one core,
-# run one after another.
+# run one after another (~45 min for the default list).
 jeffery_imex_paper() {
   local dir=reports/data/jeffery/imex_paper
   mkdir -p "$dir"
   for spec in ${JEFFERY_IMEX_PAPER:-imex10_h0.05e-3:implicit_acoustic_factor=10 imex30_h0.05e-3:implicit_acoustic_factor=30 \
               imex30_jitter_s1_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=1 \
-              imex30_jitter_s1_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=1,implicit_tolerance=1e-10}; do
+              imex30_jitter_s1_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=1,implicit_tolerance=1e-10 \
+              imex30_jitter_s2_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=2 \
+              imex30_jitter_s3_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=3 \
+              imex30_jitter_s4_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=4 \
+              imex30_jitter_s5_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=5}; do
     local tag=${spec%%:*} params=${spec#*:}
     # shellcheck disable=SC2086
     jeffery_run "out/report_jeffery_imex_paper/$tag" "$dir" "$tag" h=0.05e-3 integrator=imex periods=1 ${params//,/ }
   done
-  jeffery_explicit_window
+  # JEFFERY_EXPLICIT_WINDOW=0: keep the committed timing (runs added alongside other jobs)
+  if [ "${JEFFERY_EXPLICIT_WINDOW:-1}" = 1 ]; then jeffery_explicit_window; fi
 }
 # The explicit step's cost at that set-up, measured where the imex runs were:
 # a window of 0.02 periods (12346 steps, ~2 min on one thread), so that the
@@ -443,6 +448,16 @@ extreme_long_imex() {
   cp "$out/extreme_long.csv" reports/data/extreme_long_imex.csv
   cp "$out/summary.json" reports/data/extreme_imex_summary.json
 }
+# A long thin body (issue 7, part 2): the Jeffery ellipse at aspect ratio 10,
+# 3 particles across its minor axis (a = 3 mm, b = 0.3 mm, h = 0.1 mm, cell
+# 3.8 a as the paper's), imex factor 30, half a period (~15 min on one core).
+extreme_thin() {
+  local out=out/report_extreme_thin
+  "$build"/slurry run studies/jeffery.lua a=3e-3 b=0.3e-3 h=0.1e-3 box=11.4e-3 integrator=imex \
+    implicit_acoustic_factor=30 periods=0.5 --threads 1 --out "$out" --quiet
+  cp "$out/orientation.csv" reports/data/extreme_thin.csv
+  cp "$out/summary.json" reports/data/extreme_thin_summary.json
+}
 # The same full configuration with integrator=imex (factor 10, the study's
 # Re): strain 0.1 (~20 steps) on one and on two threads, for the cost estimate.
 anisotropy_probe_imex() {
@@ -485,6 +500,7 @@ for r in "$@"; do
     stability_imex) run_study stability_imex studies/stability_imex.lua --threads 1 --quiet; report=stability ;;
     extreme_long) extreme_long; report=extreme ;;
     extreme_long_imex) extreme_long_imex; report=extreme ;;
+    extreme_thin) extreme_thin; report=extreme ;;
     tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua --threads 1 --quiet; report=extreme ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac

@@ -30,6 +30,23 @@ SceneConfig<2> fluid_cell(int n, double eta) {
   return c;
 }
 
+// A periodic cell (no shear) of n^D particles at tolerance 1e-10, without
+// particle shifting (the conservation and consistency checks below).
+template <int D>
+SceneConfig<D> periodic_imex_cell(int n) {
+  SceneConfig<D> c;
+  c.box = Vec<D>::Constant(kL);
+  c.dx = kL / n;
+  c.h = c.dx;
+  c.fluid.viscosity = 1.0;
+  c.fluid.density = kRho;
+  c.fluid.sound_speed = 1.0;
+  c.integrator = Integrator::imex;
+  c.implicit_tolerance = 1e-10;
+  c.fluid.shifting = 0;
+  return c;
+}
+
 // Start-up of shear from rest against the sine series of physics.md section 2
 // (as tests/unit/test_fluid.cpp for the explicit step), the error relative to
 // the wall speed at t_over_tau slowest-mode decay times, with a fixed dt.
@@ -202,16 +219,8 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
   // here; measured drift 4.8e-11 of M U over 16 steps with the incomplete
   // Laplacian factor, 7.6e-16 with the exact one it replaced in 2D, 5.7e-11
   // with the diagonal preconditioner).
-  SceneConfig<2> c;
-  c.box = Vec<2>::Constant(kL);
-  c.dx = kL / 16;
-  c.h = c.dx;
-  c.fluid.viscosity = 1.0;
-  c.fluid.density = kRho;
-  c.fluid.sound_speed = 1.0;
-  c.integrator = Integrator::imex;
-  c.implicit_tolerance = 1e-10;
-  c.fluid.shifting = 0;  // shifting moves particles with the local gradient, which conserves no momentum
+  SceneConfig<2> c = periodic_imex_cell<2>(16);  // no shifting: it moves particles with the local gradient,
+                                                 // which conserves no momentum
   c.start = SceneConfig<2>::Start::function;
   c.initial_velocity = [](const Vec<2>& x) {
     return Vec<2>(0.01 * std::sin(2 * std::numbers::pi * x[1] / kL), 0.0);
@@ -240,16 +249,8 @@ namespace {
 template <int D>
 double implicit_equation_residual(int n, double* dt_over_viscous) {
   constexpr double U = 0.01;
-  SceneConfig<D> c;
-  c.box = Vec<D>::Constant(kL);
-  c.dx = kL / n;
-  c.h = c.dx;
-  c.fluid.viscosity = 1.0;
-  c.fluid.density = kRho;
-  c.fluid.sound_speed = 1.0;
-  c.integrator = Integrator::imex;
-  c.implicit_tolerance = 1e-10;
-  c.fluid.shifting = 0;  // shifting moves v by G dr before the solve, so v' - v would not be the step's
+  SceneConfig<D> c = periodic_imex_cell<D>(n);  // no shifting: it moves v by G dr before the solve, so v' - v
+                                                 // would not be the step's
   c.start = SceneConfig<D>::Start::function;
   c.initial_velocity = [](const Vec<D>& x) {
     Vec<D> v = Vec<D>::Zero();
