@@ -307,6 +307,10 @@ def extreme_section():
         "| heavy disk (density 10 rho0) | inertial time 1.18 strain (estimate rho_b R^2/(8 eta): 1.25), 0.79 of -rate/2 at strain 2..3 |",
         "| 13 disks at 40% area fraction, no contact force | bounded over 3 strain units: density 0.93..1.10, closest pair 0.66 dx |",
         "| given sound speed, Mach 0.3 / 3 | warning (density 0.94..1.03, spin -1.6%) / refused (bounded but spin +14%) |",
+        "| 3D prolate spheroid, r = 10, 3 spacings across (144 members), imex, Re_p 0.1, from rest | bounded (density "
+        "0.989..1.009), stays in the flow-gradient plane (axis_z 3.6e-10), angle 15.8 against Jeffery's 16.5 deg at "
+        "strain 0.3 (-4.4%, spin-up from rest included) |",
+    ] + thin_ellipse_row() + [
         "",
     ]
     summary = read_summary("extreme_summary.json")
@@ -338,6 +342,23 @@ def extreme_section():
     return lines
 
 
+def thin_ellipse_row():
+    """The 2D r = 10 ellipse, 3 across (scripts/regenerate_reports.sh extreme_thin), as a table row."""
+    summary = read_summary("extreme_thin_summary.json")
+    r = summary.get("results") or {}
+    if "t90_error" not in r:
+        return []
+    p = summary["parameters"]
+    half = ("half period %+.1f%%" % (100 * r["t180_error"]) if r.get("t180_error") is not None
+            else "did not reach 180 deg within the run")
+    return ["| 2D ellipse, r = 10, 3 spacings across (%d members, %d particles), imex factor %g, Re %g, %g Jeffery "
+            "periods (`extreme_thin`, revision `%s`) | bounded (density %.3f..%.3f), but slow: t90 %+.1f%% long, %s; "
+            "fitted rate %.1f for %g and aspect %.1f for %g (it turns as a thinner body would); %d steps in %.0f s |" % (
+                r["body_particles"], r["particles"], p["implicit_acoustic_factor"], p["Re"], p["periods"],
+                summary.get("revision", "?"), r["rho_min"], r["rho_max"], 100 * r["t90_error"], half,
+                r["fitted_rate"], p["rate"], r["fitted_aspect"], r["aspect"], r["steps"], r["wall_time_s"])]
+
+
 def extreme_long_imex_section():
     """The long Jeffery run with the imex step (studies/extreme.lua integrator=imex, 100 periods)."""
     summary = read_summary("extreme_imex_summary.json")
@@ -354,6 +375,28 @@ def extreme_long_imex_section():
     tenth = max(len(half) // 10, 1)
     first, last = half[:tenth].mean(), half[-tenth:].mean()
     par = summary.get("parameters", {})
+    # The momentum's parts: P_y is conserved by the pair forces (Lees-Edwards
+    # images carry no y jump); P_x is not a conserved quantity in the raw
+    # frame, it jumps by m rate Ly whenever a particle crosses the y
+    # boundary, so its changes follow the centre of mass's drift in y,
+    # Delta y / Ly = (rate / 2) int P_y / (M v_ref) dt (v_ref = rate Ly / 2).
+    momentum_rows = []
+    path = os.path.join(DATA, "extreme_long_imex.csv")
+    if os.path.exists(path):
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        t = np.array([float(r["t"]) for r in rows])
+        px = np.array([float(r["px"]) for r in rows])
+        py = np.array([float(r["py"]) for r in rows])
+        rate = 30.0  # studies/extreme.lua's
+        drift = rate / 2 * np.concatenate(([0.0], np.cumsum(0.5 * (py[1:] + py[:-1]) * np.diff(t))))
+        half_t = len(t) // 2
+        momentum_rows = [
+            "| max \\|P_y\\| / (M v_ref): first half of the run, second half | %.2g, %.2g |" % (
+                np.abs(py[:half_t]).max(), np.abs(py[half_t:]).max()),
+            "| centre of mass moved in y over the run, / Ly | %+.3f |" % drift[-1],
+            "| P_x / (M v_ref) at the end; -2 x that drift | %+.3f; %+.3f |" % (px[-1], -2 * drift[-1]),
+        ]
     return [
         "Long run with the imex step (`studies/extreme.lua integrator=imex`, factor %g, "
         "`scripts/regenerate_reports.sh extreme_long_imex`, revision `%s`): the same ellipse for %s periods, %d "
@@ -373,11 +416,17 @@ def extreme_long_imex_section():
             100 * slope * len(half) / half.mean(), 100 * se * len(half) / half.mean()),
         "| total mass change | %s |" % res.get("mass_change"),
         "| max total momentum / (M v_ref) | %.3g |" % res.get("max_momentum"),
+    ] + momentum_rows + [
         "",
         "The mean half-turn is this coarse body's (6.5 spacings along its major axis at h = 0.2 mm), at "
         "imex factor 30: its error is the resolution's and the step's, not the run's length (the Jeffery report "
         "has the accuracy). What the long run tests is drift: the trend row is the change of the half-turn from the "
-        "first to the last turn on a straight line through all of them, with its standard error from the scatter.",
+        "first to the last turn on a straight line through all of them, with its standard error from the scatter. "
+        "The total momentum's x part is not conserved in this frame: it changes by m rate Ly whenever a particle "
+        "crosses the Lees-Edwards boundary, and it follows -2 x the centre of mass's drift in y (the last two rows). "
+        "The conserved part is P_y: the pair forces keep it, while the particle shifting's velocity correction "
+        "(v += G dr) and each solve's residual do not, and its wandering, integrated over the run, moves the "
+        "whole fluid in y. Which of the two moved it here is not measured.",
         "",
     ]
 
@@ -450,14 +499,24 @@ def jeffery():
     a1.set_ylabel("orientation angle [deg]")
     a1.legend()
     a1.grid(alpha=0.3)
-    for key, label in (("t180_error", "|half-period error|"), ("t90_error", "|t90 error|")):
-        a2.loglog([r[1]["results"]["wall_time_s"] for r in runs],
-                  [abs(r[1]["results"][key]) for r in runs], "o-", label=label)
-    a2.loglog([r[1]["results"]["wall_time_s"] for r in runs],
-              [r[1]["results"]["rms_angle_error_deg"] / 90 for r in runs], "s-", label="RMS angle error / 90 deg")
-    a2.set_xlabel("wall time [s] (1 thread)")
+    metrics = (("t180_error", "|half-period error|", lambda x: abs(x)), ("t90_error", "|t90 error|", lambda x: abs(x)),
+               ("rms_angle_error_deg", "RMS angle error / 90 deg", lambda x: x / 90))
+    # imex at h = 0.05 mm from the exact lattice at the default tolerance (the section below)
+    imex = sorted((sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper"))
+                   if float(sm["parameters"].get("jitter", 0)) == 0
+                   and float(sm["parameters"].get("implicit_tolerance", 1e-8)) == 1e-8),
+                  key=lambda sm: sm["results"]["wall_time_s"])
+    for k, (key, label, f) in enumerate(metrics):
+        a2.loglog([r[1]["results"]["wall_time_s"] for r in runs], [f(r[1]["results"][key]) for r in runs],
+                  "o-" if k < 2 else "s-", color="C%d" % k, label=label)
+        if imex:
+            a2.loglog([sm["results"]["wall_time_s"] for sm in imex], [f(sm["results"][key]) for sm in imex], "^--",
+                      color="C%d" % k, mfc="none",
+                      label="imex, h = 0.05 mm, factor %s" % " / ".join(
+                          "%g" % sm["parameters"]["implicit_acoustic_factor"] for sm in imex) if k == 0 else None)
+    a2.set_xlabel("wall time [s] (1 thread; explicit: h = 0.2, 0.1, 0.05 mm)")
     a2.set_title("error against run time")
-    a2.legend()
+    a2.legend(fontsize=8, loc="lower right")
     a2.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     os.makedirs(FIG, exist_ok=True)
@@ -1310,7 +1369,9 @@ def _jeffery_imex_paper(main_runs):
              "more than 0.2 points worse) in at least 10x less wall time. Each run on one thread; the script runs the",
              "imex runs one after another, while the explicit runs shared the 2-core machine with other jobs. A run",
              "from a jittered start is set against the explicit run from the same start (the jittered-start",
-             "section), when there is one.", "",
+             "section), when there is one. Of the committed imex runs, factor 10, factor 30 and factor 30 from seed 1",
+             "were timed one at a time on an otherwise idle machine; the others (seeds 2-5, tolerance 1e-10) ran two",
+             "at a time next to other jobs, so their wall times are not like for like.", "",
              "| run | steps | applications / step | period error | half-period error | t90 error | fitted rate |"
              " fitted aspect | max angle error [deg] | wall time [s] | wall time / explicit's |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -1330,7 +1391,7 @@ def _jeffery_imex_paper(main_runs):
                                   ", tolerance %g" % float(p["implicit_tolerance"])
                                   if float(p.get("implicit_tolerance", 1e-8)) != 1e-8 else "")
     runs.sort(key=lambda x: (float(x[1]["parameters"].get("jitter", 0)), x[1]["parameters"].get("implicit_acoustic_factor", 10),
-                             -float(x[1]["parameters"].get("implicit_tolerance", 1e-8))))
+                             -float(x[1]["parameters"].get("implicit_tolerance", 1e-8)), x[1]["parameters"].get("seed", 1)))
     window = os.path.join(DATA, "jeffery", "imex_paper", "explicit_window.json")
     explicit_estimate = None  # the explicit period's wall time from its per-step cost measured like the imex runs'
     if os.path.exists(window):
@@ -1426,7 +1487,7 @@ def _jeffery_imex_paper(main_runs):
     if best:
         lines += ["", "The issue 5 targets for the best configuration (period under 1%%, max angle error under 2 deg, fitted"
                   " aspect within 2%%) are all met by %s. %s" % (
-                      " and ".join(best), "Each row is a single run." if jittered else
+                      "; ".join(best), "Each row is a single run." if jittered else
                       "These are single runs from the exact lattice, which at h = 0.1-0.2 mm was not a typical start"
                       " (the jittered starts above); a jittered imex run has not been made.")]
     return lines

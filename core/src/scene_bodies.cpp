@@ -117,7 +117,8 @@ size_t Scene<D>::add_body(const Shape<D>& shape, std::optional<double> density, 
                         " particles across its smallest axis (fewer than 3): its shape is poorly resolved (the "
                         "shape is a staircase of lattice particles; measured for comparison: the r = 1.44 "
                         "ellipse 4.5 particles across its minor axis turns with a Jeffery half-period 3.8% "
-                        "long, docs/bodies.md; expect more at fewer)");
+                        "long, docs/bodies.md, and an r = 10 ellipse exactly 3 across reaches 90 degrees 26% "
+                        "late, reports/stability.md; expect more at fewer)");
   }
   BodyState b;
   b.kind = shape.kind;

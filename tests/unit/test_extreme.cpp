@@ -1,9 +1,11 @@
 // Extreme cases (issue 7, part 2): each either runs with bounded error or
 // stops with a diagnosis naming the violated condition. Here: a body sitting
 // on the Lees-Edwards boundary (and the wrap round-off bug it exposed), heavy
-// and light bodies, a crowded cell, Mach number checks. The tiny-Reynolds
-// refusal is tests/lua/tiny_reynolds.lua; the long and r = 10 runs are
-// studies/extreme.lua (reports/stability.md).
+// and light bodies, a crowded cell, Mach number checks, a thin spheroid in
+// 3D. The tiny-Reynolds refusal is tests/lua/tiny_reynolds.lua; the long
+// runs are studies/extreme.lua, the 2D r = 10 ellipse studies/jeffery.lua
+// (scripts/regenerate_reports.sh extreme_long extreme_long_imex
+// extreme_thin; reports/stability.md).
 #define BOOST_TEST_MODULE extreme
 #include <boost/test/unit_test.hpp>
 
@@ -275,4 +277,53 @@ BOOST_AUTO_TEST_CASE(mach_number_checks) {
   js.run(2e-9, 1e-9, 0, nullptr, &w_jeffery);
   BOOST_TEST(w_jeffery.empty());
   for (const auto& w : w_jeffery) BOOST_TEST_MESSAGE("automatic c0: " << w);
+}
+
+BOOST_AUTO_TEST_CASE(thin_spheroid_3d) {
+  // A long thin body in 3D: a prolate spheroid of aspect ratio 10, 3 lattice
+  // spacings across its minor axes (30 along the major one), its axis along
+  // the gradient (phi = 0) in a Lees-Edwards cell
+  // of 12 x 45 x 9 spacings, Re_p 0.1, started at rest with the imex step.
+  // Over strain 0.3 it must stay bounded, stay in the flow-gradient plane and
+  // turn as Jeffery's rod does: phi = atan(r tan(rate t / (r + 1/r))), 16.5 deg
+  // at strain 0.3. Measured: 15.8 deg against 16.5 (-4.4%; the body starts
+  // at rest, so part of that is its spin-up), 144 members, density 0.989 ..
+  // 1.009 rho0, |axis_z| 3.6e-10, 200 steps at 94x the viscous limit (23 s
+  // on one thread). Bound: 15% of Jeffery's angle, 3x the measured miss.
+  constexpr double r = 10, dx = 1e-4, rate = kRate;
+  SceneConfig<3> c;
+  c.dx = dx;
+  c.h = dx;
+  c.box = Vec<3>(12 * dx, 45 * dx, 9 * dx);
+  c.fluid.density = kRho;
+  const double a = 30 * dx, b = a / r;
+  c.fluid.viscosity = rate * 0.25 * a * a * kRho / 0.1;
+  c.shear_rate = rate;
+  c.integrator = Integrator::imex;
+  Scene<3> s(c);
+  std::vector<std::string> warnings;
+  s.add_body(make_ellipsoid<3>(0.5 * s.cell().L, Vec<3>(a, b, b), Vec<3>(0, 1, 0)), std::nullopt, &warnings);
+  BOOST_TEST(warnings.empty());
+  s.set_body_velocity(0, Vec<3>::Zero(), Vec<3>::Zero());
+  const double strain = 0.3, T = strain / rate;
+  double lo = 1, hi = 1, off_plane = 0;
+  const RunStats stats = s.run(T, std::nullopt, T / 10, [&] {
+    const auto [l, h] = s.density_range();
+    lo = std::min(lo, l);
+    hi = std::max(hi, h);
+    off_plane = std::max(off_plane, std::fabs(s.body(0).axis()[2]));
+  });
+  const double phi = s.body(0).orientation_angle() * 180 / std::numbers::pi;
+  const double jeffery = std::atan(r * std::tan(rate * s.time() / (r + 1 / r))) * 180 / std::numbers::pi;
+  BOOST_TEST_MESSAGE("3D r = 10 spheroid, 3 across (" << s.body_members(0).size() << " members): phi " << phi
+                                                      << " deg against Jeffery " << jeffery << " at strain "
+                                                      << rate * s.time() << ", density " << lo << " .. " << hi
+                                                      << ", |axis_z| " << off_plane << ", " << stats.steps
+                                                      << " steps, " << s.last_dt() / s.limits().viscous
+                                                      << " x the viscous limit");
+  BOOST_TEST(std::isfinite(phi));
+  BOOST_TEST(lo > 0.9);
+  BOOST_TEST(hi < 1.1);
+  BOOST_TEST(off_plane < 1e-6);
+  BOOST_TEST(std::fabs(phi / jeffery - 1) < 0.15);
 }
