@@ -380,9 +380,10 @@ def extreme_long_imex_section():
     # frame, it jumps by m rate Ly whenever a particle crosses the y
     # boundary, so its changes follow the centre of mass's drift in y,
     # Delta y / Ly = (rate / 2) int P_y / (M v_ref) dt (v_ref = rate Ly / 2).
-    momentum_rows = []
-    path = os.path.join(DATA, "extreme_long_imex.csv")
-    if os.path.exists(path):
+    def momentum(name):
+        path = os.path.join(DATA, name)
+        if not os.path.exists(path):
+            return None
         with open(path) as f:
             rows = list(csv.DictReader(f))
         t = np.array([float(r["t"]) for r in rows])
@@ -391,11 +392,25 @@ def extreme_long_imex_section():
         rate = 30.0  # studies/extreme.lua's
         drift = rate / 2 * np.concatenate(([0.0], np.cumsum(0.5 * (py[1:] + py[:-1]) * np.diff(t))))
         half_t = len(t) // 2
+        return np.abs(py[:half_t]).max(), np.abs(py[half_t:]).max(), drift[-1], px[-1]
+    momentum_rows = []
+    m = momentum("extreme_long_imex.csv")
+    if m:
         momentum_rows = [
-            "| max \\|P_y\\| / (M v_ref): first half of the run, second half | %.2g, %.2g |" % (
-                np.abs(py[:half_t]).max(), np.abs(py[half_t:]).max()),
-            "| centre of mass moved in y over the run, / Ly | %+.3f |" % drift[-1],
-            "| P_x / (M v_ref) at the end; -2 x that drift | %+.3f; %+.3f |" % (px[-1], -2 * drift[-1]),
+            "| max \\|P_y\\| / (M v_ref): first half of the run, second half | %.2g, %.2g |" % m[:2],
+            "| centre of mass moved in y over the run, / Ly | %+.3f |" % m[2],
+            "| P_x / (M v_ref) at the end; -2 x that drift | %+.3f; %+.3f |" % (m[3], -2 * m[2]),
+        ]
+    m0 = momentum("extreme_long_imex_noshift.csv")
+    noshift = read_summary("extreme_imex_noshift_summary.json").get("results") or {}
+    if m0 and "turns" in noshift:
+        h0 = np.array(noshift["half_turns"][1:])
+        momentum_rows += [
+            "| without particle shifting (`extreme_long_imex_noshift`): max \\|P_y\\| / (M v_ref), first and second "
+            "half; P_x at the end; y drift / Ly | %.2g, %.2g; %+.2g; %+.2g |" % (m0[0], m0[1], m0[3], m0[2]),
+            "| without particle shifting: half-turns 2 .. %d, mean and standard deviation [s] | %.4f, %.4f (%+.2f%% of "
+            "T/2, sd %.2f%%) |" % (noshift["turns"], h0.mean(), h0.std(ddof=1),
+                                  100 * (h0.mean() / (noshift["T_ref"] / 2) - 1), 100 * h0.std(ddof=1) / h0.mean()),
         ]
     return [
         "Long run with the imex step (`studies/extreme.lua integrator=imex`, factor %g, "
@@ -423,10 +438,17 @@ def extreme_long_imex_section():
         "has the accuracy). What the long run tests is drift: the trend row is the change of the half-turn from the "
         "first to the last turn on a straight line through all of them, with its standard error from the scatter. "
         "The total momentum's x part is not conserved in this frame: it changes by m rate Ly whenever a particle "
-        "crosses the Lees-Edwards boundary, and it follows -2 x the centre of mass's drift in y (the last two rows). "
+        "crosses the Lees-Edwards boundary, and it follows -2 x the centre of mass's drift in y (the drift and P_x rows). "
         "The conserved part is P_y: the pair forces keep it, while the particle shifting's velocity correction "
         "(v += G dr) and each solve's residual do not, and its wandering, integrated over the run, moves the "
-        "whole fluid in y. Which of the two moved it here is not measured.",
+        "whole fluid in y. %s" % (
+            "Without shifting P_y stays at the solve's residual level (the row above), so here it is the shifting's "
+            "velocity correction (without it the half-turns are also %+.1f%% off T/2 on average instead of %+.1f%%, at "
+            "this coarse resolution); shifting itself is kept because without it the orbit is far less accurate "
+            "(the K = 42 Jeffery orbit without it: max angle error 14.45 against 3.98 deg, reports/jeffery.md)." % (
+                100 * (np.mean(noshift["half_turns"][1:]) / (noshift["T_ref"] / 2) - 1),
+                100 * (half.mean() / (res["T_ref"] / 2) - 1)) if m0 and "turns" in noshift else
+            "Which of the two moved it here is not measured."),
         "",
     ]
 

@@ -448,6 +448,14 @@ extreme_long_imex() {
   cp "$out/extreme_long.csv" reports/data/extreme_long_imex.csv
   cp "$out/summary.json" reports/data/extreme_imex_summary.json
 }
+# The same without particle shifting, whose velocity correction (v += G dr)
+# does not conserve momentum (~9 min).
+extreme_long_imex_noshift() {
+  local out=out/report_extreme_long_imex_noshift
+  "$build"/slurry run studies/extreme.lua periods=100 integrator=imex shifting=0 --threads 1 --out "$out" --quiet
+  cp "$out/extreme_long.csv" reports/data/extreme_long_imex_noshift.csv
+  cp "$out/summary.json" reports/data/extreme_imex_noshift_summary.json
+}
 # A long thin body (issue 7, part 2): the Jeffery ellipse at aspect ratio 10,
 # 3 particles across its minor axis (a = 3 mm, b = 0.3 mm, h = 0.1 mm, cell
 # 3.8 a as the paper's), imex factor 30, half a period (~15 min on one core).
@@ -500,6 +508,7 @@ for r in "$@"; do
     stability_imex) run_study stability_imex studies/stability_imex.lua --threads 1 --quiet; report=stability ;;
     extreme_long) extreme_long; report=extreme ;;
     extreme_long_imex) extreme_long_imex; report=extreme ;;
+    extreme_long_imex_noshift) extreme_long_imex_noshift; report=extreme ;;
     extreme_thin) extreme_thin; report=extreme ;;
     tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua --threads 1 --quiet; report=extreme ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;

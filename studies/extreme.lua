@@ -14,13 +14,15 @@ local h       = param("h", 0.2e-3, "smoothing length = dx [m]")
 local integrator = param("integrator", "explicit", "time integrator", { choices = { "explicit", "imex" } })
 local acoustic_factor = param("implicit_acoustic_factor", 30.0, "imex: dt up to this multiple of the acoustic limit",
                               { min = 1e-3 })
+local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off; its velocity correction does not conserve momentum)",
+                       { min = 0 })
 local a, b, L, rate, eta, Re = 1.3e-3, 0.9e-3, 5e-3, 30.0, 3.0, 0.1
 local r = a / b
 local rho = Re * eta / (rate * (a / 2)^2)
 local T_ref = 2 * math.pi * (r + 1 / r) / rate
 
 local sim = slurry.scene{ dim = 2, box = { L, L }, dx = h, fluid = { viscosity = eta, density = rho }, shear_rate = rate,
-                          integrator = integrator,
+                          integrator = integrator, shifting = shifting,
                           implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil }
 local body = sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
 local info = sim:info()

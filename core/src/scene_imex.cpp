@@ -171,6 +171,11 @@ class StabilisedIncrement {
   }
 
  private:
+  // r_ij is copied next to the coefficients: reading it from the neighbour
+  // list instead (half the memory) made the 2D Jeffery window at h = 0.05 mm
+  // ~35% slower (median 7.0 s against 5.1 s over 6 alternating runs). The
+  // copy costs (D + 3) doubles per pair: the full anisotropy configuration
+  // (287k particles) peaks at 1.27 GB with imex against 0.54 GB explicit.
   struct Pair {
     Vec<D> d;
     double mf, vf, cf;  // m_j F, V_j F, the stabilisation's coefficient times F
