@@ -1457,12 +1457,13 @@ def _jeffery_imex_paper(main_runs):
                       w["steps"], w["wall_time_s"], 1e3 * w["wall_time_s"] / w["steps"], e["steps"],
                       explicit_estimate, e["wall_time_s"])]
     lines += ["", "Against the target: " + "; ".join(verdicts) + "."]
-    ensemble = {}  # factor -> jittered runs at the default tolerance
+    ensemble = {}  # (factor, tolerance) -> the jittered runs
     for tag, sm, _ in runs:
         p = sm["parameters"]
-        if float(p.get("jitter", 0)) > 0 and float(p.get("implicit_tolerance", 1e-8)) == 1e-8:
-            ensemble.setdefault(p.get("implicit_acoustic_factor", 10), []).append(sm["results"])
-    for factor, rs in sorted(ensemble.items()):
+        if float(p.get("jitter", 0)) > 0:
+            ensemble.setdefault((p.get("implicit_acoustic_factor", 10), float(p.get("implicit_tolerance", 1e-8))),
+                                []).append(sm["results"])
+    for (factor, tol), rs in sorted(ensemble.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
         if len(rs) < 2:
             continue
         def ms(key, scale=1.0):
@@ -1473,11 +1474,11 @@ def _jeffery_imex_paper(main_runs):
         stat = {k: ms(k, sc) for k, sc in (("max_angle_error_deg", 1), ("period_error", 100), ("t180_error", 100),
                                            ("fitted_aspect", 1))}
         aspect = rs[0]["aspect"]
-        lines += ["", "Factor %g from %d jittered starts (1%% of dx, seeds as in the table): max angle error %.2f +- %.2f"
+        lines += ["", "Factor %g, tolerance %g, from %d jittered starts (1%% of dx, seeds as in the table): max angle error %.2f +- %.2f"
                   " deg (%.2f .. %.2f), period %+.2f +- %.2f%%, half period %+.2f +- %.2f%% (%+.2f .. %+.2f), fitted"
                   " aspect %.3f +- %.3f for %.3f. Within the best-configuration targets (period under 1%%, max angle"
                   " error under 2 deg, aspect within 2%%): %d of %d starts." % (
-                      factor, len(rs), *stat["max_angle_error_deg"], stat["period_error"][0], stat["period_error"][1],
+                      factor, tol, len(rs), *stat["max_angle_error_deg"], stat["period_error"][0], stat["period_error"][1],
                       *stat["t180_error"], stat["fitted_aspect"][0], stat["fitted_aspect"][1], aspect,
                       sum(abs(r["period_error"]) < 0.01 and r["max_angle_error_deg"] < 2 and
                           abs(r["fitted_aspect"] / r["aspect"] - 1) < 0.02 for r in rs), len(rs))]
