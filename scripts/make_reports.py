@@ -338,6 +338,11 @@ def extreme_section():
             "",
         ]
     lines += extreme_long_imex_section()
+    if any(read_summary(f).get("revision") == "4dc4fae80e9e-dirty"
+           for f in ("extreme_imex_summary.json", "extreme_thin_summary.json")):
+        lines += ["Revision `4dc4fae80e9e-dirty` above is a binary built from the uncommitted tree that became 2bd8298 "
+                  "(the imex solve with the precomputed operator); the run without shifting (`e92387bfa358-dirty`) "
+                  "differs from it only in the under-resolution warning's threshold and text.", ""]
     lines += tiny_reynolds_section()
     return lines
 
