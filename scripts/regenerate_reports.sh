@@ -238,6 +238,8 @@ jeffery_imex_paper() {
               imex30_jitter_s1_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=1,implicit_tolerance=1e-10 \
               imex30_jitter_s2_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=2,implicit_tolerance=1e-10 \
               imex30_jitter_s3_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=3,implicit_tolerance=1e-10 \
+              imex30_jitter_s4_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=4,implicit_tolerance=1e-10 \
+              imex30_jitter_s5_tol1e-10_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=5,implicit_tolerance=1e-10 \
               imex30_jitter_s2_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=2 \
               imex30_jitter_s3_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=3 \
               imex30_jitter_s4_h0.05e-3:implicit_acoustic_factor=30,jitter=0.01,seed=4 \
