@@ -429,13 +429,20 @@ jeffery_box() {
 # steps on one thread and on two (~20 s each; needs an otherwise idle machine
 # to mean anything).
 anisotropy_probe() {
-  local dir=reports/data/anisotropy
+  anisotropy_probe_runs probe_full probe_full probe_full_threads2 strain=0.004
+}
+# One full-configuration probe on one and on two threads:
+# tag file_for_one_thread file_for_two [params...]
+anisotropy_probe_runs() {
+  local tag=$1 one=$2 two=$3 dir=reports/data/anisotropy
+  shift 3
   mkdir -p "$dir"
   for t in 1 2; do
-    local out=out/report_anisotropy_probe/threads$t
-    "$build"/slurry run studies/anisotropy.lua aspect=1.5 strain=0.004 transient=0 samples_per_strain=500 seed=1 \
+    local out=out/report_anisotropy_$tag/threads$t file=$one
+    if [ "$t" = 2 ]; then file=$two; fi
+    "$build"/slurry run studies/anisotropy.lua aspect=1.5 transient=0 samples_per_strain=500 seed=1 "$@" \
       --threads "$t" --out "$out" --quiet
-    if [ "$t" = 1 ]; then cp "$out/summary.json" "$dir/probe_full.json"; else cp "$out/summary.json" "$dir/probe_full_threads$t.json"; fi
+    cp "$out/summary.json" "$dir/$file.json"
   done
 }
 # The long Jeffery run of the extreme cases (studies/extreme.lua): the explicit
@@ -473,14 +480,7 @@ extreme_thin() {
 # The same full configuration with integrator=imex (factor 10, the study's
 # Re): strain 0.1 (~20 steps) on one and on two threads, for the cost estimate.
 anisotropy_probe_imex() {
-  local dir=reports/data/anisotropy
-  mkdir -p "$dir"
-  for t in 1 2; do
-    local out=out/report_anisotropy_probe_imex/threads$t
-    "$build"/slurry run studies/anisotropy.lua aspect=1.5 strain=0.1 transient=0 samples_per_strain=500 seed=1 \
-      integrator=imex --threads "$t" --out "$out" --quiet
-    cp "$out/summary.json" "$dir/probe_full_imex_threads$t.json"
-  done
+  anisotropy_probe_runs probe_imex probe_full_imex_threads1 probe_full_imex_threads2 strain=0.1 integrator=imex
 }
 for r in "$@"; do
   report=$r

@@ -502,15 +502,13 @@ void Scene<D>::evaluate(bool virial) {
 }
 
 // imex: the viscous accelerations of an increment u plus the pressure
-// forces of moving by dt u, two passes (stress models) instead of four.
+// forces of moving by dt u, two passes instead of four, for the
+// stress_tensor model (the stabilised one has its own, StabilisedIncrement
+// in scene_imex.cpp; Morris and central return false: the general path).
 template <int D>
 bool Scene<D>::fused_increment_accelerations(const std::vector<Vec<D>>& u, const std::vector<Mat<D>>& minv, double dt,
                                              std::vector<Vec<D>>& out) {
   switch (config_.fluid.viscosity_model) {
-    case ViscosityModel::stabilised:
-      viscous_stress(u, 0.0, &minv, dt);
-      forces<ViscosityModel::stabilised, false, ForcePart::implicit>(u, 0.0, out);
-      return true;
     case ViscosityModel::stress_tensor:
       viscous_stress(u, 0.0, &minv, dt);
       forces<ViscosityModel::stress_tensor, false, ForcePart::implicit>(u, 0.0, out);
