@@ -470,9 +470,13 @@ def tiny_reynolds_section():
         "",
         "`studies/tiny_reynolds.lua` (revision `%s`): the scene the explicit step refuses above (Jeffery set-up "
         "scaled 1/100, eta 3 Pa s, rho0 = %.0f kg/m^3, Re_p = %.2g, %d particles, the ellipse %.1f particles across "
-        "its minor axis) with `integrator = \"imex\"`, implicit_acoustic_factor %g, over %g Jeffery periods:" % (
+        "its minor axis) with `integrator = \"imex\"`, implicit_acoustic_factor %g, implicit_tolerance %g, over %g "
+        "Jeffery periods%s:" % (
             summary.get("revision", "?"), res["density"], res["Re_p"], res["particles"], res["across_minor"],
-            par.get("implicit_acoustic_factor", float("nan")), par.get("periods", float("nan"))),
+            par.get("implicit_acoustic_factor", float("nan")), float(par.get("implicit_tolerance", 1e-6)),
+            par.get("periods", float("nan")),
+            " (at the default tolerance 1e-8 the run stops at step 2272: a solve does not converge because the "
+            "state has already grown; not understood yet)" if float(par.get("implicit_tolerance", 1e-8)) > 1e-8 else ""),
         "",
         "| quantity | value |",
         "|---|---|",

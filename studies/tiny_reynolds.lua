@@ -9,11 +9,15 @@
 local periods = param("periods", 1.0, "simulated time in Jeffery periods")
 local factor  = param("implicit_acoustic_factor", 1000.0, "dt up to this multiple of the acoustic limit", { min = 1e-3 })
 local density = param("density", 1000.0, "fluid density [kg/m^3] (no density scaling)", { min = 0 })
+-- At the default 1e-8 the full period stops at step 2272 with a solve that
+-- does not converge (the state has grown: initial residual 4.7e4 m/s); at
+-- 1e-6 it runs (the committed report). Not understood yet (issue 7 note).
+local tolerance = param("implicit_tolerance", 1e-8, "imex: solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local a, b, L, h, rate, eta = 13e-6, 9e-6, 50e-6, 2.5e-6, 30.0, 3.0
 local r = a / b
 local T_ref = 2 * math.pi * (r + 1 / r) / rate
 local sim = slurry.scene{ dim = 2, box = { L, L }, dx = h, shear_rate = rate, integrator = "imex",
-                          implicit_acoustic_factor = factor, fluid = { viscosity = eta, density = density } }
+                          implicit_acoustic_factor = factor, implicit_tolerance = tolerance, fluid = { viscosity = eta, density = density } }
 local body = sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
 local info = sim:info()
 local csv = slurry.csv("tiny_reynolds.csv", { "t", "phi_sim", "phi_ref" })
