@@ -475,8 +475,7 @@ def tiny_reynolds_section():
             summary.get("revision", "?"), res["density"], res["Re_p"], res["particles"], res["across_minor"],
             par.get("implicit_acoustic_factor", float("nan")), float(par.get("implicit_tolerance", 1e-6)),
             par.get("periods", float("nan")),
-            " (at the default tolerance 1e-8 the run stops at step 2272: a solve does not converge because the "
-            "state has already grown; not understood yet)" if float(par.get("implicit_tolerance", 1e-8)) > 1e-8 else ""),
+            " (looser than the default 1e-8)" if float(par.get("implicit_tolerance", 1e-8)) > 1e-8 else ""),
         "",
         "| quantity | value |",
         "|---|---|",
@@ -490,7 +489,9 @@ def tiny_reynolds_section():
         "",
         "The angle error is the coarse body's (12 particles): a 10x smaller step (factor 100 against 1000) moved "
         "the angle at 0.1 period by 0.004 deg, so it is not the time step. CI runs 0.05 periods "
-        "(`tiny_reynolds_imex`).",
+        "(`tiny_reynolds_imex`). Until session 9 the solve's guess (docs/integrators.md) made this run stop at "
+        "step 2272 at the default tolerance; it needed 1e-6 and 168 applications per step, with the same max "
+        "angle error (18.71 deg).",
         "",
     ]
 

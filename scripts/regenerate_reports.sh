@@ -514,8 +514,7 @@ for r in "$@"; do
     extreme_long_imex) extreme_long_imex; report=extreme ;;
     extreme_long_imex_noshift) extreme_long_imex_noshift; report=extreme ;;
     extreme_thin) extreme_thin; report=extreme ;;
-    # tolerance 1e-6: at the default 1e-8 the run stops at step 2272 (studies/tiny_reynolds.lua)
-    tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua implicit_tolerance=1e-6 --threads 1 --quiet; report=extreme ;;
+    tiny_reynolds) run_study tiny_reynolds studies/tiny_reynolds.lua --threads 1 --quiet; report=extreme ;;
     *) echo "regenerate_reports: unknown report $r" >&2; exit 2 ;;
   esac
   scripts/make_reports.py "$report"

@@ -2,16 +2,15 @@
 -- extreme cases, with the implicit step of part 3): the paper's Jeffery
 -- set-up scaled down 100x (ellipse 13 x 9 um, cell 50 um, h = dx = 2.5 um,
 -- 3.6 particles across the minor axis), eta 3 Pa s, rate 30/s, a slurry's own
--- density 1000 kg/m^3: Re_p = rate (a/2)^2 rho0 / eta = 2.7e-7. The explicit
+-- density 1000 kg/m^3: Re_p = rate (a/2)^2 rho0 / eta = 4.2e-7. The explicit
 -- step refuses it (its viscous limit ~9e-11 s: ~5.7e9 steps a period,
 -- tests/lua/tiny_reynolds.lua); integrator = "imex" runs it. Writes
 -- tiny_reynolds.csv (t, phi_sim, phi_ref) and the angle error at the end.
 local periods = param("periods", 1.0, "simulated time in Jeffery periods")
 local factor  = param("implicit_acoustic_factor", 1000.0, "dt up to this multiple of the acoustic limit", { min = 1e-3 })
 local density = param("density", 1000.0, "fluid density [kg/m^3] (no density scaling)", { min = 0 })
--- At the default 1e-8 the full period stops at step 2272 with a solve that
--- does not converge (the state has grown: initial residual 4.7e4 m/s); at
--- 1e-6 it runs (the committed report). Not understood yet (issue 7 note).
+-- Until session 9 the solve's guess made the full period stop at step 2272
+-- at the default tolerance 1e-8 (docs/integrators.md).
 local tolerance = param("implicit_tolerance", 1e-8, "imex: solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local a, b, L, h, rate, eta = 13e-6, 9e-6, 50e-6, 2.5e-6, 30.0, 3.0
 local r = a / b

@@ -362,16 +362,6 @@ void Scene<D>::step_imex(double dt) {
   const bool bodies = !bodies_.empty();
   if (bodies) prepare_bodies();
   const int nb = static_cast<int>(bodies_.size());
-  // The last step's implicit accelerations (viscous + pressure correction), for the guess.
-  std::vector<Vec<D>> a_rest(static_cast<size_t>(n));
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) a_rest[i] = a_[i] - a_p_[i];
-  std::vector<Vec<D>> F_rest(static_cast<size_t>(nb));
-  std::vector<Angular<D>> tau_rest(static_cast<size_t>(nb));
-  for (int b = 0; b < nb; ++b) {
-    F_rest[b] = bodies_[b].F - bodies_[b].Fp;
-    tau_rest[b] = bodies_[b].tau - bodies_[b].taup;
-  }
   // 1. predictor drift with v^n
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) x_[i] += dt * v_[i];
@@ -393,7 +383,7 @@ void Scene<D>::step_imex(double dt) {
     V_old[b] = bodies_[b].rigid.velocity();
     w_old[b] = bodies_[b].rigid.angular_velocity();
   }
-  imex_solve(dt, a_rest, F_rest, tau_rest);
+  imex_solve(dt);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
     if (bodies && body_of_[i] >= 0) continue;
@@ -438,8 +428,7 @@ void Scene<D>::implicit_accelerations(const std::vector<Vec<D>>& u, double jump,
 }
 
 template <int D>
-void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const std::vector<Vec<D>>& F_rest,
-                          const std::vector<Angular<D>>& tau_rest) {
+void Scene<D>::imex_solve(double dt) {
   constexpr int A = D == 2 ? 1 : 3;  // angular unknowns per body
   constexpr int B = D + A;           // unknowns per body
   const int n = static_cast<int>(x_.size());
@@ -624,130 +613,192 @@ void Scene<D>::imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const st
     }
   };
 
-  // The guess v^n + dt (a_p + a_rest) (a_rest: the last step's implicit
-  // accelerations; for a body (F_p + F_rest) / M_B and its torque), and its
-  // residual b - A v_guess on the absolute field, Lees-Edwards jump included:
-  // b = M v^n + dt m a_p (bodies: P^n + dt F_p, L^n + dt tau_p). v^n is in
+  // The right-hand side b = M v^n + dt m a_p (bodies: P^n + dt F_p,
+  // L^n + dt tau_p) and the residual b - A v of a full velocity field v
+  // (`field`: fluid components, then each body's V, omega) on the absolute
+  // field, Lees-Edwards jump included; it leaves v in u (members from their
+  // body) and its implicit accelerations L v + C (v - v^n) in w. v^n is in
   // v_est_ (the velocities the predictor drifted with, remapped by its wrap).
   const std::vector<Vec<D>>& v_old = v_est_;
-  std::vector<double> guess(static_cast<size_t>(N)), r(static_cast<size_t>(N));
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    if (member(i)) continue;
-    const Vec<D> g = v_old[i] + dt * (a_p_[i] + a_rest[i]);
-    u[i] = g;
-    for (int k = 0; k < D; ++k) guess[D * i + k] = g[k];
-  }
+  std::vector<double> body_rhs(static_cast<size_t>(B) * nb);
   for (int b = 0; b < nb; ++b) {
     const auto& body = bodies_[b];
-    const Vec<D> Vg = body.rigid.velocity() + (dt / body.rigid.mass()) * (body.Fp + F_rest[b]);
-    const Angular<D> wg = body.rigid.angular_velocity_for(body.rigid.angular_momentum() + dt * (body.taup + tau_rest[b]));
-    double* gb = guess.data() + nf + static_cast<long>(B) * b;
-    for (int k = 0; k < D; ++k) gb[k] = Vg[k];
-    put_angular(wg, gb + D);
-    set_members(b, Vg, wg, true, u);
+    const Vec<D> P = body.rigid.momentum() + dt * body.Fp;
+    for (int k = 0; k < D; ++k) body_rhs[B * b + k] = P[k];
+    put_angular(body.rigid.angular_momentum() + dt * body.taup, body_rhs.data() + B * b + D);
   }
-  implicit_accelerations(u, jump, &v_old, dt, w);
-  ++applications;
+  auto residual_at = [&](const std::vector<double>& field, std::vector<double>& r_out) {
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < D; ++k) {
-      r[D * i + k] = member(i) ? 0.0 : m_[i] * (v_old[i][k] + dt * a_p_[i][k] - guess[D * i + k] + dt * w[i][k]);
+    for (int i = 0; i < n; ++i) {
+      if (member(i)) continue;
+      for (int k = 0; k < D; ++k) u[i][k] = field[D * i + k];
+    }
+    for (int b = 0; b < nb; ++b) {
+      const double* zb = field.data() + nf + static_cast<long>(B) * b;
+      set_members(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), true, u);
+    }
+    implicit_accelerations(u, jump, &v_old, dt, w);
+    ++applications;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < D; ++k) {
+        r_out[D * i + k] = member(i) ? 0.0 : m_[i] * (v_old[i][k] + dt * a_p_[i][k] - u[i][k] + dt * w[i][k]);
+      }
+    }
+    for (int b = 0; b < nb; ++b) {
+      const long at = nf + static_cast<long>(B) * b;
+      double y[B];
+      body_rows(b, Vec<D>(Eigen::Map<const Vec<D>>(field.data() + at)), angular(field.data() + at + D), y);
+      for (int k = 0; k < B; ++k) r_out[at + k] = body_rhs[B * b + k] - y[k];
+    }
+    return residual_norm(r_out);
+  };
+  // Two guesses, the one with the smaller residual kept (one application
+  // more): v^n + dt a^n, the last step's velocity carried on with its
+  // acceleration (a^n = a_, F^n, tau^n: the last step's, all at x^n), and
+  // v^n, the quasi-steady one, in case the acceleration does not carry over
+  // a step (dt above the period of what drives it). What both avoid is
+  // mixing the new pressure with the old implicit forces, v^n + dt (a_p +
+  // a^n - a_p^n), the guess until session 9: where dt is far above the
+  // viscous and acoustic limits those are large and nearly cancel, and the
+  // stiff operator multiplies what is left of their difference. Measured,
+  // residual of the guesses (v^n + dt a^n / v^n / the old one) at the paper's
+  // h = 0.05 mm Jeffery set-up (factor 30, v ~ 0.075 m/s, goal 7.5e-10 m/s):
+  // ~1e-4 / ~3e-3 / ~0.1 m/s; in tiny_reynolds.lua (dt 7e5 x the viscous
+  // limit, v ~ 7e-4 m/s, goal 7.5e-12 m/s) ~0.5 / ~0.2 / ~4e4 m/s, where
+  // the old guess made the solve gain 16 digits, so that it lived on
+  // rounding error and, at step 2272, failed.
+  auto make_guess = [&](double carry, std::vector<double>& g) {
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      if (member(i)) continue;
+      for (int k = 0; k < D; ++k) g[D * i + k] = v_old[i][k] + carry * dt * a_[i][k];
+    }
+    for (int b = 0; b < nb; ++b) {
+      const auto& rigid = bodies_[b].rigid;
+      const Vec<D> Vg = rigid.velocity() + (carry * dt / rigid.mass()) * bodies_[b].F;
+      const Angular<D> wg = rigid.angular_velocity_for(rigid.angular_momentum() + (carry * dt) * bodies_[b].tau);
+      double* gb = g.data() + nf + static_cast<long>(B) * b;
+      for (int k = 0; k < D; ++k) gb[k] = Vg[k];
+      put_angular(wg, gb + D);
+    }
+  };
+  std::vector<double> guess(static_cast<size_t>(N)), r(static_cast<size_t>(N));
+  double res = 0;
+  {
+    std::vector<double> steady(static_cast<size_t>(N)), r_steady(static_cast<size_t>(N));
+    make_guess(1.0, guess);
+    res = residual_at(guess, r);
+    make_guess(0.0, steady);
+    const double res_steady = residual_at(steady, r_steady);
+    if (res_steady < res) {
+      res = res_steady;
+      guess.swap(steady);
+      r.swap(r_steady);
     }
   }
-  for (int b = 0; b < nb; ++b) {
-    const long at = nf + static_cast<long>(B) * b;
-    const auto& body = bodies_[b];
-    std::vector<double> y(B);
-    body_rows(b, Vec<D>(Eigen::Map<const Vec<D>>(guess.data() + at)), angular(guess.data() + at + D), y.data());
-    const Vec<D> P = body.rigid.momentum() + dt * body.Fp;
-    for (int k = 0; k < D; ++k) r[at + k] = P[k] - y[k];
-    double Lb[A];
-    put_angular(body.rigid.angular_momentum() + dt * body.taup, Lb);
-    for (int k = 0; k < A; ++k) r[at + D + k] = Lb[k] - y[D + k];
-  }
 
-  // BiCGSTAB, right-preconditioned: A K^-1 (K x) = r.
+  // BiCGSTAB, right-preconditioned: A K^-1 (K x) = r, for the increment x
+  // over the guess. Its residual is updated by recursion, which drifts from
+  // the true b - A (guess + x) by rounding; the true one is what the step
+  // gets (and what converged means): it comes free with the accelerations
+  // at v' (residual_at), and where it is above the goal the solve restarts
+  // from it with v' as the guess, at most max_refinements times.
   const double goal = config_.implicit_tolerance * (v_ref_ > 0 ? v_ref_ : 1.0);
-  std::vector<double> x(static_cast<size_t>(N), 0.0), rhat = r, p(static_cast<size_t>(N), 0.0), vv = p, s = p,
-      t = p, yh = p, zh = p;
-  double res = residual_norm(r);
+  constexpr int max_refinements = 3;
   const double res0 = res;
-  double rho_old = 1, alpha = 1, omega = 1;
+  std::vector<double> x(static_cast<size_t>(N)), rhat(static_cast<size_t>(N)), p(static_cast<size_t>(N)),
+      vv(static_cast<size_t>(N)), s(static_cast<size_t>(N)), t(static_cast<size_t>(N)), yh(static_cast<size_t>(N)),
+      zh(static_cast<size_t>(N));
   int iterations = 0, restarts = 0;
   const int max_it = config_.implicit_max_iterations;
-  while (res > goal) {
-    if (iterations >= max_it) {
+  for (int refinement = 0;; ++refinement) {
+    std::fill(x.begin(), x.end(), 0.0);
+    std::fill(p.begin(), p.end(), 0.0);
+    std::fill(vv.begin(), vv.end(), 0.0);
+    rhat = r;
+    double rho_old = 1, alpha = 1, omega = 1, recursive = res;
+    while (recursive > goal) {
+      if (iterations >= max_it) {
+        std::ostringstream msg;
+        msg << "implicit viscous solve did not converge in " << max_it << " BiCGSTAB iterations at step " << steps_ + 1
+            << ", t = " << t_ << " s, dt = " << dt << " s (" << fmt(dt / limits().viscous)
+            << " x the explicit viscous limit): residual " << recursive << " m/s from " << res0 << " m/s, goal " << goal
+            << " m/s (implicit_tolerance " << config_.implicit_tolerance
+            << " x v_ref); raise implicit_max_iterations or implicit_tolerance, or lower dt_safety";
+        throw SimulationError(msg.str());
+      }
+      const double rho = dot(rhat, r);
+      if (!std::isfinite(rho)) throw SimulationError("implicit viscous solve: non-finite residual at step " +
+                                                     std::to_string(steps_ + 1) + " (t = " + fmt(t_) + " s)");
+      if (rho == 0 || omega == 0) {
+        // Breakdown: restart from the current residual.
+        if (++restarts > 5) throw SimulationError("implicit viscous solve: BiCGSTAB broke down at step " +
+                                                  std::to_string(steps_ + 1));
+        rhat = r;
+        std::fill(p.begin(), p.end(), 0.0);
+        std::fill(vv.begin(), vv.end(), 0.0);
+        rho_old = alpha = omega = 1;
+        continue;
+      }
+      const double beta = (rho / rho_old) * (alpha / omega);
+#pragma omp parallel for schedule(static)
+      for (long k = 0; k < N; ++k) {
+        p[k] = r[k] + beta * (p[k] - omega * vv[k]);
+      }
+      precondition(p, yh);
+      apply(yh, vv);
+      alpha = rho / dot(rhat, vv);
+#pragma omp parallel for schedule(static)
+      for (long k = 0; k < N; ++k) {
+        s[k] = r[k] - alpha * vv[k];
+        x[k] += alpha * yh[k];
+      }
+      ++iterations;
+      recursive = residual_norm(s);
+      if (recursive <= goal) break;
+      precondition(s, zh);
+      apply(zh, t);
+      const double tt = dot(t, t);
+      omega = tt > 0 ? dot(t, s) / tt : 0.0;
+#pragma omp parallel for schedule(static)
+      for (long k = 0; k < N; ++k) {
+        x[k] += omega * zh[k];
+        r[k] = s[k] - omega * t[k];
+      }
+      recursive = residual_norm(r);
+      rho_old = rho;
+    }
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < N; ++k) guess[k] += x[k];
+    // v' = guess; u, w: v' and a_v + a_c there (also S_, G_ for the stress
+    // and the shifting).
+    res = residual_at(guess, r);
+    if (res <= goal) break;
+    if (refinement == max_refinements) {
       std::ostringstream msg;
-      msg << "implicit viscous solve did not converge in " << max_it << " BiCGSTAB iterations at step " << steps_ + 1
-          << ", t = " << t_ << " s, dt = " << dt << " s (" << fmt(dt / limits().viscous)
-          << " x the explicit viscous limit): residual " << res << " m/s from " << res0 << " m/s, goal " << goal
-          << " m/s (implicit_tolerance " << config_.implicit_tolerance
-          << " x v_ref); raise implicit_max_iterations or implicit_tolerance, or lower dt_safety";
+      msg << "implicit viscous solve at step " << steps_ + 1 << ", t = " << t_ << " s, dt = " << dt << " s ("
+          << fmt(dt / limits().viscous) << " x the explicit viscous limit): the true residual stays at " << res
+          << " m/s after " << max_refinements << " restarts from it (recursive residual " << recursive
+          << " m/s, goal " << goal << " m/s, from " << res0
+          << " m/s): the goal is below what rounding lets this step reach; raise implicit_tolerance (now "
+          << config_.implicit_tolerance << " x v_ref) or lower implicit_acoustic_factor";
       throw SimulationError(msg.str());
     }
-    const double rho = dot(rhat, r);
-    if (!std::isfinite(rho)) throw SimulationError("implicit viscous solve: non-finite residual at step " +
-                                                   std::to_string(steps_ + 1) + " (t = " + fmt(t_) + " s)");
-    if (rho == 0 || omega == 0) {
-      // Breakdown: restart from the current residual.
-      if (++restarts > 5) throw SimulationError("implicit viscous solve: BiCGSTAB broke down at step " +
-                                                std::to_string(steps_ + 1));
-      rhat = r;
-      std::fill(p.begin(), p.end(), 0.0);
-      std::fill(vv.begin(), vv.end(), 0.0);
-      rho_old = alpha = omega = 1;
-      continue;
-    }
-    const double beta = (rho / rho_old) * (alpha / omega);
-#pragma omp parallel for schedule(static)
-    for (long k = 0; k < N; ++k) {
-      p[k] = r[k] + beta * (p[k] - omega * vv[k]);
-    }
-    precondition(p, yh);
-    apply(yh, vv);
-    alpha = rho / dot(rhat, vv);
-#pragma omp parallel for schedule(static)
-    for (long k = 0; k < N; ++k) {
-      s[k] = r[k] - alpha * vv[k];
-      x[k] += alpha * yh[k];
-    }
-    ++iterations;
-    res = residual_norm(s);
-    if (res <= goal) break;
-    precondition(s, zh);
-    apply(zh, t);
-    const double tt = dot(t, t);
-    omega = tt > 0 ? dot(t, s) / tt : 0.0;
-#pragma omp parallel for schedule(static)
-    for (long k = 0; k < N; ++k) {
-      x[k] += omega * zh[k];
-      r[k] = s[k] - omega * t[k];
-    }
-    res = residual_norm(r);
-    rho_old = rho;
   }
-
-  // v' = guess + x; the bodies' momenta from it (at the predicted
-  // orientation); members rigid.
+  // The bodies' momenta from v' (at the predicted orientation); members
+  // rigid.
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    if (member(i)) continue;
-    for (int k = 0; k < D; ++k) v_[i][k] = guess[D * i + k] + x[D * i + k];
+    if (!member(i)) v_[i] = u[i];
   }
   for (int b = 0; b < nb; ++b) {
-    const long at = nf + static_cast<long>(B) * b;
-    double z[B];
-    for (int k = 0; k < B; ++k) z[k] = guess[at + k] + x[at + k];
+    const double* z = guess.data() + nf + static_cast<long>(B) * b;
     auto& rigid = bodies_[b].rigid;
     const Vec<D> V = Eigen::Map<const Vec<D>>(z);
     rigid.set_momenta(rigid.mass() * V, rigid.angular_momentum_for(angular(z + D)));
     set_members(b, rigid.velocity(), rigid.angular_velocity(), true, v_);
   }
-  // The accelerations at v': a = a_p + a_v + a_c (also S_, G_ for the
-  // stress and the shifting).
-  implicit_accelerations(v_, jump, &v_old, dt, w);
-  ++applications;
   // The force limit sees the fluid's accelerations and (bodies_finish) the
   // bodies' rigid ones, not the members' SPH accelerations, which the
   // constraints cancel: those are ~eta rate / (rho h) at a body's surface
@@ -770,9 +821,7 @@ SLURRY_IMEX_INSTANTIATE(2)
 SLURRY_IMEX_INSTANTIATE(3)
 template void Scene<2>::step_imex(double);
 template void Scene<3>::step_imex(double);
-template void Scene<2>::imex_solve(double, const std::vector<Vec<2>>&, const std::vector<Vec<2>>&,
-                                    const std::vector<Angular<2>>&);
-template void Scene<3>::imex_solve(double, const std::vector<Vec<3>>&, const std::vector<Vec<3>>&,
-                                    const std::vector<Angular<3>>&);
+template void Scene<2>::imex_solve(double);
+template void Scene<3>::imex_solve(double);
 
 }  // namespace slurry

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "shear_cells.hpp"
 #include "slurry/scene.hpp"
@@ -238,19 +239,27 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
 }
 
 namespace {
-// One imex step from a periodic cell (no shear) with a moving, spinning body
-// and a divergent initial flow; returns max over the fluid particles of
-// |v' - v - dt a| / U, where a is the step's final acceleration a_p + L v' +
-// C (v' - v), computed by the scene's own passes after the solve. The solve
-// applies the operator through its precomputed pair coefficients
-// (StabilisedIncrement in core/src/scene_imex.cpp): if those differed from
-// the passes, the solve would converge to another system's solution and this
-// would be of the order of the difference, not of the solve's tolerance.
+// One imex step from a periodic cell (no shear) of viscosity eta with a
+// moving, spinning body and a divergent initial flow; returns max over the
+// fluid particles of |v' - v - dt a| / U, where a is the step's final
+// acceleration a_p + L v' + C (v' - v), computed by the scene's own passes
+// after the solve, and in *goal the solve's goal over U. The solve applies
+// the operator through its precomputed pair coefficients (StabilisedIncrement
+// in core/src/scene_imex.cpp): if those differed from the passes, the solve
+// would converge to another system's solution and this would be of the order
+// of the difference, not of the solve's tolerance.
+struct ImplicitEquation {
+  double residual, goal, dt_over_viscous;
+};
+
 template <int D>
-double implicit_equation_residual(int n, double* dt_over_viscous) {
+ImplicitEquation implicit_equation_residual(int n, double eta, double tolerance, double acoustic_factor) {
   constexpr double U = 0.01;
   SceneConfig<D> c = periodic_imex_cell<D>(n);  // no shifting: it moves v by G dr before the solve, so v' - v
                                                  // would not be the step's
+  c.fluid.viscosity = eta;
+  c.implicit_tolerance = tolerance;
+  c.implicit_acoustic_factor = acoustic_factor;
   c.start = SceneConfig<D>::Start::function;
   c.initial_velocity = [](const Vec<D>& x) {
     Vec<D> v = Vec<D>::Zero();
@@ -275,33 +284,73 @@ double implicit_equation_residual(int n, double* dt_over_viscous) {
   V[1] = -0.3 * U;
   s.set_body_velocity(0, V, omega);
   s.prepare_bodies();
-  s.step(s.limits().chosen());  // the first step's guess has no last step to draw on
-  const std::vector<Vec<D>> v0 = s.velocities();
   const double dt = s.limits().chosen();
+  for (int k = 0; k < 3; ++k) s.step(dt);  // the guess draws on the last step
+  const std::vector<Vec<D>> v0 = s.velocities();
   s.step(dt);
-  *dt_over_viscous = dt / s.limits().viscous;
   double worst = 0;
   for (size_t i = 0; i < v0.size(); ++i) {
     if (s.body_of()[i] >= 0) continue;
     worst = std::max(worst, (s.velocities()[i] - v0[i] - dt * s.accelerations()[i]).norm() / U);
   }
-  return worst;
+  return {worst, tolerance * s.reference_speed() / U, dt / s.limits().viscous};
 }
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(imex_step_satisfies_its_implicit_equation) {
-  // v' = v + dt (a_p + L v' + C (v' - v)) to the solve's tolerance (1e-10 of
-  // the speed here; BiCGSTAB stops on its recursive residual, which can sit
-  // somewhat below the true one, hence the bound 1e-8), in 2D and 3D.
-  double ratio2 = 0, ratio3 = 0;
-  const double e2 = implicit_equation_residual<2>(16, &ratio2);
-  const double e3 = implicit_equation_residual<3>(8, &ratio3);
-  BOOST_TEST_MESSAGE("implicit equation residual / U: 2D " << e2 << " (dt " << ratio2 << " x the viscous limit), 3D "
-                                                           << e3 << " (dt " << ratio3 << " x)");
-  BOOST_TEST(ratio2 > 10);
-  BOOST_TEST(ratio3 > 10);
-  BOOST_TEST(e2 < 1e-8);
-  BOOST_TEST(e3 < 1e-8);
+  // v' = v + dt (a_p + L v' + C (v' - v)) to the solve's goal, in 2D and 3D,
+  // and with eta 1e5 Pa s (dt ~4e4x the viscous limit, tolerance 1e-8): the
+  // solve stops on the true residual (which it gets with the accelerations
+  // at v'), and the goal bounds each component of |r_i| / m_i, so |v' - v -
+  // dt a| <= sqrt(D) goal (1% for the rounding of recomputing it).
+  const auto e2 = implicit_equation_residual<2>(16, 1.0, 1e-10, 10.0);
+  const auto e3 = implicit_equation_residual<3>(8, 1.0, 1e-10, 10.0);
+  const auto stiff = implicit_equation_residual<2>(16, 1e5, 1e-8, 1000.0);
+  for (const auto& [name, e, d] : {std::tuple{"2D", e2, 2}, std::tuple{"3D", e3, 3}, std::tuple{"2D stiff", stiff, 2}}) {
+    BOOST_TEST_MESSAGE(name << ": implicit equation residual / U " << e.residual << ", goal / U " << e.goal << ", dt "
+                            << e.dt_over_viscous << " x the viscous limit");
+    BOOST_TEST(e.residual <= 1.01 * std::sqrt(double(d)) * e.goal);
+  }
+  BOOST_TEST(e2.dt_over_viscous > 10);
+  BOOST_TEST(e3.dt_over_viscous > 10);
+  BOOST_TEST(stiff.dt_over_viscous > 1e4);
+}
+
+BOOST_AUTO_TEST_CASE(imex_step_satisfies_its_implicit_equation_at_a_tiny_reynolds_number) {
+  // studies/tiny_reynolds.lua's set-up (an ellipse 12.5 x 9 um, 3.6
+  // particles across, in a 50 um cell at rate 30/s, eta 3 Pa s, rho0 1000:
+  // Re_p 4e-7; dt 1000x the acoustic limit, ~7e5x the viscous one),
+  // tolerance 1e-8, no shifting: after 3 steps, the 4th satisfies its
+  // implicit equation to the goal as above (particles that crossed the
+  // Lees-Edwards boundary left out: their v^n was remapped by the jump).
+  // Before session 9 the guess's residual here was ~1e4 m/s against a goal
+  // of ~1e-11 m/s, and BiCGSTAB's recursive residual reached the goal while
+  // the true one stayed 4-150x above it (the full period failed at step
+  // 2272).
+  auto c = testing::body_shear_cell<2>(12.5e-6, 5, 4.0, 30.0, 1000.0, 3.9e-7);
+  c.integrator = Integrator::imex;
+  c.implicit_acoustic_factor = 1000;
+  c.implicit_tolerance = 1e-8;
+  c.fluid.shifting = 0;
+  Scene<2> s(c);
+  s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>(12.5e-6, 9e-6), Vec<2>(0, 1)));
+  s.prepare_bodies();
+  for (int k = 0; k < 3; ++k) s.step(c.dt_safety * s.limits().chosen());
+  const std::vector<Vec<2>> v0 = s.velocities();
+  const double dt = c.dt_safety * s.limits().chosen();
+  s.step(dt);
+  const double U = s.reference_speed(), jump = s.cell().velocity_jump();
+  double worst = 0;
+  for (size_t i = 0; i < v0.size(); ++i) {
+    if (s.body_of()[i] >= 0 || (s.velocities()[i] - v0[i]).norm() > 0.5 * jump) continue;
+    worst = std::max(worst, (s.velocities()[i] - v0[i] - dt * s.accelerations()[i]).norm() / U);
+  }
+  BOOST_TEST_MESSAGE("tiny Re: implicit equation residual / U " << worst << ", goal / U " << c.implicit_tolerance
+                                                               << ", dt " << dt / s.limits().viscous
+                                                               << " x the viscous limit");
+  BOOST_TEST(c.fluid.viscosity == 3.0, boost::test_tools::tolerance(0.01));
+  BOOST_TEST(dt / s.limits().viscous > 1e5);
+  BOOST_TEST(worst <= 1.01 * std::sqrt(2.0) * c.implicit_tolerance);
 }
 
 BOOST_AUTO_TEST_CASE(imex_deterministic_across_thread_counts) {

@@ -389,8 +389,7 @@ class Scene {
   // The viscous accelerations L u of a velocity field u (Lees-Edwards jump `jump`).
   void viscous_accelerations(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
   void evaluate_pressure();
-  void imex_solve(double dt, const std::vector<Vec<D>>& a_rest, const std::vector<Vec<D>>& F_rest,
-                  const std::vector<Angular<D>>& tau_rest);
+  void imex_solve(double dt);
   // The pressure forces of the density change when the particles move by dt w.
   void pressure_correction(const std::vector<Vec<D>>& w, double dt, std::vector<Vec<D>>& out);
   // Viscous accelerations of u plus the pressure correction of u - *u_old
