@@ -654,7 +654,7 @@ void Scene<D>::imex_solve(double dt) {
     return residual_norm(r_out);
   };
   // Two guesses, the one with the smaller residual kept (one application
-  // more): v^n + dt a^n, the last step's velocity carried on with its
+  // of the increment operator more): v^n + dt a^n, the last step's velocity carried on with its
   // acceleration (a^n = a_, F^n, tau^n: the last step's, all at x^n), and
   // v^n, the quasi-steady one, in case the acceleration does not carry over
   // a step (dt above the period of what drives it). What both avoid is
@@ -684,13 +684,25 @@ void Scene<D>::imex_solve(double dt) {
     }
   };
   std::vector<double> guess(static_cast<size_t>(N)), r(static_cast<size_t>(N));
+  std::vector<double> x(static_cast<size_t>(N)), rhat(static_cast<size_t>(N)), p(static_cast<size_t>(N)),
+      vv(static_cast<size_t>(N)), s(static_cast<size_t>(N)), t(static_cast<size_t>(N)), yh(static_cast<size_t>(N)),
+      zh(static_cast<size_t>(N));
   double res = 0;
   {
     std::vector<double> steady(static_cast<size_t>(N)), r_steady(static_cast<size_t>(N));
     make_guess(1.0, guess);
     res = residual_at(guess, r);
+    // v^n's residual from the first one's: r(g2) = r(g1) - A (g2 - g1), the
+    // difference a periodic field with no Lees-Edwards jump, so an
+    // application of the increment operator (~1/3 the cost of residual_at's
+    // full passes) does.
     make_guess(0.0, steady);
-    const double res_steady = residual_at(steady, r_steady);
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < N; ++k) yh[k] = steady[k] - guess[k];
+    apply(yh, zh);
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < N; ++k) r_steady[k] = r[k] - zh[k];
+    const double res_steady = residual_norm(r_steady);
     if (res_steady < res) {
       res = res_steady;
       guess.swap(steady);
@@ -707,9 +719,6 @@ void Scene<D>::imex_solve(double dt) {
   const double goal = config_.implicit_tolerance * (v_ref_ > 0 ? v_ref_ : 1.0);
   constexpr int max_refinements = 3;
   const double res0 = res;
-  std::vector<double> x(static_cast<size_t>(N)), rhat(static_cast<size_t>(N)), p(static_cast<size_t>(N)),
-      vv(static_cast<size_t>(N)), s(static_cast<size_t>(N)), t(static_cast<size_t>(N)), yh(static_cast<size_t>(N)),
-      zh(static_cast<size_t>(N));
   int iterations = 0, restarts = 0;
   const int max_it = config_.implicit_max_iterations;
   for (int refinement = 0;; ++refinement) {
