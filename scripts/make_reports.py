@@ -1492,25 +1492,33 @@ def _jeffery_imex_paper(main_runs):
                       *stat["t180_error"], stat["fitted_aspect"][0], stat["fitted_aspect"][1], aspect,
                       sum(abs(r["period_error"]) < 0.01 and r["max_angle_error_deg"] < 2 and
                           abs(r["fitted_aspect"] / r["aspect"] - 1) < 0.02 for r in rs), len(rs))]
-    previous = {tag: sm for tag, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper_4dc4fae"))}
-    moved = []
-    for tag, sm, _ in runs:
-        if tag in previous:
-            a, b = previous[tag]["results"], sm["results"]
-            moved.append("%s: max angle error %.2f -> %.2f deg, half period %+.2f%% -> %+.2f%%, period %+.2f%% ->"
-                         " %+.2f%%, wall time %.0f -> %.0f s" % (
-                             name(sm), a["max_angle_error_deg"], b["max_angle_error_deg"], 100 * a["t180_error"],
-                             100 * b["t180_error"], 100 * a["period_error"], 100 * b["period_error"],
-                             a["wall_time_s"], b["wall_time_s"]))
-    if moved:
-        lines += ["", "The same runs with the solver of 4dc4fae (`reports/data/jeffery/imex_paper_4dc4fae/`: the same"
-                  " operator and tolerance 1e-8, applied without the precomputed pair coefficients and with the exact"
-                  " 2D factor; the two solvers' steps agree to the tolerance) gave: " + "; ".join(moved) + ". So at"
-                  " this set-up differences at the solve's tolerance move a single run's max angle error by up to"
-                  " %.1f deg: the rows above are single samples with that much play, and the comparisons with the"
-                  " explicit runs, single samples too, are no sharper." % max(
-                      abs(previous[t]["results"]["max_angle_error_deg"] - sm["results"]["max_angle_error_deg"])
-                      for t, sm, _ in runs if t in previous)]
+    # Earlier solvers' runs of the same set-ups, kept to show how much a single run moves when the solve changes
+    # within its tolerance.
+    for folder, what in (
+            ("imex_paper_2bd8298", "the solver of 2bd8298 to 5d3aef6 (`reports/data/jeffery/imex_paper_2bd8298/`: the"
+             " same system and tolerances, solved from the guess v^n + dt (a_p + the last step's implicit"
+             " accelerations) and stopped on BiCGSTAB's recursive residual; docs/integrators.md; its revisions"
+             " 4dc4fae80e9e-dirty and e92387bfa358-dirty are that solver's uncommitted trees)"),
+            ("imex_paper_4dc4fae", "the solver of 4dc4fae (`reports/data/jeffery/imex_paper_4dc4fae/`: the same"
+             " operator and tolerance 1e-8, applied without the precomputed pair coefficients, with the exact"
+             " 2D factor and with the old guess; the solvers' steps agree to the tolerance)")):
+        previous = {tag: sm for tag, sm, _ in _summary_runs(os.path.join("jeffery", folder))}
+        moved, shift = [], []
+        for tag, sm, _ in runs:
+            if tag in previous and previous[tag].get("revision") != sm.get("revision"):
+                a, b = previous[tag]["results"], sm["results"]
+                shift.append(abs(a["max_angle_error_deg"] - b["max_angle_error_deg"]))
+                moved.append("%s: max angle error %.2f -> %.2f deg, half period %+.2f%% -> %+.2f%%, period %+.2f%% ->"
+                             " %+.2f%%, %.1f -> %.1f applications per step, wall time %.0f -> %.0f s" % (
+                                 name(sm), a["max_angle_error_deg"], b["max_angle_error_deg"], 100 * a["t180_error"],
+                                 100 * b["t180_error"], 100 * a["period_error"], 100 * b["period_error"],
+                                 a["operator_applications_per_step"], b["operator_applications_per_step"],
+                                 a["wall_time_s"], b["wall_time_s"]))
+        if moved:
+            lines += ["", "The same runs with " + what + " gave: " + "; ".join(moved) + ". So at this set-up"
+                      " differences at the solve's tolerance move a single run's max angle error by up to %.1f deg:"
+                      " the rows above are single samples with that much play, and the comparisons with the explicit"
+                      " runs, single samples too, are no sharper." % max(shift)]
     best, jittered = [], False
     for tag, sm, _ in runs:
         r = sm["results"]
