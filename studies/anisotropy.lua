@@ -45,6 +45,7 @@ local integrator = param("integrator", "explicit", "time integrator (imex: impli
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
   { choices = { "auto", "diagonal", "laplacian" } })
 local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
+local implicit_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; 0: none)",
@@ -84,6 +85,7 @@ local sim = slurry.scene{
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
   shear_rate = rate, shifting = shifting, integrator = integrator,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
+  implicit_acoustic_factor = integrator == "imex" and implicit_factor or nil,
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
 }
 local bodies, members = {}, 0
