@@ -1401,9 +1401,10 @@ def _jeffery_imex_paper(main_runs):
              "more than 0.2 points worse) in at least 10x less wall time. Each run on one thread; the script runs the",
              "imex runs one after another, while the explicit runs shared the 2-core machine with other jobs. A run",
              "from a jittered start is set against the explicit run from the same start (the jittered-start",
-             "section), when there is one. Of the committed imex runs, factor 10, factor 30 and factor 30 from seed 1",
-             "were timed one at a time on an otherwise idle machine; the others (seeds 2-5, tolerance 1e-10) ran two",
-             "at a time next to other jobs, so their wall times are not like for like.", "",
+             "section), when there is one. Of the committed imex runs, factor 10 and factor 30 were timed one at a",
+             "time on an otherwise idle machine, followed by the explicit window below; the jittered ones ran two at",
+             "a time, so their wall times are not like for like (two runs at once slow each other on this machine).",
+             "",
              "| run | steps | applications / step | period error | half-period error | t90 error | fitted rate |"
              " fitted aspect | max angle error [deg] | wall time [s] | wall time / explicit's |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
