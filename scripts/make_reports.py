@@ -2646,16 +2646,34 @@ def table3():
             imex = [read_summary(os.path.join("anisotropy", "probe_full_imex_threads%d.json" % t)) for t in (1, 2)]
             if all(sm.get("status") == "ok" for sm in imex):
                 x1, x2 = imex[0]["results"], imex[1]["results"]
-                per_strain = 1.0 / (imex[0]["parameters"]["rate"] * x1["dt"])
+                # Steps per unit strain as run (a probe before session 9 sampled every 3.3e-5 s, which cut
+                # its steps to that: dt_mean tells).
+                probe_strain = imex[0]["parameters"]["strain"]
+                per_strain = x1["steps"] / probe_strain
+                dt_run = x1.get("dt_mean", probe_strain / imex[0]["parameters"]["rate"] / x1["steps"])
                 hours = [strain * per_strain * sm["results"]["wall_time_s"] / sm["results"]["steps"] / 3600 for sm in imex]
                 add("")
-                add("With `integrator=imex` (`scripts/regenerate_reports.sh anisotropy_probe_imex`, factor %g, the same Re): "
-                    "dt = %.3g s (%.0fx the explicit step), %.0f steps per unit strain, %.1f operator applications per "
-                    "step, %.1f s per step on one thread and %.1f s on two (set-up included, %d steps). One aspect "
-                    "ratio would take ~%.1f h on one thread and ~%.1f h on two; the issue's target is 2 h. Not run." % (
-                        imex[0]["parameters"].get("implicit_acoustic_factor", 10), x1["dt"], x1["dt"] / x["dt"],
-                        per_strain, x1["operator_applications_per_step"], x1["wall_time_s"] / x1["steps"],
-                        x2["wall_time_s"] / x2["steps"], x1["steps"], hours[0], hours[1]))
+                add("With `integrator=imex` (`scripts/regenerate_reports.sh anisotropy_probe_imex`, factor %g, the same Re, "
+                    "strain %g): dt %.3g s at set-up (%.0fx the explicit step), %.3g s on average as run, %.0f steps "
+                    "per unit strain, %.1f operator applications per step, %.1f s per step on one thread and %.1f s "
+                    "on two (set-up included, %d steps). One aspect ratio would take ~%.1f h on one thread and ~%.1f "
+                    "h on two; the issue's target is 2 h. Not run." % (
+                        imex[0]["parameters"].get("implicit_acoustic_factor", 10), probe_strain, x1["dt"],
+                        x1["dt"] / x["dt"], dt_run, per_strain, x1["operator_applications_per_step"],
+                        x1["wall_time_s"] / x1["steps"], x2["wall_time_s"] / x2["steps"], x1["steps"], hours[0],
+                        hours[1]))
+                f30 = read_summary(os.path.join("anisotropy", "probe_full_imex30_threads2.json"))
+                if f30.get("status") == "ok":
+                    y = f30["results"]
+                    per_strain30 = y["steps"] / f30["parameters"]["strain"]
+                    add("")
+                    add("At factor %g (`anisotropy_probe_imex30`, two threads): dt %.3g s at set-up, %.3g s on "
+                        "average as run, %.1f operator applications per step, %.1f s per step (%d steps): ~%.1f h per "
+                        "aspect ratio on two threads." % (
+                            f30["parameters"].get("implicit_acoustic_factor", 30), y["dt"],
+                            y.get("dt_mean", f30["parameters"]["strain"] / f30["parameters"]["rate"] / y["steps"]),
+                            y["operator_applications_per_step"], y["wall_time_s"] / y["steps"], y["steps"],
+                            strain * per_strain30 * y["wall_time_s"] / y["steps"] / 3600))
     add("")
     if tsum:
         res = tsum.get("results", {})

@@ -429,7 +429,7 @@ jeffery_box() {
 # steps on one thread and on two (~20 s each; needs an otherwise idle machine
 # to mean anything).
 anisotropy_probe() {
-  anisotropy_probe_runs probe_full probe_full probe_full_threads2 strain=0.004
+  anisotropy_probe_runs probe_full probe_full probe_full_threads2 strain=0.004 samples_per_strain=500
 }
 # One full-configuration probe on one and on two threads:
 # tag file_for_one_thread file_for_two [params...]
@@ -440,7 +440,7 @@ anisotropy_probe_runs() {
   for t in 1 2; do
     local out=out/report_anisotropy_$tag/threads$t file=$one
     if [ "$t" = 2 ]; then file=$two; fi
-    "$build"/slurry run studies/anisotropy.lua aspect=1.5 transient=0 samples_per_strain=500 seed=1 "$@" \
+    "$build"/slurry run studies/anisotropy.lua aspect=1.5 transient=0 seed=1 "$@" \
       --threads "$t" --out "$out" --quiet
     cp "$out/summary.json" "$dir/$file.json"
   done
@@ -480,7 +480,19 @@ extreme_thin() {
 # The same full configuration with integrator=imex (factor 10, the study's
 # Re): strain 0.1 (~20 steps) on one and on two threads, for the cost estimate.
 anisotropy_probe_imex() {
-  anisotropy_probe_runs probe_imex probe_full_imex_threads1 probe_full_imex_threads2 strain=0.1 integrator=imex
+  # samples_per_strain=20: a sample every 8.3e-4 s, above dt (until session 9
+  # it was 500, a sample every 3.3e-5 s, which cut every step to that)
+  anisotropy_probe_runs probe_imex probe_full_imex_threads1 probe_full_imex_threads2 strain=0.1 samples_per_strain=20 \
+    integrator=imex
+}
+# The same at imex factor 30, on two threads only (~5 min): dt is then set by
+# the advective limit 0.25 h / v_ref, not the acoustic one.
+anisotropy_probe_imex30() {
+  local out=out/report_anisotropy_probe_imex30/threads2
+  mkdir -p reports/data/anisotropy
+  "$build"/slurry run studies/anisotropy.lua aspect=1.5 transient=0 samples_per_strain=20 seed=1 strain=0.1 \
+    integrator=imex implicit_acoustic_factor=30 --threads 2 --out "$out" --quiet
+  cp "$out/summary.json" reports/data/anisotropy/probe_full_imex30_threads2.json
 }
 for r in "$@"; do
   report=$r
@@ -489,6 +501,7 @@ for r in "$@"; do
     anisotropy) anisotropy; report=table3 ;;
     anisotropy_probe) anisotropy_probe; report=table3 ;;
     anisotropy_probe_imex) anisotropy_probe_imex; report=table3 ;;
+    anisotropy_probe_imex30) anisotropy_probe_imex30; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     jeffery_jitter) jeffery_jitter; report=jeffery ;;

@@ -289,7 +289,10 @@ local results = {
   bodies = nb, body_particles = members, particles = sim:particle_count(), cell = L,
   axes = { a_len, b_len }, lattice_across_b = b_len / dx_used, dx = dx_used, cells_across = cells,
   steps = stats.steps, wall_time_s = stats.wall_time_s, particle_steps_per_s = stats.particle_steps_per_s,
-  dt = info.dt, Re = Re, Re_cell = stats.Re, Mach = stats.Mach, density = rho,
+  -- dt: the set-up's; dt_min, dt_max, dt_mean: the run's (a sample time or
+  -- the force limit can cut a step below dt).
+  dt = info.dt, dt_min = stats.dt_min, dt_max = stats.dt_max, dt_mean = stats.steps > 0 and sim:time() / stats.steps or 0,
+  Re = Re, Re_cell = stats.Re, Mach = stats.Mach, density = rho,
   -- K = rho0 c0^2 / (eta rate): bulk modulus over the viscous stress scale (reports/jeffery.md).
   sound_speed = info.sound_speed, stiffness_K = rho * info.sound_speed^2 / (eta * rate),
   rho_min = stats.rho_min, rho_max = stats.rho_max,
