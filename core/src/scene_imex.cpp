@@ -786,8 +786,9 @@ void Scene<D>::imex_solve(double dt) {
     if (res <= goal) break;
     if (refinement == max_refinements) {
       std::ostringstream msg;
-      msg << "implicit viscous solve at step " << steps_ + 1 << ", t = " << t_ << " s, dt = " << dt << " s ("
-          << fmt(dt / limits().viscous) << " x the explicit viscous limit): the true residual stays at " << res
+      msg << "implicit viscous solve did not converge to its goal at step " << steps_ + 1 << ", t = " << t_
+          << " s, dt = " << dt << " s (" << fmt(dt / limits().viscous)
+          << " x the explicit viscous limit): the true residual stays at " << res
           << " m/s after " << max_refinements << " restarts from it (recursive residual " << recursive
           << " m/s, goal " << goal << " m/s, from " << res0
           << " m/s): the goal is below what rounding lets this step reach; raise implicit_tolerance (now "

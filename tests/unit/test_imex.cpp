@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <tuple>
 
 #include "shear_cells.hpp"
@@ -351,6 +352,26 @@ BOOST_AUTO_TEST_CASE(imex_step_satisfies_its_implicit_equation_at_a_tiny_reynold
   BOOST_TEST(c.fluid.viscosity == 3.0, boost::test_tools::tolerance(0.01));
   BOOST_TEST(dt / s.limits().viscous > 1e5);
   BOOST_TEST(worst <= 1.01 * std::sqrt(2.0) * c.implicit_tolerance);
+}
+
+BOOST_AUTO_TEST_CASE(imex_goal_below_rounding_stops_with_a_diagnosis) {
+  // A goal no double-precision solve can reach (1e-18 of v_ref): the run
+  // stops with a SimulationError that says so and names the setting, not a
+  // step that claims a residual it does not have.
+  auto c = testing::body_shear_cell<2>(1e-3, 8, 3.0, kRate, kRho, 1e-2);
+  c.integrator = Integrator::imex;
+  c.implicit_tolerance = 1e-18;
+  Scene<2> s(c);
+  s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>(1e-3, 0.6e-3), Vec<2>(1, 2)));
+  std::string what;
+  try {
+    for (int k = 0; k < 5; ++k) s.step(c.dt_safety * s.limits().chosen());
+  } catch (const SimulationError& e) {
+    what = e.what();
+  }
+  BOOST_TEST_MESSAGE("goal 1e-18 v_ref: " << what);
+  BOOST_TEST(what.find("implicit viscous solve did not converge") != std::string::npos);
+  BOOST_TEST(what.find("implicit_tolerance") != std::string::npos);
 }
 
 BOOST_AUTO_TEST_CASE(imex_deterministic_across_thread_counts) {
