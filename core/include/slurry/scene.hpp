@@ -158,10 +158,12 @@ struct SceneConfig {
   // reference energy (1/2 M v_ref^2) stops the run.
   double runaway_factor = 100.0;
   Integrator integrator = Integrator::explicit_kdk;
-  // imex: the viscous solve stops when its largest residual in velocity
-  // units (|r_i| / m_i) is below implicit_tolerance * v_ref (the velocity
-  // error is of that order, since (M - dt L)^-1 <= M^-1); more iterations than
-  // implicit_max_iterations stop the run with a diagnosis. The errors of the
+  // imex: the viscous solve stops when its largest true residual in velocity
+  // units (|r_i| / m_i, b - A v' recomputed, not BiCGSTAB's recursive one) is
+  // below implicit_tolerance * v_ref (the velocity error is of that order,
+  // since (M - dt L)^-1 <= M^-1); more iterations than
+  // implicit_max_iterations, or a goal below what rounding reaches, stop the
+  // run with a diagnosis. The errors of the
   // steps add up over a run (the guess biases them alike): at 1e-6 they moved
   // the Jeffery ellipse's max angle error by 1-4 deg over one period (K = 42,
   // h = 0.2 mm: 3.98 and 4.62 deg with two preconditioners, 3.00-3.01 deg at
