@@ -586,8 +586,9 @@ void Scene<D>::imex_solve(double dt) {
     for (int k = 0; k < D; ++k) y[k] = yV[k];
     put_angular(body.rigid.angular_momentum_for(om) - dt * tau, y + D);
   };
-  // y = (M - dt L) z for an increment z.
-  auto apply = [&](const std::vector<double>& z, std::vector<double>& y) {
+  // u = the particle velocities of z (fluid components, then each body's V,
+  // omega; members from their body, with the Lees-Edwards jump if `absolute`).
+  auto unpack = [&](const std::vector<double>& z, bool absolute) {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
       if (member(i)) continue;
@@ -595,8 +596,12 @@ void Scene<D>::imex_solve(double dt) {
     }
     for (int b = 0; b < nb; ++b) {
       const double* zb = z.data() + nf + static_cast<long>(B) * b;
-      set_members(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), false, u);
+      set_members(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), absolute, u);
     }
+  };
+  // y = (M - dt L) z for an increment z.
+  auto apply = [&](const std::vector<double>& z, std::vector<double>& y) {
+    unpack(z, false);
     if (stabilised) {
       increment.apply(u, w);
     } else if (!fused_increment_accelerations(u, minv, dt, w)) {
@@ -628,15 +633,7 @@ void Scene<D>::imex_solve(double dt) {
     put_angular(body.rigid.angular_momentum() + dt * body.taup, body_rhs.data() + B * b + D);
   }
   auto residual_at = [&](const std::vector<double>& field, std::vector<double>& r_out) {
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      if (member(i)) continue;
-      for (int k = 0; k < D; ++k) u[i][k] = field[D * i + k];
-    }
-    for (int b = 0; b < nb; ++b) {
-      const double* zb = field.data() + nf + static_cast<long>(B) * b;
-      set_members(b, Vec<D>(Eigen::Map<const Vec<D>>(zb)), angular(zb + D), true, u);
-    }
+    unpack(field, true);
     implicit_accelerations(u, jump, &v_old, dt, w);
     ++applications;
 #pragma omp parallel for schedule(static)
