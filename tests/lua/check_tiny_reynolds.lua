@@ -4,7 +4,7 @@
 -- density 0.987 .. 1.006, max angle error 5.3 deg against Jeffery (a body 3.6
 -- particles across its minor axis: the error is the shape's; factor 100
 -- instead of 1000 changed the angle at 0.1 period by 0.004 deg). Bounds ~1.5x.
--- Operator applications per step (a count, not a timing): 69.8 with the
+-- Operator applications per step (a count, not a timing): 69.9 with the
 -- guesses of session 9, 200 with the one before, whose residual was ~4e4 m/s
 -- here (docs/integrators.md); bound 100.
 local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
