@@ -242,7 +242,8 @@ class NearestLaplacian {
     const int nb = static_cast<int>(body_mass.size());
     fluid_rows_ = fluid_rows;
     const double cut = 1.5 * dx, cut2 = cut * cut;
-    std::vector<double> alpha(static_cast<size_t>(n), 1.0);
+    alpha_.assign(static_cast<size_t>(n), 1.0);
+    std::vector<double>& alpha = alpha_;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
       double all = 0, kept = 0;
@@ -254,7 +255,8 @@ class NearestLaplacian {
       alpha[i] = kept > 0 ? all / kept : 1.0;
     }
     auto row = [&](int i) { return unknown[i] >= 0 ? unknown[i] : fluid_rows + body_of[i]; };
-    std::vector<Eigen::Triplet<double>> entries;
+    std::vector<Eigen::Triplet<double>>& entries = entries_;
+    entries.clear();
     entries.reserve(static_cast<size_t>(fluid_rows) * 6);
     std::vector<double> body_diag(body_mass);
     for (int i = 0; i < n; ++i) {
@@ -353,8 +355,28 @@ class NearestLaplacian {
   int fluid_rows_ = 0;
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>> factor_;
   std::vector<double> y_;  // D per unknown, interleaved
+  std::vector<double> alpha_;
+  std::vector<Eigen::Triplet<double>> entries_;
 };
 }  // namespace
+
+namespace detail {
+// What imex_solve allocates, kept from step to step: at the full anisotropy
+// configuration (287k particles, 3D) the pair coefficients alone are ~0.45
+// GB, and allocating, zeroing and faulting in the buffers afresh every step
+// was ~13% of a step (perf, one thread). Every buffer is rebuilt or
+// overwritten by each solve: nothing carries over from the last step.
+template <int D>
+struct ImexWorkspace {
+  StabilisedIncrement<D> increment;
+  NearestLaplacian<D> nearest;
+  std::vector<Mat<D>> minv;
+  std::vector<Vec<D>> u, w, ac;
+  std::vector<double> slope, mass, precond, speed;
+  std::vector<int> unknown;
+  std::vector<double> guess, r, x, rhat, p, vv, s, t, yh, zh, steady, r_steady;
+};
+}  // namespace detail
 
 template <int D>
 void Scene<D>::step_imex(double dt) {
@@ -406,6 +428,12 @@ void Scene<D>::step_imex(double dt) {
 }
 
 template <int D>
+detail::ImexWorkspace<D>& Scene<D>::workspace() {
+  if (!imex_workspace_) imex_workspace_ = std::make_shared<detail::ImexWorkspace<D>>();
+  return *imex_workspace_;
+}
+
+template <int D>
 void Scene<D>::implicit_accelerations(const std::vector<Vec<D>>& u, double jump, const std::vector<Vec<D>>* u_old,
                                       double dt, std::vector<Vec<D>>& out) {
   viscous_accelerations(u, jump, out);
@@ -415,7 +443,8 @@ void Scene<D>::implicit_accelerations(const std::vector<Vec<D>>& u, double jump,
     const int n = static_cast<int>(x_.size());
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) diff[i] = u[i] - (*u_old)[i];
-    std::vector<Vec<D>> ac(x_.size());
+    std::vector<Vec<D>>& ac = workspace().ac;
+    ac.resize(x_.size());
     pressure_correction(diff, dt, ac);
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) out[i] += ac[i];
@@ -457,7 +486,11 @@ void Scene<D>::imex_solve(double dt) {
   // 1 / (mass (1 + dt lambda)), lambda ~ the viscous operator's diagonal per
   // unit mass on the lattice (0.5 / explicit limit), for a body scaled by the
   // share of its members that touch fluid.
-  std::vector<double> mass(static_cast<size_t>(N), 0.0), precond(static_cast<size_t>(N), 0.0);
+  detail::ImexWorkspace<D>& ws = workspace();
+  std::vector<double>& mass = ws.mass;
+  std::vector<double>& precond = ws.precond;
+  mass.assign(static_cast<size_t>(N), 0.0);
+  precond.assign(static_cast<size_t>(N), 0.0);
   const double lambda = 0.5 / limits_for(config_.fluid.density, c0_).viscous;
   for (int i = 0; i < n; ++i) {
     if (member(i)) continue;
@@ -503,7 +536,8 @@ void Scene<D>::imex_solve(double dt) {
   // |r| / M_B for a body's velocity, |r| / sqrt(I M_B) for its rotation (the
   // rim speed at the radius of gyration). A maximum, not an RMS: the error
   // sits next to the bodies, a small share of the particles.
-  std::vector<double> speed(static_cast<size_t>(N), 0.0);
+  std::vector<double>& speed = ws.speed;
+  speed.assign(static_cast<size_t>(N), 0.0);
   for (long k = 0; k < N; ++k) speed[k] = mass[k] > 0 ? 1.0 / mass[k] : 0.0;
   for (int b = 0; b < nb; ++b) {
     const long at = nf + static_cast<long>(B) * b;
@@ -517,8 +551,8 @@ void Scene<D>::imex_solve(double dt) {
   };
 
   const bool laplacian = resolved_preconditioner(config_) == ImplicitPreconditioner::nearest_laplacian;
-  std::vector<int> unknown;
-  NearestLaplacian<D> nearest;
+  std::vector<int>& unknown = ws.unknown;
+  NearestLaplacian<D>& nearest = ws.nearest;
   if (laplacian) {
     unknown.assign(static_cast<size_t>(n), -1);
     int rows = 0;
@@ -542,16 +576,21 @@ void Scene<D>::imex_solve(double dt) {
     }
   };
 
-  std::vector<Vec<D>> u(static_cast<size_t>(n)), w(static_cast<size_t>(n));
-  std::vector<Mat<D>> minv;
+  std::vector<Vec<D>>& u = ws.u;
+  std::vector<Vec<D>>& w = ws.w;
+  u.assign(static_cast<size_t>(n), Vec<D>::Zero());
+  w.assign(static_cast<size_t>(n), Vec<D>::Zero());
+  std::vector<Mat<D>>& minv = ws.minv;
+  minv.clear();
   if (config_.fluid.viscosity_model == ViscosityModel::stabilised ||
       config_.fluid.viscosity_model == ViscosityModel::stress_tensor) {
     renormalisation(minv);
   }
   const bool stabilised = config_.fluid.viscosity_model == ViscosityModel::stabilised;
-  StabilisedIncrement<D> increment;
+  StabilisedIncrement<D>& increment = ws.increment;
   if (stabilised) {
-    std::vector<double> slope(static_cast<size_t>(n));
+    std::vector<double>& slope = ws.slope;
+    slope.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) slope[i] = pressure_slope(rho_[i]);
     increment.build(neighbours_, m_, rho_, minv, slope, config_.fluid.viscosity, config_.fluid.stabilisation, config_.h,
                     dt);
@@ -680,13 +719,14 @@ void Scene<D>::imex_solve(double dt) {
       put_angular(wg, gb + D);
     }
   };
-  std::vector<double> guess(static_cast<size_t>(N)), r(static_cast<size_t>(N));
-  std::vector<double> x(static_cast<size_t>(N)), rhat(static_cast<size_t>(N)), p(static_cast<size_t>(N)),
-      vv(static_cast<size_t>(N)), s(static_cast<size_t>(N)), t(static_cast<size_t>(N)), yh(static_cast<size_t>(N)),
-      zh(static_cast<size_t>(N));
+  std::vector<double>&guess = ws.guess, &r = ws.r, &x = ws.x, &rhat = ws.rhat, &p = ws.p, &vv = ws.vv, &s = ws.s,
+                     &t = ws.t, &yh = ws.yh, &zh = ws.zh;
+  for (std::vector<double>* z : {&guess, &r, &x, &rhat, &p, &vv, &s, &t, &yh, &zh, &ws.steady, &ws.r_steady}) {
+    z->assign(static_cast<size_t>(N), 0.0);
+  }
   double res = 0;
   {
-    std::vector<double> steady(static_cast<size_t>(N)), r_steady(static_cast<size_t>(N));
+    std::vector<double>&steady = ws.steady, &r_steady = ws.r_steady;
     make_guess(1.0, guess);
     res = residual_at(guess, r);
     // v^n's residual from the first one's: r(g2) = r(g1) - A (g2 - g1), the
@@ -826,6 +866,8 @@ void Scene<D>::imex_solve(double dt) {
                                                  double, std::vector<Vec<D>>&);
 SLURRY_IMEX_INSTANTIATE(2)
 SLURRY_IMEX_INSTANTIATE(3)
+template detail::ImexWorkspace<2>& Scene<2>::workspace();
+template detail::ImexWorkspace<3>& Scene<3>::workspace();
 template void Scene<2>::step_imex(double);
 template void Scene<3>::step_imex(double);
 template void Scene<2>::imex_solve(double);

@@ -31,6 +31,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,11 @@
 #include "vec.hpp"
 
 namespace slurry {
+
+namespace detail {
+template <int D>
+struct ImexWorkspace;  // scene_imex.cpp
+}  // namespace detail
 
 enum class KernelType { cubic_spline, wendland_c2 };
 enum class EquationOfState { linear, tait };
@@ -398,6 +404,11 @@ class Scene {
   // (of u itself when u_old is null: an increment).
   void implicit_accelerations(const std::vector<Vec<D>>& u, double jump, const std::vector<Vec<D>>* u_old, double dt,
                               std::vector<Vec<D>>& out);
+  // The solve's buffers, kept from step to step and made on the first imex
+  // step (a scene stepped explicitly never makes them). Shared by copies of
+  // a scene: each solve overwrites what it reads.
+  std::shared_ptr<detail::ImexWorkspace<D>> imex_workspace_;
+  detail::ImexWorkspace<D>& workspace();
   std::vector<double> dp_;
   std::vector<Vec<D>> corr_;
   int last_applications_ = 0;
