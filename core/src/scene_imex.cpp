@@ -193,13 +193,28 @@ class StabilisedIncrement {
 };
 
 // The preconditioner (implicit_preconditioner = "laplacian", the default):
-// the fluid block of M - dt L replaced by a Morris (1997) Laplacian over each
-// particle's nearest lattice neighbours,
+// the fluid block of M - dt L - dt C replaced by a Morris (1997) Laplacian
+// over each particle's nearest lattice neighbours,
 //   (K z)_i = m_i z_i + dt sum_j c_ij (z_i - z_j),
-//   c_ij = -2 eta m_i m_j F_ij / (rho_i rho_j) * (alpha_i + alpha_j) / 2,
+//   c_ij = -2 eta_K m_i m_j F_ij / (rho_i rho_j) * (alpha_i + alpha_j) / 2,
 // the same for each velocity component, rebuilt every step. Why it works:
 // what BiCGSTAB is slow on is the long waves, where every viscous operator is
-// eta lap; the short ones are damped by M anyway. alpha_i = (sum over all
+// eta lap; the short ones are damped by M anyway. eta_K = eta + dt rho0 c0^2
+// (c0^2 = dp/drho at rho0): the pressure correction C is, at long waves,
+// dt c0^2 grad div, the operator of a bulk viscosity dt rho0 c0^2, which
+// outweighs eta where dt is above the pressure's viscous relaxation time
+// eta / (rho0 c0^2). K is isotropic, so it carries that stiffness in every
+// component where the real one acts on the compressive part only. Measured
+// (2 threads, applications per step with eta_K = eta / eta + dt rho0 c0^2,
+// the diagonal preconditioner in brackets): the full anisotropy
+// configuration at factor 30 (287k particles, dt rho0 c0^2 / eta = 6.8)
+// 59.1 / 33.0 (44.1), 8 steps; the same cell with 27 spheroids (46.7k
+// particles, ratio 11.5) 98 / 48.8 (74.9); the reduced one at h = 8.75 um
+// (ratio 28) 93.2 / 53.8 (64.0), 4 steps; the Jeffery ellipse at h = 0.05 mm,
+// Re 0.1, factor 10 (ratio 1.7) 24.5 / 22.5 and factor 30 (ratio 4.5)
+// 41.6 / 37.1; at a real density, ratio 0.03, 24.5 / 24.4. Twice and three
+// times the pressure's share did up to 10% better or up to 38% worse,
+// depending on the scene. alpha_i = (sum over all
 // neighbours of -F r^2) / (the same over the kept ones) restores each row's
 // second moment, so K has the full operator's viscosity at long waves.
 // A body enters K by its translation, one more unknown per component: its
@@ -561,7 +576,11 @@ void Scene<D>::imex_solve(double dt) {
     }
     std::vector<double> body_mass(static_cast<size_t>(nb));
     for (int b = 0; b < nb; ++b) body_mass[b] = bodies_[b].rigid.mass();
-    nearest.build(neighbours_, unknown, rows, body_of_, body_mass, m_, rho_, config_.fluid.viscosity, dt, config_.dx);
+    // K's viscosity: the solvent's plus the pressure correction's over the
+    // step, dt rho0 (dp/drho)(rho0) (see NearestLaplacian).
+    const double rho0 = config_.fluid.density;
+    const double eta_k = config_.fluid.viscosity + dt * rho0 * pressure_slope(rho0);
+    nearest.build(neighbours_, unknown, rows, body_of_, body_mass, m_, rho_, eta_k, dt, config_.dx);
   }
   // y = K^-1 z.
   auto precondition = [&](const std::vector<double>& z, std::vector<double>& y) {

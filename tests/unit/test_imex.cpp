@@ -413,11 +413,13 @@ struct PreconditionedSteps {
 };
 
 template <int D>
-PreconditionedSteps<D> preconditioned_steps(ImplicitPreconditioner pc, int across, double cell, int steps) {
+PreconditionedSteps<D> preconditioned_steps(ImplicitPreconditioner pc, int across, double cell, int steps,
+                                            double acoustic_factor = 0) {
   auto c = testing::body_shear_cell<D>(1e-3, across, cell, kRate, kRho, 1e-2);
   c.integrator = Integrator::imex;
   c.implicit_tolerance = 1e-10;
   c.implicit_preconditioner = pc;
+  if (acoustic_factor > 0) c.implicit_acoustic_factor = acoustic_factor;
   Scene<D> s(c);
   Vec<D> axes = Vec<D>::Constant(D == 2 ? 0.6e-3 : 0.7e-3), axis = Vec<D>::Zero();
   axes[0] = 1e-3;
@@ -446,8 +448,9 @@ BOOST_AUTO_TEST_CASE(laplacian_preconditioner_gives_the_same_steps_in_fewer_appl
   // steps of an ellipse in shear at Re_p 1e-2 (dt ~100x the explicit viscous
   // limit) end at the same state to the solve's tolerance (1e-10 v_ref here;
   // each step's velocity error is of that order, and 20 of them stay far
-  // below the bound 1e-7 v_ref). Measured: difference 3.5e-10 v_ref; 87.4
-  // against 36.3 operator applications per step. The count is deterministic
+  // below the bound 1e-7 v_ref). Measured: difference 2.5e-10 v_ref; 81.7
+  // against 32.4 operator applications per step (35.8 with the Laplacian of
+  // eta alone, before it carried the pressure's bulk term). The count is deterministic
   // (not a timing): the bound asks for at least a third fewer.
   const auto a = preconditioned_steps<2>(ImplicitPreconditioner::diagonal, 10, 3.0, 20);
   const auto b = preconditioned_steps<2>(ImplicitPreconditioner::nearest_laplacian, 10, 3.0, 20);
@@ -461,7 +464,8 @@ BOOST_AUTO_TEST_CASE(laplacian_preconditioner_gives_the_same_steps_in_fewer_appl
 BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_gives_the_same_steps) {
   // 3D (the incomplete factor): a spheroid in shear at Re_p 1e-2, 10 steps
   // with each preconditioner end within 1e-7 v_ref of each other. Measured:
-  // 9.2e-11 v_ref; 53.4 against 46.4 applications per step (a small, coarse
+  // 5.8e-11 v_ref; 50.1 against 33.7 applications per step (48.1 with the
+  // Laplacian of eta alone; dt ~3x the pressure's relaxation time; a small, coarse
   // cell: 13^3 particles; the gain grows with the cell and with dt over the
   // viscous limit, reports/jeffery.md). The count is deterministic.
   const auto a = preconditioned_steps<3>(ImplicitPreconditioner::diagonal, 5, 2.6, 10);
@@ -471,6 +475,27 @@ BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_gives_the_same_steps) {
                                      << " applications/step; max velocity difference " << diff / a.v_ref << " v_ref");
   BOOST_TEST(diff / a.v_ref < 1e-7);
   BOOST_TEST(b.applications < a.applications);
+}
+
+BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_where_the_pressure_dominates) {
+  // At 30x the acoustic limit the step is ~10x the pressure's viscous
+  // relaxation time eta / (rho0 c0^2): the pressure correction's grad-div
+  // (a bulk viscosity dt rho0 c0^2 ~ 10 eta) outweighs the viscous operator,
+  // and a preconditioner that models the viscosity alone did worse than the
+  // diagonal one (the full anisotropy configuration: 59.1 against 44.1
+  // applications per step). The Laplacian's viscosity includes that bulk
+  // term (scene_imex.cpp, NearestLaplacian). Measured: diagonal 77.4,
+  // Laplacian with eta alone 75.4 (this check fails), with eta + dt rho0 c0^2
+  // 56.8 applications per step; states within 1.0e-10 v_ref. Deterministic
+  // counts.
+  const auto a = preconditioned_steps<3>(ImplicitPreconditioner::diagonal, 5, 2.6, 10, 30);
+  const auto b = preconditioned_steps<3>(ImplicitPreconditioner::nearest_laplacian, 5, 2.6, 10, 30);
+  const double diff = max_difference<3>(a.v, b.v);
+  BOOST_TEST_MESSAGE("3D, factor 30: diagonal " << a.applications << ", laplacian " << b.applications
+                                                << " applications/step; max velocity difference " << diff / a.v_ref
+                                                << " v_ref");
+  BOOST_TEST(diff / a.v_ref < 1e-7);
+  BOOST_TEST(b.applications < 0.8 * a.applications);
 }
 
 BOOST_AUTO_TEST_CASE(imex_3d_sphere_spins) {
