@@ -51,6 +51,7 @@
 #include <type_traits>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "format.hpp"
@@ -94,6 +95,9 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 //   pass 2: a_i = sum_j m_j ((S_i + S_j) - (pi_i + pi_j)) grad_i W_ij
 //               + alpha (d + 2) 2 eta m_j / (rho_i rho_j) (dv . r_ij) / (r^2 + eps^2) grad_i W_ij,
 //           dv = u_i - u_j - (G_i + G_j) r_ij / 2.
+// Pass 2 is summed as S'_i g_i + c2_i u_i + sum_j [m_j F S'_j r_ij - cf_ij
+// (u_j . r_ij + r_ij . (H_i + H_j) r_ij) r_ij], S' = S - pi I, H = G / 2,
+// with g_i and c2_i (Moments below) taken once per solve.
 // Per pair: m_j F, V_j F and the stabilisation's coefficient times F; per
 // particle the pass-1 results side by side, so pass 2 reads one record per
 // neighbour. An application is the solve's cost (BiCGSTAB makes two per
@@ -112,12 +116,16 @@ class StabilisedIncrement {
     rho2_.resize(static_cast<size_t>(n));
     dp_coef_.resize(static_cast<size_t>(n));
     state_.resize(static_cast<size_t>(n));
+    moments_.resize(static_cast<size_t>(n));
     const double eps2 = 0.01 * h * h;
     const double c = alpha * (D + 2) * 2.0 * eta;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
       rho2_[i] = rho[i] * rho[i];
       dp_coef_[i] = -slope[i] * dt / rho2_[i];
+      Moments& mo = moments_[i];
+      mo.g = Vec<D>::Zero();
+      mo.c2 = Mat<D>::Zero();
       for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const int j = nl.index[s];
         const double f = nl.f[s];
@@ -126,6 +134,8 @@ class StabilisedIncrement {
         q.mf = m[j] * f;
         q.vf = m[j] / rho[j] * f;
         q.cf = c * m[j] / (rho[i] * rho[j]) * f / (nl.d[s].squaredNorm() + eps2);
+        mo.g += q.mf * q.d;
+        mo.c2.noalias() += (q.cf * q.d) * q.d.transpose();
       }
     }
   }
@@ -150,23 +160,23 @@ class StabilisedIncrement {
       const Mat<D> G = A * Minv;
       const Mat<D> T = eta_ * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
       State& st = state_[i];
-      st.S = T * Minv.transpose() / rho2_[i];
+      st.S = T * Minv.transpose() / rho2_[i] - (dp_coef_[i] * mdiv) * Mat<D>::Identity();
       st.H = 0.5 * G;
-      st.pi = dp_coef_[i] * mdiv;
     }
 #pragma omp parallel for schedule(static)
     for (int o = 0; o < n; ++o) {
       const int i = order[o];
       const State& si = state_[i];
+      const Moments& mo = moments_[i];
       Vec<D> a = Vec<D>::Zero();
       for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const Pair& q = pairs_[s];
         const int j = nl.index[s];
         const State& sj = state_[j];
-        const Vec<D> dv = u[i] - u[j] - (si.H + sj.H) * q.d;
-        a.noalias() += q.mf * ((si.S + sj.S) * q.d - (si.pi + sj.pi) * q.d) + (q.cf * dv.dot(q.d)) * q.d;
+        const double along = u[j].dot(q.d) + q.d.dot((si.H + sj.H) * q.d);
+        a.noalias() += q.mf * (sj.S * q.d) - (q.cf * along) * q.d;
       }
-      out[i] = a;
+      out[i] = a + si.S * mo.g + mo.c2 * u[i];
     }
   }
 
@@ -181,9 +191,17 @@ class StabilisedIncrement {
     double mf, vf, cf;  // m_j F, V_j F, the stabilisation's coefficient times F
   };
   struct State {
-    Mat<D> S, H;  // S_i, G_i / 2
-    double pi;    // dp_i / rho_i^2
+    Mat<D> S, H;  // S_i - pi_i I (pi_i = dp_i / rho_i^2), G_i / 2
   };
+  // Pass 2's sums over j of what depends on i alone, taken out of the pair
+  // loop (the S_i and u_i terms): g_i = sum_j m_j F r_ij, c2_i = sum_j
+  // cf_ij r_ij r_ij^T. Measured: pass 2 was 36% of an imex step at the full
+  // anisotropy configuration (one thread, perf).
+  struct Moments {
+    Vec<D> g;
+    Mat<D> c2;
+  };
+  std::vector<Moments> moments_;
   const NeighbourList<D>* nl_ = nullptr;
   const std::vector<Mat<D>>* minv_ = nullptr;
   double eta_ = 0;
@@ -269,31 +287,115 @@ class NearestLaplacian {
       }
       alpha[i] = kept > 0 ? all / kept : 1.0;
     }
+    // K's lower triangle, assembled column by column in compressed form
+    // (Eigen's incomplete Cholesky reads only that triangle): column c of
+    // fluid particle i holds its diagonal m_i + dt sum_j c_ij and -dt c_ij
+    // for each kept neighbour j of a higher row (a member's row is its
+    // body's, fluid_rows + b, above every fluid row; members of one body
+    // summed); the bodies' columns follow. Built in parallel, each column
+    // from its own list in a fixed order, so K does not depend on the thread
+    // count. Before, triplets and setFromTriplets over both triangles, a
+    // sequential pass that was ~8% of an imex step on one thread (full
+    // anisotropy configuration).
+    const int rows = fluid_rows + nb;
     auto row = [&](int i) { return unknown[i] >= 0 ? unknown[i] : fluid_rows + body_of[i]; };
-    std::vector<Eigen::Triplet<double>>& entries = entries_;
-    entries.clear();
-    entries.reserve(static_cast<size_t>(fluid_rows) * 6);
-    std::vector<double> body_diag(body_mass);
+    auto coefficient = [&](int i, int j, int s) {
+      return -dt * eta * m[i] * m[j] * nl.f[s] * (alpha[i] + alpha[j]) / (rho[i] * rho[j]);
+    };
+    auto kept = [&](int i, int j, int s, int bi) {
+      const int bj = unknown[j] >= 0 ? -1 : body_of[j];
+      return j != i && nl.d[s].squaredNorm() < cut2 && !(bi >= 0 && bi == bj);
+    };
+    particle_of_.resize(static_cast<size_t>(fluid_rows));
     for (int i = 0; i < n; ++i) {
-      const int bi = unknown[i] >= 0 ? -1 : body_of[i];
-      double diag = unknown[i] >= 0 ? m[i] : 0.0;
-      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
-        const int j = nl.index[s];
-        const int bj = unknown[j] >= 0 ? -1 : body_of[j];
-        if (j == i || nl.d[s].squaredNorm() >= cut2 || (bi >= 0 && bi == bj)) continue;
-        const double c = -dt * eta * m[i] * m[j] * nl.f[s] * (alpha[i] + alpha[j]) / (rho[i] * rho[j]);
-        diag += c;
-        entries.emplace_back(row(i), row(j), -c);
-      }
-      if (bi < 0) {
-        entries.emplace_back(row(i), row(i), diag);
-      } else {
-        body_diag[bi] += diag;
+      if (unknown[i] >= 0) particle_of_[unknown[i]] = i;
+    }
+    // Capacity per fluid column: the diagonal and every kept neighbour.
+    start_.assign(static_cast<size_t>(fluid_rows) + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < fluid_rows; ++c) {
+      const int i = particle_of_[c];
+      int k = 1;
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) k += kept(i, nl.index[s], s, -1) ? 1 : 0;
+      start_[c + 1] = k;
+    }
+    for (int c = 0; c < fluid_rows; ++c) start_[c + 1] += start_[c];
+    slot_row_.resize(static_cast<size_t>(start_[fluid_rows]));
+    slot_value_.resize(static_cast<size_t>(start_[fluid_rows]));
+    count_.resize(static_cast<size_t>(fluid_rows));
+#pragma omp parallel
+    {
+      std::vector<std::pair<int, double>> lower;
+#pragma omp for schedule(static)
+      for (int c = 0; c < fluid_rows; ++c) {
+        const int i = particle_of_[c];
+        double diag = m[i];
+        lower.clear();
+        for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+          const int j = nl.index[s];
+          if (!kept(i, j, s, -1)) continue;
+          const double cij = coefficient(i, j, s);
+          diag += cij;
+          if (row(j) > c) lower.emplace_back(row(j), -cij);
+        }
+        std::stable_sort(lower.begin(), lower.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        int at = start_[c];
+        slot_row_[at] = c;
+        slot_value_[at] = diag;
+        for (size_t k = 0; k < lower.size(); ++k) {
+          if (slot_row_[at] == lower[k].first) {
+            slot_value_[at] += lower[k].second;  // members of one body
+          } else {
+            ++at;
+            slot_row_[at] = lower[k].first;
+            slot_value_[at] = lower[k].second;
+          }
+        }
+        count_[c] = at - start_[c] + 1;
       }
     }
-    for (int b = 0; b < nb; ++b) entries.emplace_back(fluid_rows + b, fluid_rows + b, body_diag[b]);
-    Eigen::SparseMatrix<double> K(fluid_rows + nb, fluid_rows + nb);
-    K.setFromTriplets(entries.begin(), entries.end());
+    // The bodies' columns: the diagonal M_B + dt sum over the members' kept
+    // pairs, and the pairs of members of two bodies (b < b2: column b).
+    std::vector<double> body_diag(body_mass);
+    std::vector<std::map<int, double>> body_lower(static_cast<size_t>(nb));
+    for (int i = 0; i < n; ++i) {
+      if (unknown[i] >= 0) continue;
+      const int bi = body_of[i];
+      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+        const int j = nl.index[s];
+        if (!kept(i, j, s, bi)) continue;
+        const double cij = coefficient(i, j, s);
+        body_diag[bi] += cij;
+        if (unknown[j] < 0 && body_of[j] > bi) body_lower[bi][fluid_rows + body_of[j]] -= cij;
+      }
+    }
+    long nnz = 0;
+    for (int c = 0; c < fluid_rows; ++c) nnz += count_[c];
+    for (int b = 0; b < nb; ++b) nnz += 1 + static_cast<long>(body_lower[b].size());
+    Eigen::SparseMatrix<double>& K = K_;
+    K.resize(rows, rows);
+    K.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+    int* outer = K.outerIndexPtr();
+    int* inner = K.innerIndexPtr();
+    double* value = K.valuePtr();
+    outer[0] = 0;
+    for (int c = 0; c < fluid_rows; ++c) outer[c + 1] = outer[c] + count_[c];
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < fluid_rows; ++c) {
+      std::copy_n(slot_row_.begin() + start_[c], count_[c], inner + outer[c]);
+      std::copy_n(slot_value_.begin() + start_[c], count_[c], value + outer[c]);
+    }
+    for (int b = 0; b < nb; ++b) {
+      const int c = fluid_rows + b;
+      int at = outer[c];
+      inner[at] = c;
+      value[at++] = body_diag[b];
+      for (const auto& [r, v] : body_lower[b]) {
+        inner[at] = r;
+        value[at++] = v;
+      }
+      outer[c + 1] = at;
+    }
     factor_.compute(K);
     if (factor_.info() != Eigen::Success) {
       throw SimulationError("implicit solve: the Laplacian preconditioner's incomplete Cholesky factorisation failed");
@@ -371,7 +473,9 @@ class NearestLaplacian {
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>> factor_;
   std::vector<double> y_;  // D per unknown, interleaved
   std::vector<double> alpha_;
-  std::vector<Eigen::Triplet<double>> entries_;
+  Eigen::SparseMatrix<double> K_;
+  std::vector<int> particle_of_, start_, count_, slot_row_;
+  std::vector<double> slot_value_;
 };
 }  // namespace
 
