@@ -7,6 +7,14 @@
 #                                          ~5-8 min per aspect ratio on one thread
 #   scripts/anisotropy_table.sh --full     the paper's: 180 bodies, h = 4 um (~290k
 #                                          particles; days on 2 cores: see reports/table3.md)
+#   scripts/anisotropy_table.sh --full-imex
+#                                          the same with integrator=imex at 30x the acoustic
+#                                          limit on THREADS (default 2) threads, STRAIN
+#                                          (default 16) strain units, a checkpoint every 100
+#                                          steps (out/anisotropy/<tag>/checkpoint.slcp; resume
+#                                          by hand with --resume); ASPECTS default "1.0",
+#                                          SEEDS "1". ~2 h per aspect ratio at strain 16 on
+#                                          2 cores (reports/table3.md)
 #   scripts/anisotropy_table.sh --convergence
 #                                          the reduced runs again on finer lattices (CELLS,
 #                                          default "20 24" spacings across the cell instead
@@ -35,12 +43,17 @@ params=(n=27 h=8.75e-6 strain=16)
 if [ "${1:-}" = "--full" ]; then
   config=full
   params=(n=180 h=4e-6 strain=16)
+elif [ "${1:-}" = "--full-imex" ]; then
+  config=fullimex
+  params=(n=180 h=4e-6 strain="${STRAIN:-16}" integrator=imex implicit_acoustic_factor=30 checkpoint_every=100)
+  threads=${THREADS:-2}
+  : "${ASPECTS:=1.0}" "${SEEDS:=1}"
 elif [ "${1:-}" = "--convergence" ]; then
   config=convergence
 elif [ "${1:-}" = "--low-stiffness" ]; then
   config=lowk
 elif [ $# -gt 0 ]; then
-  echo "anisotropy_table: unknown argument $1 (only --full, --convergence or --low-stiffness)" >&2
+  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence or --low-stiffness)" >&2
   exit 2
 fi
 dest=reports/data/anisotropy
@@ -49,8 +62,8 @@ run() {  # tag aspect seed [params...]
   local tag=$1 r=$2 seed=$3
   shift 3
   local out="out/anisotropy/$tag"
-  OMP_NUM_THREADS=1 "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "$@" \
-    --threads 1 --out "$out" 2> "out/anisotropy/$tag.log"
+  OMP_NUM_THREADS=${threads:-1} "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "$@" \
+    --threads "${threads:-1}" --out "$out" 2> "out/anisotropy/$tag.log"
   cp "$out/orientation.csv" "$dest/orientation_$tag.csv"
   cp "$out/body_averages.csv" "$dest/body_averages_$tag.csv"
   cp "$out/summary.json" "$dest/summary_$tag.json"

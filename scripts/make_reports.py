@@ -2617,6 +2617,51 @@ def table3():
                 "resolution series at 3c7ac9b) have the session-3 restructuring of the force passes for imex, which "
                 "left the explicit step's results unchanged on the shear cell (n = 40, compared in that session). "
                 "Wall times are on 2 cores shared with other work (load 3 to 11): particle-steps/s vary by 2x.")
+        fullimex = sorted([r for r in runs if r["config"] == "fullimex"], key=lambda r: (r["aspect"], r["seed"]))
+        if fullimex:
+            add("")
+            add("### The full configuration with imex (`scripts/anisotropy_table.sh --full-imex`)")
+            add("")
+            add("The paper's cell (180 bodies, h = 4 um, ~287k particles) with `integrator=imex` at 30x the acoustic "
+                "limit (dt then set by the advective limit 0.25 h / v_ref), otherwise as above. Each row is one run "
+                "over its own strain window (the study's default is [2, 16]; a shorter one has a larger error). "
+                "Wall time on this 2-core machine, set-up included.")
+            p = plt()
+            fig, axes = p.subplots(1, len(fullimex), figsize=(4.6 * len(fullimex), 3.8), sharey=True, squeeze=False)
+            for ax, r in zip(axes[0], fullimex):
+                g = [float(x["strain"]) for x in r["series"]]
+                ax.plot(g, [float(x["mean_angle_deg"]) for x in r["series"]], "-", lw=1.0, label="mean")
+                ax.plot(g, [float(x["running_average_deg"]) for x in r["series"]], "--", lw=1.4, label="running average")
+                ax.plot(g, [float(x["theory_angle_deg"]) for x in r["series"]], ":", lw=1.0, label="Jeffery, same axes")
+                ax.set_title("full configuration, r = %.2f, seed %d" % (r["aspect"], r["seed"]))
+                ax.set_xlabel("strain")
+                ax.grid(alpha=0.3)
+            axes[0][0].set_ylabel("mean projected angle [deg]")
+            axes[0][0].legend(fontsize=7)
+            fig.tight_layout()
+            fig.savefig(os.path.join(FIG, "table3_full_imex.png"), dpi=110)
+            add("")
+            add("![full configuration with imex: mean angle, running average, Jeffery from the same axes]"
+                "(figures/table3_full_imex.png)")
+            add("")
+            add("| r_e | seed | window | sim (ours) | Jeffery, same axes and window | sim − Jeffery (paired) | / its error | "
+                "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2): sim, Jeffery | particles | steps | "
+                "applications / step | threads | wall time [h] |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+            for r in fullimex:
+                x, a = r["res"], r["aspect"]
+                pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
+                lam = (a * a - 1) / (a * a + 1)
+                spin_j = 1 - lam * (x["tensor_theory"]["xx"] - x["tensor_theory"]["yy"])
+                th = by.get(a, {}).get("main")
+                add("| %.2f | %d | [%g, %g] | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %s | %+.2f° | %.3f, %.3f "
+                    "| %d | %d | %.1f | %d | %.2f |" % (
+                        a, r["seed"], x["window"][0], x["window"][1], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
+                        x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"],
+                        x["sim_minus_theory"] / x["sim_minus_theory_err"] if x["sim_minus_theory_err"] > 0 else float("nan"),
+                        ("%+.2f°" % (x["phi_sim"] - float(th["mean_deg"]))) if th else "n/a", ps - pt, x["spin_ratio"],
+                        spin_j, x["particles"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
+                        x["wall_time_s"] / 3600))
         probe = read_summary(os.path.join("anisotropy", "probe_full.json"))
         if probe.get("status") == "ok":
             x, pp = probe["results"], probe["parameters"]
