@@ -138,6 +138,9 @@ const OptionTable& scene_options() {
           choice("implicit_preconditioner", "auto", {"auto", "diagonal", "laplacian"},
                  "imex: preconditioner of the solve; laplacian: an incomplete Cholesky factorisation of the "
                  "nearest-neighbour viscous Laplacian; auto: laplacian (docs/integrators.md)"),
+          integer("renumber_every", "20", 20, 0, 1e9,
+                  "steps between renumberings of the particles in cell order (memory locality; round-off only); "
+                  "0: never"),
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
       "with `viscosity_model = \"stabilised\"`; `implicit_tolerance`, `implicit_max_iterations`, "
@@ -187,9 +190,10 @@ const OptionTable& snapshot_options() {
       {
           positive("every", "s", "", std::nullopt, "simulated time between snapshots"),
           [] {
-            Option o = other("fields", "list of strings", "", "velocity, density, pressure (+ body_id with bodies)",
+            Option o = other("fields", "list of strings", "",
+                             "velocity, density, pressure (+ body_id with bodies, particle_id when renumbering)",
                              "point arrays written");
-            o.choices = {"position", "velocity", "density", "pressure", "body_id", "shear_rate"};
+            o.choices = {"position", "velocity", "density", "pressure", "body_id", "shear_rate", "particle_id"};
             return o;
           }(),
           other("path", "string", "", "\"snapshots/\"", "a folder (ending in /) or a file prefix in the output folder"),

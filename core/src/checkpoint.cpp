@@ -217,6 +217,7 @@ void Scene<D>::transfer_state(Archive& ar) {
   ar.block(v_est_, "estimated velocities");
   ar.block(a_, "accelerations");
   ar.block(m_, "masses");
+  ar.block(id_, "particle ids");
   ar.block(rho_, "densities");
   ar.block(p_, "pressures");
   ar.block(viscous_pressure_, "viscous pressures");
@@ -261,7 +262,8 @@ std::vector<std::pair<std::string, double>> fingerprint(const SceneConfig<D>& c,
       {"shifting", c.fluid.shifting},
       {"integrator", static_cast<double>(c.integrator)},
       {"implicit_tolerance", c.implicit_tolerance},
-      {"implicit_preconditioner", static_cast<double>(resolved_preconditioner(c))}};
+      {"implicit_preconditioner", static_cast<double>(resolved_preconditioner(c))},
+      {"renumber_every", static_cast<double>(c.renumber_every)}};
   for (int k = 0; k < D; ++k) f.push_back({"box[" + std::to_string(k + 1) + "]", c.box[k]});
   return f;
 }

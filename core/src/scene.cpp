@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <numeric>
 #include <sstream>
 
 namespace slurry {
@@ -90,6 +91,8 @@ void Scene<D>::place_lattice() {
   if (total > 200'000'000) throw std::invalid_argument("scene would need " + std::to_string(total) + " particles");
   x_.resize(total);
   v_.assign(total, Vec<D>::Zero());
+  id_.resize(total);
+  std::iota(id_.begin(), id_.end(), 0);
   size_t idx = 0;
   if constexpr (D == 2) {
     for (int iy = 0; iy < n[1]; ++iy)
@@ -579,6 +582,7 @@ void Scene<D>::reevaluate() {
 
 template <int D>
 void Scene<D>::step(double dt) {
+  if (config_.renumber_every > 0 && steps_ > 0 && steps_ % config_.renumber_every == 0) renumber_particles();
   if (config_.integrator == Integrator::imex) {
     step_imex(dt);
   } else {
@@ -614,6 +618,52 @@ void Scene<D>::step_explicit(double dt) {
   ++steps_;
   last_dt_ = dt;
   check_state(dt);
+}
+
+// SceneConfig::renumber_every: new particle s is old particle order[s], the
+// order the last neighbour search stored the lists in (cell by cell), so the
+// passes, which visit particles in that order, also read and write their
+// arrays front to back, and a cell's neighbours sit in a few contiguous runs.
+// Every per-particle array moves (the scratch ones too: the next step may
+// read them, e.g. shifting the last evaluation's pair data), the members'
+// indices and the neighbour list are relabelled, so the next step computes
+// what it would have, up to the order of the sums over particles.
+template <int D>
+void Scene<D>::renumber_particles() {
+  const int n = static_cast<int>(x_.size());
+  const std::vector<int> order = neighbours_.order();
+  if (static_cast<int>(order.size()) != n) return;  // no list yet
+  std::vector<int> new_of_old(static_cast<size_t>(n));
+  for (int s = 0; s < n; ++s) new_of_old[order[s]] = s;
+  auto renumber = [&](auto& a) {
+    if (static_cast<int>(a.size()) != n) return;  // not used by this scene
+    auto old = a;
+#pragma omp parallel for schedule(static)
+    for (int s = 0; s < n; ++s) a[s] = old[order[s]];
+  };
+  renumber(x_);
+  renumber(v_);
+  renumber(v_est_);
+  renumber(a_);
+  renumber(m_);
+  renumber(rho_);
+  renumber(p_);
+  renumber(id_);
+  renumber(viscous_pressure_);
+  renumber(S_);
+  renumber(G_);
+  renumber(particle_virial_);
+  renumber(pressure_virial_);
+  renumber(body_of_);
+  renumber(fc_);
+  renumber(a_p_);
+  renumber(x_listed_);
+  renumber(dp_);
+  renumber(corr_);
+  for (auto& b : bodies_) {
+    for (int& i : b.members) i = new_of_old[i];
+  }
+  neighbours_.relabel(new_of_old);
 }
 
 // Particle shifting (FluidConfig::shifting): shifts computed for all fluid
@@ -674,7 +724,8 @@ std::string Scene<D>::worst_particle() const {
     }
   }
   std::ostringstream s;
-  s << "particle " << worst << " at (" << x_[worst].transpose() << ") m, v = (" << v_[worst].transpose()
+  const int id = worst < id_.size() ? id_[worst] : static_cast<int>(worst);  // the number it was built with
+  s << "particle " << id << " at (" << x_[worst].transpose() << ") m, v = (" << v_[worst].transpose()
     << ") m/s, |a| = " << a_[worst].norm() << " m/s^2, rho/rho0 = " << rho_[worst] / config_.fluid.density;
   return s.str();
 }

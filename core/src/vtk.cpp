@@ -131,7 +131,7 @@ std::string base64(const void* data, size_t bytes) {
 
 const std::vector<std::string>& particle_fields() {
   static const std::vector<std::string> names = {"position", "velocity", "density", "pressure", "body_id",
-                                                 "shear_rate"};
+                                                 "shear_rate", "particle_id"};
   return names;
 }
 
@@ -148,6 +148,9 @@ template <int D>
 std::vector<std::string> default_fields(const Scene<D>& scene) {
   std::vector<std::string> f = {"position", "velocity", "density", "pressure"};
   if (scene.body_count() > 0) f.push_back("body_id");
+  // The particles are renumbered as the run goes (SceneConfig::renumber_every):
+  // the number each was built with follows a particle from snapshot to snapshot.
+  if (scene.config().renumber_every > 0) f.push_back("particle_id");
   return f;
 }
 
@@ -164,6 +167,7 @@ size_t write_particles(const Scene<D>& scene, const std::filesystem::path& path,
     if (f == "pressure") data_array(point_data, "Float64", "pressure", 1, scene.pressures());
     if (f == "body_id") data_array(point_data, "Int32", "body_id", 1, scene.body_of());
     if (f == "shear_rate") data_array(point_data, "Float64", "shear_rate", 1, scene.shear_rates());
+    if (f == "particle_id") data_array(point_data, "Int32", "particle_id", 1, scene.particle_ids());
   }
   const std::string text = grid(scene.time(), as_3d<D>(scene.positions()), point_data);
   write_file(path, text);

@@ -104,8 +104,10 @@ check(b["axis"][0][:2] == (R["axis_x"], R["axis_y"]), f"axis {b['axis'][0]}")
 check(b["body_id"] == [0], "body id")
 check(b["TimeValue"] == [R["t_end"]], "end time")
 n, e = read_vtu(os.path.join(out, "end.vtu"))
-check(sorted(e) == sorted(["TimeValue", "Points", "velocity", "density", "pressure", "body_id", "connectivity",
-                           "offsets", "types"]), f"default fields: {sorted(e)}")
+check(sorted(e) == sorted(["TimeValue", "Points", "velocity", "density", "pressure", "body_id", "particle_id",
+                           "connectivity", "offsets", "types"]), f"default fields: {sorted(e)}")
+# The particles are renumbered as the run goes; particle_id is the number each was built with.
+check(sorted(e["particle_id"]) == list(range(N)), "particle_id: each built particle once")
 
 # 3D, default path and fields (no body_id without bodies).
 s3 = read_pvd(os.path.join(out, "snapshots", "particles.pvd"))

@@ -1,7 +1,8 @@
 // Checkpoints and snapshots (issue 9): a scene saved mid-run and loaded into a
 // freshly built copy continues bit-identically (2D with a body in shear, 3D
 // with a spheroid); damaged, foreign and mismatched files fail with a
-// message; base64 and the .vtu layout are right.
+// message; base64 and the .vtu layout are right. And the renumbering of the
+// particles (SceneConfig::renumber_every) changes nothing but round-off.
 #define BOOST_TEST_MODULE checkpoint
 #include <boost/test/unit_test.hpp>
 
@@ -58,6 +59,11 @@ template <int D>
 void round_trip(double dx, int before, int after, Integrator integrator = Integrator::explicit_kdk) {
   auto c = sheared_cell<D>(dx);
   c.integrator = integrator;
+  // Renumberings before and after the checkpoint (the particles' order and
+  // ids are state too); h = 1.5 dx puts several particles in a search cell,
+  // so the cell order is not the lattice's and a renumbering moves particles.
+  c.h = 1.5 * dx;
+  c.renumber_every = 3;
   Scene<D> a = with_body<D>(c);
   const double dt = 0.5 * c.dt_safety * a.limits().chosen();
   for (int k = 0; k < before; ++k) a.step(dt);
@@ -94,6 +100,73 @@ BOOST_AUTO_TEST_CASE(resume_is_bit_identical_3d) { round_trip<3>(1e-4, 6, 6); }
 BOOST_AUTO_TEST_CASE(resume_is_bit_identical_imex) {
   round_trip<2>(1e-4, 10, 10, Integrator::imex);
   round_trip<3>(1e-4, 4, 4, Integrator::imex);
+}
+
+namespace {
+// The same scene stepped with renumbering every 3 steps and without: particle
+// by particle (matched through particle_ids()) and body by body the states
+// agree to round-off, and the renumbered scene's numbering did change. A
+// renumbering that lost track of a member, an array or a neighbour would
+// move particles by a good fraction of dx within a step or two.
+template <int D>
+void renumbering_changes_only_round_off(Integrator integrator, int steps) {
+  auto c = sheared_cell<D>(1e-4);
+  c.integrator = integrator;
+  c.h = 1.5 * c.dx;  // several particles per search cell: the cell order is not the lattice's
+  c.renumber_every = 3;
+  Scene<D> a = with_body<D>(c);
+  c.renumber_every = 0;
+  Scene<D> b = with_body<D>(c);
+  const double dt = c.dt_safety * b.limits().chosen();
+  for (int k = 0; k < steps; ++k) {
+    a.step(dt);
+    b.step(dt);
+  }
+  const auto& id = a.particle_ids();
+  int renumbered = 0;
+  double dx_worst = 0, dv_worst = 0;
+  for (size_t s = 0; s < a.size(); ++s) {
+    const size_t i = static_cast<size_t>(id[s]);
+    if (i != s) ++renumbered;
+    int image = 0;
+    dx_worst = std::max(dx_worst, a.cell().displacement(a.positions()[s], b.positions()[i], image).norm());
+    dv_worst = std::max(dv_worst, (a.velocities()[s] - b.velocities()[i]).norm());
+    BOOST_TEST(a.masses()[s] == b.masses()[i]);
+    BOOST_TEST(a.body_of()[s] == b.body_of()[i]);
+  }
+  BOOST_TEST(renumbered > static_cast<int>(a.size()) / 4);
+  BOOST_TEST(b.particle_ids()[a.size() - 1] == static_cast<int>(a.size()) - 1);  // b kept its numbering
+  // Explicit: the same sums per particle in the same order, so round-off
+  // only (measured: 0 dx and ~5e-16 v_ref). imex: the solve's dot products
+  // are summed in another order, so each solve stops at another iterate
+  // within its tolerance (implicit_tolerance v_ref, 1e-8): velocities agree
+  // to about that, positions to steps dt times that (measured ~3e-9 v_ref,
+  // ~6e-11 dx).
+  const double v_ref = a.reference_speed();
+  const bool imex = integrator == Integrator::imex;
+  const double dv_bound = imex ? 3 * c.implicit_tolerance * v_ref : 1e-12 * v_ref;
+  const double dx_bound = imex ? steps * dt * dv_bound : 1e-12 * c.dx;
+  BOOST_TEST(dx_worst < dx_bound);
+  BOOST_TEST(dv_worst < dv_bound);
+  BOOST_TEST((a.body(0).centre() - b.body(0).centre()).norm() < dx_bound);
+  BOOST_TEST((a.body(0).velocity() - b.body(0).velocity()).norm() < dv_bound);
+  for (size_t k = 0; k < a.body_members(0).size(); ++k) {
+    BOOST_TEST(id[a.body_members(0)[k]] == b.body_members(0)[k]);  // member k is the same particle
+  }
+  BOOST_TEST_MESSAGE(D << "D " << to_string(integrator) << ": " << renumbered << " of " << a.size()
+                       << " particles renumbered; worst position difference " << dx_worst / c.dx
+                       << " dx, velocity " << dv_worst / v_ref << " v_ref");
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(renumbering_changes_only_round_off_2d) {
+  renumbering_changes_only_round_off<2>(Integrator::explicit_kdk, 20);
+  renumbering_changes_only_round_off<2>(Integrator::imex, 10);
+}
+
+BOOST_AUTO_TEST_CASE(renumbering_changes_only_round_off_3d) {
+  renumbering_changes_only_round_off<3>(Integrator::explicit_kdk, 8);
+  renumbering_changes_only_round_off<3>(Integrator::imex, 6);
 }
 
 BOOST_AUTO_TEST_CASE(damaged_and_foreign_files) {

@@ -188,3 +188,69 @@ BOOST_AUTO_TEST_CASE(list_regions_grow_and_shrink) {
     BOOST_TEST(nl.pairs() == brute.size());
   }
 }
+
+// relabel() after a renumbering in the list's own order (what
+// Scene::renumber_particles does) is exactly the list a build from the
+// renumbered positions makes: the same lists, entry for entry, in the same
+// order, with the same displacements and kernel values. Random particles in
+// a sheared cell (with a stale list from other positions first, so the
+// regions hold more than one build's data), 2D and 3D, on two threads.
+template <int D>
+void relabel_matches_rebuild(Vec<D> L, int n, unsigned seed) {
+  Cell<D> cell;
+  cell.L = L;
+  cell.shear_rate = 1.5;
+  cell.offset = 0.37 * L[0];
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto random_points = [&] {
+    std::vector<Vec<D>> x(n);
+    for (auto& p : x)
+      for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
+    return x;
+  };
+  CubicSpline<D> kernel(0.11);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  NeighbourList<D> nl;
+  nl.build(random_points(), cell, kernel);
+  const std::vector<Vec<D>> x = random_points();
+  nl.build(x, cell, kernel);
+  const std::vector<int> order = nl.order();
+  std::vector<int> new_of_old(n);
+  std::vector<Vec<D>> renumbered(n);
+  for (int s = 0; s < n; ++s) {
+    new_of_old[order[s]] = s;
+    renumbered[s] = x[order[s]];
+  }
+  bool moved = false;
+  for (int s = 0; s < n; ++s) moved = moved || order[s] != s;
+  BOOST_TEST(moved);  // random numbering: the renumbering is not the identity
+  nl.relabel(new_of_old);
+  NeighbourList<D> fresh;
+  fresh.build(renumbered, cell, kernel);
+  BOOST_TEST(nl.pairs() == fresh.pairs());
+  int differing = 0;
+  for (int i = 0; i < n; ++i) {
+    const int len = nl.list_end[i] - nl.list_begin[i];
+    if (len != fresh.list_end[i] - fresh.list_begin[i]) {
+      ++differing;
+      continue;
+    }
+    for (int k = 0; k < len; ++k) {
+      const int a = nl.list_begin[i] + k, b = fresh.list_begin[i] + k;
+      if (nl.index[a] != fresh.index[b] || nl.image[a] != fresh.image[b] || nl.d[a] != fresh.d[b] ||
+          nl.w[a] != fresh.w[b] || nl.f[a] != fresh.f[b]) {
+        ++differing;
+        break;
+      }
+    }
+  }
+  BOOST_TEST(differing == 0);
+  BOOST_TEST((nl.order() == fresh.order()));
+  omp_set_num_threads(threads);
+}
+
+BOOST_AUTO_TEST_CASE(relabel_matches_rebuild_2d) { relabel_matches_rebuild<2>(Vec<2>(1.0, 0.9), 500, 41); }
+
+BOOST_AUTO_TEST_CASE(relabel_matches_rebuild_3d) { relabel_matches_rebuild<3>(Vec<3>(0.8, 0.7, 0.6), 700, 43); }

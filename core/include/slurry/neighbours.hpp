@@ -39,6 +39,29 @@ class NeighbourList {
   // front to back (in index order it jumps between cells' lists).
   const std::vector<int>& order() const { return sorted_; }
 
+  // The particles were renumbered, particle i now being new_of_old[i]: the
+  // list becomes the one build() would make from the renumbered positions,
+  // exactly, when the new numbers follow order() (a cell's particles are then
+  // still listed in the same order; see Scene::renumber_particles).
+  void relabel(const std::vector<int>& new_of_old) {
+    const int n = static_cast<int>(list_begin.size());
+    std::vector<int> begin(static_cast<size_t>(n)), end(static_cast<size_t>(n)), cell_of(cell_of_.size());
+    for (int i = 0; i < n; ++i) {
+      begin[new_of_old[i]] = list_begin[i];
+      end[new_of_old[i]] = list_end[i];
+      if (!cell_of_.empty()) cell_of[new_of_old[i]] = cell_of_[i];
+    }
+    list_begin.swap(begin);
+    list_end.swap(end);
+    cell_of_.swap(cell_of);
+    int* const idx = index.data();
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      for (int s = list_begin[i]; s < list_end[i]; ++s) idx[s] = new_of_old[idx[s]];
+    }
+    for (int& i : sorted_) i = new_of_old[i];
+  }
+
   // Cell edge = at least cutoff / subdivision (1: the classic cutoff-sized cells).
   // 2 measured fastest (bench_sph, 2D and 3D): it scans about half the
   // candidates of 1; 3 and 4 spend more on short loops over nearly empty cells.

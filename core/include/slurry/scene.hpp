@@ -181,6 +181,16 @@ struct SceneConfig {
   // reports/stability.md).
   double implicit_acoustic_factor = 10.0;
   ImplicitPreconditioner implicit_preconditioner = ImplicitPreconditioner::automatic;
+  // Every this many steps the particles are renumbered in the order the
+  // neighbour list stores them (cell by cell; 0: never), so that the pair
+  // passes find a particle's neighbours' data close together in memory.
+  // Shear scrambles a lattice's numbering: a 287k-particle imex cell (the
+  // paper's anisotropy set-up) stepped 2.3x slower numbered at random than
+  // numbered along the lattice, and the full anisotropy run's step grew from
+  // ~4.5 to ~7 s over its first few hundred steps with the same number of
+  // solver iterations. A renumbering changes no physics, only the order of
+  // the sums over particles (round-off); particle_ids() keeps track.
+  int renumber_every = 20;
 };
 
 // The preconditioner a scene's imex solve uses (automatic resolved).
@@ -304,6 +314,10 @@ class Scene {
   int last_operator_applications() const { return last_applications_; }
   double last_dt() const { return last_dt_; }
   size_t size() const { return x_.size(); }
+  // Each particle's number when the scene was built (lattice order): the
+  // particles are renumbered every config().renumber_every steps, and
+  // particle i of the arrays below is the one built as particle_ids()[i].
+  const std::vector<int>& particle_ids() const { return id_; }
   double sound_speed() const { return c0_; }
   double reference_speed() const { return v_ref_; }
   double reynolds() const;  // rho0 v_ref L_min / eta
@@ -429,6 +443,8 @@ class Scene {
 
   std::vector<Vec<D>> x_, v_, v_est_, a_;
   std::vector<double> m_, rho_, p_;
+  std::vector<int> id_;  // particle_ids()
+  void renumber_particles();
   std::vector<double> viscous_pressure_;  // central model: (1 + 2/d) eta div v
   std::vector<Mat<D>> S_;                 // stress models: T M^-T / rho^2
   std::vector<Mat<D>> G_;                 // stabilised model: velocity gradient
