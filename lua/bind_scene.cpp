@@ -504,7 +504,7 @@ int scene_run(lua_State* L) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= ck_seconds;
       if (due_steps || due_wall || signo) write_checkpoint(p);
     }
-    progress.update(t, p.stats.steps);
+    progress.update(t, p.stats.steps, p.stats.operator_applications);
     if (signo) {
       progress.finish();
       std::ostringstream m;

@@ -60,8 +60,9 @@ ProgressLine::ProgressLine(bool quiet, double t_start, double t_end)
   start_ = last_ = Clock::now();
 }
 
-std::string ProgressLine::text(double t, long steps) const {
-  const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
+std::string ProgressLine::text(double t, long steps, long applications) const {
+  const auto now = Clock::now();
+  const double wall = std::chrono::duration<double>(now - start_).count();
   const double done = (t - t_start_) / (t_end_ - t_start_);
   const double rate = wall > 0 ? (steps - steps_start_) / wall : 0;
   char eta[32] = "?";
@@ -70,25 +71,41 @@ std::string ProgressLine::text(double t, long steps) const {
     const long s = std::lround(wall * (t_end_ - t) / (t - t_session_));
     std::snprintf(eta, sizeof eta, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
   }
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "run %5.1f%%  t = %.4g of %.4g s  step %ld  %.3g steps/s  ETA %s",
-                100 * done, t, t_end_, steps, rate, eta);
+  // Since the last line: seconds per step, and the solver's applications per step.
+  char recent[96] = "";
+  const long new_steps = steps - steps_last_;
+  if (new_steps > 0) {
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (applications > applications_last_) {
+      std::snprintf(recent, sizeof recent, "  (last %ld: %.3g s/step, %.1f applications/step)", new_steps,
+                    since / new_steps, static_cast<double>(applications - applications_last_) / new_steps);
+    } else {
+      std::snprintf(recent, sizeof recent, "  (last %ld: %.3g s/step)", new_steps, since / new_steps);
+    }
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "run %5.1f%%  t = %.4g of %.4g s  step %ld  %.3g steps/s  ETA %s%s",
+                100 * done, t, t_end_, steps, rate, eta, recent);
   return buf;
 }
 
-void ProgressLine::update(double t, long steps) {
+void ProgressLine::update(double t, long steps, long applications) {
   if (quiet_) return;
   if (steps_start_ < 0) {
-    steps_start_ = steps - 1;
+    steps_start_ = steps_last_ = steps - 1;
+    applications_last_ = applications;
     t_session_ = t;
   }
   const auto now = Clock::now();
   if (std::chrono::duration<double>(now - last_).count() < interval_) return;
+  const std::string line = text(t, steps, applications);
   last_ = now;
+  steps_last_ = steps;
+  applications_last_ = applications;
   if (tty_) {
-    std::cerr << "\r" << text(t, steps) << "\033[K" << std::flush;  // \033[K: clear the rest of the line
+    std::cerr << "\r" << line << "\033[K" << std::flush;  // \033[K: clear the rest of the line
   } else {
-    std::cerr << "slurry: " << text(t, steps) << "\n" << std::flush;
+    std::cerr << "slurry: " << line << "\n" << std::flush;
   }
   shown_ = true;
 }

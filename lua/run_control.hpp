@@ -29,20 +29,23 @@ const char* signal_name(int signo);
 // A progress line on stderr: on a terminal rewritten in place (\r) at most 4
 // times a second; otherwise a plain line every `log_interval_s` of wall time
 // (SLURRY_PROGRESS_SECONDS overrides the default 20 s). Silent when quiet.
+// Besides the session's mean pace it gives the pace since the last line (a
+// long run's step cost can drift) and, for imex, the solver's operator
+// applications per step since then (`applications`: the run's total so far).
 class ProgressLine {
  public:
   ProgressLine(bool quiet, double t_start, double t_end);
-  void update(double t, long steps);
+  void update(double t, long steps, long applications = 0);
   void finish();  // ends the terminal line
 
  private:
   using Clock = std::chrono::steady_clock;
   bool quiet_, tty_;
   double t_start_, t_end_, interval_, t_session_ = 0;
-  long steps_start_ = -1;
+  long steps_start_ = -1, steps_last_ = 0, applications_last_ = 0;
   Clock::time_point start_, last_;
   bool shown_ = false;
-  std::string text(double t, long steps) const;
+  std::string text(double t, long steps, long applications) const;
 };
 
 // The Lua state a run's continuation needs: the upvalues of on_sample (and

@@ -7,12 +7,13 @@ local n        = param("n", 20, "particles across the cell")
 local strain   = param("strain", 1.0, "total strain of the first run")
 local ck_steps = param("checkpoint_steps", 40, "steps between checkpoints (0: none)")
 local slow     = param("slow", 0.0, "busy-wait per sample [s] (to give a test time to kill the run)")
+local integrator = param("integrator", "explicit", "time integrator", { choices = { "explicit", "imex" } })
 
 local L, rate, eta = 1e-3, 10.0, 0.002
 local dx = L / n
 local sim = slurry.scene{
   dim = 2, box = { L, L }, dx = dx, fluid = { viscosity = eta, density = 1000 },
-  shear_rate = rate, jitter = 0.05, seed = 3,
+  shear_rate = rate, jitter = 0.05, seed = 3, integrator = integrator,
 }
 local body = sim:add_body(slurry.shape.ellipse{ axes = { 0.4 * L, 0.2 * L }, center = { L / 2, L / 2 }, axis = { 1, 1 } })
 
