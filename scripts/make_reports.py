@@ -2719,6 +2719,15 @@ def table3():
                             y.get("dt_mean", f30["parameters"]["strain"] / f30["parameters"]["rate"] / y["steps"]),
                             y["operator_applications_per_step"], y["wall_time_s"] / y["steps"], y["steps"],
                             strain * per_strain30 * y["wall_time_s"] / y["steps"] / 3600))
+                    if fullimex:
+                        # What the full runs' steps really cost: a short probe misses how the
+                        # step grows as the flow develops.
+                        per_step = ["%.1f s (r = %.2f, git %s)" % (r["res"]["wall_time_s"] / r["res"]["steps"],
+                                                                   r["aspect"], r["sm"].get("revision", "?"))
+                                    for r in fullimex]
+                        add("")
+                        add("A short probe flatters the cost: the full runs above took %s per step on two threads, "
+                            "set-up included." % ", ".join(per_step))
     add("")
     if tsum:
         res = tsum.get("results", {})
