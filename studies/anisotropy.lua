@@ -50,6 +50,8 @@ local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (
                           { min = 0 })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; 0: none)",
                                { min = 0 })
+local renumber_every = param("renumber_every", 20, "steps between renumberings of the particles in cell order "
+                             .. "(memory locality; changes only round-off; 0: never)", { min = 0 })
 
 if transient >= strain then error(string.format("transient = %g must be below strain = %g", transient, strain)) end
 -- Samples fall at strain k / samples_per_strain; the averages need two in the window.
@@ -87,6 +89,7 @@ local sim = slurry.scene{
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and implicit_factor or nil,
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
+  renumber_every = renumber_every,
 }
 local bodies, members = {}, 0
 local bcsv = slurry.csv("bodies.csv", { "body", "x", "y", "z", "px", "py", "pz", "members" })
