@@ -212,26 +212,10 @@ void Scene<D>::transfer_state(Archive& ar) {
   ar.scalar(c0_, "sound speed");
   ar.scalar(v_ref_, "reference speed");
   ar.scalar(cell_.offset, "Lees-Edwards offset");
-  ar.block(x_, "positions");
-  ar.block(v_, "velocities");
-  ar.block(v_est_, "estimated velocities");
-  ar.block(a_, "accelerations");
-  ar.block(m_, "masses");
-  ar.block(id_, "particle ids");
-  ar.block(rho_, "densities");
-  ar.block(p_, "pressures");
-  ar.block(viscous_pressure_, "viscous pressures");
-  ar.block(S_, "viscous stress");
-  ar.block(G_, "velocity gradients");
-  ar.block(particle_virial_, "viscous virials");
-  ar.block(pressure_virial_, "pressure virials");
+  for_each_particle_array([&](auto& a, const char* name) { ar.block(a, name); });
   ar.matrix(virial_.kinetic, "kinetic stress");
   ar.matrix(virial_.pressure, "pressure stress");
   ar.matrix(virial_.viscous, "viscous stress sum");
-  ar.block(body_of_, "body membership");
-  ar.block(fc_, "constraint forces");
-  ar.block(a_p_, "pressure accelerations");
-  ar.block(x_listed_, "listed positions");
   ar.scalar(last_applications_, "operator applications");
   ar.scalar(bodies_ready_, "bodies ready");
   for (auto& b : bodies_) {

@@ -624,42 +624,23 @@ void Scene<D>::step_explicit(double dt) {
 // order the last neighbour search stored the lists in (cell by cell), so the
 // passes, which visit particles in that order, also read and write their
 // arrays front to back, and a cell's neighbours sit in a few contiguous runs.
-// Every per-particle array moves (the scratch ones too: the next step may
-// read them, e.g. shifting the last evaluation's pair data), the members'
-// indices and the neighbour list are relabelled, so the next step computes
-// what it would have, up to the order of the sums over particles.
+// Every array of state moves (the checkpoint's list, for_each_particle_array:
+// the next step may read any of them, e.g. shifting the last evaluation's
+// pair data), the members' indices and the neighbour list are relabelled, so
+// the next step computes what it would have, up to the order of the sums.
 template <int D>
 void Scene<D>::renumber_particles() {
   const int n = static_cast<int>(x_.size());
-  const std::vector<int> order = neighbours_.order();
-  if (static_cast<int>(order.size()) != n) return;  // no list yet
+  const std::vector<int>& order = neighbours_.order();  // relabelled last
+  if (static_cast<int>(order.size()) != n) return;       // no list yet
   std::vector<int> new_of_old(static_cast<size_t>(n));
   for (int s = 0; s < n; ++s) new_of_old[order[s]] = s;
-  auto renumber = [&](auto& a) {
+  for_each_particle_array([&](auto& a, const char*) {
     if (static_cast<int>(a.size()) != n) return;  // not used by this scene
-    auto old = a;
+    const auto old = a;
 #pragma omp parallel for schedule(static)
     for (int s = 0; s < n; ++s) a[s] = old[order[s]];
-  };
-  renumber(x_);
-  renumber(v_);
-  renumber(v_est_);
-  renumber(a_);
-  renumber(m_);
-  renumber(rho_);
-  renumber(p_);
-  renumber(id_);
-  renumber(viscous_pressure_);
-  renumber(S_);
-  renumber(G_);
-  renumber(particle_virial_);
-  renumber(pressure_virial_);
-  renumber(body_of_);
-  renumber(fc_);
-  renumber(a_p_);
-  renumber(x_listed_);
-  renumber(dp_);
-  renumber(corr_);
+  });
   for (auto& b : bodies_) {
     for (int& i : b.members) i = new_of_old[i];
   }
@@ -724,8 +705,7 @@ std::string Scene<D>::worst_particle() const {
     }
   }
   std::ostringstream s;
-  const int id = worst < id_.size() ? id_[worst] : static_cast<int>(worst);  // the number it was built with
-  s << "particle " << id << " at (" << x_[worst].transpose() << ") m, v = (" << v_[worst].transpose()
+  s << "particle " << id_[worst] /* its number as built */ << " at (" << x_[worst].transpose() << ") m, v = (" << v_[worst].transpose()
     << ") m/s, |a| = " << a_[worst].norm() << " m/s^2, rho/rho0 = " << rho_[worst] / config_.fluid.density;
   return s.str();
 }

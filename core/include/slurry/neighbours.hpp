@@ -45,11 +45,11 @@ class NeighbourList {
   // still listed in the same order; see Scene::renumber_particles).
   void relabel(const std::vector<int>& new_of_old) {
     const int n = static_cast<int>(list_begin.size());
-    std::vector<int> begin(static_cast<size_t>(n)), end(static_cast<size_t>(n)), cell_of(cell_of_.size());
+    std::vector<int> begin(static_cast<size_t>(n)), end(static_cast<size_t>(n)), cell_of(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) {
       begin[new_of_old[i]] = list_begin[i];
       end[new_of_old[i]] = list_end[i];
-      if (!cell_of_.empty()) cell_of[new_of_old[i]] = cell_of_[i];
+      cell_of[new_of_old[i]] = cell_of_[i];
     }
     list_begin.swap(begin);
     list_end.swap(end);

@@ -471,6 +471,30 @@ class Scene {
   // One list of the state for both directions of a checkpoint (checkpoint.cpp).
   template <class Archive>
   void transfer_state(Archive& ar);
+  // f(array, name) for every per-particle array that carries state from one
+  // step to the next: what a checkpoint saves (transfer_state) and what
+  // renumber_particles permutes. The scratch arrays (dp_, corr_) are written
+  // before they are read in every step, so they are in neither.
+  template <class F>
+  void for_each_particle_array(F&& f) {
+    f(x_, "positions");
+    f(v_, "velocities");
+    f(v_est_, "estimated velocities");
+    f(a_, "accelerations");
+    f(m_, "masses");
+    f(id_, "particle ids");
+    f(rho_, "densities");
+    f(p_, "pressures");
+    f(viscous_pressure_, "viscous pressures");
+    f(S_, "viscous stress");
+    f(G_, "velocity gradients");
+    f(particle_virial_, "viscous virials");
+    f(pressure_virial_, "pressure virials");
+    f(body_of_, "body membership");
+    f(fc_, "constraint forces");
+    f(a_p_, "pressure accelerations");
+    f(x_listed_, "listed positions");
+  }
 };
 
 extern template class Scene<2>;
