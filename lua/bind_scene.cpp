@@ -90,7 +90,8 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   const std::string integrator = opt_choice(L, t, opt, "integrator");
   c.integrator = integrator == "imex" ? Integrator::imex : Integrator::explicit_kdk;
   for (const char* key :
-       {"implicit_tolerance", "implicit_max_iterations", "implicit_acoustic_factor", "implicit_preconditioner"}) {
+       {"implicit_tolerance", "implicit_max_iterations", "implicit_acoustic_factor", "implicit_preconditioner",
+        "implicit_advective_speed"}) {
     if (has_field(L, t, key) && c.integrator != Integrator::imex) {
       throw ScriptError(std::string("scene.") + key + " applies only to integrator = \"imex\"");
     }
@@ -102,6 +103,8 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.implicit_preconditioner = preconditioner == "diagonal"    ? ImplicitPreconditioner::diagonal
                               : preconditioner == "laplacian" ? ImplicitPreconditioner::nearest_laplacian
                                                               : ImplicitPreconditioner::automatic;
+  c.implicit_advective_speed =
+      opt_choice(L, t, opt, "implicit_advective_speed") == "peculiar" ? AdvectiveSpeed::peculiar : AdvectiveSpeed::imposed;
 
   using Start = typename SceneConfig<D>::Start;
   lua_getfield(L, t, "initial_velocity");
@@ -371,7 +374,11 @@ int scene_run(lua_State* L) {
           << (l.force <= std::min(l.acoustic_factor * l.acoustic, l.advective)
                   ? "the force limit 0.25 sqrt(h/|a|max)"
                   : l.advective <= l.acoustic_factor * l.acoustic
-                        ? "the advective limit 0.25 h/v_ref"
+                        ? (c.implicit_advective_speed == AdvectiveSpeed::peculiar
+                               ? "the advective limit 0.25 h/v_adv (v_adv: the largest speed relative to the imposed "
+                                 "flow + rate 2h)"
+                               : "the advective limit 0.25 h/v_ref (in a sheared cell implicit_advective_speed = "
+                                 "\"peculiar\" bounds the relative motion instead; docs/integrators.md)")
                         : "implicit_acoustic_factor x the acoustic limit 0.25 h/c0 (a larger factor gives longer, "
                           "costlier steps; docs/integrators.md)");
       } else if (l.viscous <= l.acoustic && l.viscous <= l.force) {

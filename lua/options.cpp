@@ -134,17 +134,21 @@ const OptionTable& scene_options() {
           integer("implicit_max_iterations", "2000", 2000, 1, 1e7,
                   "imex: BiCGSTAB iterations per step before the run stops with a diagnosis"),
           number("implicit_acoustic_factor", "", "10", 10.0, 1e-3, 1e4,
-                 "imex: dt may exceed the acoustic limit by this factor (capped by 0.25 h / v_ref and the force limit)"),
+                 "imex: dt may exceed the acoustic limit by this factor (capped by the advective limit 0.25 h / v_adv and the force limit)"),
           choice("implicit_preconditioner", "auto", {"auto", "diagonal", "laplacian"},
                  "imex: preconditioner of the solve; laplacian: an incomplete Cholesky factorisation of the "
                  "nearest-neighbour viscous Laplacian; auto: laplacian (docs/integrators.md)"),
+          choice("implicit_advective_speed", "imposed", {"imposed", "peculiar"},
+                 "imex: the speed v_adv of the advective limit 0.25 h / v_adv; imposed: v_ref, the largest imposed "
+                 "speed; peculiar: the largest speed relative to the imposed shear flow + rate 2h, recomputed every "
+                 "step (docs/integrators.md)"),
           integer("renumber_every", "20", 20, 0, 1e9,
                   "steps between renumberings of the particles in cell order (memory locality; round-off only); "
                   "0: never"),
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
       "with `viscosity_model = \"stabilised\"`; `implicit_tolerance`, `implicit_max_iterations`, "
-      "`implicit_acoustic_factor` and `implicit_preconditioner` only with "
+      "`implicit_acoustic_factor`, `implicit_preconditioner` and `implicit_advective_speed` only with "
       "`integrator = \"imex\"`."};
   return t;
 }

@@ -44,6 +44,9 @@ local integrator = param("integrator", "explicit", "time integrator (imex: impli
                          { choices = { "explicit", "imex" } })
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
   { choices = { "auto", "diagonal", "laplacian" } })
+local advective_speed = param("implicit_advective_speed", "imposed", "imex: speed of the advective step limit "
+  .. "0.25 h / v_adv (imposed: rate L / 2; peculiar: the largest speed relative to the shear flow + rate 2h)",
+  { choices = { "imposed", "peculiar" } })
 local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local implicit_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
@@ -89,6 +92,7 @@ local sim = slurry.scene{
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and implicit_factor or nil,
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
+  implicit_advective_speed = integrator == "imex" and advective_speed or nil,
   renumber_every = renumber_every,
 }
 local bodies, members = {}, 0

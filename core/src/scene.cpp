@@ -28,6 +28,7 @@ const char* to_string(ViscosityModel m) {
 const char* to_string(EquationOfState e) { return e == EquationOfState::linear ? "linear" : "tait"; }
 
 const char* to_string(Integrator i) { return i == Integrator::imex ? "imex" : "explicit"; }
+const char* to_string(AdvectiveSpeed a) { return a == AdvectiveSpeed::peculiar ? "peculiar" : "imposed"; }
 
 double TimeStepLimits::chosen() const {
   return implicit ? std::min({acoustic_factor * acoustic, advective, force}) : std::min({acoustic, viscous, force});
@@ -239,7 +240,22 @@ TimeStepLimits Scene<D>::limits_for(double rho0, double c0) const {
   if (config_.integrator == Integrator::imex) {
     l.implicit = true;
     l.acoustic_factor = config_.implicit_acoustic_factor;
-    if (v_ref_ > 0) l.advective = 0.25 * h / v_ref_;
+    double v_adv = v_ref_;
+    if (config_.implicit_advective_speed == AdvectiveSpeed::peculiar) {
+      // Relative to the imposed flow, plus that flow across a kernel support:
+      // what bounds a neighbour's speed relative to a particle.
+      const double support = std::visit([](const auto& k) { return k.support(); }, kernel_);
+      double u2 = 0;
+      const int n = static_cast<int>(x_.size());
+#pragma omp parallel for schedule(static) reduction(max : u2)
+      for (int i = 0; i < n; ++i) {
+        Vec<D> u = v_[i];
+        if (cell_.sheared()) u[0] -= cell_.shear_velocity(x_[i][1]);
+        u2 = std::max(u2, u.squaredNorm());
+      }
+      v_adv = std::sqrt(u2) + std::fabs(config_.shear_rate) * support;
+    }
+    if (v_adv > 0) l.advective = 0.25 * h / v_adv;
   }
   return l;
 }

@@ -144,6 +144,37 @@ BOOST_AUTO_TEST_CASE(time_step_does_not_depend_on_the_viscosity) {
   BOOST_TEST(dt[0] == dt[1]);
 }
 
+BOOST_AUTO_TEST_CASE(peculiar_advective_limit_follows_the_relative_motion) {
+  // In a Lees-Edwards cell the imposed advective limit 0.25 h / v_ref falls
+  // as the cell grows (v_ref = rate Ly / 2); the peculiar one sees only the
+  // motion relative to the shear flow, max |v - u(y)| + rate 2h, so two cells
+  // of heights L and 4 L with the same local flow get the same limit, and a
+  // uniform velocity U across the flow adds U to its speed.
+  const double U = 0.3 * kRate * kL;
+  for (double u_y : {0.0, U}) {
+    double peculiar[2], imposed[2];
+    for (int k = 0; k < 2; ++k) {
+      auto c = fluid_cell(16, 1.0);
+      c.box = Vec<2>(kL, (k == 0 ? 1.0 : 4.0) * kL);
+      c.fluid.sound_speed = 2.0;
+      c.start = SceneConfig<2>::Start::function;
+      const double Ly = c.box[1];
+      c.initial_velocity = [Ly, u_y](const Vec<2>& x) { return Vec<2>(kRate * (x[1] - 0.5 * Ly), u_y); };
+      Scene<2> s_imposed(c);
+      imposed[k] = s_imposed.limits().advective;
+      c.implicit_advective_speed = AdvectiveSpeed::peculiar;
+      peculiar[k] = Scene<2>(c).limits().advective;
+      // v_ref: the larger of rate Ly / 2 and the largest speed at the start.
+      const double v_ref = std::max(0.5 * kRate * Ly, std::hypot(kRate * (0.5 * Ly - 0.5 * c.dx), u_y));
+      BOOST_TEST(s_imposed.reference_speed() == v_ref, boost::test_tools::tolerance(1e-12));
+      BOOST_TEST(imposed[k] == 0.25 * c.h / v_ref, boost::test_tools::tolerance(1e-12));
+      BOOST_TEST(peculiar[k] == 0.25 * c.h / (u_y + kRate * 2 * c.h), boost::test_tools::tolerance(1e-9));
+    }
+    BOOST_TEST(peculiar[0] == peculiar[1], boost::test_tools::tolerance(1e-9));
+    if (u_y == 0) BOOST_TEST(imposed[1] == 0.25 * imposed[0], boost::test_tools::tolerance(1e-12));
+  }
+}
+
 BOOST_AUTO_TEST_CASE(jittered_cell_at_high_viscosity_stays_bounded) {
   // A 5% jittered cell at eta = 10 Pa s (Re ~ 1e-5), dt ~ 2000x the
   // explicit viscous limit: the pressure noise of the jitter is damped, not

@@ -91,8 +91,23 @@ enum class ViscosityModel { stabilised, stress_tensor, morris, central };
 //                matrix-free BiCGSTAB solve per step over the scene's own
 //                operators with the rigid bodies as constraints. No viscous
 //                limit: dt = safety * min(implicit_acoustic_factor * acoustic,
-//                advective 0.25 h / v_ref, force), whatever the viscosity.
+//                advective 0.25 h / v_adv, force), whatever the viscosity
+//                (v_adv: AdvectiveSpeed below).
 enum class Integrator { explicit_kdk, imex };
+
+// imex: the speed in the advective limit 0.25 h / v_adv that caps the step
+// (the linearised pressure of the solve needs displacements small against h;
+// only displacements relative to neighbours change densities).
+//  imposed:   v_adv = v_ref, the largest imposed speed (in a Lees-Edwards cell
+//             rate Ly / 2): the default. In a sheared cell it bounds the
+//             absolute speed, which grows with the cell height, not the
+//             relative motion.
+//  peculiar:  v_adv = max_i |v_i - u(y_i)| + |rate| 2h, u the imposed shear
+//             flow: the fastest motion of a particle relative to the imposed
+//             flow plus the imposed flow's speed across a kernel support, so
+//             a bound on how fast a neighbour moves relative to a particle,
+//             independent of the cell height. Recomputed every step.
+enum class AdvectiveSpeed { imposed, peculiar };
 
 // imex: the preconditioner of the implicit solve (scene_imex.cpp).
 // automatic: nearest_laplacian.
@@ -106,6 +121,7 @@ enum class ForcePart { all, pressure, viscous, implicit };
 const char* to_string(KernelType k);
 const char* to_string(ViscosityModel m);
 const char* to_string(Integrator i);
+const char* to_string(AdvectiveSpeed a);
 const char* to_string(EquationOfState e);
 
 // Why a per-particle shear rate cannot be output for this viscous operator
@@ -181,6 +197,7 @@ struct SceneConfig {
   // reports/stability.md).
   double implicit_acoustic_factor = 10.0;
   ImplicitPreconditioner implicit_preconditioner = ImplicitPreconditioner::automatic;
+  AdvectiveSpeed implicit_advective_speed = AdvectiveSpeed::imposed;
   // Every this many steps the particles are renumbered in the order the
   // neighbour list stores them (cell by cell; 0: never), so that the pair
   // passes find a particle's neighbours' data close together in memory.
@@ -216,8 +233,8 @@ struct TimeStepLimits {
   double acoustic = 0, viscous = 0, force = 0;
   // imex: the viscous limit does not apply, the acoustic one is relaxed by
   // acoustic_factor (SceneConfig::implicit_acoustic_factor), and the
-  // advective one, 0.25 h / v_ref, caps it (the linearised pressure needs
-  // small displacements per step).
+  // advective one, 0.25 h / v_adv, caps it (the linearised pressure needs
+  // small displacements per step; v_adv: SceneConfig::implicit_advective_speed).
   bool implicit = false;
   double acoustic_factor = 1, advective = std::numeric_limits<double>::infinity();
   double chosen() const;
