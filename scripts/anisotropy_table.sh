@@ -8,8 +8,12 @@
 #   scripts/anisotropy_table.sh --full     the paper's: 180 bodies, h = 4 um (~290k
 #                                          particles; days on 2 cores: see reports/table3.md)
 #   scripts/anisotropy_table.sh --full-imex
-#                                          the same with integrator=imex at 30x the acoustic
-#                                          limit on THREADS (default 2) threads, STRAIN
+#                                          the same with integrator=imex at FACTOR (default 30)
+#                                          times the acoustic limit, the advective limit from
+#                                          ADVECTIVE (default peculiar: the motion relative to
+#                                          the shear; imposed: 0.25 h / v_ref, which held the
+#                                          runs before December 2026 at 0.44x the step; see
+#                                          --imex-dt) on THREADS (default 2) threads, STRAIN
 #                                          (default 16) strain units, a checkpoint every 100
 #                                          steps (out/anisotropy/<tag>/checkpoint.slcp; resume
 #                                          by hand with --resume); ASPECTS default "1.0",
@@ -28,6 +32,14 @@
 #                                          orbit most accurate (reports/jeffery.md).
 #                                          LOWK_RUNS (default "reduced:1.5:2 reduced:1.25:2
 #                                          dilute:1.5:2", configuration:aspect:seed)
+#   scripts/anisotropy_table.sh --imex-dt
+#                                          is the imex step converged in dt? 27 bodies at the
+#                                          paper's h = 4 um (46.7k particles), strain 6, imex
+#                                          with implicit_advective_speed=peculiar so that the
+#                                          acoustic factor alone sets dt: DT_FACTORS (default
+#                                          "13.33 30 60": dt 1.14e-4 s, the full imex runs'
+#                                          step, 2.25x and 4.5x it), DT_RUNS (default "1.5:1",
+#                                          aspect:seed); ~15, 12 and 8 min on one thread
 # SEEDS (default "1 2", the committed data) repeats every aspect ratio with
 # other placements; ASPECTS (default "1.0 1.25 1.5") picks aspect ratios.
 # DILUTE_ASPECTS (default "1.25 1.5"; "" for none) adds, per seed, a dilute
@@ -45,15 +57,18 @@ if [ "${1:-}" = "--full" ]; then
   params=(n=180 h=4e-6 strain=16)
 elif [ "${1:-}" = "--full-imex" ]; then
   config=fullimex
-  params=(n=180 h=4e-6 strain="${STRAIN:-16}" integrator=imex implicit_acoustic_factor=30 checkpoint_every=100)
+  params=(n=180 h=4e-6 strain="${STRAIN:-16}" integrator=imex implicit_acoustic_factor="${FACTOR:-30}"
+          implicit_advective_speed="${ADVECTIVE:-peculiar}" checkpoint_every=100)
   threads=${THREADS:-2}
   : "${ASPECTS:=1.0}" "${SEEDS:=1}"
 elif [ "${1:-}" = "--convergence" ]; then
   config=convergence
 elif [ "${1:-}" = "--low-stiffness" ]; then
   config=lowk
+elif [ "${1:-}" = "--imex-dt" ]; then
+  config=imexdt
 elif [ $# -gt 0 ]; then
-  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence or --low-stiffness)" >&2
+  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence, --low-stiffness or --imex-dt)" >&2
   exit 2
 fi
 dest=reports/data/anisotropy
@@ -75,6 +90,16 @@ if [ "$config" = lowk ]; then
     n=27 phi=0.22
     [ "$kind" = dilute ] && n=4 phi=0.032592592592592592
     run "lowk${kind}_r${r}_s${seed}" "$r" "$seed" n=$n phi=$phi h=8.75e-6 strain=16 sound_speed=0.0215
+  done
+  exit 0
+fi
+if [ "$config" = imexdt ]; then
+  for run_spec in ${DT_RUNS:-1.5:1}; do
+    r=${run_spec%%:*} seed=${run_spec##*:}
+    for f in ${DT_FACTORS:-13.33 30 60}; do
+      run "imexdt_f${f}_r${r}_s${seed}" "$r" "$seed" n=27 h=4e-6 strain=6 integrator=imex \
+        implicit_acoustic_factor="$f" implicit_advective_speed=peculiar
+    done
   done
   exit 0
 fi

@@ -2253,6 +2253,52 @@ def _anisotropy_runs():
     return runs
 
 
+def _imex_dt_section(runs, add):
+    """Is the imex step converged in dt? (scripts/anisotropy_table.sh --imex-dt)"""
+    dts = [r for r in runs if r["config"] == "imexdt"]
+    if not dts:
+        return
+    add("")
+    add("### Is the imex step converged in dt? (`scripts/anisotropy_table.sh --imex-dt`)")
+    add("")
+    add("27 bodies at the paper's h = 4 um, fraction, density and c0 (46.7k particles, a 4.0 d cell), strain 6, "
+        "window [2, 6], imex with `implicit_advective_speed=peculiar`, so that the acoustic factor alone sets dt "
+        "(the imposed speed's limit 0.25 h / v_ref would cap it); the samples every 0.1 strain shorten some steps, "
+        "so dt is given as run (the mean). The same placement and start in every row: the differences are the "
+        "step's. Against the smallest step: the change of phi_sim and of the paired sim − Jeffery, the largest "
+        "change of the mean angle at any sample, and the RMS change of the bodies' own window averages "
+        "(body_averages). Wall time on one thread, two runs side by side.")
+    add("")
+    add("| r_e | seed | factor | dt as run [s] | strain per step | steps | applications / step | wall time [s] | "
+        "s per unit strain | phi_sim | sim − Jeffery (paired) | change of phi_sim | largest change of the mean | "
+        "RMS change per body | closest pair / b | density range |")
+    add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    groups = {}
+    for r in dts:
+        groups.setdefault((r["aspect"], r["seed"]), []).append(r)
+    for key in sorted(groups):
+        g = sorted(groups[key], key=lambda r: r["res"]["dt_mean"])
+        ref = g[0]
+        ref_mean = [float(x["mean_angle_deg"]) for x in ref["series"]]
+        ref_body = read_csv(os.path.join("anisotropy", "body_averages_%s.csv" % ref["tag"]))
+        for r in g:
+            x, pp = r["res"], r["sm"]["parameters"]
+            mean = [float(y["mean_angle_deg"]) for y in r["series"]]
+            k = min(len(mean), len(ref_mean))
+            largest = max(abs(mean[i] - ref_mean[i]) for i in range(k))
+            body = read_csv(os.path.join("anisotropy", "body_averages_%s.csv" % r["tag"]))
+            rms = math.sqrt(sum((float(b["sim_deg"]) - float(c["sim_deg"])) ** 2 for b, c in zip(body, ref_body))
+                            / len(body))
+            strain = x["window"][1]
+            add("| %.2f | %d | %g | %.3g | %.4f | %d | %.1f | %.0f | %.0f | %.2f ± %.2f° | %+.2f ± %.2f° | %+.2f° | "
+                "%.2f° | %.2f° | %.3f | %.3f .. %.3f |" % (
+                    r["aspect"], r["seed"], pp["implicit_acoustic_factor"], x["dt_mean"], pp["rate"] * x["dt_mean"],
+                    x["steps"], x["operator_applications_per_step"], x["wall_time_s"], x["wall_time_s"] / strain,
+                    x["phi_sim"], x["phi_sim_err"], x["sim_minus_theory_paired"], x["sim_minus_theory_err"],
+                    x["phi_sim"] - ref["res"]["phi_sim"], largest, rms, x["closest_pair_over_b"], x["rho_min"],
+                    x["rho_max"]))
+
+
 def table3():
     theory_rows = read_csv("table3_theory.csv")
     tsum = read_summary("table3_theory_summary.json")
@@ -2623,7 +2669,9 @@ def table3():
             add("### The full configuration with imex (`scripts/anisotropy_table.sh --full-imex`)")
             add("")
             add("The paper's cell (180 bodies, h = 4 um, ~287k particles) with `integrator=imex` at 30x the acoustic "
-                "limit (dt then set by the advective limit 0.25 h / v_ref), otherwise as above. Each row is one run "
+                "limit, otherwise as above; the step: 'imposed' runs were held by the advective limit 0.25 h / v_ref "
+                "(v_ref = rate L / 2) at 0.44x that, 'peculiar' runs take the acoustic factor's step (the motion "
+                "relative to the shear bounds the advective limit instead: the section on dt below). Each row is one run "
                 "over its own strain window (the study's default is [2, 16]; a shorter one has a larger error). "
                 "Wall time on this 2-core machine, set-up included.")
             p = plt()
@@ -2645,23 +2693,28 @@ def table3():
                 "(figures/table3_full_imex.png)")
             add("")
             add("| r_e | seed | window | sim (ours) | Jeffery, same axes and window | sim − Jeffery (paired) | / its error | "
-                "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2): sim, Jeffery | particles | steps | "
-                "applications / step | threads | wall time [h] |")
-            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+                "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2): sim, Jeffery | particles | "
+                "advective limit | dt as run [s] | steps | applications / step | threads | s per step | wall time [h] | "
+                "h per aspect ratio at strain 16 |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
             for r in fullimex:
                 x, a = r["res"], r["aspect"]
                 pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
                 lam = (a * a - 1) / (a * a + 1)
                 spin_j = 1 - lam * (x["tensor_theory"]["xx"] - x["tensor_theory"]["yy"])
                 th = by.get(a, {}).get("main")
+                per_step = x["wall_time_s"] / x["steps"]
                 add("| %.2f | %d | [%g, %g] | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %s | %+.2f° | %.3f, %.3f "
-                    "| %d | %d | %.1f | %d | %.2f |" % (
+                    "| %d | %s | %.3g | %d | %.1f | %d | %.1f | %.2f | %.1f |" % (
                         a, r["seed"], x["window"][0], x["window"][1], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
                         x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"],
                         x["sim_minus_theory"] / x["sim_minus_theory_err"] if x["sim_minus_theory_err"] > 0 else float("nan"),
                         ("%+.2f°" % (x["phi_sim"] - float(th["mean_deg"]))) if th else "n/a", ps - pt, x["spin_ratio"],
-                        spin_j, x["particles"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
-                        x["wall_time_s"] / 3600))
+                        spin_j, x["particles"], r["sm"]["parameters"].get("implicit_advective_speed", "imposed"),
+                        x["dt_mean"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
+                        per_step, x["wall_time_s"] / 3600,
+                        16.0 / (r["sm"]["parameters"]["rate"] * x["dt_mean"]) * per_step / 3600))
+        _imex_dt_section(runs, add)
         probe = read_summary(os.path.join("anisotropy", "probe_full.json"))
         if probe.get("status") == "ok":
             x, pp = probe["results"], probe["parameters"]
