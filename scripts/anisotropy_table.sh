@@ -17,8 +17,9 @@
 #                                          (default 16) strain units, a checkpoint every 100
 #                                          steps (out/anisotropy/<tag>/checkpoint.slcp; resume
 #                                          by hand with --resume); ASPECTS default "1.0",
-#                                          SEEDS "1". ~5.4 s per step on 2 cores, 2400 steps,
-#                                          ~3.6 h per aspect ratio at strain 16 (reports/table3.md)
+#                                          SEEDS "1". ~9.6 s per step on 2 cores, ~1130 steps,
+#                                          ~3.0 h per aspect ratio at strain 16 (reports/table3.md;
+#                                          ADVECTIVE=imposed: 5.4 s, 2400 steps, ~3.6 h)
 #   scripts/anisotropy_table.sh --convergence
 #                                          the reduced runs again on finer lattices (CELLS,
 #                                          default "20 24" spacings across the cell instead
