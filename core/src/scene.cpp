@@ -226,16 +226,7 @@ TimeStepLimits Scene<D>::limits_for(double rho0, double c0) const {
   const double h = config_.h;
   TimeStepLimits l;
   l.acoustic = 0.25 * h / c0;
-  // The central operator's longitudinal damping at the grid scale is up to
-  // (d + 2)/2 times Morris's (its pair force carries the (d + 2) factor along
-  // r_ij), so its explicit diffusion limit is that much smaller.
-  double eta_eff = config_.fluid.viscosity;
-  if (config_.fluid.viscosity_model == ViscosityModel::central) eta_eff *= 0.5 * (D + 2);
-  if (config_.fluid.viscosity_model == ViscosityModel::stabilised) {
-    eta_eff *= 1.0 + 0.5 * (D + 2) * config_.fluid.stabilisation;
-  }
-  l.viscous = eta_eff > 0 ? 0.125 * h * h * rho0 / (eta_eff * viscous_stiffness_)
-                          : std::numeric_limits<double>::infinity();
+  l.viscous = viscous_limit(rho0);
   l.force = a_max_ > 0 ? 0.25 * std::sqrt(h / a_max_) : std::numeric_limits<double>::infinity();
   if (config_.integrator == Integrator::imex) {
     l.implicit = true;
@@ -248,16 +239,26 @@ TimeStepLimits Scene<D>::limits_for(double rho0, double c0) const {
       double u2 = 0;
       const int n = static_cast<int>(x_.size());
 #pragma omp parallel for schedule(static) reduction(max : u2)
-      for (int i = 0; i < n; ++i) {
-        Vec<D> u = v_[i];
-        if (cell_.sheared()) u[0] -= cell_.shear_velocity(x_[i][1]);
-        u2 = std::max(u2, u.squaredNorm());
-      }
+      for (int i = 0; i < n; ++i) u2 = std::max(u2, peculiar_velocity(i).squaredNorm());
       v_adv = std::sqrt(u2) + std::fabs(config_.shear_rate) * support;
     }
     if (v_adv > 0) l.advective = 0.25 * h / v_adv;
   }
   return l;
+}
+
+template <int D>
+double Scene<D>::viscous_limit(double rho0) const {
+  const double h = config_.h;
+  // The central operator's longitudinal damping at the grid scale is up to
+  // (d + 2)/2 times Morris's (its pair force carries the (d + 2) factor along
+  // r_ij), so its explicit diffusion limit is that much smaller.
+  double eta_eff = config_.fluid.viscosity;
+  if (config_.fluid.viscosity_model == ViscosityModel::central) eta_eff *= 0.5 * (D + 2);
+  if (config_.fluid.viscosity_model == ViscosityModel::stabilised) {
+    eta_eff *= 1.0 + 0.5 * (D + 2) * config_.fluid.stabilisation;
+  }
+  return eta_eff > 0 ? 0.125 * h * h * rho0 / (eta_eff * viscous_stiffness_) : std::numeric_limits<double>::infinity();
 }
 
 template <int D>
@@ -963,11 +964,7 @@ std::vector<std::pair<double, double>> Scene<D>::velocity_profile(int nbins) con
 template <int D>
 double Scene<D>::peculiar_kinetic_energy() const {
   double e = 0;
-  for (size_t i = 0; i < x_.size(); ++i) {
-    Vec<D> u = v_[i];
-    if (cell_.sheared()) u[0] -= cell_.shear_velocity(x_[i][1]);
-    e += 0.5 * m_[i] * u.squaredNorm();
-  }
+  for (size_t i = 0; i < x_.size(); ++i) e += 0.5 * m_[i] * peculiar_velocity(static_cast<int>(i)).squaredNorm();
   return e;
 }
 

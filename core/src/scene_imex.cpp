@@ -610,7 +610,7 @@ void Scene<D>::imex_solve(double dt) {
   std::vector<double>& precond = ws.precond;
   mass.assign(static_cast<size_t>(N), 0.0);
   precond.assign(static_cast<size_t>(N), 0.0);
-  const double lambda = 0.5 / limits_for(config_.fluid.density, c0_).viscous;
+  const double lambda = 0.5 / viscous_limit(config_.fluid.density);
   for (int i = 0; i < n; ++i) {
     if (member(i)) continue;
     for (int k = 0; k < D; ++k) {

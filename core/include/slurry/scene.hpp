@@ -471,6 +471,13 @@ class Scene {
   void choose_sound_speed();
   double automatic_sound_speed(double rho0) const;
   TimeStepLimits limits_for(double rho0, double c0) const;
+  double viscous_limit(double rho0) const;  // the explicit one, 0.125 h^2 rho0 / eta_eff
+  // v_i less the imposed shear flow u(y_i) (v_i itself in a cell without shear).
+  Vec<D> peculiar_velocity(int i) const {
+    Vec<D> u = v_[i];
+    if (cell_.sheared()) u[0] -= cell_.shear_velocity(x_[i][1]);
+    return u;
+  }
   void evaluate(bool virial);
   void density_summation(double w0);
   void viscous_divergence(const std::vector<Vec<D>>& u, double jump);
