@@ -232,7 +232,11 @@ class StabilisedIncrement {
 // Re 0.1, factor 10 (ratio 1.7) 24.5 / 22.5 and factor 30 (ratio 4.5)
 // 41.6 / 37.1; at a real density, ratio 0.03, 24.5 / 24.4. Twice and three
 // times the pressure's share did up to 10% better or up to 38% worse,
-// depending on the scene. alpha_i = (sum over all
+// depending on the scene; on the 27-spheroid cell (ratio ~15) 0.3, 0.5, 0.7,
+// 1 and 1.5 times it gave 60.6, 52.3, 51.4, 47 and 50.1. Carrying the
+// grad-div part apart instead (a second, scalar factor; docs/integrators.md,
+// "What else was tried") needs 35% fewer applications in a fluid without
+// bodies and 50% more with them. alpha_i = (sum over all
 // neighbours of -F r^2) / (the same over the kept ones) restores each row's
 // second moment, so K has the full operator's viscosity at long waves.
 // A body enters K by its translation, one more unknown per component: its
