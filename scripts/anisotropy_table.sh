@@ -16,7 +16,7 @@
 #                                          --imex-dt) on THREADS (default 2) threads, STRAIN
 #                                          (default 16) strain units, a checkpoint every 100
 #                                          steps (out/anisotropy/<tag>/checkpoint.slcp; resume
-#                                          by hand with --resume); ASPECTS default "1.0",
+#                                          with RESUME=1, below); ASPECTS default "1.0",
 #                                          SEEDS "1". ~9.6 s per step on 2 cores, ~1130 steps,
 #                                          ~3.0 h per aspect ratio at strain 16 (reports/table3.md;
 #                                          ADVECTIVE=imposed: 5.4 s, 2400 steps, ~3.6 h)
@@ -41,6 +41,11 @@
 #                                          "13.33 30 60": dt 1.14e-4 s, the full imex runs'
 #                                          step, 2.25x and 4.5x it), DT_RUNS (default "1.5:1",
 #                                          aspect:seed); ~15, 12 and 8 min on one thread
+# SUFFIX (default empty) is appended to every run's tag (folder, log and data
+# files), so that, say, a strain-16 run (SUFFIX=_g16) keeps a shorter run of
+# the same aspect ratio and seed; RESUME=1 continues each run whose folder
+# holds a checkpoint (--resume, the same parameters) instead of starting it
+# again, appending to its log.
 # SEEDS (default "1 2", the committed data) repeats every aspect ratio with
 # other placements; ASPECTS (default "1.0 1.25 1.5") picks aspect ratios.
 # DILUTE_ASPECTS (default "1.25 1.5"; "" for none) adds, per seed, a dilute
@@ -49,6 +54,7 @@
 # sim - Jeffery is the lattice bodies' own error. The committed set (6 + 4
 # runs) takes about an hour on a shared machine.
 set -euo pipefail
+: "${SUFFIX:=}" "${RESUME:=}"
 cd "$(dirname "$0")/.."
 build=${SLURRY_BUILD_DIR:-build}
 config=reduced
@@ -75,11 +81,17 @@ fi
 dest=reports/data/anisotropy
 mkdir -p "$dest" out/anisotropy
 run() {  # tag aspect seed [params...]
-  local tag=$1 r=$2 seed=$3
+  local tag=$1$SUFFIX r=$2 seed=$3
   shift 3
   local out="out/anisotropy/$tag"
-  OMP_NUM_THREADS=${threads:-1} "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "$@" \
-    --threads "${threads:-1}" --out "$out" 2> "out/anisotropy/$tag.log"
+  if [ -n "$RESUME" ] && [ -f "$out/checkpoint.slcp" ]; then
+    echo "anisotropy_table: $tag resumed from $out/checkpoint.slcp" >> "out/anisotropy/$tag.log"
+    OMP_NUM_THREADS=${threads:-1} "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "$@" \
+      --threads "${threads:-1}" --out "$out" --resume "$out/checkpoint.slcp" 2>> "out/anisotropy/$tag.log"
+  else
+    OMP_NUM_THREADS=${threads:-1} "$build"/slurry run studies/anisotropy.lua aspect="$r" seed="$seed" "$@" \
+      --threads "${threads:-1}" --out "$out" 2> "out/anisotropy/$tag.log"
+  fi
   cp "$out/orientation.csv" "$dest/orientation_$tag.csv"
   cp "$out/body_averages.csv" "$dest/body_averages_$tag.csv"
   cp "$out/summary.json" "$dest/summary_$tag.json"

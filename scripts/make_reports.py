@@ -2714,6 +2714,28 @@ def table3():
                         x["dt_mean"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
                         per_step, x["wall_time_s"] / 3600,
                         16.0 / (r["sm"]["parameters"]["rate"] * x["dt_mean"]) * per_step / 3600))
+            # Seeds of one aspect ratio together: the paired differences are independent
+            # placements, so their inverse-variance mean, with chi^2 for their consistency.
+            # (A seed run more than once, over different windows, counts once: its longest window.)
+            for a in sorted({r["aspect"] for r in fullimex}):
+                longest = {}
+                for r in fullimex:
+                    if r["aspect"] == a and r["res"]["sim_minus_theory_err"] > 0:
+                        if r["seed"] not in longest or r["res"]["window"][1] > longest[r["seed"]]["res"]["window"][1]:
+                            longest[r["seed"]] = r
+                rs = [longest[k] for k in sorted(longest)]
+                if len(rs) < 2:
+                    continue
+                d = [r["res"]["sim_minus_theory"] for r in rs]
+                w = [1.0 / r["res"]["sim_minus_theory_err"] ** 2 for r in rs]
+                mean = sum(wi * di for wi, di in zip(w, d)) / sum(w)
+                err = sum(w) ** -0.5
+                chi2 = sum(wi * (di - mean) ** 2 for wi, di in zip(w, d))
+                pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
+                add("")
+                add("r_e = %.2f, seeds %s together: sim − Jeffery (paired) %+.2f ± %.2f° (inverse-variance mean; "
+                    "chi^2 = %.1f for %d dof), the paper's %+.2f°; steps and advective limits as in the rows above." % (
+                        a, ", ".join(str(r["seed"]) for r in rs), mean, err, chi2, len(rs) - 1, ps - pt))
         _imex_dt_section(runs, add)
         probe = read_summary(os.path.join("anisotropy", "probe_full.json"))
         if probe.get("status") == "ok":
