@@ -2253,6 +2253,37 @@ def _anisotropy_runs():
     return runs
 
 
+def _dilute_rows(dilute, concentrated_of, add):
+    """Table of dilute control runs against the concentrated run of the same cell and seed
+    (concentrated_of(r): candidates, the first used), body by body where the first bodies agree."""
+    add("| r_e | seed | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) | "
+        "same bodies at phi = 0.22: sim − Jeffery | concentrated − dilute |")
+    add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+
+    def body_averages(tag):
+        with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % tag)) as f:
+            return [(float(b["sim_deg"]), float(b["jeffery_deg"])) for b in csv.DictReader(f)]
+    for r in dilute:
+        x = r["res"]
+        conc = concentrated_of(r)
+        same = "no concentrated run with this seed"
+        change = ""
+        if conc:
+            dil, full = body_averages(r["tag"]), body_averages(conc[0]["tag"])[:int(x["bodies"])]
+            if all(abs(j0 - j1) < 1e-9 for (_, j0), (_, j1) in zip(dil, full)):
+                dd = [s1 - j1 for s1, j1 in full]
+                pair = [(s1 - j1) - (s0 - j0) for (s0, j0), (s1, j1) in zip(dil, full)]
+                mean = lambda v: sum(v) / len(v)
+                se = lambda v: math.sqrt(sum((u - mean(v)) ** 2 for u in v) / (len(v) - 1) / len(v))
+                same = "%+.2f ± %.2f°" % (mean(dd), se(dd))
+                change = "%+.2f ± %.2f°" % (mean(pair), se(pair))
+            else:
+                same = "bodies differ (placement changed)"
+        add("| %.2f | %d | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f | %s | %s |" % (
+            r["aspect"], r["seed"], x["bodies"], x["phi_nominal"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
+            x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"], same, change))
+
+
 def _imex_dt_section(runs, add):
     """Is the imex step converged in dt? (scripts/anisotropy_table.sh --imex-dt)"""
     dts = [r for r in runs if r["config"] == "imexdt"]
@@ -2498,33 +2529,7 @@ def table3():
                 "so the dilute bodies are also the first bodies of the concentrated run: the last columns compare "
                 "those same bodies in both (per body: concentrated − dilute, paired).")
             add("")
-            add("| r_e | seed | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) | "
-                "same bodies at phi = 0.22: sim − Jeffery | concentrated − dilute |")
-            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-
-            def body_averages(tag):
-                with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % tag)) as f:
-                    return [(float(b["sim_deg"]), float(b["jeffery_deg"])) for b in csv.DictReader(f)]
-            for r in dilute:
-                x = r["res"]
-                conc = [c for c in sims.get(r["aspect"], []) if c["seed"] == r["seed"]]
-                same = "no concentrated run with this seed"
-                change = ""
-                if conc:
-                    dil, full = body_averages(r["tag"]), body_averages(conc[0]["tag"])[:int(x["bodies"])]
-                    if all(abs(j0 - j1) < 1e-9 for (_, j0), (_, j1) in zip(dil, full)):
-                        dd = [s1 - j1 for s1, j1 in full]
-                        pair = [(s1 - j1) - (s0 - j0) for (s0, j0), (s1, j1) in zip(dil, full)]
-                        k = len(pair)
-                        mean = lambda v: sum(v) / len(v)
-                        se = lambda v: math.sqrt(sum((u - mean(v)) ** 2 for u in v) / (len(v) - 1) / len(v))
-                        same = "%+.2f ± %.2f°" % (mean(dd), se(dd))
-                        change = "%+.2f ± %.2f°" % (mean(pair), se(pair))
-                    else:
-                        same = "bodies differ (placement changed)"
-                add("| %.2f | %d | %d | %.4f | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %.3f | %s | %s |" % (
-                    r["aspect"], r["seed"], x["bodies"], x["phi_nominal"], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
-                    x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"], same, change))
+            _dilute_rows(dilute, lambda r: [c for c in sims.get(r["aspect"], []) if c["seed"] == r["seed"]], add)
         conv = [r for r in runs if r["config"] == "conv"]
         if conv:
             add("")
@@ -2737,6 +2742,44 @@ def table3():
                     "chi^2 = %.1f for %d dof), the paper's %+.2f°; steps and advective limits as in the rows above." % (
                         a, ", ".join(str(r["seed"]) for r in rs), mean, err, chi2, len(rs) - 1, ps - pt))
         _imex_dt_section(runs, add)
+        diluteh4 = sorted([r for r in runs if r["config"] == "diluteh4"], key=lambda r: (r["aspect"], r["seed"]))
+        if diluteh4:
+            add("")
+            add("### The dilute control at the paper's resolution (`scripts/anisotropy_dilute_h4.sh`)")
+            add("")
+            add("4 bodies in the cell of the 27-body dt study above (h = 4 um, imex at factor 30, peculiar limit, "
+                "window [2, 6]): the same cell, lattice and seed, so the 4 bodies are the first 4 of the 27-body run "
+                "at factor 30, and the last columns compare those same bodies in both. What sim − Jeffery is left "
+                "here is the lattice bodies' own error at 7.9 spacings across b (7.6 in the 180-body cell), not the suspension's.")
+            add("")
+            _dilute_rows(diluteh4, lambda r: [c for c in runs if c["config"] == "imexdt" and c["aspect"] == r["aspect"]
+                                              and c["seed"] == r["seed"]
+                                              and abs(float(c["sm"]["parameters"]["implicit_acoustic_factor"]) - 30) < 1e-9],
+                         add)
+            for a in sorted({r["aspect"] for r in diluteh4}):
+                d = []
+                for r in diluteh4:
+                    if r["aspect"] != a:
+                        continue
+                    with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % r["tag"])) as f:
+                        d += [float(b["sim_deg"]) - float(b["jeffery_deg"]) for b in csv.DictReader(f)]
+                if len(d) < 2:
+                    continue
+                m = sum(d) / len(d)
+                sd = math.sqrt(sum((u - m) ** 2 for u in d) / (len(d) - 1))
+                full = [r for r in runs if r["config"] == "fullimex" and r["aspect"] == a]
+                add("")
+                se_d = sd / math.sqrt(len(d))
+                verdict = ("with an error above 0.5° this does not yet tell resolution error from interactions: it "
+                           "would take ~%d dilute bodies to bring it to 0.5°" % math.ceil((sd / 0.5) ** 2)
+                           if se_d > 0.5 else "compare the two within their errors")
+                add("r_e = %.2f, the %d dilute bodies together: sim − Jeffery %+.2f ± %.2f° (mean and standard error over "
+                    "the bodies; one body's window average scatters by %.1f°). Against the full configuration's paired "
+                    "difference (%s), %s." % (
+                        a, len(d), m, se_d, sd,
+                        ", ".join("seed %d: %+.2f ± %.2f°" % (r["seed"], r["res"]["sim_minus_theory"],
+                                                              r["res"]["sim_minus_theory_err"]) for r in full) or "none",
+                        verdict))
         probe = read_summary(os.path.join("anisotropy", "probe_full.json"))
         if probe.get("status") == "ok":
             x, pp = probe["results"], probe["parameters"]
