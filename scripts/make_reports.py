@@ -2253,23 +2253,25 @@ def _anisotropy_runs():
     return runs
 
 
+def _body_averages(tag):
+    """Each body's window averages (sim, Jeffery from its own axes) of an anisotropy run."""
+    with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % tag)) as f:
+        return [(float(b["sim_deg"]), float(b["jeffery_deg"])) for b in csv.DictReader(f)]
+
+
 def _dilute_rows(dilute, concentrated_of, add):
     """Table of dilute control runs against the concentrated run of the same cell and seed
     (concentrated_of(r): candidates, the first used), body by body where the first bodies agree."""
     add("| r_e | seed | bodies | phi nominal | sim | Jeffery, same axes | sim − Jeffery (paired) | spin / (−rate/2) | "
         "same bodies at phi = 0.22: sim − Jeffery | concentrated − dilute |")
     add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-
-    def body_averages(tag):
-        with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % tag)) as f:
-            return [(float(b["sim_deg"]), float(b["jeffery_deg"])) for b in csv.DictReader(f)]
     for r in dilute:
         x = r["res"]
         conc = concentrated_of(r)
         same = "no concentrated run with this seed"
         change = ""
         if conc:
-            dil, full = body_averages(r["tag"]), body_averages(conc[0]["tag"])[:int(x["bodies"])]
+            dil, full = _body_averages(r["tag"]), _body_averages(conc[0]["tag"])[:int(x["bodies"])]
             if all(abs(j0 - j1) < 1e-9 for (_, j0), (_, j1) in zip(dil, full)):
                 dd = [s1 - j1 for s1, j1 in full]
                 pair = [(s1 - j1) - (s0 - j0) for (s0, j0), (s1, j1) in zip(dil, full)]
@@ -2757,17 +2759,12 @@ def table3():
                                               and abs(float(c["sm"]["parameters"]["implicit_acoustic_factor"]) - 30) < 1e-9],
                          add)
             for a in sorted({r["aspect"] for r in diluteh4}):
-                d = []
-                for r in diluteh4:
-                    if r["aspect"] != a:
-                        continue
-                    with open(os.path.join(DATA, "anisotropy", "body_averages_%s.csv" % r["tag"])) as f:
-                        d += [float(b["sim_deg"]) - float(b["jeffery_deg"]) for b in csv.DictReader(f)]
+                d = [s_ - j_ for r in diluteh4 if r["aspect"] == a for s_, j_ in _body_averages(r["tag"])]
                 if len(d) < 2:
                     continue
                 m = sum(d) / len(d)
                 sd = math.sqrt(sum((u - m) ** 2 for u in d) / (len(d) - 1))
-                full = [r for r in runs if r["config"] == "fullimex" and r["aspect"] == a]
+                full = [r for r in fullimex if r["aspect"] == a]
                 add("")
                 se_d = sd / math.sqrt(len(d))
                 verdict = ("with an error above 0.5° this does not yet tell resolution error from interactions: it "
