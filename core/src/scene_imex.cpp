@@ -95,9 +95,12 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 //   pass 2: a_i = sum_j m_j ((S_i + S_j) - (pi_i + pi_j)) grad_i W_ij
 //               + alpha (d + 2) 2 eta m_j / (rho_i rho_j) (dv . r_ij) / (r^2 + eps^2) grad_i W_ij,
 //           dv = u_i - u_j - (G_i + G_j) r_ij / 2.
-// Pass 2 is summed as S'_i g_i + c2_i u_i + sum_j [m_j F S'_j r_ij - cf_ij
-// (u_j . r_ij + r_ij . (H_i + H_j) r_ij) r_ij], S' = S - pi I, H = G / 2,
-// with g_i and c2_i (Moments below) taken once per solve.
+// Pass 2 is summed as S'_i g_i + c2_i u_i - q_i h_i + sum_j [m_j F S'_j r_ij
+// - cf_ij (u_j . r_ij + r_ij . H_j r_ij) r_ij], S' = S - pi I, H = G / 2
+// (h its symmetric part, packed), with g_i, c2_i and q_i (Moments below)
+// taken once per solve. Taking the H_i half out (q_i) cut pass 2's samples
+// by 11% (27-spheroid cell at h = 4 um, factor 30, one thread, perf: 17.2k
+// against 19.5k per 400 applications; pass 1 unchanged at 9.7k).
 // Per pair: m_j F, V_j F and the stabilisation's coefficient times F; per
 // particle the pass-1 results side by side, so pass 2 reads one record per
 // neighbour. An application is the solve's cost (BiCGSTAB makes two per
@@ -126,6 +129,7 @@ class StabilisedIncrement {
       Moments& mo = moments_[i];
       mo.g = Vec<D>::Zero();
       mo.c2 = Mat<D>::Zero();
+      mo.q = Eigen::Matrix<double, D, kSym>::Zero();
       for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const int j = nl.index[s];
         const double f = nl.f[s];
@@ -136,6 +140,7 @@ class StabilisedIncrement {
         q.cf = c * m[j] / (rho[i] * rho[j]) * f / (nl.d[s].squaredNorm() + eps2);
         mo.g += q.mf * q.d;
         mo.c2.noalias() += (q.cf * q.d) * q.d.transpose();
+        mo.q.noalias() += (q.cf * q.d) * quadratic_monomials(q.d).transpose();
       }
     }
   }
@@ -161,7 +166,7 @@ class StabilisedIncrement {
       const Mat<D> T = eta_ * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
       State& st = state_[i];
       st.S = T * Minv.transpose() / rho2_[i] - (dp_coef_[i] * mdiv) * Mat<D>::Identity();
-      st.H = 0.5 * G;
+      st.h = symmetric_part_packed(G);
     }
 #pragma omp parallel for schedule(static)
     for (int o = 0; o < n; ++o) {
@@ -173,10 +178,10 @@ class StabilisedIncrement {
         const Pair& q = pairs_[s];
         const int j = nl.index[s];
         const State& sj = state_[j];
-        const double along = u[j].dot(q.d) + q.d.dot((si.H + sj.H) * q.d);
+        const double along = u[j].dot(q.d) + quadratic_monomials(q.d).dot(sj.h);
         a.noalias() += q.mf * (sj.S * q.d) - (q.cf * along) * q.d;
       }
-      out[i] = a + si.S * mo.g + mo.c2 * u[i];
+      out[i] = a + si.S * mo.g + mo.c2 * u[i] - mo.q * si.h;
     }
   }
 
@@ -190,16 +195,46 @@ class StabilisedIncrement {
     Vec<D> d;
     double mf, vf, cf;  // m_j F, V_j F, the stabilisation's coefficient times F
   };
+  // r . H r for a symmetric H depends on D (D + 1) / 2 numbers: H packed
+  // as (H_00, H_11, [H_22,] 2 H_01[, 2 H_02, 2 H_12]) dotted with r's
+  // monomials (r_0^2, r_1^2, [r_2^2,] r_0 r_1[, r_0 r_2, r_1 r_2]).
+  static constexpr int kSym = D * (D + 1) / 2;
+  using Sym = Eigen::Matrix<double, kSym, 1>;
+  static Sym quadratic_monomials(const Vec<D>& r) {
+    Sym q;
+    if constexpr (D == 2) {
+      q << r[0] * r[0], r[1] * r[1], r[0] * r[1];
+    } else {
+      q << r[0] * r[0], r[1] * r[1], r[2] * r[2], r[0] * r[1], r[0] * r[2], r[1] * r[2];
+    }
+    return q;
+  }
+  // (G / 2) symmetrised and packed: H = G / 2 enters only as r . H r.
+  static Sym symmetric_part_packed(const Mat<D>& G) {
+    Sym h;
+    if constexpr (D == 2) {
+      h << 0.5 * G(0, 0), 0.5 * G(1, 1), 0.5 * (G(0, 1) + G(1, 0));
+    } else {
+      h << 0.5 * G(0, 0), 0.5 * G(1, 1), 0.5 * G(2, 2), 0.5 * (G(0, 1) + G(1, 0)), 0.5 * (G(0, 2) + G(2, 0)),
+          0.5 * (G(1, 2) + G(2, 1));
+    }
+    return h;
+  }
   struct State {
-    Mat<D> S, H;  // S_i - pi_i I (pi_i = dp_i / rho_i^2), G_i / 2
+    Mat<D> S;  // S_i - pi_i I (pi_i = dp_i / rho_i^2)
+    Sym h;     // H_i = G_i / 2, packed
   };
   // Pass 2's sums over j of what depends on i alone, taken out of the pair
   // loop (the S_i and u_i terms): g_i = sum_j m_j F r_ij, c2_i = sum_j
   // cf_ij r_ij r_ij^T. Measured: pass 2 was 36% of an imex step at the full
   // anisotropy configuration (one thread, perf).
+  // q_i = sum_j cf_ij r_ij (r_ij's monomials)^T carries the H_i half of
+  // r . (H_i + H_j) r out of the loop too: sum_j cf_ij (r . H_i r) r_ij =
+  // q_i h_i.
   struct Moments {
     Vec<D> g;
     Mat<D> c2;
+    Eigen::Matrix<double, D, kSym> q;
   };
   std::vector<Moments> moments_;
   const NeighbourList<D>* nl_ = nullptr;
