@@ -41,6 +41,17 @@
 #                                          "13.33 30 60": dt 1.14e-4 s, the full imex runs'
 #                                          step, 2.25x and 4.5x it), DT_RUNS (default "1.5:1",
 #                                          aspect:seed); ~15, 12 and 8 min on one thread
+#   scripts/anisotropy_table.sh --dilute-h4
+#                                          the dilute control at the paper's resolution: 4 bodies in
+#                                          the cell of --imex-dt's 27-body runs (n/phi kept, so the
+#                                          cell and the first 4 bodies are those of the 27-body run
+#                                          with the same seed), h = 4 um, imex at factor 30 with the
+#                                          peculiar advective limit, strain window [2, STRAIN]
+#                                          (default 6), one thread, ~14 min a run. Its sim - Jeffery
+#                                          is the lattice bodies' own error at this resolution,
+#                                          compared body by body with the 27-body run at factor 30
+#                                          (reports/table3.md). DILUTE_RUNS (default "1.5:1 1.5:2",
+#                                          aspect:seed)
 # SUFFIX (default empty) is appended to every run's tag (folder, log and data
 # files), so that, say, a strain-16 run (SUFFIX=_g16) keeps a shorter run of
 # the same aspect ratio and seed; RESUME=1 continues each run whose folder
@@ -74,8 +85,10 @@ elif [ "${1:-}" = "--low-stiffness" ]; then
   config=lowk
 elif [ "${1:-}" = "--imex-dt" ]; then
   config=imexdt
+elif [ "${1:-}" = "--dilute-h4" ]; then
+  config=diluteh4
 elif [ $# -gt 0 ]; then
-  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence, --low-stiffness or --imex-dt)" >&2
+  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence, --low-stiffness, --imex-dt or --dilute-h4)" >&2
   exit 2
 fi
 dest=reports/data/anisotropy
@@ -113,6 +126,14 @@ if [ "$config" = imexdt ]; then
       run "imexdt_f${f}_r${r}_s${seed}" "$r" "$seed" n=27 h=4e-6 strain=6 integrator=imex \
         implicit_acoustic_factor="$f" implicit_advective_speed=peculiar
     done
+  done
+  exit 0
+fi
+if [ "$config" = diluteh4 ]; then
+  for run_spec in ${DILUTE_RUNS:-1.5:1 1.5:2}; do
+    r=${run_spec%%:*} seed=${run_spec##*:}
+    run "diluteh4_r${r}_s${seed}" "$r" "$seed" n=4 phi=0.032592592592592592 h=4e-6 strain="${STRAIN:-6}" \
+      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=peculiar
   done
   exit 0
 fi

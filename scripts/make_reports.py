@@ -2747,7 +2747,7 @@ def table3():
         diluteh4 = sorted([r for r in runs if r["config"] == "diluteh4"], key=lambda r: (r["aspect"], r["seed"]))
         if diluteh4:
             add("")
-            add("### The dilute control at the paper's resolution (`scripts/anisotropy_dilute_h4.sh`)")
+            add("### The dilute control at the paper's resolution (`scripts/anisotropy_table.sh --dilute-h4`)")
             add("")
             add("4 bodies in the cell of the 27-body dt study above (h = 4 um, imex at factor 30, peculiar limit, "
                 "window [2, 6]): the same cell, lattice and seed, so the 4 bodies are the first 4 of the 27-body run "
