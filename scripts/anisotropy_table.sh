@@ -52,6 +52,13 @@
 #                                          compared body by body with the 27-body run at factor 30
 #                                          (reports/table3.md). DILUTE_RUNS (default "1.5:1 1.5:2",
 #                                          aspect:seed)
+#   scripts/anisotropy_table.sh --tolerance
+#                                          is the solve's tolerance converged? --imex-dt's 27-body
+#                                          run at factor 30 with implicit_tolerance from TOLERANCES
+#                                          (default "1e-8 1e-7": the default, repeated with this
+#                                          binary, and 10x looser, ~11% fewer applications);
+#                                          TOL_RUNS (default "1.5:1", aspect:seed); ~14 min a run
+#                                          on one thread
 # SUFFIX (default empty) is appended to every run's tag (folder, log and data
 # files), so that, say, a strain-16 run (SUFFIX=_g16) keeps a shorter run of
 # the same aspect ratio and seed; RESUME=1 continues each run whose folder
@@ -87,8 +94,10 @@ elif [ "${1:-}" = "--imex-dt" ]; then
   config=imexdt
 elif [ "${1:-}" = "--dilute-h4" ]; then
   config=diluteh4
+elif [ "${1:-}" = "--tolerance" ]; then
+  config=tol
 elif [ $# -gt 0 ]; then
-  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence, --low-stiffness, --imex-dt or --dilute-h4)" >&2
+  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence, --low-stiffness, --imex-dt, --dilute-h4 or --tolerance)" >&2
   exit 2
 fi
 dest=reports/data/anisotropy
@@ -125,6 +134,16 @@ if [ "$config" = imexdt ]; then
     for f in ${DT_FACTORS:-13.33 30 60}; do
       run "imexdt_f${f}_r${r}_s${seed}" "$r" "$seed" n=27 h=4e-6 strain=6 integrator=imex \
         implicit_acoustic_factor="$f" implicit_advective_speed=peculiar
+    done
+  done
+  exit 0
+fi
+if [ "$config" = tol ]; then
+  for run_spec in ${TOL_RUNS:-1.5:1}; do
+    r=${run_spec%%:*} seed=${run_spec##*:}
+    for tol in ${TOLERANCES:-1e-8 1e-7}; do
+      run "tol_t${tol}_r${r}_s${seed}" "$r" "$seed" n=27 h=4e-6 strain=6 integrator=imex \
+        implicit_acoustic_factor=30 implicit_advective_speed=peculiar implicit_tolerance="$tol"
     done
   done
   exit 0

@@ -2286,6 +2286,53 @@ def _dilute_rows(dilute, concentrated_of, add):
             x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"], x["spin_ratio"], same, change))
 
 
+def _changes_against(ref, r):
+    """How far run r's orientation moved from run ref's (the same placement and start): the largest
+    change of the mean angle at any sample, and the RMS change of the bodies' window averages."""
+    ref_mean = [float(x["mean_angle_deg"]) for x in ref["series"]]
+    mean = [float(y["mean_angle_deg"]) for y in r["series"]]
+    k = min(len(mean), len(ref_mean))
+    largest = max(abs(mean[i] - ref_mean[i]) for i in range(k))
+    ref_body, body = _body_averages(ref["tag"]), _body_averages(r["tag"])
+    rms = math.sqrt(sum((b[0] - c[0]) ** 2 for b, c in zip(body, ref_body)) / len(body))
+    return largest, rms
+
+
+def _tolerance_section(runs, add):
+    """Is the solve's tolerance converged? (scripts/anisotropy_table.sh --tolerance)"""
+    tols = [r for r in runs if r["config"] == "tol"]
+    if not tols:
+        return
+    add("")
+    add("### Is the solve's tolerance converged? (`scripts/anisotropy_table.sh --tolerance`)")
+    add("")
+    add("The 27-body run of the dt study at factor 30 (same placement, start and step) with other values of "
+        "`implicit_tolerance` (the largest velocity residual the solve may leave, as a fraction of v_ref), each "
+        "against the dt study's run at the default 1e-8. The row at 1e-8 is that run repeated with a later binary "
+        "(its revision in the table): it changes nothing but rounding, so its changes are the floor below which a "
+        "change means nothing in this chaotic many-body flow. Wall time on one thread, next to other runs.")
+    add("")
+    add("| r_e | seed | tolerance | revision | applications / step | wall time [s] | phi_sim | sim − Jeffery (paired) "
+        "| change of phi_sim | change of sim − Jeffery | largest change of the mean | RMS change per body |")
+    add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in sorted(tols, key=lambda r: (r["aspect"], r["seed"], -float(r["sm"]["parameters"]["implicit_tolerance"]))):
+        base = [c for c in runs if c["config"] == "imexdt" and c["aspect"] == r["aspect"] and c["seed"] == r["seed"]
+                and abs(float(c["sm"]["parameters"]["implicit_acoustic_factor"]) - 30) < 1e-9]
+        x, pp = r["res"], r["sm"]["parameters"]
+        if not base:
+            changes = "no run at 1e-8 of this seed | | |"
+        else:
+            b = base[0]
+            largest, rms = _changes_against(b, r)
+            changes = "%+.2f° | %+.2f° | %.2f° | %.2f°" % (
+                x["phi_sim"] - b["res"]["phi_sim"], x["sim_minus_theory_paired"] - b["res"]["sim_minus_theory_paired"],
+                largest, rms)
+        add("| %.2f | %d | %g | %s | %.1f | %.0f | %.2f ± %.2f° | %+.2f ± %.2f° | %s |" % (
+            r["aspect"], r["seed"], pp["implicit_tolerance"], r["sm"].get("revision", "?")[:7],
+            x["operator_applications_per_step"], x["wall_time_s"], x["phi_sim"], x["phi_sim_err"],
+            x["sim_minus_theory_paired"], x["sim_minus_theory_err"], changes))
+
+
 def _imex_dt_section(runs, add):
     """Is the imex step converged in dt? (scripts/anisotropy_table.sh --imex-dt)"""
     dts = [r for r in runs if r["config"] == "imexdt"]
@@ -2312,16 +2359,9 @@ def _imex_dt_section(runs, add):
     for key in sorted(groups):
         g = sorted(groups[key], key=lambda r: r["res"]["dt_mean"])
         ref = g[0]
-        ref_mean = [float(x["mean_angle_deg"]) for x in ref["series"]]
-        ref_body = read_csv(os.path.join("anisotropy", "body_averages_%s.csv" % ref["tag"]))
         for r in g:
             x, pp = r["res"], r["sm"]["parameters"]
-            mean = [float(y["mean_angle_deg"]) for y in r["series"]]
-            k = min(len(mean), len(ref_mean))
-            largest = max(abs(mean[i] - ref_mean[i]) for i in range(k))
-            body = read_csv(os.path.join("anisotropy", "body_averages_%s.csv" % r["tag"]))
-            rms = math.sqrt(sum((float(b["sim_deg"]) - float(c["sim_deg"])) ** 2 for b, c in zip(body, ref_body))
-                            / len(body))
+            largest, rms = _changes_against(ref, r)
             strain = x["window"][1]
             add("| %.2f | %d | %g | %.3g | %.4f | %d | %.1f | %.0f | %.0f | %.2f ± %.2f° | %+.2f ± %.2f° | %+.2f° | "
                 "%.2f° | %.2f° | %.3f | %.3f .. %.3f |" % (
@@ -2744,6 +2784,7 @@ def table3():
                     "chi^2 = %.1f for %d dof), the paper's %+.2f°; steps and advective limits as in the rows above." % (
                         a, ", ".join(str(r["seed"]) for r in rs), mean, err, chi2, len(rs) - 1, ps - pt))
         _imex_dt_section(runs, add)
+        _tolerance_section(runs, add)
         diluteh4 = sorted([r for r in runs if r["config"] == "diluteh4"], key=lambda r: (r["aspect"], r["seed"]))
         if diluteh4:
             add("")
