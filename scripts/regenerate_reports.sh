@@ -331,17 +331,28 @@ r['wall_time_s'], r['operator_applications_per_step'], r['phi_sim']))" >> "$dir/
 # dx), in a cell of BATCHELOR_BOX; phi = 0 first, its measured viscosity
 # normalises the others (the solvent at the same resolution). Runs go two at a
 # time (BATCHELOR_JOBS); the reduced default takes ~1 h on 2 cores.
+# BATCHELOR_CHECKPOINT=N writes a checkpoint every N steps
+# (out/report_batchelor/across<A>/phi<phi>/checkpoint.slcp); with RESUME=1 a run
+# whose folder holds one continues from it (the same parameters; its result is
+# bit-identical to an uninterrupted run), and a run whose summary.json says ok
+# is not run again: a sweep at 8 across (~8 h on one core) can span sessions.
 batchelor() {
   local d=0.32e-3 box=${BATCHELOR_BOX:-1.28e-3} strain=${BATCHELOR_STRAIN:-3}
-  local jobs=${BATCHELOR_JOBS:-2}
+  local jobs=${BATCHELOR_JOBS:-2} every=${BATCHELOR_CHECKPOINT:-0}
   for across in ${BATCHELOR_ACROSS:-6 4}; do
     local h dir=reports/data/batchelor/across$across
     h=$(python3 -c "print($d / $across)")
     mkdir -p "$dir"
     run_one() {  # phi [eta_solvent]
-      local out=out/report_batchelor/across$across/phi$1
-      "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" \
-        eta_solvent="${2:-0}" --threads 1 --out "$out" --quiet
+      local out=out/report_batchelor/across$across/phi$1 resume=()
+      if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] &&
+         python3 -c "import json, sys; sys.exit(json.load(open('$out/summary.json')).get('status') != 'ok')"; then
+        echo "batchelor: across$across/phi$1 already done, not run again" >&2
+      else
+        if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
+        "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" \
+          eta_solvent="${2:-0}" checkpoint_every="$every" --threads 1 --out "$out" --quiet "${resume[@]}"
+      fi
       cp "$out/stress.csv" "$dir/stress_phi$1.csv"
       cp "$out/summary.json" "$dir/summary_phi$1.json"
     }
