@@ -335,7 +335,8 @@ r['wall_time_s'], r['operator_applications_per_step'], r['phi_sim']))" >> "$dir/
 # (out/report_batchelor/across<A>/phi<phi>/checkpoint.slcp); with RESUME=1 a run
 # whose folder holds one continues from it (the same parameters; its result is
 # bit-identical to an uninterrupted run), and a run whose summary.json says ok
-# is not run again: a sweep at 8 across (~8 h on one core) can span sessions.
+# with the same phi, h, box and strain is not run again: a sweep at 8 across
+# (~8 h on one core) can span sessions.
 batchelor() {
   local d=0.32e-3 box=${BATCHELOR_BOX:-1.28e-3} strain=${BATCHELOR_STRAIN:-3}
   local jobs=${BATCHELOR_JOBS:-2} every=${BATCHELOR_CHECKPOINT:-0}
@@ -345,9 +346,14 @@ batchelor() {
     mkdir -p "$dir"
     run_one() {  # phi [eta_solvent]
       local out=out/report_batchelor/across$across/phi$1 resume=()
-      if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] &&
-         python3 -c "import json, sys; sys.exit(json.load(open('$out/summary.json')).get('status') != 'ok')"; then
-        echo "batchelor: across$across/phi$1 already done, not run again" >&2
+      if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] && python3 -c "
+import json, sys
+s = json.load(open('$out/summary.json'))
+p = s.get('parameters', {})
+same = all(abs(float(p.get(k, 'nan')) - v) <= 1e-12 * abs(v) for k, v in
+           (('phi', $1), ('h', $h), ('box', $box), ('strain', $strain)))
+sys.exit(s.get('status') != 'ok' or not same)"; then
+        echo "batchelor: across$across/phi$1 already done with these parameters, not run again" >&2
       else
         if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
         "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" \
