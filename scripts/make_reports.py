@@ -2309,8 +2309,8 @@ def _tolerance_section(runs, add):
     add("The 27-body run of the dt study at factor 30 (same placement, start and step) with other values of "
         "`implicit_tolerance` (the largest velocity residual the solve may leave, as a fraction of v_ref), each "
         "against the dt study's run at the default 1e-8. The row at 1e-8 is that run repeated with a later binary "
-        "(its revision in the table): it changes nothing but rounding, so its changes are the floor below which a "
-        "change means nothing in this chaotic many-body flow. Wall time on one thread, next to other runs.")
+        "(its revision in the table) whose changes to the operator's code change nothing but rounding: its changes "
+        "are the floor that rounding alone sets over this window. Wall time on one thread, next to other runs.")
     add("")
     add("| r_e | seed | tolerance | revision | applications / step | wall time [s] | phi_sim | sim − Jeffery (paired) "
         "| change of phi_sim | change of sim − Jeffery | largest change of the mean | RMS change per body |")
@@ -2324,13 +2324,40 @@ def _tolerance_section(runs, add):
         else:
             b = base[0]
             largest, rms = _changes_against(b, r)
-            changes = "%+.2f° | %+.2f° | %.2f° | %.2f°" % (
+            changes = "%+.1e° | %+.1e° | %.1e° | %.1e°" % (
                 x["phi_sim"] - b["res"]["phi_sim"], x["sim_minus_theory_paired"] - b["res"]["sim_minus_theory_paired"],
                 largest, rms)
         add("| %.2f | %d | %g | %s | %.1f | %.0f | %.2f ± %.2f° | %+.2f ± %.2f° | %s |" % (
             r["aspect"], r["seed"], pp["implicit_tolerance"], r["sm"].get("revision", "?")[:7],
             x["operator_applications_per_step"], x["wall_time_s"], x["phi_sim"], x["phi_sim_err"],
             x["sim_minus_theory_paired"], x["sim_minus_theory_err"], changes))
+    import glob
+    probes = []
+    for path in sorted(glob.glob(os.path.join(DATA, "anisotropy", "probe_full_tolerance_t*.json"))):
+        with open(path) as f:
+            sm = json.load(f)
+        if sm.get("status") == "ok":
+            probes.append(sm)
+    if probes:
+        probes.sort(key=lambda sm: float(sm["parameters"]["implicit_tolerance"]))
+        base = probes[0]
+        add("")
+        add("What the tolerance costs in the full configuration (`scripts/regenerate_reports.sh "
+            "anisotropy_probe_tolerance`: 180 bodies, r = %.2f, seed %d, factor 30, peculiar limit, the first %d steps "
+            "from the start on %d threads, one run after another on an otherwise idle machine; the run loop's time, "
+            "set-up excluded):" % (base["parameters"]["aspect"], base["parameters"]["seed"], base["results"]["steps"],
+                                    base["threads"]))
+        add("")
+        add("| tolerance | revision | steps | applications / step | s per step | against %g |"
+            % float(base["parameters"]["implicit_tolerance"]))
+        add("| --- | --- | --- | --- | --- | --- |")
+        b_sps = base["results"]["wall_time_s"] / base["results"]["steps"]
+        for sm in probes:
+            x = sm["results"]
+            sps = x["wall_time_s"] / x["steps"]
+            add("| %g | %s | %d | %.1f | %.2f | %.2fx |" % (
+                float(sm["parameters"]["implicit_tolerance"]), sm.get("revision", "?")[:7], x["steps"],
+                x["operator_applications_per_step"], sps, sps / b_sps))
 
 
 def _imex_dt_section(runs, add):

@@ -511,6 +511,21 @@ anisotropy_probe_imex30() {
     integrator=imex implicit_acoustic_factor=30 --threads 2 --out "$out" --quiet
   cp "$out/summary.json" reports/data/anisotropy/probe_full_imex30_threads2.json
 }
+# The full configuration's cost at other solve tolerances (the 27-body cell
+# shows what they do to the result: reports/table3.md): r = 1.5, seed 2, imex
+# factor 30, peculiar limit, strain 0.45 (~32 steps) from the start on two
+# threads, one tolerance after another (PROBE_TOLERANCES, default "1e-8
+# 1e-6"; ~5 min each; needs an otherwise idle machine to mean anything).
+anisotropy_probe_tolerance() {
+  mkdir -p reports/data/anisotropy
+  for tol in ${PROBE_TOLERANCES:-1e-8 1e-6}; do
+    local out=out/report_anisotropy_probe_tolerance/t$tol
+    "$build"/slurry run studies/anisotropy.lua aspect=1.5 seed=2 transient=0 samples_per_strain=10 strain=0.45 \
+      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=peculiar implicit_tolerance="$tol" \
+      --threads 2 --out "$out" --quiet
+    cp "$out/summary.json" "reports/data/anisotropy/probe_full_tolerance_t$tol.json"
+  done
+}
 for r in "$@"; do
   report=$r
   case $r in
@@ -519,6 +534,7 @@ for r in "$@"; do
     anisotropy_probe) anisotropy_probe; report=table3 ;;
     anisotropy_probe_imex) anisotropy_probe_imex; report=table3 ;;
     anisotropy_probe_imex30) anisotropy_probe_imex30; report=table3 ;;
+    anisotropy_probe_tolerance) anisotropy_probe_tolerance; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     jeffery_jitter) jeffery_jitter; report=jeffery ;;
