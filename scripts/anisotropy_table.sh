@@ -17,9 +17,15 @@
 #                                          (default 16) strain units, a checkpoint every 100
 #                                          steps (out/anisotropy/<tag>/checkpoint.slcp; resume
 #                                          with RESUME=1, below); ASPECTS default "1.0",
-#                                          SEEDS "1". ~9.6 s per step on 2 cores, ~1130 steps,
-#                                          ~3.0 h per aspect ratio at strain 16 (reports/table3.md;
-#                                          ADVECTIVE=imposed: 5.4 s, 2400 steps, ~3.6 h)
+#                                          SEEDS "1"; TOL sets implicit_tolerance (default: the
+#                                          study's 1e-8; 1e-6 moves the 27-body cell's result by
+#                                          0.003 deg and makes a step 0.88x as long: --tolerance).
+#                                          ~1123 steps at strain 16; on an idle machine ~6.0-6.7 s
+#                                          per step on 2 threads at 1e-8 (a step at strain 6-7 of
+#                                          the r = 1.5 strain-16 run; earlier runs that shared the
+#                                          machine went at 8.6-9.6 s), so ~2 h per aspect ratio
+#                                          (reports/table3.md; ADVECTIVE=imposed: 5.4 s, 2400
+#                                          steps, ~3.6 h)
 #   scripts/anisotropy_table.sh --convergence
 #                                          the reduced runs again on finer lattices (CELLS,
 #                                          default "20 24" spacings across the cell instead
@@ -84,6 +90,7 @@ elif [ "${1:-}" = "--full-imex" ]; then
   config=fullimex
   params=(n=180 h=4e-6 strain="${STRAIN:-16}" integrator=imex implicit_acoustic_factor="${FACTOR:-30}"
           implicit_advective_speed="${ADVECTIVE:-peculiar}" checkpoint_every=100)
+  if [ -n "${TOL:-}" ]; then params+=(implicit_tolerance="$TOL"); fi
   threads=${THREADS:-2}
   : "${ASPECTS:=1.0}" "${SEEDS:=1}"
 elif [ "${1:-}" = "--convergence" ]; then
