@@ -19,7 +19,8 @@
 #                                          with RESUME=1, below); ASPECTS default "1.0",
 #                                          SEEDS "1"; TOL sets implicit_tolerance (default: the
 #                                          study's 1e-8; 1e-6 moves the 27-body cell's result by
-#                                          0.003 deg and makes a step 0.88x as long: --tolerance).
+#                                          0.003 deg; the first 32 steps took 0.88x as long:
+#                                          --tolerance, anisotropy_probe_tolerance).
 #                                          ~1123 steps at strain 16; on an idle machine ~6.0-6.7 s
 #                                          per step on 2 threads at 1e-8 (a step at strain 6-7 of
 #                                          the r = 1.5 strain-16 run; earlier runs that shared the
