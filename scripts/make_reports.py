@@ -2298,6 +2298,34 @@ def _changes_against(ref, r):
     return largest, rms
 
 
+def _idle_segment(log_name, from_step):
+    """Steps per second over the last resumed segment of a run's log (reports/data/anisotropy/<log_name>),
+    from step from_step on: the progress lines' '(last N: x s/step, y applications/step)' intervals, weighted by N.
+    Returns (steps, s per step, applications per step, first step, last step) or None."""
+    import re
+    path = os.path.join(DATA, "anisotropy", log_name)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        lines = f.read().splitlines()
+    starts = [k for k, l in enumerate(lines) if " resumed from " in l]
+    seg = lines[starts[-1] + 1:] if starts else lines
+    pat = re.compile(r"step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
+    n = t = a = 0.0
+    first = last = None
+    for l in seg:
+        m = pat.search(l)
+        if not m or int(m.group(1)) - int(m.group(2)) < from_step:
+            continue
+        k = int(m.group(2))
+        n += k
+        t += k * float(m.group(3))
+        a += k * float(m.group(4))
+        first = int(m.group(1)) - k if first is None else first
+        last = int(m.group(1))
+    return (n, t / n, a / n, first, last) if n else None
+
+
 def _tolerance_section(runs, add):
     """Is the solve's tolerance converged? (scripts/anisotropy_table.sh --tolerance)"""
     tols = [r for r in runs if r["config"] == "tol"]
@@ -2358,6 +2386,19 @@ def _tolerance_section(runs, add):
             add("| %g | %s | %d | %.1f | %.2f | %.2fx |" % (
                 float(sm["parameters"]["implicit_tolerance"]), sm.get("revision", "?")[:7], x["steps"],
                 x["operator_applications_per_step"], sps, sps / b_sps))
+    # The strain-16 run's last segment ran on two threads with nothing else on the machine from step
+    # 431 on (a CI run shared it before that): its log gives the steady-state cost of a step.
+    g16 = [r for r in runs if r["tag"] == "fullimex_r1.5_s1_g16"]
+    seg = _idle_segment("log_fullimex_r1.5_s1_g16.txt", 431)
+    if g16 and seg:
+        x = g16[0]["res"]
+        steps16 = 16.0 / (g16[0]["sm"]["parameters"]["rate"] * x["dt_mean"])
+        add("")
+        add("Steady state, from the strain-16 run's log (`log_fullimex_r1.5_s1_g16.txt`; its last segment, resumed "
+            "on two threads, revision %s, tolerance 1e-8; steps %d-%d, when nothing else ran on the machine): %.2f s per "
+            "step at %.1f applications per step, i.e. %.2f h for the %.0f steps of a strain-16 run (set-up and "
+            "checkpoints not included)." % (
+                g16[0]["sm"].get("revision", "?")[:7], seg[3], seg[4], seg[1], seg[2], seg[1] * steps16 / 3600, steps16))
 
 
 def _imex_dt_section(runs, add):
@@ -2747,7 +2788,10 @@ def table3():
                 "(v_ref = rate L / 2) at 0.44x that, 'peculiar' runs take the acoustic factor's step (the motion "
                 "relative to the shear bounds the advective limit instead: the section on dt below). Each row is one run "
                 "over its own strain window (the study's default is [2, 16]; a shorter one has a larger error). "
-                "Wall time on this 2-core machine, set-up included.")
+                "Wall time on this 2-core machine, set-up included; every run here shared the machine with other jobs "
+                "for part of its time, and a run resumed from its checkpoints counts all its parts (the strain-16 run "
+                "went on one thread, then on two), so these wall times are not cost figures: the tolerance section "
+                "below has a step's cost on an otherwise idle machine.")
             p = plt()
             fig, axes = p.subplots(1, len(fullimex), figsize=(4.6 * len(fullimex), 3.8), sharey=True, squeeze=False)
             for ax, r in zip(axes[0], fullimex):
