@@ -21,10 +21,10 @@
 #                                          study's 1e-8; 1e-6 moves the 27-body cell's result by
 #                                          0.003 deg; the first 32 steps took 0.88x as long:
 #                                          --tolerance, anisotropy_probe_tolerance).
-#                                          ~1123 steps at strain 16; on an idle machine ~6.0-6.7 s
-#                                          per step on 2 threads at 1e-8 (a step at strain 6-7 of
-#                                          the r = 1.5 strain-16 run; earlier runs that shared the
-#                                          machine went at 8.6-9.6 s), so ~2 h per aspect ratio
+#                                          ~1123 steps at strain 16; on an idle machine ~7.4 s per
+#                                          step on 2 threads at 1e-8 (6.3-8.4 s; strain 6-9 of the
+#                                          r = 1.5 strain-16 run; earlier runs that shared the
+#                                          machine went at 8.6-9.6 s), so ~2.3 h per aspect ratio
 #                                          (reports/table3.md; ADVECTIVE=imposed: 5.4 s, 2400
 #                                          steps, ~3.6 h)
 #   scripts/anisotropy_table.sh --convergence
