@@ -2298,9 +2298,10 @@ def _changes_against(ref, r):
     return largest, rms
 
 
-def _idle_segment(log_name, from_step):
-    """Steps per second over the last resumed segment of a run's log (reports/data/anisotropy/<log_name>),
-    from step from_step on: the progress lines' '(last N: x s/step, y applications/step)' intervals, weighted by N.
+def _idle_segment(log_name, segment, from_step, to_step):
+    """The cost of a step over steps from_step..to_step of the segment-th resumed segment (0: the first run)
+    of a run's log (reports/data/anisotropy/<log_name>): the progress lines' '(last N: x s/step,
+    y applications/step)' intervals inside that range, weighted by N.
     Returns (steps, s per step, applications per step, first step, last step) or None."""
     import re
     path = os.path.join(DATA, "anisotropy", log_name)
@@ -2308,14 +2309,16 @@ def _idle_segment(log_name, from_step):
         return None
     with open(path) as f:
         lines = f.read().splitlines()
-    starts = [k for k, l in enumerate(lines) if " resumed from " in l]
-    seg = lines[starts[-1] + 1:] if starts else lines
+    starts = [-1] + [k for k, l in enumerate(lines) if " resumed from " in l] + [len(lines)]
+    if segment + 1 >= len(starts):
+        return None
+    seg = lines[starts[segment] + 1:starts[segment + 1]]
     pat = re.compile(r"step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
     n = t = a = 0.0
     first = last = None
     for l in seg:
         m = pat.search(l)
-        if not m or int(m.group(1)) - int(m.group(2)) < from_step:
+        if not m or int(m.group(1)) - int(m.group(2)) < from_step or int(m.group(1)) > to_step:
             continue
         k = int(m.group(2))
         n += k
@@ -2386,15 +2389,15 @@ def _tolerance_section(runs, add):
             add("| %g | %s | %d | %.1f | %.2f | %.2fx |" % (
                 float(sm["parameters"]["implicit_tolerance"]), sm.get("revision", "?")[:7], x["steps"],
                 x["operator_applications_per_step"], sps, sps / b_sps))
-    # The strain-16 run's last segment ran on two threads with nothing else on the machine from step
-    # 431 on (a CI run shared it before that): its log gives the steady-state cost of a step.
+    # The strain-16 run's third segment (resumed on two threads in session 14) had the machine to
+    # itself over steps 431-643 (a CI run shared it before; other runs after): the steady-state cost.
     g16 = [r for r in runs if r["tag"] == "fullimex_r1.5_s1_g16"]
-    seg = _idle_segment("log_fullimex_r1.5_s1_g16.txt", 431)
+    seg = _idle_segment("log_fullimex_r1.5_s1_g16.txt", 2, 431, 643)
     if g16 and seg:
         x = g16[0]["res"]
         steps16 = 16.0 / (g16[0]["sm"]["parameters"]["rate"] * x["dt_mean"])
         add("")
-        add("Steady state, from the strain-16 run's log (`log_fullimex_r1.5_s1_g16.txt`; its last segment, resumed "
+        add("Steady state, from the strain-16 run's log (`log_fullimex_r1.5_s1_g16.txt`; its third segment, resumed "
             "on two threads, revision %s, tolerance 1e-8; steps %d-%d, when nothing else ran on the machine): %.2f s per "
             "step at %.1f applications per step, i.e. %.2f h for the %.0f steps of a strain-16 run (set-up and "
             "checkpoints not included)." % (
