@@ -2329,6 +2329,12 @@ def _idle_segment(log_name, segment, from_step, to_step):
     return (n, t / n, a / n, first, last) if n else None
 
 
+def _imexdt_factor30(runs, r):
+    """The dt study's 27-body runs at factor 30 with run r's aspect ratio and seed (the same cell and start)."""
+    return [c for c in runs if c["config"] == "imexdt" and c["aspect"] == r["aspect"] and c["seed"] == r["seed"]
+            and abs(float(c["sm"]["parameters"]["implicit_acoustic_factor"]) - 30) < 1e-9]
+
+
 def _tolerance_section(runs, add):
     """Is the solve's tolerance converged? (scripts/anisotropy_table.sh --tolerance)"""
     tols = [r for r in runs if r["config"] == "tol"]
@@ -2347,8 +2353,7 @@ def _tolerance_section(runs, add):
         "| change of phi_sim | change of sim − Jeffery | largest change of the mean | RMS change per body |")
     add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in sorted(tols, key=lambda r: (r["aspect"], r["seed"], -float(r["sm"]["parameters"]["implicit_tolerance"]))):
-        base = [c for c in runs if c["config"] == "imexdt" and c["aspect"] == r["aspect"] and c["seed"] == r["seed"]
-                and abs(float(c["sm"]["parameters"]["implicit_acoustic_factor"]) - 30) < 1e-9]
+        base = _imexdt_factor30(runs, r)
         x, pp = r["res"], r["sm"]["parameters"]
         if not base:
             changes = "no run at 1e-8 of this seed | | |"
@@ -2869,10 +2874,7 @@ def table3():
                 "at factor 30, and the last columns compare those same bodies in both. What sim − Jeffery is left "
                 "here is the lattice bodies' own error at 7.9 spacings across b (7.6 in the 180-body cell), not the suspension's.")
             add("")
-            _dilute_rows(diluteh4, lambda r: [c for c in runs if c["config"] == "imexdt" and c["aspect"] == r["aspect"]
-                                              and c["seed"] == r["seed"]
-                                              and abs(float(c["sm"]["parameters"]["implicit_acoustic_factor"]) - 30) < 1e-9],
-                         add)
+            _dilute_rows(diluteh4, lambda r: _imexdt_factor30(runs, r), add)
             for a in sorted({r["aspect"] for r in diluteh4}):
                 d = [s_ - j_ for r in diluteh4 if r["aspect"] == a for s_, j_ in _body_averages(r["tag"])]
                 if len(d) < 2:
