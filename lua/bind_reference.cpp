@@ -364,6 +364,25 @@ int l_fit_aspect(lua_State* L) {
   return 1;
 }
 
+int l_fit_orbit(lua_State* L) {
+  const char* fn = "fit_orbit";
+  check_nargs(L, fn, 2, 3, "(t, phi_deg [, phi0_deg])");
+  const auto t = arg_numbers(L, 1, "fit_orbit: t");
+  const auto phi = arg_numbers(L, 2, "fit_orbit: phi_deg");
+  const double phi0 = lua_gettop(L) >= 3 && !lua_isnil(L, 3) ? arg_number(L, 3, fn, "phi0") : 0.0;
+  study_of(L).enter_compute(L);
+  const auto f = ref::fit_orbit(t, phi, phi0);
+  push_record(L, {{"rate", f.rate},
+                  {"rate_err", f.rate_error},
+                  {"aspect", f.aspect},
+                  {"aspect_err", f.aspect_error},
+                  {"correlation", f.correlation},
+                  {"rms_residual_deg", f.rms_residual_deg},
+                  {"iterations", f.iterations},
+                  {"n", static_cast<double>(t.size())}});
+  return 1;
+}
+
 int l_fit_period(lua_State* L) {
   const char* fn = "fit_period";
   check_nargs(L, fn, 2, 3, "(t, phi_deg [, phi_ref_deg])");
@@ -443,6 +462,7 @@ void open_reference_api(lua_State* L) {
                     {"einstein_2d", protect<l_einstein_2d>},
                     {"fit_shear_rate", protect<l_fit_shear_rate>},
                     {"fit_aspect", protect<l_fit_aspect>},
+                    {"fit_orbit", protect<l_fit_orbit>},
                     {"fit_period", protect<l_fit_period>},
                     {"block_average", protect<l_block_average>},
                     {"fit_intrinsic_viscosity", protect<l_fit_intrinsic_viscosity>}});

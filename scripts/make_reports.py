@@ -786,6 +786,7 @@ def jeffery():
     lines += _jeffery_low_stiffness_variants()
     lines += _jeffery_tolerance()
     lines += _jeffery_spheroid()
+    lines += _jeffery_orbit_fits()
     lines += [
         "",
         "Not in this report yet: " + ", ".join(
@@ -1154,8 +1155,8 @@ def _jeffery_low_stiffness():
     if implied:
         lines += ["", "The period error that the fitted aspect alone implies (Jeffery's T ~ r + 1/r): " + "; ".join(implied)
                   + ". A fit of the aspect at the nominal rate also absorbs part of a uniform slow-down, so this"
-                  " does not by itself separate the lattice body's effective shape from its rotation rate; a joint fit"
-                  " of rate and aspect would (not in the reference module yet)."]
+                  " does not by itself separate the lattice body's effective shape from its rotation rate: the joint"
+                  " fit of both (section 'Rate or shape?' below) does."]
     lines += ["", "Against the issue's targets for the best configuration (period under 1%, max angle deviation under",
               "2 deg, fitted aspect within 2%): " + "; ".join(
                   "h = %.2g mm, cell %.3g mm: period %s, max angle %s, aspect %s" % (
@@ -1241,6 +1242,131 @@ def _jeffery_spheroid():
                              "where it is" if abs(fa1 - fa2) < 0.02 else "moved too",
                              low[1][1]["results"]["body_particles"]))
             lines += ["", text]
+    return lines
+
+
+def _jeffery_orbit_fits():
+    """Rate or shape: the joint fit of shear rate and aspect ratio over the committed runs
+    (reports/data/jeffery/orbit_fits.csv, written by studies/orbit_fits.lua)."""
+    path = os.path.join(DATA, "jeffery", "orbit_fits.csv")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        fits = {r["run"]: r for r in csv.DictReader(f)}
+    tr = lambda r: r + 1 / r
+
+    def parts(r):
+        """Period error split as T ~ (r + 1/r) / gdot: the rate's part, the shape's part."""
+        g, g0 = float(r["orbit_rate"]), float(r["nominal_rate"])
+        a, a0 = float(r["orbit_aspect"]), float(r["aspect"])
+        return g0 / g - 1, tr(a) / tr(a0) - 1
+
+    lines = ["", "## Rate or shape? The joint fit of rate and aspect", "",
+             "`slurry.reference.fit_orbit` fits the shear rate and the aspect ratio of Jeffery's curve together "
+             "(`studies/orbit_fits.lua` over every committed run, `reports/data/jeffery/orbit_fits.csv`). The mean "
+             "rotation rate fixes rate / (r + 1/r); how unevenly the body turns (r^2 is its fastest over its slowest "
+             "rotation rate) fixes r. So a body that turns uniformly too slowly (the rate is off) is told from one that "
+             "turns like a rounder or longer body (the aspect is off), which the one-parameter fits above cannot do: "
+             "the aspect at the nominal rate takes up a slow-down as well. As T ~ (r + 1/r) / rate, the period error "
+             "splits into the rate's part, nominal / fitted − 1, and the shape's part, (r + 1/r) / (r0 + 1/r0) − 1 "
+             "(the two add up to it to first order). The fits' formal errors (independent residuals assumed) are "
+             "not shown: a simulated series' residuals are smooth and correlated, and the runs' own scatter (the "
+             "ensembles below) is the honest measure; rate and aspect are strongly correlated over one turn "
+             "(correlation ~0.97), less over half a turn.", ""]
+    groups = [
+        ("paper's set-up (K = 1000, explicit)", ["orientation_h0.2e-3.csv", "orientation_h0.1e-3.csv",
+                                                 "orientation_h0.05e-3.csv"]),
+        ("paper's set-up, imex factor 30, h = 0.05 mm", ["imex_paper/orientation_imex30_h0.05e-3.csv"]),
+        ("K = 1000, cells of 7.6 and 10 mm", ["box/orientation_h0.2e-3_L7.6e-3.csv", "box/orientation_h0.2e-3_L10e-3.csv",
+                                              "box/orientation_h0.1e-3_L7.6e-3.csv", "box/orientation_h0.1e-3_L10e-3.csv"]),
+        ("K = 42, real density, imex factor 2", ["low_stiffness/orientation_h0.2e-3.csv",
+                                                 "low_stiffness/orientation_h0.1e-3.csv",
+                                                 "low_stiffness/orientation_h0.2e-3_L7.4e-3.csv",
+                                                 "low_stiffness/orientation_h0.2e-3_L9.8e-3.csv",
+                                                 "low_stiffness_variants/orientation_wendland_h0.1.csv"]),
+        ("2D ellipse, K = 1000, explicit, 0.55 periods", ["sound_speed/orientation_Re0.1_c0.csv"]),
+        ("3D spheroid", ["spheroid/orientation_h0.2e-3.csv", "spheroid_low_stiffness/orientation_h0.2e-3.csv"]),
+    ]
+    extra = sorted(k for k in fits if k.startswith("ellipsoid_c/"))
+    if extra:
+        groups.append(("3D ellipsoid, third axis c along z (K = 1000, explicit, 0.55 periods)", extra))
+    lines += ["| runs | run | samples | reached [deg] | fitted rate [1/s] | fitted aspect | aspect at the nominal rate | "
+              "period error: rate's part | shape's part |", "|---|---|---|---|---|---|---|---|---|"]
+    for name, keys in groups:
+        for k in keys:
+            r = fits.get(k)
+            if not r:
+                continue
+            pr, ps = parts(r)
+            lines.append("| %s | `%s` | %s | %.0f | %.2f | %.4f (%+.1f%%) | %.4f | %+.2f%% | %+.2f%% |" % (
+                name, k, r["samples"], float(r["final_angle_deg"]), float(r["orbit_rate"]), float(r["orbit_aspect"]),
+                100 * (float(r["orbit_aspect"]) / float(r["aspect"]) - 1), float(r["aspect_at_nominal_rate"]),
+                100 * pr, 100 * ps))
+    # Jittered ensembles: mean and standard deviation over the starts.
+    import re
+    ens = {}
+    for k, r in fits.items():
+        m = re.fullmatch(r"(.*/)orientation_(?:(.+)_)?jitter_s\d+(_tol1e-10)?(_h[0-9.e-]+)?\.csv", k)
+        if not m:  # jitter/: the paper's set-up, orientation_h<h>_s<seed>.csv
+            m2 = re.fullmatch(r"jitter/orientation_(h[0-9.e-]+)_s\d+\.csv", k)
+            if m2 and float(r["final_angle_deg"]) >= 180:
+                ens.setdefault("jitter/%s" % m2.group(1), []).append(r)
+            continue
+        if float(r["final_angle_deg"]) >= 180:
+            ens.setdefault("%s%s%s%s" % (m.group(1), m.group(2) or "base", m.group(3) or "", m.group(4) or ""),
+                           []).append(r)
+    if ens:
+        lines += ["", "Ensembles of jittered starts (1% of dx; mean ± standard deviation over the starts):", "",
+                  "| ensemble | starts | fitted rate [1/s] | fitted aspect | period error: rate's part | shape's part |",
+                  "|---|---|---|---|---|---|"]
+        for key in sorted(ens):
+            rs = ens[key]
+            if len(rs) < 2:
+                continue
+            g = [float(r["orbit_rate"]) for r in rs]
+            a = [float(r["orbit_aspect"]) for r in rs]
+            pr = [100 * parts(r)[0] for r in rs]
+            ps = [100 * parts(r)[1] for r in rs]
+            ms = lambda v: (sum(v) / len(v), math.sqrt(sum((x - sum(v) / len(v)) ** 2 for x in v) / (len(v) - 1)))
+            lines.append("| `%s` | %d | %.2f ± %.2f | %.4f ± %.4f | %+.2f ± %.2f%% | %+.2f ± %.2f%% |" % (
+                (key,) + (len(rs),) + ms(g) + ms(a) + ms(pr) + ms(ps)))
+    # What the rows say, computed.
+    say = []
+    top = [fits.get(k) for k in ("orientation_h0.2e-3.csv", "orientation_h0.1e-3.csv", "orientation_h0.05e-3.csv")]
+    if all(top):
+        say.append("At the paper's set-up the body has the right shape at every h (fitted aspect %s for 1.444) and turns "
+                   "uniformly too slowly at the coarse ones: the rate's part of the period error is %s at h = 0.2, 0.1, "
+                   "0.05 mm." % (", ".join("%.3f" % float(r["orbit_aspect"]) for r in top),
+                                 ", ".join("%+.2f%%" % (100 * parts(r)[0]) for r in top)))
+    jit = {h: ens.get("jitter/h%s" % h, []) for h in ("0.2e-3", "0.1e-3")}
+    if all(len(v) >= 2 for v in jit.values()):
+        bits = []
+        for h, v in jit.items():
+            d = [100 * parts(r)[0] for r in v]
+            m = sum(d) / len(d)
+            se = math.sqrt(sum((x - m) ** 2 for x in d) / (len(d) - 1) / len(d))
+            bits.append("%+.2f ± %.2f%% at h = %.2g mm (%d starts; %s)" % (
+                m, se, float(h) * 1e3, len(d), "a slow-down" if m > 2 * se else "no slow-down resolved"))
+        say.append("The exact lattice's start is not a typical one, though: from starts jittered by 1% of dx the rate's "
+                   "part is " + ", ".join(bits) + " (mean ± its standard error).")
+    low = fits.get("low_stiffness/orientation_h0.2e-3.csv")
+    if low:
+        say.append("At K = 42 it is the other way round: the rate is within %+.2f%% and the body turns like a longer "
+                   "one (aspect %.3f, the shape's part %+.2f%%)." % (
+                       100 * (float(low["orbit_rate"]) / 30 - 1), float(low["orbit_aspect"]), 100 * parts(low)[1]))
+    sph = [fits.get(k) for k in ("spheroid/orientation_h0.2e-3.csv", "spheroid_low_stiffness/orientation_h0.2e-3.csv")]
+    if all(sph):
+        say.append("The 3D spheroid turns at the right rate (%s 1/s at K = 1000 and 42) like a much rounder body "
+                   "(aspect %s): its error is all shape (%s), where the ellipse on the same lattice has the right shape "
+                   "at K = 1000." % (" and ".join("%.2f" % float(r["orbit_rate"]) for r in sph),
+                                     " and ".join("%.3f" % float(r["orbit_aspect"]) for r in sph),
+                                     " and ".join("%+.2f%%" % (100 * parts(r)[1]) for r in sph)))
+    if extra:
+        say.append("Ellipsoids with the third axis c along z: " + "; ".join(
+            "`%s` aspect %.3f, rate %.2f" % (k, float(fits[k]["orbit_aspect"]), float(fits[k]["orbit_rate"]))
+            for k in extra) + " (Jeffery: the same rotation as the ellipse whatever c is).")
+    if say:
+        lines += [""] + [" ".join(say)]
     return lines
 
 

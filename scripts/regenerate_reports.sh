@@ -202,6 +202,22 @@ jeffery_3d_low_stiffness() {
     cp "$out/summary.json" "$dir/summary_h$h.json"
   done
 }
+# Ellipsoids whose third axis c lies along the vorticity z (JEFFERY_3D_C, full
+# lengths, default "3e-3 1.8e-3"; box_z 4 mm): Jeffery turns them like the
+# ellipse whatever c is, so a long c is a nearly 2D body in the 3D code. The
+# settings of jeffery_3d (K = 1000, explicit, 0.55 periods), ~15 min a run on one core.
+jeffery_3d_c() {
+  local dir=reports/data/jeffery/ellipsoid_c
+  mkdir -p "$dir"
+  for c in ${JEFFERY_3D_C:-3e-3 1.8e-3}; do
+    jeffery_run "out/report_jeffery_3d_c/c$c" "$dir" "c$c" dim=3 h=0.2e-3 c="$c" box_z=4e-3 periods=0.55
+  done
+}
+# The joint fit of rate and aspect (slurry.reference.fit_orbit) over every
+# committed Jeffery run: reports/data/jeffery/orbit_fits.csv (seconds).
+jeffery_orbit_fits() {
+  "$build"/slurry run studies/orbit_fits.lua --out out/report_orbit_fits --quiet
+}
 # The cost per step of the same runs, timed alone (nothing else on the
 # machine): short windows, one thread; make_reports.py multiplies by the long
 # runs' step counts (cost.csv: h, tag, steps, wall_time_s).
@@ -550,6 +566,8 @@ for r in "$@"; do
     jeffery_low_stiffness_variants) jeffery_low_stiffness_variants; report=jeffery ;;
     jeffery_3d) jeffery_3d; report=jeffery ;;
     jeffery_3d_low_stiffness) jeffery_3d_low_stiffness; report=jeffery ;;
+    jeffery_3d_c) jeffery_3d_c; jeffery_orbit_fits; report=jeffery ;;
+    jeffery_orbit_fits) jeffery_orbit_fits; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     batchelor_stiffness) batchelor_stiffness; report=batchelor ;;

@@ -10,6 +10,8 @@ local h        = param("h", 0.2e-3, "smoothing length [m]")
 local dx       = param("dx", h, "lattice spacing [m] (default h)")
 local a        = param("a", 1.3e-3, "major axis, full length [m]")
 local b        = param("b", 0.9e-3, "minor axis, full length [m]")
+local c        = param("c", 0.0, "3D: the third axis, along the vorticity z, full length [m] (0: b, the prolate spheroid; "
+                       .. "Jeffery's in-plane rotation of an ellipsoid with an axis along z does not depend on it)", { min = 0 })
 local L        = param("box", 5e-3, "cell edge [m]")
 local Lz       = param("box_z", L, "3D: cell edge along the vorticity direction z [m]")
 local rate     = param("rate", 30.0, "shear rate [1/s]", { min = 0 })
@@ -60,9 +62,15 @@ local sim = slurry.scene{
 -- closest to the imposed shear (for an ellipse that is Jeffery's initial rate).
 -- 3D: a prolate spheroid (a, b, b) whose axis starts along y stays in the
 -- flow-gradient plane and follows the same phi(t) as the ellipse (Jeffery
--- 1922, orbit constant infinite; physics.md section 4).
+-- 1922, orbit constant infinite; physics.md section 4). With c > 0 the third
+-- axis, along z, is c: an ellipsoid with a principal axis along the vorticity
+-- turns about it at dphi/dt = rate (a^2 cos^2 phi + b^2 sin^2 phi) / (a^2 + b^2)
+-- whatever c is (Jeffery 1922), the ellipse's rate: a long c tells whether the
+-- 3D code turns a nearly 2D body as the 2D code does.
+local c3 = c > 0 and c or b
 local body = dim == 3
-  and sim:add_body(slurry.shape.ellipsoid{ axes = { a, b, b }, center = { L / 2, L / 2, Lz / 2 }, axis = { 0, 1, 0 } })
+  and sim:add_body(slurry.shape.ellipsoid{ axes = { a, b, c3 }, center = { L / 2, L / 2, Lz / 2 }, axis = { 0, 1, 0 },
+                                           second_axis = { 1, 0, 0 } })
   or sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
 local info = sim:info()
 -- K = rho0 c0^2 / (eta rate): bulk modulus over the viscous stress scale. The orbit's error
@@ -108,7 +116,7 @@ local results = {
   max_angle_error_deg = max_err, rms_angle_error_deg = math.sqrt(sum2 / math.max(n, 1)),
   particles = sim:particle_count(), body_particles = body:particle_count(),
   steps = stats.steps, wall_time_s = stats.wall_time_s, Re = Re, Re_cell = stats.Re, Mach = stats.Mach,
-  density = rho, aspect = r, shifting = shifting, rho_min = stats.rho_min, rho_max = stats.rho_max,
+  density = rho, aspect = r, c = dim == 3 and c3 or nil, shifting = shifting, rho_min = stats.rho_min, rho_max = stats.rho_max,
   integrator = integrator, dt = stats.dt_max, operator_applications_per_step = stats.operator_applications_per_step,
   sound_speed = info.sound_speed, stiffness_K = stiffness_K,
 }
@@ -117,6 +125,15 @@ if reference and reference.fit_shear_rate and #ts > 3 then
   if ok then results.fitted_rate = fit.rate end
   local ok2, fa = pcall(reference.fit_aspect, ts, phis, rate)
   if ok2 then results.fitted_aspect = fa.aspect end
+  -- Both at once: a uniform slow-down (orbit_fit_rate below the nominal rate)
+  -- told apart from a body that turns like a rounder or longer one (orbit_fit_aspect).
+  if reference.fit_orbit then
+    local ok3, fo = pcall(reference.fit_orbit, ts, phis)
+    if ok3 then
+      results.orbit_fit_rate, results.orbit_fit_aspect = fo.rate, fo.aspect
+      results.orbit_fit_correlation, results.orbit_fit_rms_deg = fo.correlation, fo.rms_residual_deg
+    end
+  end
 end
 slurry.result(results)
 slurry.log(string.format("jeffery: period %s (ref %.4g s), t90 %s, t180 %s, max |dphi| %.2f deg, %d steps in %.1f s",

@@ -28,6 +28,8 @@ slurry_lua_test(reference_bad_empty ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_em
   EXPECT_ERROR "reference_bad_empty\\.lua:2: fit_period: t is empty")
 slurry_lua_test(reference_bad_nonfinite ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_nonfinite.lua
   EXPECT_ERROR "reference_bad_nonfinite\\.lua:2: fit_aspect: phi_deg\\[2\\] is not finite")
+slurry_lua_test(reference_bad_orbit_fit ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_orbit_fit.lua
+  EXPECT_ERROR "reference_bad_orbit_fit\\.lua:2: fit_orbit: needs at least 4 points, got 3")
 slurry_lua_test(reference_bad_key ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_key.lua
   EXPECT_ERROR "reference_bad_key\\.lua:2: unknown key 'windw' in jeffery_ensemble \\(did you mean 'window'\\?\\)")
 slurry_lua_test(reference_bad_window ${CMAKE_CURRENT_SOURCE_DIR}/reference_bad_window.lua

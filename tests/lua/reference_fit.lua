@@ -32,6 +32,15 @@ assert(math.abs(a.aspect / r - 1) < 1e-10, "noise-free aspect " .. a.aspect)
 local an = R.fit_aspect(t, noisy, g)
 assert(math.abs(an.aspect - r) < 4 * an.aspect_err, "noisy aspect " .. an.aspect .. " +- " .. an.aspect_err)
 
+-- Both at once: the exact series gives both back; the noisy one within 4 formal errors of each.
+local o = R.fit_orbit(t, clean)
+assert(math.abs(o.rate / g - 1) < 1e-9 and math.abs(o.aspect / r - 1) < 1e-9,
+       "noise-free orbit fit " .. o.rate .. ", " .. o.aspect)
+local on = R.fit_orbit(t, noisy)
+assert(math.abs(on.rate - g) < 4 * on.rate_err and math.abs(on.aspect - r) < 4 * on.aspect_err,
+       string.format("noisy orbit fit rate %.5f +- %.5f, aspect %.5f +- %.5f", on.rate, on.rate_err, on.aspect, on.aspect_err))
+assert(on.correlation > 0.5 and on.correlation < 1 and on.n == #t, "correlation " .. on.correlation)
+
 local p = R.fit_period(t, clean)
 -- Linear interpolation between samples T/320 apart: ~1e-6 relative.
 assert(p.from == "t360" and math.abs(p.period / T - 1) < 1e-5, "period " .. tostring(p.period))

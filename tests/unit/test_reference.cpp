@@ -481,6 +481,76 @@ BOOST_AUTO_TEST_CASE(noisy_series_rate_and_error_estimate) {
   BOOST_TEST(std::fabs(mean - g) < 4.0 * err / std::sqrt(trials));  // unbiased
 }
 
+BOOST_AUTO_TEST_CASE(joint_orbit_fit_tells_rate_from_aspect) {
+  const double r = 1.44, g = 29.51;
+  const double T = jeffery_period(r, g);
+  // Noise-free, a full turn and a shifted start: both recovered to the optimiser's tolerance.
+  const auto t = linspace(0.0, T, 200);
+  std::vector<double> phi;
+  for (double tt : t) phi.push_back(jeffery_angle(tt, r, g, 5.0));
+  const auto f = fit_orbit(t, phi, 5.0);
+  BOOST_TEST(std::fabs(f.rate / g - 1.0) < 1e-9);
+  BOOST_TEST(std::fabs(f.aspect / r - 1.0) < 1e-9);
+  BOOST_TEST(f.rms_residual_deg < 1e-8);
+  // The point of the joint fit: a body of the right shape turning 2% too
+  // slowly. fit_aspect at the nominal 30 puts the slow-down into r (which of
+  // r, 1/r: the longer one, as T ~ r + 1/r grows); fit_orbit gives both back.
+  const double nominal = g / 0.98;
+  BOOST_TEST(fit_aspect(t, phi, nominal, 5.0).value > 1.03 * r);
+  // Oblate in-plane (r < 1) and half a turn only: its own branch, both recovered.
+  const auto th = linspace(0.0, 0.55 * jeffery_period(0.6, g), 120);
+  std::vector<double> ph;
+  for (double tt : th) ph.push_back(jeffery_angle(tt, 0.6, g));
+  const auto o = fit_orbit(th, ph);
+  BOOST_TEST(std::fabs(o.aspect / 0.6 - 1.0) < 1e-9);
+  BOOST_TEST(std::fabs(o.rate / g - 1.0) < 1e-9);
+  // A nearly round body: r = 1.02 turns almost uniformly, yet the fit still finds it.
+  std::vector<double> pr;
+  for (double tt : t) pr.push_back(jeffery_angle(tt, 1.02, 30.0));
+  const auto round = fit_orbit(t, pr);
+  BOOST_TEST(std::fabs(round.aspect / 1.02 - 1.0) < 1e-8);
+  BOOST_TEST(std::fabs(round.rate / 30.0 - 1.0) < 1e-8);
+}
+
+BOOST_AUTO_TEST_CASE(joint_orbit_fit_error_estimate) {
+  // One period of r = 1.44 sampled 400 times with sigma = 0.5 deg: the formal
+  // errors of rate and aspect match the scatter of 60 fits, and the fit is unbiased.
+  const double r = 1.44, g = 29.51, sigma = 0.5;
+  const auto t = linspace(0.0, jeffery_period(r, g), 400);
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 7);
+  const int trials = 60;
+  double sg = 0.0, sg2 = 0.0, sr = 0.0, sr2 = 0.0, eg = 0.0, er = 0.0, sgr = 0.0, corr = 0.0;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> phi;
+    for (double tt : t) phi.push_back(jeffery_angle(tt, r, g) + gsl_ran_gaussian(rng, sigma));
+    const auto f = fit_orbit(t, phi);
+    sg += f.rate;
+    sg2 += f.rate * f.rate;
+    sr += f.aspect;
+    sr2 += f.aspect * f.aspect;
+    sgr += f.rate * f.aspect;
+    eg += f.rate_error;
+    er += f.aspect_error;
+    corr += f.correlation;
+  }
+  gsl_rng_free(rng);
+  const double mg = sg / trials, mr = sr / trials;
+  const double sdg = std::sqrt((sg2 - trials * mg * mg) / (trials - 1));
+  const double sdr = std::sqrt((sr2 - trials * mr * mr) / (trials - 1));
+  const double cgr = (sgr - trials * mg * mr) / (trials - 1) / (sdg * sdr);
+  BOOST_TEST_MESSAGE("60 joint fits: rate " << mg << " spread " << sdg << " formal " << eg / trials << "; aspect " << mr
+                     << " spread " << sdr << " formal " << er / trials << "; correlation " << cgr << " formal "
+                     << corr / trials);
+  // A standard deviation from 60 samples is known to 9%; 30% is > 3 sigma.
+  BOOST_TEST(std::fabs(sdg / (eg / trials) - 1.0) < 0.3);
+  BOOST_TEST(std::fabs(sdr / (er / trials) - 1.0) < 0.3);
+  BOOST_TEST(std::fabs(mg - g) < 4.0 * sdg / std::sqrt(trials));
+  BOOST_TEST(std::fabs(mr - r) < 4.0 * sdr / std::sqrt(trials));
+  // The sample correlation of 60 pairs has a standard error ~ (1 - c^2)/sqrt(60) <= 0.13.
+  BOOST_TEST(std::fabs(cgr - corr / trials) < 0.4);
+}
+
 BOOST_AUTO_TEST_CASE(period_from_crossings) {
   const double r = 1.44, g = 30.0, T = jeffery_period(r, g);
   const auto t = linspace(0.0, 1.2 * T, 2401);
@@ -529,6 +599,9 @@ BOOST_AUTO_TEST_CASE(bad_series_are_named) {
   check_throws([&] { fit_shear_rate(t, {30.0, 20.0, 10.0, 0.0}, 1.44); }, {"fit_shear_rate", "phi_deg", "grow"});
   check_throws([&] { fit_aspect(t, phi, 0.0); }, {"fit_aspect", "shear_rate"});
   check_throws([&] { fit_aspect({0.0, 1.0}, {0.0, 1.0}, 1.0); }, {"fit_aspect", "at least 3 points"});
+  check_throws([&] { fit_orbit({0.0, 0.1, 0.2}, {0.0, 1.0, 2.0}); }, {"fit_orbit", "at least 4 points"});
+  check_throws([&] { fit_orbit(t, {30.0, 20.0, 10.0, 0.0}); }, {"fit_orbit", "phi_deg", "grow"});
+  check_throws([&] { fit_orbit(t, phi, NAN); }, {"fit_orbit", "phi0", "finite"});
   check_throws([&] { fit_period({0.0}, {}); }, {"fit_period", "phi_deg is empty"});
   check_throws([&] { fit_period(t, {5.0, 10.0, 20.0, 30.0}); }, {"fit_period", "above phi_ref"});
   check_throws([&] { fit_period({0.0, 0.1, 0.1, 0.3}, phi); }, {"fit_period", "t[3]"});

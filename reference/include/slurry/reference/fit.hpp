@@ -34,6 +34,26 @@ FitResult fit_shear_rate(const std::vector<double>& t, const std::vector<double>
 FitResult fit_aspect(const std::vector<double>& t, const std::vector<double>& phi_deg,
                      double shear_rate, double phi0_deg = 0.0);
 
+// Joint least-squares fit of gdot and r (both as logarithms) in
+// phi(t) = jeffery_angle(t, r, gdot, phi0_deg): the mean rotation rate fixes
+// gdot / (r + 1/r), how unevenly the body turns fixes r, so a uniform slow-down
+// (rate) is told apart from a body that turns like a rounder or longer one
+// (aspect) -- which a one-parameter fit at the nominal value of the other
+// cannot do. Started from a scan of r along the series' mean rotation rate.
+// Errors as in FitResult (independent residuals assumed: for a simulated
+// series, whose residuals are smooth and correlated, they are a lower bound);
+// `correlation` is that of the two estimates. At least 4 points; a series of
+// much less than half a turn leaves the two nearly degenerate (|correlation|
+// near 1, large errors).
+struct OrbitFit {
+  double rate, rate_error;
+  double aspect, aspect_error;
+  double correlation;
+  double rms_residual_deg;
+  int iterations;
+};
+OrbitFit fit_orbit(const std::vector<double>& t, const std::vector<double>& phi_deg, double phi0_deg = 0.0);
+
 // Period from the first upward crossings of phi_ref + 90, 180, 270 and
 // 360 deg (linear interpolation between the bracketing samples); the
 // reference time t0 is where the series reaches phi_ref (its first time if it
