@@ -786,6 +786,7 @@ def jeffery():
     lines += _jeffery_low_stiffness_variants()
     lines += _jeffery_tolerance()
     lines += _jeffery_spheroid()
+    lines += _jeffery_imex_box()
     lines += _jeffery_orbit_fits()
     lines += [
         "",
@@ -1245,6 +1246,57 @@ def _jeffery_spheroid():
     return lines
 
 
+def _jeffery_imex_box():
+    """The box sweep at h = 0.05 mm with imex at factor 30 (reports/data/jeffery/imex_box/)."""
+    runs = []
+    for tag, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box")):
+        runs.append((float(sm["parameters"]["box"]), sm))
+    if not runs:
+        return []
+    runs.sort(key=lambda x: x[0])
+    a = float(runs[0][1]["parameters"]["a"])
+    lines = ["", "## Box sweep at h = 0.05 mm with imex", "",
+             "The paper's h = 0.05 mm set-up (Re 0.1 by density scaling, automatic c0, K = 1000, cubic spline, h = dx, "
+             "one period) with imex at factor 30 and `implicit_advective_speed=peculiar`, so that the step is the "
+             "acoustic factor's in every cell (`scripts/regenerate_reports.sh jeffery_imex_box`). Cells of 100, 150 and "
+             "200 spacings put the ellipse's centre at the same lattice registry, so the lattice cuts the same body in "
+             "each (see 'in the body'), and what changes is the periodic images (and the Mach number: c0 is kept while "
+             "the wall speed grows with the cell). One thread each, two runs at a time. Orbit fit: "
+             "`slurry.reference.fit_orbit`, rate and aspect together.", "",
+             "| cell [mm] | cell / major axis | particles | in the body | Mach | dt [s] | steps | period error | "
+             "half-period error | t90 error | fitted rate | fitted aspect | orbit fit: rate, aspect | "
+             "max angle error [deg] | rms angle error [deg] | wall time [s] | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    pct = lambda v: "-" if v is None else "%+.2f%%" % (100 * v)
+    for L, sm in runs:
+        x = sm["results"]
+        lines.append("| %.3g | %.2f | %d | %d | %.3f | %.3g | %d | %s | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %.0f | `%s` |" % (
+            L * 1e3, L / a, x["particles"], x["body_particles"], x["Mach"], x["dt"], x["steps"],
+            pct(x.get("period_error")), pct(x.get("t180_error")), pct(x.get("t90_error")), x["fitted_rate"],
+            x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
+            if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"], x["rms_angle_error_deg"], x["wall_time_s"],
+            sm.get("revision", "?")[:12]))
+    pts = [(L, sm["results"].get("period_error")) for L, sm in runs if sm["results"].get("period_error") is not None]
+    if len(pts) >= 3:
+        # The images' effect on a force-free body's rotation goes as (a / L)^2 (a 2D stresslet's
+        # disturbance falls as 1/r, its gradient, which turns the body, as 1/r^2): fit e = e_inf + k (a/L)^2.
+        import numpy as np
+        X = np.array([(a / L) ** 2 for L, _ in pts])
+        Y = np.array([100 * e for _, e in pts])
+        A = np.vstack([np.ones_like(X), X]).T
+        coef, res, _, _ = np.linalg.lstsq(A, Y, rcond=None)
+        fit = A @ coef
+        rms = float(np.sqrt(np.mean((Y - fit) ** 2)))
+        monotone = all(Y[i] >= Y[i + 1] for i in range(len(Y) - 1)) or all(Y[i] <= Y[i + 1] for i in range(len(Y) - 1))
+        lines += ["", "Period error against (a/L)^2 (least squares over the %d cells): extrapolated to an infinite cell "
+                  "%+.2f%%, slope %+.1f%% per unit (a/L)^2, residual %.2f points rms; the errors %s with the cell. "
+                  "Against the issue's target (under 0.5%% once the box effect is extrapolated away): %s." % (
+                      len(pts), coef[0], coef[1], rms, "change monotonically" if monotone else "do not change monotonically",
+                      ("met" if abs(coef[0]) < 0.5 else "missed") + ("" if rms < 0.25 else
+                      ", but the residual is as large as the effect, so the extrapolation is not to be trusted"))]
+    return lines
+
+
 def _jeffery_orbit_fits():
     """Rate or shape: the joint fit of shear rate and aspect ratio over the committed runs
     (reports/data/jeffery/orbit_fits.csv, written by studies/orbit_fits.lua)."""
@@ -1285,8 +1337,12 @@ def _jeffery_orbit_fits():
                                                  "low_stiffness/orientation_h0.2e-3_L9.8e-3.csv",
                                                  "low_stiffness_variants/orientation_wendland_h0.1.csv"]),
         ("2D ellipse, K = 1000, explicit, 0.55 periods", ["sound_speed/orientation_Re0.1_c0.csv"]),
-        ("3D spheroid", ["spheroid/orientation_h0.2e-3.csv", "spheroid_low_stiffness/orientation_h0.2e-3.csv"]),
+        ("3D spheroid", ["spheroid/orientation_h0.2e-3.csv", "spheroid/orientation_h0.2e-3_L5.2e-3.csv",
+                         "spheroid_low_stiffness/orientation_h0.2e-3.csv"]),
     ]
+    box = sorted((k for k in fits if k.startswith("imex_box/")), key=lambda k: float(k[len("imex_box/orientation_L"):-4]))
+    if box:
+        groups.insert(2, ("h = 0.05 mm, imex factor 30, peculiar limit, cells of 5-10 mm", box))
     extra = sorted(k for k in fits if k.startswith("ellipsoid_c/"))
     if extra:
         groups.append(("3D ellipsoid, third axis c along z (K = 1000, explicit, 0.55 periods)", extra))
@@ -2535,6 +2591,51 @@ def _tolerance_section(runs, add):
                 g16[0]["sm"].get("revision", "?")[:7], seg[3], seg[4], seg[1], seg[2], seg[1] * steps16 / 3600, steps16))
 
 
+# Full runs that had the machine to themselves from start to end: nothing else ran but the
+# session's own light work, at the lowest CPU priority (its autogroup at nice 19), so their wall
+# time is what a whole run costs. (Every other full run shared the machine for part of its time.)
+FULL_ALONE = {"fullimex_r1.5_s2_g16t6": "session 15"}
+
+
+def _full_alone(fullimex, add):
+    """The cost of a whole full run on an otherwise idle machine, against the issue's 2 h, and
+    what a looser tolerance changed against the same seed's run at 1e-8 (same placement, start, dt)."""
+    for r in fullimex:
+        if r["tag"] not in FULL_ALONE:
+            continue
+        x, pp = r["res"], r["sm"]["parameters"]
+        hours = x["wall_time_s"] / 3600
+        strain = float(pp["strain"])
+        add("")
+        add("A whole run alone on the machine (%s; `%s`: r = %.2f, seed %d, tolerance %g, %d threads, revision %s): "
+            "strain %g in %d steps at %.1f applications per step, %.2f s per step, **%.2f h** wall time, set-up "
+            "included, against the issue's 2 h per aspect ratio: %s." % (
+                FULL_ALONE[r["tag"]], r["tag"], r["aspect"], r["seed"], float(pp.get("implicit_tolerance", 1e-8)),
+                r["sm"].get("threads", 1), r["sm"].get("revision", "?")[:7], strain, x["steps"],
+                x["operator_applications_per_step"], x["wall_time_s"] / x["steps"], hours,
+                "met" if hours <= 2.0 * strain / 16.0 else "missed"))
+        tol = float(pp.get("implicit_tolerance", 1e-8))
+        same = [b for b in fullimex if b is not r and b["aspect"] == r["aspect"] and b["seed"] == r["seed"]
+                and float(b["sm"]["parameters"].get("implicit_tolerance", 1e-8)) == 1e-8
+                and b["sm"]["parameters"].get("implicit_advective_speed") == pp.get("implicit_advective_speed")]
+        if tol != 1e-8 and same:
+            b = same[0]
+            ref = {round(float(y["strain"]), 6): y for y in b["series"]}
+            common = [(y, ref[round(float(y["strain"]), 6)]) for y in r["series"]
+                      if round(float(y["strain"]), 6) in ref]
+            if common:
+                largest = max(abs(float(y["mean_angle_deg"]) - float(z["mean_angle_deg"])) for y, z in common)
+                end = common[-1]
+                ra = lambda y: float(y["running_average_deg"])
+                add("")
+                add("Against `%s` (the same placement, start and step at tolerance 1e-8), over their common strain "
+                    "[0, %g] (%d samples): the largest change of the mean angle at any sample is %.2g°, and the "
+                    "running average at strain %g moved by %+.2g° (%.3f° against %.3f°); the statistical error of "
+                    "either is %.2f°." % (
+                        b["tag"], float(end[0]["strain"]), len(common), largest, float(end[0]["strain"]),
+                        ra(end[0]) - ra(end[1]), ra(end[0]), ra(end[1]), b["res"]["phi_sim_err"]))
+
+
 def _imex_dt_section(runs, add):
     """Is the imex step converged in dt? (scripts/anisotropy_table.sh --imex-dt)"""
     dts = [r for r in runs if r["config"] == "imexdt"]
@@ -2946,9 +3047,9 @@ def table3():
             add("")
             add("| r_e | seed | window | sim (ours) | Jeffery, same axes and window | sim − Jeffery (paired) | / its error | "
                 "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2): sim, Jeffery | particles | "
-                "advective limit | dt as run [s] | steps | applications / step | threads | s per step | wall time [h] | "
+                "advective limit | tolerance | dt as run [s] | steps | applications / step | threads | s per step | wall time [h] | "
                 "h per aspect ratio at strain 16 |")
-            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
             for r in fullimex:
                 x, a = r["res"], r["aspect"]
                 pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
@@ -2957,13 +3058,13 @@ def table3():
                 th = by.get(a, {}).get("main")
                 per_step = x["wall_time_s"] / x["steps"]
                 add("| %.2f | %d | [%g, %g] | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %s | %+.2f° | %.3f, %.3f "
-                    "| %d | %s | %.3g | %d | %.1f | %d | %.1f | %.2f | %.1f |" % (
+                    "| %d | %s | %g | %.3g | %d | %.1f | %d | %.1f | %.2f | %.1f |" % (
                         a, r["seed"], x["window"][0], x["window"][1], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
                         x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"],
                         x["sim_minus_theory"] / x["sim_minus_theory_err"] if x["sim_minus_theory_err"] > 0 else float("nan"),
                         ("%+.2f°" % (x["phi_sim"] - float(th["mean_deg"]))) if th else "n/a", ps - pt, x["spin_ratio"],
                         spin_j, x["particles"], r["sm"]["parameters"].get("implicit_advective_speed", "imposed"),
-                        x["dt_mean"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
+                        float(r["sm"]["parameters"].get("implicit_tolerance", 1e-8)), x["dt_mean"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
                         per_step, x["wall_time_s"] / 3600,
                         16.0 / (r["sm"]["parameters"]["rate"] * x["dt_mean"]) * per_step / 3600))
             # Seeds of one aspect ratio together: the paired differences are independent
@@ -2988,6 +3089,7 @@ def table3():
                 add("r_e = %.2f, seeds %s together: sim − Jeffery (paired) %+.2f ± %.2f° (inverse-variance mean; "
                     "chi^2 = %.1f for %d dof), the paper's %+.2f°; steps and advective limits as in the rows above." % (
                         a, ", ".join(str(r["seed"]) for r in rs), mean, err, chi2, len(rs) - 1, ps - pt))
+            _full_alone(fullimex, add)
         _imex_dt_section(runs, add)
         _tolerance_section(runs, add)
         diluteh4 = sorted([r for r in runs if r["config"] == "diluteh4"], key=lambda r: (r["aspect"], r["seed"]))

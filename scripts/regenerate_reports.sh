@@ -213,6 +213,20 @@ jeffery_3d_c() {
     jeffery_run "out/report_jeffery_3d_c/c$c" "$dir" "c$c" dim=3 h=0.2e-3 c="$c" box_z=4e-3 periods=0.55
   done
 }
+# The box sweep at the paper's h = 0.05 mm with imex at factor 30 (the set-up of
+# jeffery_imex_paper, which meets the period and aspect targets at 5 mm): cells
+# JEFFERY_IMEX_BOX (default "5e-3 7.5e-3 10e-3"; 100, 150, 200 spacings, so the
+# lattice cuts the same ellipse in each) with implicit_advective_speed=peculiar, so
+# that the step (the acoustic factor's) is the same in every cell; c0 stays at its
+# K = 1000 value, so the Mach number grows with the cell. ~4, 9 and 17 min on one core.
+jeffery_imex_box() {
+  local dir=reports/data/jeffery/imex_box
+  mkdir -p "$dir"
+  for L in ${JEFFERY_IMEX_BOX:-5e-3 7.5e-3 10e-3}; do
+    jeffery_run "out/report_jeffery_imex_box/L$L" "$dir" "L$L" h=0.05e-3 box="$L" integrator=imex \
+      implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=1
+  done
+}
 # The joint fit of rate and aspect (slurry.reference.fit_orbit) over every
 # committed Jeffery run: reports/data/jeffery/orbit_fits.csv (seconds).
 jeffery_orbit_fits() {
@@ -568,6 +582,7 @@ for r in "$@"; do
     jeffery_3d_low_stiffness) jeffery_3d_low_stiffness; report=jeffery ;;
     jeffery_3d_c) jeffery_3d_c; jeffery_orbit_fits; report=jeffery ;;
     jeffery_orbit_fits) jeffery_orbit_fits; report=jeffery ;;
+    jeffery_imex_box) jeffery_imex_box; jeffery_orbit_fits; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     batchelor_stiffness) batchelor_stiffness; report=batchelor ;;

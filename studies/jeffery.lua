@@ -31,6 +31,9 @@ local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (
                           { min = 0 })
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
   { choices = { "auto", "diagonal", "laplacian" } })
+local advective_speed = param("implicit_advective_speed", "imposed",
+  "imex: the speed of the advective limit 0.25 h / v (imposed: v_ref = rate L / 2; peculiar: the motion relative to the shear)",
+  { choices = { "imposed", "peculiar" } })
 local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local jitter   = param("jitter", 0.0, "random displacement of the initial lattice, fraction of dx (0: none; with seed, an ensemble of starts)",
                        { min = 0, max = 0.3 })
@@ -57,6 +60,7 @@ local sim = slurry.scene{
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
+  implicit_advective_speed = integrator == "imex" and advective_speed or nil,
 }
 -- Major axis along y: phi(0) = 0. The body starts with the rigid motion
 -- closest to the imposed shear (for an ellipse that is Jeffery's initial rate).
