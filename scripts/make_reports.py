@@ -3023,8 +3023,8 @@ def table3():
                 "(v_ref = rate L / 2) at 0.44x that, 'peculiar' runs take the acoustic factor's step (the motion "
                 "relative to the shear bounds the advective limit instead: the section on dt below). Each row is one run "
                 "over its own strain window (the study's default is [2, 16]; a shorter one has a larger error). "
-                "Wall time on this 2-core machine, set-up included; every run here shared the machine with other jobs "
-                "for part of its time, and a run resumed from its checkpoints counts all its parts (the strain-16 run "
+                "Wall time on this 2-core machine, set-up included; every run here but the one said below to have run "
+                "alone shared the machine with other jobs for part of its time, and a run resumed from its checkpoints counts all its parts (the strain-16 run "
                 "went on one thread, then on two), so these wall times are not cost figures: the tolerance section "
                 "below has a step's cost on an otherwise idle machine.")
             p = plt()
@@ -3058,7 +3058,7 @@ def table3():
                 th = by.get(a, {}).get("main")
                 per_step = x["wall_time_s"] / x["steps"]
                 add("| %.2f | %d | [%g, %g] | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %s | %+.2f° | %.3f, %.3f "
-                    "| %d | %s | %g | %.3g | %d | %.1f | %d | %.1f | %.2f | %.1f |" % (
+                    "| %d | %s | %g | %.3g | %d | %.1f | %d | %.2f | %.2f | %.2f |" % (
                         a, r["seed"], x["window"][0], x["window"][1], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
                         x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"],
                         x["sim_minus_theory"] / x["sim_minus_theory_err"] if x["sim_minus_theory_err"] > 0 else float("nan"),
@@ -3109,7 +3109,13 @@ def table3():
                     continue
                 m = sum(d) / len(d)
                 sd = math.sqrt(sum((u - m) ** 2 for u in d) / (len(d) - 1))
-                full = [r for r in fullimex if r["aspect"] == a]
+                # one row per seed: its longest window (a seed run twice counts once)
+                longest = {}
+                for r in fullimex:
+                    if r["aspect"] == a and (r["seed"] not in longest or
+                                             r["res"]["window"][1] > longest[r["seed"]]["res"]["window"][1]):
+                        longest[r["seed"]] = r
+                full = [longest[k] for k in sorted(longest)]
                 add("")
                 se_d = sd / math.sqrt(len(d))
                 verdict = ("with an error above 0.5° this does not yet tell resolution error from interactions: it "
