@@ -1276,6 +1276,24 @@ def _jeffery_imex_box():
             x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
             if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"], x["rms_angle_error_deg"], x["wall_time_s"],
             sm.get("revision", "?")[:12]))
+    imposed = read_summary(os.path.join("jeffery", "imex_paper", "summary_imex30_h0.05e-3.json"))
+    five = [sm for L, sm in runs if abs(L - 5e-3) < 1e-9]
+    if imposed.get("results") and five:
+        x, y = five[0]["results"], imposed["results"]
+        lines += ["", "The 5 mm cell with the peculiar limit against the same run with the imposed one (`imex_paper`, "
+                  "factor 30; its dt %.3g s against %.3g s here, the samples shortening some steps in both): period "
+                  "%s against %s, max angle error %.2f against %.2f deg, fitted aspect %.4f against %.4f%s. %s" % (
+                      y["dt"], x["dt"], pct(x.get("period_error")), pct(y.get("period_error")),
+                      x["max_angle_error_deg"], y["max_angle_error_deg"], x["fitted_aspect"], y["fitted_aspect"],
+                      "; orbit fit rate %.2f, aspect %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"])
+                      if "orbit_fit_rate" in x else "",
+                      "A 15% longer step (and a later binary, whose changes to the operator were rounding-level on the "
+                      "anisotropy cell) moves the orbit by more than the jittered starts of the imposed runs scatter "
+                      "(their periods -0.38 .. +0.12%): at this set-up the orbit is sensitive to dt, so the cells "
+                      "in the table differ by the images and by that sensitivity, which one run per cell does not "
+                      "separate."
+                      if abs((x.get("period_error") or 0) - (y.get("period_error") or 0)) > 0.005 else
+                      "The two steps agree within the jittered starts' scatter.")]
     pts = [(L, sm["results"].get("period_error")) for L, sm in runs if sm["results"].get("period_error") is not None]
     if len(pts) >= 3:
         # The images' effect on a force-free body's rotation goes as (a / L)^2 (a 2D stresslet's
