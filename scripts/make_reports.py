@@ -1401,7 +1401,7 @@ def _jeffery_orbit_fits():
             a = [float(r["orbit_aspect"]) for r in rs]
             pr = [100 * parts(r)[0] for r in rs]
             ps = [100 * parts(r)[1] for r in rs]
-            ms = lambda v: (sum(v) / len(v), math.sqrt(sum((x - sum(v) / len(v)) ** 2 for x in v) / (len(v) - 1)))
+            ms = lambda v: _spread(v)[:2]
             lines.append("| `%s` | %d | %.2f ± %.2f | %.4f ± %.4f | %+.2f ± %.2f%% | %+.2f ± %.2f%% |" % (
                 (key,) + (len(rs),) + ms(g) + ms(a) + ms(pr) + ms(ps)))
     # What the rows say, computed.
@@ -1417,8 +1417,8 @@ def _jeffery_orbit_fits():
         bits = []
         for h, v in jit.items():
             d = [100 * parts(r)[0] for r in v]
-            m = sum(d) / len(d)
-            se = math.sqrt(sum((x - m) ** 2 for x in d) / (len(d) - 1) / len(d))
+            m, sd = _spread(d)[:2]
+            se = sd / math.sqrt(len(d))
             bits.append("%+.2f ± %.2f%% at h = %.2g mm (%d starts; %s)" % (
                 m, se, float(h) * 1e3, len(d), "a slow-down" if m > 2 * se else "no slow-down resolved"))
         say.append("The exact lattice's start is not a typical one, though: from starts jittered by 1% of dx the rate's "
