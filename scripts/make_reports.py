@@ -1435,10 +1435,32 @@ def _jeffery_orbit_fits():
                    "at K = 1000." % (" and ".join("%.2f" % float(r["orbit_rate"]) for r in sph),
                                      " and ".join("%.3f" % float(r["orbit_aspect"]) for r in sph),
                                      " and ".join("%+.2f%%" % (100 * parts(r)[1]) for r in sph)))
+    flat = fits.get("sound_speed/orientation_Re0.1_c0.csv")
     if extra:
-        say.append("Ellipsoids with the third axis c along z: " + "; ".join(
-            "`%s` aspect %.3f, rate %.2f" % (k, float(fits[k]["orbit_aspect"]), float(fits[k]["orbit_rate"]))
-            for k in extra) + " (Jeffery: the same rotation as the ellipse whatever c is).")
+        # c from the tag (ellipsoid_c/orientation_c<c>.csv), the spheroid (c = b) first.
+        cs = [(float(k[len("ellipsoid_c/orientation_c"):-4]), fits[k]) for k in extra]
+        spheroid = read_summary(os.path.join("jeffery", "spheroid", "summary_h0.2e-3.json"))
+        if sph[0] and spheroid:
+            cs.insert(0, (float(spheroid["parameters"].get("b", 0.9e-3)), sph[0]))
+        cs.sort(key=lambda t: t[0])
+        text = ("Jeffery's rotation about a principal axis along the vorticity does not depend on the third axis c, "
+                "so a long c should turn the 3D body as the 2D ellipse on the same lattice turns (K = 1000, "
+                "explicit, 0.55 periods%s). Fitted aspect and rate in 3D at h = 0.2 mm: %s." % (
+                    ": aspect %.3f, rate %.2f" % (float(flat["orbit_aspect"]), float(flat["orbit_rate"])) if flat else "",
+                    "; ".join("c = %.3g mm %.3f, %.2f" % (c * 1e3, float(r["orbit_aspect"]), float(r["orbit_rate"]))
+                              for c, r in cs)))
+        asp = [float(r["orbit_aspect"]) for _, r in cs]
+        if flat and len(asp) >= 3:
+            a2 = float(flat["orbit_aspect"])
+            monotone = all(x <= y for x, y in zip(asp, asp[1:])) or all(x >= y for x, y in zip(asp, asp[1:]))
+            text += (" The longest body is %+.1f%% off the 2D aspect, and the aspect moves by %.0f%% over c, %s: at "
+                     "4.5 spacings across b how the lattice cuts each body moves the 3D orbit by more than the 2D-3D "
+                     "difference looked for, and a long body does not bring it to the 2D one. Only a finer 3D "
+                     "lattice (h = 0.1 mm, not run: ~5 h on one core explicit) can tell the 3D code's own "
+                     "error." % (
+                         100 * (asp[-1] / a2 - 1), 100 * (max(asp) / min(asp) - 1),
+                         "monotone in c" if monotone else "not monotone in c"))
+        say.append(text)
     if say:
         lines += [""] + [" ".join(say)]
     return lines
