@@ -3228,12 +3228,15 @@ def table3():
                     if fullimex:
                         # What the full runs' steps really cost: a short probe misses how the
                         # step grows as the flow develops.
-                        per_step = ["%.1f s (r = %.2f, git %s)" % (r["res"]["wall_time_s"] / r["res"]["steps"],
-                                                                   r["aspect"], r["sm"].get("revision", "?"))
+                        per_step = ["%.1f s (r = %.2f, git %s, %s thread%s)" % (
+                            r["res"]["wall_time_s"] / r["res"]["steps"], r["aspect"], r["sm"].get("revision", "?"),
+                            r["sm"].get("threads", "?"), "" if r["sm"].get("threads") == 1 else "s")
                                     for r in fullimex]
                         add("")
-                        add("A short probe flatters the cost: the full runs above took %s per step on two threads, "
-                            "set-up included." % ", ".join(per_step))
+                        add("A short probe flatters the cost: the full runs above took %s per step, set-up included "
+                            "(the threads of a resumed run's last segment; its earlier segments may have run on "
+                            "another count, and most of these runs shared the machine with other work)."
+                            % ", ".join(per_step))
     add("")
     if tsum:
         res = tsum.get("results", {})
