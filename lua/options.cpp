@@ -138,6 +138,9 @@ const OptionTable& scene_options() {
           choice("implicit_preconditioner", "auto", {"auto", "diagonal", "laplacian"},
                  "imex: preconditioner of the solve; laplacian: an incomplete Cholesky factorisation of the "
                  "nearest-neighbour viscous Laplacian; auto: laplacian (docs/integrators.md)"),
+          integer("implicit_preconditioner_blocks", "2", 2, 1, 1024,
+                  "imex, laplacian: the cell's slabs whose triangular solves run side by side (one thread each; "
+                  "fewer where a slab would be thin; the result depends on this, not on the threads)"),
           choice("implicit_advective_speed", "imposed", {"imposed", "peculiar"},
                  "imex: the speed v_adv of the advective limit 0.25 h / v_adv; imposed: v_ref, the largest imposed "
                  "speed; peculiar: the largest speed relative to the imposed shear flow + rate 2h, recomputed every "
@@ -148,8 +151,8 @@ const OptionTable& scene_options() {
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
       "with `viscosity_model = \"stabilised\"`; `implicit_tolerance`, `implicit_max_iterations`, "
-      "`implicit_acoustic_factor`, `implicit_preconditioner` and `implicit_advective_speed` only with "
-      "`integrator = \"imex\"`."};
+      "`implicit_acoustic_factor`, `implicit_preconditioner`, `implicit_preconditioner_blocks` and "
+      "`implicit_advective_speed` only with `integrator = \"imex\"`."};
   return t;
 }
 

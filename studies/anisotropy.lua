@@ -44,6 +44,8 @@ local integrator = param("integrator", "explicit", "time integrator (imex: impli
                          { choices = { "explicit", "imex" } })
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
   { choices = { "auto", "diagonal", "laplacian" } })
+local preconditioner_blocks = param("implicit_preconditioner_blocks", 2, "imex, laplacian: the cell's slabs whose "
+  .. "triangular solves run side by side (the result depends on this, not on the threads)", { min = 1 })
 local advective_speed = param("implicit_advective_speed", "imposed", "imex: speed of the advective step limit "
   .. "0.25 h / v_adv (imposed: rate L / 2; peculiar: the largest speed relative to the shear flow + rate 2h)",
   { choices = { "imposed", "peculiar" } })
@@ -92,6 +94,7 @@ local sim = slurry.scene{
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and implicit_factor or nil,
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
+  implicit_preconditioner_blocks = integrator == "imex" and preconditioner_blocks or nil,
   implicit_advective_speed = integrator == "imex" and advective_speed or nil,
   renumber_every = renumber_every,
 }

@@ -31,6 +31,8 @@ local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (
                           { min = 0 })
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
   { choices = { "auto", "diagonal", "laplacian" } })
+local preconditioner_blocks = param("implicit_preconditioner_blocks", 2, "imex, laplacian: the cell's slabs whose "
+  .. "triangular solves run side by side (the result depends on this, not on the threads)", { min = 1 })
 local advective_speed = param("implicit_advective_speed", "imposed",
   "imex: the speed of the advective limit 0.25 h / v (imposed: v_ref = rate L / 2; peculiar: the motion relative to the shear)",
   { choices = { "imposed", "peculiar" } })
@@ -60,6 +62,7 @@ local sim = slurry.scene{
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
+  implicit_preconditioner_blocks = integrator == "imex" and preconditioner_blocks or nil,
   implicit_advective_speed = integrator == "imex" and advective_speed or nil,
 }
 -- Major axis along y: phi(0) = 0. The body starts with the rigid motion

@@ -68,6 +68,7 @@ Scene<D>::Scene(SceneConfig<D> config)
   if (config_.integrator == Integrator::imex) {
     if (!(config_.implicit_tolerance > 0)) throw std::invalid_argument("implicit_tolerance must be > 0");
     if (config_.implicit_max_iterations < 1) throw std::invalid_argument("implicit_max_iterations must be >= 1");
+    if (config_.implicit_preconditioner_blocks < 1) throw std::invalid_argument("implicit_preconditioner_blocks must be >= 1");
     if (!(config_.implicit_acoustic_factor > 0)) throw std::invalid_argument("implicit_acoustic_factor must be > 0");
     a_p_.assign(x_.size(), Vec<D>::Zero());
   }

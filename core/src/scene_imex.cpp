@@ -309,10 +309,11 @@ class NearestLaplacian {
   // members; body b's translation is row fluid_rows + b.
   void build(const NeighbourList<D>& nl, const std::vector<int>& unknown, int fluid_rows,
              const std::vector<int>& body_of, const std::vector<double>& body_mass, const std::vector<double>& m,
-             const std::vector<double>& rho, double eta, double dt, double dx) {
+             const std::vector<double>& rho, double eta, double dt, double dx, const std::vector<int>& block_begin) {
     const int n = static_cast<int>(unknown.size());
     const int nb = static_cast<int>(body_mass.size());
     fluid_rows_ = fluid_rows;
+    block_begin_ = block_begin;
     const double cut = 1.5 * dx, cut2 = cut * cut;
     alpha_.assign(static_cast<size_t>(n), 1.0);
     std::vector<double>& alpha = alpha_;
@@ -446,8 +447,28 @@ class NearestLaplacian {
         throw SimulationError("implicit solve: the preconditioner's factor is not in the expected column form");
       }
     }
+    // The block sweeps need each block's columns to reach only its own rows
+    // and the tail's; where a block reaches another (a separator too thin
+    // for the factor's fill), the sweeps run in one sequence instead.
+    const int blocks = static_cast<int>(block_begin_.size()) - 1;
+    const int tail = block_begin_.back();
+    bool separate = blocks > 1;
+    for (int q = 0; q < blocks && separate; ++q) {
+      for (int c = block_begin_[q]; c < block_begin_[q + 1] && separate; ++c) {
+        for (int p = L.outerIndexPtr()[c] + 1; p < L.outerIndexPtr()[c + 1]; ++p) {
+          const int r = L.innerIndexPtr()[p];
+          if (r < tail && r >= block_begin_[q + 1]) {
+            separate = false;
+            break;
+          }
+        }
+      }
+    }
+    if (!separate) block_begin_ = {0, tail};
     y_.resize(static_cast<size_t>(D) * (fluid_rows + nb));
   }
+  // The blocks the triangular solves sweep side by side (1: one sequence).
+  int blocks() const { return static_cast<int>(block_begin_.size()) - 1; }
   // out = K^-1 in over the fluid unknowns (D per particle, interleaved) and
   // the bodies' translations (D at body_at + stride * b).
   void solve(const std::vector<int>& unknown, long body_at, int stride, const std::vector<double>& in,
@@ -455,6 +476,7 @@ class NearestLaplacian {
     const int n = static_cast<int>(unknown.size());
     const int rows = static_cast<int>(y_.size()) / D;
     const int nb = rows - fluid_rows_;
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
       if (unknown[i] < 0) continue;
       for (int k = 0; k < D; ++k) y_[D * static_cast<long>(unknown[i]) + k] = in[D * i + k];
@@ -463,6 +485,7 @@ class NearestLaplacian {
       for (int k = 0; k < D; ++k) y_[D * static_cast<long>(fluid_rows_ + b) + k] = in[body_at + static_cast<long>(stride) * b + k];
     }
     factor_solve_interleaved();
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < D; ++k) out[D * i + k] = unknown[i] < 0 ? 0.0 : y_[D * static_cast<long>(unknown[i]) + k];
     }
@@ -475,27 +498,84 @@ class NearestLaplacian {
   // y_ = K^-1 y_ from the factor S K S ~ L L^T (S the factor's diagonal
   // scaling, natural ordering), the D components in one sweep over L:
   // Eigen's solve sweeps L once per component, and the sweeps are bound by
-  // reading L.
+  // reading L. The unknowns are numbered block by block, then the tail (the
+  // separators between the blocks, then the bodies): a block's columns reach
+  // only its own rows and the tail's, so the blocks are swept side by side,
+  // what each subtracts from the tail gathered apart and added in block
+  // order (the result does not depend on the thread count), and the tail,
+  // a few per cent of the rows, alone.
   void factor_solve_interleaved() {
     const auto& L = factor_.matrixL();  // lower, column-major, each column's diagonal first
     const auto& scale = factor_.scalingS();
+    const int rows = static_cast<int>(L.outerSize());
+    double* y = y_.data();
+    const int blocks = static_cast<int>(block_begin_.size()) - 1;
+    if (blocks == 1) {
+      for (int c = 0; c < rows; ++c) {
+        for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+      }
+      forward(0, rows, rows, y, nullptr);
+      backward(0, rows, y);
+      for (int c = 0; c < rows; ++c) {
+        for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+      }
+      return;
+    }
+    const int tail = block_begin_.back();
+    const long tail_values = static_cast<long>(D) * (rows - tail);
+    tail_sum_.assign(static_cast<size_t>(blocks * tail_values), 0.0);
+#pragma omp parallel for schedule(static, 1)
+    for (int q = 0; q < blocks; ++q) {
+      for (int c = block_begin_[q]; c < block_begin_[q + 1]; ++c) {
+        for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+      }
+      forward(block_begin_[q], block_begin_[q + 1], tail, y, tail_sum_.data() + q * tail_values);
+    }
+    for (int c = tail; c < rows; ++c) {
+      for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+    }
+    for (int q = 0; q < blocks; ++q) {
+      const double* acc = tail_sum_.data() + q * tail_values;
+      for (long k = 0; k < tail_values; ++k) y[D * static_cast<long>(tail) + k] += acc[k];
+    }
+    forward(tail, rows, rows, y, nullptr);
+    backward(tail, rows, y);
+#pragma omp parallel for schedule(static, 1)
+    for (int q = 0; q < blocks; ++q) {
+      backward(block_begin_[q], block_begin_[q + 1], y);
+      for (int c = block_begin_[q]; c < block_begin_[q + 1]; ++c) {
+        for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+      }
+    }
+    for (int c = tail; c < rows; ++c) {
+      for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
+    }
+  }
+  // L y = y over columns [from, to): rows below `tail` in place, rows from
+  // `tail` on into acc (their own offsets from tail).
+  void forward(int from, int to, int tail, double* y, double* acc) const {
+    const auto& L = factor_.matrixL();
     const int* outer = L.outerIndexPtr();
     const int* inner = L.innerIndexPtr();
     const double* value = L.valuePtr();
-    const int rows = static_cast<int>(L.outerSize());
-    double* y = y_.data();
-    for (int c = 0; c < rows; ++c) {
-      for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
-    }
-    for (int c = 0; c < rows; ++c) {
+    for (int c = from; c < to; ++c) {
       double yc[D];
       for (int k = 0; k < D; ++k) yc[k] = y[D * c + k] /= value[outer[c]];
       for (int p = outer[c] + 1; p < outer[c + 1]; ++p) {
-        double* yr = y + D * static_cast<long>(inner[p]);
+        const int r = inner[p];
+        double* yr = r < tail ? y + D * static_cast<long>(r) : acc + D * static_cast<long>(r - tail);
         for (int k = 0; k < D; ++k) yr[k] -= value[p] * yc[k];
       }
     }
-    for (int c = rows - 1; c >= 0; --c) {
+  }
+  // L^T y = y over columns [from, to), last first (the rows they reach,
+  // theirs or the tail's, already solved).
+  void backward(int from, int to, double* y) const {
+    const auto& L = factor_.matrixL();
+    const int* outer = L.outerIndexPtr();
+    const int* inner = L.innerIndexPtr();
+    const double* value = L.valuePtr();
+    for (int c = to - 1; c >= from; --c) {
       double yc[D];
       for (int k = 0; k < D; ++k) yc[k] = y[D * c + k];
       for (int p = outer[c] + 1; p < outer[c + 1]; ++p) {
@@ -504,11 +584,10 @@ class NearestLaplacian {
       }
       for (int k = 0; k < D; ++k) y[D * c + k] = yc[k] / value[outer[c]];
     }
-    for (int c = 0; c < rows; ++c) {
-      for (int k = 0; k < D; ++k) y[D * c + k] *= scale[c];
-    }
   }
   int fluid_rows_ = 0;
+  std::vector<int> block_begin_;  // first row of each block, then of the tail
+  std::vector<double> tail_sum_;  // per block: what its columns subtract from the tail's rows
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>> factor_;
   std::vector<double> y_;  // D per unknown, interleaved
   std::vector<double> alpha_;
@@ -531,7 +610,7 @@ struct ImexWorkspace {
   std::vector<Mat<D>> minv;
   std::vector<Vec<D>> u, w, ac;
   std::vector<double> slope, mass, precond, speed;
-  std::vector<int> unknown;
+  std::vector<int> unknown, group;
   std::vector<double> guess, r, x, rhat, p, vv, s, t, yh, zh, steady, r_steady;
 };
 }  // namespace detail
@@ -712,18 +791,44 @@ void Scene<D>::imex_solve(double dt) {
   std::vector<int>& unknown = ws.unknown;
   NearestLaplacian<D>& nearest = ws.nearest;
   if (laplacian) {
-    unknown.assign(static_cast<size_t>(n), -1);
-    int rows = 0;
-    for (int i : neighbours_.order()) {
-      if (!member(i)) unknown[i] = rows++;
+    // The fluid unknowns in cell order, block by block, the separators after
+    // them (see NearestLaplacian::factor_solve_interleaved): the cell's
+    // layers along the last axis cut into `blocks` runs, each opening with a
+    // separator of the layers that hold the factor's reach, 1.5 dx (the
+    // kept neighbours'), so that no pair of particles in two blocks is kept.
+    // Fewer blocks where the runs would be too thin to be worth it.
+    const int layers = neighbours_.layers();
+    const int sep = std::max(1, static_cast<int>(std::ceil(1.5 * config_.dx / neighbours_.layer_width() - 1e-9)));
+    int blocks = std::max(1, config_.implicit_preconditioner_blocks);
+    while (blocks > 1 && layers / blocks < 4 * sep) --blocks;
+    std::vector<int>& group = ws.group;  // 0 .. blocks - 1, or blocks: a separator
+    group.assign(static_cast<size_t>(n), 0);
+    if (blocks > 1) {
+      for (int i = 0; i < n; ++i) {
+        const int l = neighbours_.layer_of(i);
+        const int q = static_cast<int>(static_cast<long>(l) * blocks / layers);
+        const int first = static_cast<int>((static_cast<long>(q) * layers + blocks - 1) / blocks);  // q's first layer
+        group[i] = l - first < sep ? blocks : q;
+      }
     }
+    unknown.assign(static_cast<size_t>(n), -1);
+    std::vector<int> block_begin(static_cast<size_t>(blocks) + 1, 0);
+    int rows = 0;
+    for (int g = 0; g <= (blocks > 1 ? blocks : 0); ++g) {
+      if (g <= blocks && g > 0) block_begin[g] = rows;
+      for (int i : neighbours_.order()) {
+        if (!member(i) && group[i] == g) unknown[i] = rows++;
+      }
+    }
+    block_begin[blocks] = blocks > 1 ? block_begin[blocks] : rows;
     std::vector<double> body_mass(static_cast<size_t>(nb));
     for (int b = 0; b < nb; ++b) body_mass[b] = bodies_[b].rigid.mass();
     // K's viscosity: the solvent's plus the pressure correction's over the
     // step, dt rho0 (dp/drho)(rho0) (see NearestLaplacian).
     const double rho0 = config_.fluid.density;
     const double eta_k = config_.fluid.viscosity + dt * rho0 * pressure_slope(rho0);
-    nearest.build(neighbours_, unknown, rows, body_of_, body_mass, m_, rho_, eta_k, dt, config_.dx);
+    nearest.build(neighbours_, unknown, rows, body_of_, body_mass, m_, rho_, eta_k, dt, config_.dx, block_begin);
+    last_preconditioner_blocks_ = nearest.blocks();
   }
   // y = K^-1 z.
   auto precondition = [&](const std::vector<double>& z, std::vector<double>& y) {

@@ -445,11 +445,12 @@ struct PreconditionedSteps {
 
 template <int D>
 PreconditionedSteps<D> preconditioned_steps(ImplicitPreconditioner pc, int across, double cell, int steps,
-                                            double acoustic_factor = 0) {
+                                            double acoustic_factor = 0, int blocks = 0, int* blocks_used = nullptr) {
   auto c = testing::body_shear_cell<D>(1e-3, across, cell, kRate, kRho, 1e-2);
   c.integrator = Integrator::imex;
   c.implicit_tolerance = 1e-10;
   c.implicit_preconditioner = pc;
+  if (blocks > 0) c.implicit_preconditioner_blocks = blocks;
   if (acoustic_factor > 0) c.implicit_acoustic_factor = acoustic_factor;
   Scene<D> s(c);
   Vec<D> axes = Vec<D>::Constant(D == 2 ? 0.6e-3 : 0.7e-3), axis = Vec<D>::Zero();
@@ -462,6 +463,7 @@ PreconditionedSteps<D> preconditioned_steps(ImplicitPreconditioner pc, int acros
     s.step(c.dt_safety * s.limits().chosen());
     applications += s.last_operator_applications();
   }
+  if (blocks_used) *blocks_used = s.last_preconditioner_blocks();
   return {s.velocities(), static_cast<double>(applications) / steps, kRate * s.cell().L[1] / 2};
 }
 
@@ -527,6 +529,47 @@ BOOST_AUTO_TEST_CASE(laplacian_preconditioner_3d_where_the_pressure_dominates) {
                                                 << " v_ref");
   BOOST_TEST(diff / a.v_ref < 1e-7);
   BOOST_TEST(b.applications < 0.8 * a.applications);
+}
+
+BOOST_AUTO_TEST_CASE(block_triangular_solves_give_the_same_steps) {
+  // The preconditioner's triangular solves sweep slabs of the cell side by
+  // side, their unknowns numbered slab by slab with separators after them
+  // (implicit_preconditioner_blocks): another order of the same K, so
+  // another incomplete factor, the same steps to the solve's tolerance
+  // (1e-10 v_ref; 1e-7 v_ref bounds 10-20 steps' errors), and at most a few
+  // more applications. The cells are large enough for the blocks asked
+  // (the slabs at least 8 separators thick), which the test checks, so the
+  // block sweeps do run. Measured: 2D 33.15 (2 blocks) and 32.65 (3)
+  // against 32.35 applications per step, 3D at factor 30 61.6 against 59.7;
+  // states within 4e-11 to 9e-11 v_ref. Deterministic counts.
+  for (int blocks : {2, 3}) {
+    int used1 = -1, used = -1;
+    const auto a = preconditioned_steps<2>(ImplicitPreconditioner::nearest_laplacian, 10, 3.0, 20, 0, 1, &used1);
+    const auto b = preconditioned_steps<2>(ImplicitPreconditioner::nearest_laplacian, 10, 3.0, 20, 0, blocks, &used);
+    const double diff = max_difference<2>(a.v, b.v);
+    BOOST_TEST_MESSAGE("2D, " << blocks << " blocks: " << b.applications << " applications/step against "
+                              << a.applications << " in one sequence; max velocity difference " << diff / a.v_ref
+                              << " v_ref");
+    BOOST_TEST(used1 == 1);
+    BOOST_TEST(used == blocks);
+    BOOST_TEST(diff / a.v_ref < 1e-7);
+    BOOST_TEST(b.applications < 1.1 * a.applications);
+  }
+  int used1 = -1, used = -1;
+  const auto a = preconditioned_steps<3>(ImplicitPreconditioner::nearest_laplacian, 8, 3.0, 10, 30, 1, &used1);
+  const auto b = preconditioned_steps<3>(ImplicitPreconditioner::nearest_laplacian, 8, 3.0, 10, 30, 2, &used);
+  const double diff = max_difference<3>(a.v, b.v);
+  BOOST_TEST_MESSAGE("3D, factor 30, 2 blocks: " << b.applications << " applications/step against " << a.applications
+                                                 << " in one sequence; max velocity difference " << diff / a.v_ref
+                                                 << " v_ref");
+  BOOST_TEST(used1 == 1);
+  BOOST_TEST(used == 2);
+  BOOST_TEST(diff / a.v_ref < 1e-7);
+  BOOST_TEST(b.applications < 1.1 * a.applications);
+  // Too thin a cell for the blocks asked: fewer, never a wrong sweep.
+  int thin = -1;
+  preconditioned_steps<3>(ImplicitPreconditioner::nearest_laplacian, 5, 2.6, 1, 30, 4, &thin);
+  BOOST_TEST(thin == 1);
 }
 
 BOOST_AUTO_TEST_CASE(imex_3d_sphere_spins) {

@@ -39,6 +39,16 @@ class NeighbourList {
   // front to back (in index order it jumps between cells' lists).
   const std::vector<int>& order() const { return sorted_; }
 
+  // The cells stack in layers along the last axis (cell order runs through
+  // a layer before the next): how many, how thick, and particle i's layer.
+  int layers() const { return nc_[D - 1]; }
+  double layer_width() const { return cs_[D - 1]; }
+  int layer_of(int i) const {
+    int per_layer = 1;
+    for (int k = 0; k + 1 < D; ++k) per_layer *= nc_[k];
+    return cell_of_[i] / per_layer;
+  }
+
   // The particles were renumbered, particle i now being new_of_old[i]: the
   // list becomes the one build() would make from the renumbered positions,
   // exactly, when the new numbers follow order() (a cell's particles are then

@@ -197,6 +197,12 @@ struct SceneConfig {
   // reports/stability.md).
   double implicit_acoustic_factor = 10.0;
   ImplicitPreconditioner implicit_preconditioner = ImplicitPreconditioner::automatic;
+  // imex, laplacian preconditioner: its triangular solves sweep this many
+  // blocks of the cell (slabs along the last axis, with separators between
+  // them) side by side, one thread each; fewer where the slabs would be
+  // thinner than 8 separators. The result depends on the blocks (the
+  // unknowns' order changes the incomplete factor), never on the threads.
+  int implicit_preconditioner_blocks = 2;
   AdvectiveSpeed implicit_advective_speed = AdvectiveSpeed::imposed;
   // Every this many steps the particles are renumbered in the order the
   // neighbour list stores them (cell by cell; 0: never), so that the pair
@@ -329,6 +335,9 @@ class Scene {
   long steps() const { return steps_; }
   // imex: viscous-operator applications of the last step's solve (0 explicit).
   int last_operator_applications() const { return last_applications_; }
+  // imex, laplacian preconditioner: the blocks its last solve swept side by
+  // side (config().implicit_preconditioner_blocks or fewer; 0 before any).
+  int last_preconditioner_blocks() const { return last_preconditioner_blocks_; }
   double last_dt() const { return last_dt_; }
   size_t size() const { return x_.size(); }
   // Each particle's number when the scene was built (lattice order): the
@@ -443,6 +452,7 @@ class Scene {
   std::vector<double> dp_;
   std::vector<Vec<D>> corr_;
   int last_applications_ = 0;
+  int last_preconditioner_blocks_ = 0;
   std::vector<Vec<D>> a_p_;       // imex: the pressure accelerations at the predicted positions
   std::vector<Vec<D>> x_listed_;  // imex: the positions the neighbour list was built from
   void build_neighbours();
