@@ -31,6 +31,8 @@ local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (
                           { min = 0 })
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
   { choices = { "auto", "diagonal", "laplacian" } })
+local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; "
+  .. "0: none); resume with --resume OUT/checkpoint.slcp and the same parameters", { min = 0 })
 local preconditioner_blocks = param("implicit_preconditioner_blocks", 2, "imex, laplacian: the cell's slabs whose "
   .. "triangular solves run side by side (the result depends on this, not on the threads)", { min = 1 })
 local advective_speed = param("implicit_advective_speed", "imposed",
@@ -91,7 +93,9 @@ local csv = slurry.csv("orientation.csv", { "t", "phi_sim", "phi_ref" })
 local ts, phis = {}, {}
 local max_err, sum2, n = 0, 0, 0
 local t_end = periods * T_ref * 1.02  -- a little past the period, to see 360 degrees
-local stats = sim:run{ t_end = t_end, sample_every = T_ref / samples, on_sample = function(s)
+local stats = sim:run{ t_end = t_end, sample_every = T_ref / samples,
+                       checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
+                       on_sample = function(s)
   local t, phi = s:time(), body:orientation_angle()
   local ref = jeffery_deg(t)
   csv:row(t, phi, ref)
