@@ -2055,6 +2055,12 @@ def batchelor():
         runs.sort(key=lambda r: r["phi"])
         if runs:
             sweeps[across] = runs
+    # A sweep still running (fewer fractions than the fullest) gets its own
+    # table below, but the summary, the figure's time series and the
+    # extrapolation take the complete ones only.
+    fullest = max((len(r) for r in sweeps.values()), default=0)
+    complete = {a: r for a, r in sweeps.items() if len(r) == fullest}
+    partial = sorted(a for a in sweeps if a not in complete)
     dilute = []
     for path in glob.glob(os.path.join(base, "dilute", "summary_across*.json")):
         sm, series = load(path)
@@ -2136,8 +2142,8 @@ def batchelor():
     k_lines, k_summary = _batchelor_stiffness(base, load)
     lines += k_lines
     dilute_two_point = dilute_line = "n/a"
-    if len(sweeps) >= 2 and dilute:
-        a1, a2 = sorted(sweeps)[-2:]
+    if len(complete) >= 2 and dilute:
+        a1, a2 = sorted(complete)[-2:]
         by = {r["across"]: r for r in dilute}
         if a1 in by and a2 in by:
             w1, w2 = 1.0 / a1, 1.0 / a2
@@ -2194,8 +2200,8 @@ def batchelor():
         lines += ["Intrinsic viscosity: the weighted fit of reference::fit_intrinsic_viscosity,",
                   "eta_rel - 1 - 6.2 phi^2 = k phi (weights 1/err^2, error scaled by sqrt(chi^2/dof) when above 1).",
                   "Target 2.5 +- 0.15 (DPD reached 2.46 +- 0.26).", ""]
-        if len(sweeps) >= 2:
-            (a1, r1), (a2, r2) = sorted(sweeps.items())[-2:]
+        if len(complete) >= 2:
+            (a1, r1), (a2, r2) = sorted(complete.items())[-2:]
             by1 = {r["sm"]["results"]["bodies"]: r for r in r1}
             lines += ["### Extrapolated to dx -> 0", "",
                       "The dilute series converges at first order in dx in (eta_rel - 1) / phi_effective, so that",
@@ -2264,7 +2270,7 @@ def batchelor():
         ax[0].set_ylabel("eta / eta_s")
         ax[0].legend(fontsize=7)
         ax[0].grid(alpha=0.3)
-        for across, runs in sorted(sweeps.items())[-1:]:
+        for across, runs in sorted(complete.items())[-1:]:
             for r in runs:
                 st = [float(x["strain"]) for x in r["series"]]
                 eta_s = r["sm"]["results"]["eta_solvent"]
@@ -2297,8 +2303,8 @@ def batchelor():
         summary.append("- Dilute limit (one sphere): the coefficient (eta_rel - 1) / phi_effective rises from %.2f at %.0f"
                        " across to %.2f at %.0f across and extrapolates linearly in dx to **%.2f +- %.2f** (Einstein: 2.5)."
                        % (dilute[0]["c_eff"], dilute[0]["across"], dilute[-1]["c_eff"], dilute[-1]["across"], a, sa))
-    if sweeps:
-        across, runs = sorted(sweeps.items())[-1]
+    if complete:
+        across, runs = sorted(complete.items())[-1]
         pos = [r for r in runs if r["phi"] > 0]
         diffs = [100 * (r["eta_rel"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in pos]
         dst = [100 * (r["stresslet"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in pos]
@@ -2310,6 +2316,11 @@ def batchelor():
                        " **%.2f +- %.2f** (stresslets), target 2.5 +- 0.15."
                        % (across, 0.32 / across, pos[0]["sm"]["parameters"]["box"] / 0.32e-3, min(diffs), max(diffs),
                           min(dst), max(dst), kt[0], kt[2], ks[0], ks[2]))
+        for a in partial:
+            summary.append("- The sweep at %g across is not finished (%d of %d fractions; `RESUME=1 BATCHELOR_ACROSS=%g "
+                           "scripts/regenerate_reports.sh batchelor` goes on with it): its table below is what it has, "
+                           "and the summary, the figure and the extrapolation leave it out." % (
+                               a, len(sweeps[a]), fullest, a))
         top = pos[-1]
         par = top["sm"]["parameters"]
         ref = top["sm"]["results"]["eta_solvent"] * par["rate"]
@@ -3158,9 +3169,25 @@ def table3():
                 full = [longest[k] for k in sorted(longest)]
                 add("")
                 se_d = sd / math.sqrt(len(d))
-                verdict = ("with an error above 0.5° this does not yet tell resolution error from interactions: it "
-                           "would take ~%d dilute bodies to bring it to 0.5°" % math.ceil((sd / 0.5) ** 2)
-                           if se_d > 0.5 else "compare the two within their errors")
+                # The full runs together (inverse-variance, as above) against the dilute bodies.
+                fw = [1.0 / r["res"]["sim_minus_theory_err"] ** 2 for r in full if r["res"]["sim_minus_theory_err"] > 0]
+                if fw:
+                    fm = sum(wi * r["res"]["sim_minus_theory"] for wi, r in zip(fw, full)) / sum(fw)
+                    fe = sum(fw) ** -0.5
+                    gap, gap_err = fm - m, math.hypot(fe, se_d)
+                    z = abs(gap) / gap_err
+                    verdict = ("together %+.2f ± %.2f°, %.2f ± %.2f° above the dilute bodies (%.1f sigma): %s" % (
+                        fm, fe, gap, gap_err, z,
+                        "most of the full runs' deviation is the suspension's (interactions), not the lattice bodies' "
+                        "own error at this resolution" if z >= 3 else
+                        "a hint that it is the suspension's rather than the lattice bodies' own error, not yet "
+                        "evidence" if z >= 2 else "the two are not told apart"))
+                    if se_d > 0.5:
+                        verdict += ("; ~%d dilute bodies would bring the dilute error to 0.5°" %
+                                    math.ceil((sd / 0.5) ** 2))
+                else:
+                    verdict = "no full run to compare"
+
                 add("r_e = %.2f, the %d dilute bodies together: sim − Jeffery %+.2f ± %.2f° (mean and standard error over "
                     "the bodies; one body's window average scatters by %.1f°). Against the full configuration's paired "
                     "difference (%s), %s." % (
