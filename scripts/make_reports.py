@@ -787,6 +787,8 @@ def jeffery():
     lines += _jeffery_tolerance()
     lines += _jeffery_spheroid()
     lines += _jeffery_imex_box()
+    lines += _jeffery_imex_box_imposed()
+    lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += [
         "",
@@ -1246,54 +1248,30 @@ def _jeffery_spheroid():
     return lines
 
 
-def _jeffery_imex_box():
-    """The box sweep at h = 0.05 mm with imex at factor 30 (reports/data/jeffery/imex_box/)."""
-    runs = []
-    for tag, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box")):
-        runs.append((float(sm["parameters"]["box"]), sm))
-    if not runs:
-        return []
-    runs.sort(key=lambda x: x[0])
-    a = float(runs[0][1]["parameters"]["a"])
-    lines = ["", "## Box sweep at h = 0.05 mm with imex", "",
-             "The paper's h = 0.05 mm set-up (Re 0.1 by density scaling, automatic c0, K = 1000, cubic spline, h = dx, "
-             "one period) with imex at factor 30 and `implicit_advective_speed=peculiar`, so that the step is the "
-             "acoustic factor's in every cell (`scripts/regenerate_reports.sh jeffery_imex_box`). Cells of 100, 150 and "
-             "200 spacings put the ellipse's centre at the same lattice registry, so the lattice cuts the same body in "
-             "each (see 'in the body'), and what changes is the periodic images (and the Mach number: c0 is kept while "
-             "the wall speed grows with the cell). One thread each, two runs at a time. Orbit fit: "
-             "`slurry.reference.fit_orbit`, rate and aspect together.", "",
-             "| cell [mm] | cell / major axis | particles | in the body | Mach | dt [s] | steps | period error | "
-             "half-period error | t90 error | fitted rate | fitted aspect | orbit fit: rate, aspect | "
-             "max angle error [deg] | rms angle error [deg] | wall time [s] | revision |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+_BOX_HEADER = ["| cell [mm] | cell / major axis | particles | in the body | Mach | dt [s] | steps | period error | "
+               "half-period error | t90 error | fitted rate | fitted aspect | orbit fit: rate, aspect | "
+               "max angle error [deg] | rms angle error [deg] | wall time [s] | revision |",
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+
+def _jeffery_box_rows(runs, a):
+    """Rows of a box-sweep table: runs as (cell edge, summary), a the major axis."""
     pct = lambda v: "-" if v is None else "%+.2f%%" % (100 * v)
+    rows = []
     for L, sm in runs:
         x = sm["results"]
-        lines.append("| %.3g | %.2f | %d | %d | %.3f | %.3g | %d | %s | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %.0f | `%s` |" % (
+        rows.append("| %.3g | %.2f | %d | %d | %.3f | %.3g | %d | %s | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %.0f | `%s` |" % (
             L * 1e3, L / a, x["particles"], x["body_particles"], x["Mach"], x["dt"], x["steps"],
             pct(x.get("period_error")), pct(x.get("t180_error")), pct(x.get("t90_error")), x["fitted_rate"],
             x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
             if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"], x["rms_angle_error_deg"], x["wall_time_s"],
             sm.get("revision", "?")[:12]))
-    imposed = read_summary(os.path.join("jeffery", "imex_paper", "summary_imex30_h0.05e-3.json"))
-    five = [sm for L, sm in runs if abs(L - 5e-3) < 1e-9]
-    if imposed.get("results") and five:
-        x, y = five[0]["results"], imposed["results"]
-        lines += ["", "The 5 mm cell with the peculiar limit against the same run with the imposed one (`imex_paper`, "
-                  "factor 30; its dt %.3g s against %.3g s here, the samples shortening some steps in both): period "
-                  "%s against %s, max angle error %.2f against %.2f deg, fitted aspect %.4f against %.4f%s. %s" % (
-                      y["dt"], x["dt"], pct(x.get("period_error")), pct(y.get("period_error")),
-                      x["max_angle_error_deg"], y["max_angle_error_deg"], x["fitted_aspect"], y["fitted_aspect"],
-                      "; orbit fit rate %.2f, aspect %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"])
-                      if "orbit_fit_rate" in x else "",
-                      "A 15% longer step (and a later binary, whose changes to the operator were rounding-level on the "
-                      "anisotropy cell) moves the orbit by more than the jittered starts of the imposed runs scatter "
-                      "(their periods -0.38 .. +0.12%): at this set-up the orbit is sensitive to dt, so the cells "
-                      "in the table differ by the images and by that sensitivity, which one run per cell does not "
-                      "separate."
-                      if abs((x.get("period_error") or 0) - (y.get("period_error") or 0)) > 0.005 else
-                      "The two steps agree within the jittered starts' scatter.")]
+    return rows
+
+
+def _jeffery_box_extrapolation(runs, a):
+    """The period error against (a/L)^2 over a box sweep, extrapolated to an infinite cell."""
+    lines = []
     pts = [(L, sm["results"].get("period_error")) for L, sm in runs if sm["results"].get("period_error") is not None]
     if len(pts) >= 3:
         # The images' effect on a force-free body's rotation goes as (a / L)^2 (a 2D stresslet's
@@ -1312,6 +1290,120 @@ def _jeffery_imex_box():
                       len(pts), coef[0], coef[1], rms, "change monotonically" if monotone else "do not change monotonically",
                       ("met" if abs(coef[0]) < 0.5 else "missed") + ("" if rms < 0.25 else
                       ", but the residual is as large as the effect, so the extrapolation is not to be trusted"))]
+    return lines
+
+
+def _jeffery_imex_box():
+    """The box sweep at h = 0.05 mm with imex at factor 30 (reports/data/jeffery/imex_box/)."""
+    runs = []
+    for tag, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box")):
+        runs.append((float(sm["parameters"]["box"]), sm))
+    if not runs:
+        return []
+    runs.sort(key=lambda x: x[0])
+    a = float(runs[0][1]["parameters"]["a"])
+    lines = ["", "## Box sweep at h = 0.05 mm with imex", "",
+             "The paper's h = 0.05 mm set-up (Re 0.1 by density scaling, automatic c0, K = 1000, cubic spline, h = dx, "
+             "one period) with imex at factor 30 and `implicit_advective_speed=peculiar`, so that the step is the "
+             "acoustic factor's in every cell (`scripts/regenerate_reports.sh jeffery_imex_box`). Cells of 100, 150 and "
+             "200 spacings put the ellipse's centre at the same lattice registry, so the lattice cuts the same body in "
+             "each (see 'in the body'), and what changes is the periodic images (and the Mach number: c0 is kept while "
+             "the wall speed grows with the cell). One thread each, two runs at a time. Orbit fit: "
+             "`slurry.reference.fit_orbit`, rate and aspect together.", ""] + _BOX_HEADER
+    lines += _jeffery_box_rows(runs, a)
+    pct = lambda v: "-" if v is None else "%+.2f%%" % (100 * v)
+    imposed = read_summary(os.path.join("jeffery", "imex_paper", "summary_imex30_h0.05e-3.json"))
+    five = [sm for L, sm in runs if abs(L - 5e-3) < 1e-9]
+    if imposed.get("results") and five:
+        x, y = five[0]["results"], imposed["results"]
+        lines += ["", "The 5 mm cell with the peculiar limit against the same run with the imposed one (`imex_paper`, "
+                  "factor 30; its dt %.3g s against %.3g s here, the samples shortening some steps in both): period "
+                  "%s against %s, max angle error %.2f against %.2f deg, fitted aspect %.4f against %.4f%s. %s" % (
+                      y["dt"], x["dt"], pct(x.get("period_error")), pct(y.get("period_error")),
+                      x["max_angle_error_deg"], y["max_angle_error_deg"], x["fitted_aspect"], y["fitted_aspect"],
+                      "; orbit fit rate %.2f, aspect %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"])
+                      if "orbit_fit_rate" in x else "",
+                      "A 15% longer step (and a later binary, whose changes to the operator were rounding-level on the "
+                      "anisotropy cell) moves the orbit by more than the jittered starts of the imposed runs scatter "
+                      "(their periods -0.38 .. +0.12%): at this set-up the orbit is sensitive to dt, so the cells "
+                      "in the table differ by the images and by that sensitivity, which one run per cell does not "
+                      "separate."
+                      if abs((x.get("period_error") or 0) - (y.get("period_error") or 0)) > 0.005 else
+                      "The two steps agree within the jittered starts' scatter.")]
+    lines += _jeffery_box_extrapolation(runs, a)
+    return lines
+
+
+def _jeffery_imex_box_imposed():
+    """The box sweep at h = 0.05 mm, imex factor 30, with the imposed advective limit
+    (reports/data/jeffery/imex_box_imposed/; the 5 mm cell is imex_paper's imex30 run)."""
+    runs = [(float(sm["parameters"]["box"]), sm) for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_imposed"))]
+    if not runs:
+        return []
+    five = read_summary(os.path.join("jeffery", "imex_paper", "summary_imex30_h0.05e-3.json"))
+    if five.get("results"):
+        runs.append((float(five["parameters"]["box"]), five))
+    runs.sort(key=lambda x: x[0])
+    a = float(runs[0][1]["parameters"]["a"])
+    lines = ["", "### The same cells with the imposed advective limit", "",
+             "As above, with `implicit_advective_speed=imposed` (dt at most 0.25 h / the wall speed, so the step "
+             "shrinks as the cell grows; the 5 mm cell is `imex_paper`'s factor-30 run, where the acoustic factor "
+             "set dt): `scripts/regenerate_reports.sh jeffery_imex_box_imposed`.", ""] + _BOX_HEADER
+    lines += _jeffery_box_rows(runs, a)
+    lines += _jeffery_box_extrapolation(runs, a)
+    return lines
+
+
+def _jeffery_imex_dt():
+    """The h = 0.05 mm imex orbit against the step (reports/data/jeffery/imex_dt/, with imex_box's
+    factor-30 run in the same 5 mm cell)."""
+    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_dt"))]
+    if not runs:
+        return []
+    base = read_summary(os.path.join("jeffery", "imex_box", "summary_L5e-3.json"))
+    if base.get("results"):
+        runs.append(base)
+    runs.sort(key=lambda sm: sm["results"]["dt"])
+    pct = lambda v: "-" if v is None else "%+.2f%%" % (100 * v)
+    lines = ["", "## The h = 0.05 mm imex orbit against the time step", "",
+             "The 5 mm cell of the box sweep above (imex, `implicit_advective_speed=peculiar`, so the acoustic "
+             "factor alone sets dt; exact lattice start, one period) at other factors "
+             "(`scripts/regenerate_reports.sh jeffery_imex_dt`; factor 30 is the box sweep's run). A time-stepping "
+             "error shrinks smoothly with dt; a sensitivity of the orbit to small perturbations (the jittered starts "
+             "of the imposed runs scatter their periods over -0.38 .. +0.12%) does not.", "",
+             "| factor | dt [s] | steps | period error | half-period error | t90 error | fitted rate | fitted aspect | "
+             "orbit fit: rate, aspect | max angle error [deg] | rms angle error [deg] | operator applications / step | "
+             "wall time [s] | revision |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for sm in runs:
+        x, par = sm["results"], sm["parameters"]
+        lines.append("| %g | %.3g | %d | %s | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %.1f | %.0f | `%s` |" % (
+            par["implicit_acoustic_factor"], x["dt"], x["steps"], pct(x.get("period_error")), pct(x.get("t180_error")),
+            pct(x.get("t90_error")), x["fitted_rate"], x["fitted_aspect"],
+            ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"])) if "orbit_fit_rate" in x else "-",
+            x["max_angle_error_deg"], x["rms_angle_error_deg"], x.get("operator_applications_per_step", float("nan")),
+            x["wall_time_s"], sm.get("revision", "?")[:12]))
+    pts = [(sm["results"]["dt"], 100 * sm["results"]["period_error"]) for sm in runs
+           if sm["results"].get("period_error") is not None]
+    if len(pts) >= 3:
+        import numpy as np
+        X = np.array([p[0] for p in pts])
+        Y = np.array([p[1] for p in pts])
+        A = np.vstack([np.ones_like(X), X]).T
+        coef, _, _, _ = np.linalg.lstsq(A, Y, rcond=None)
+        rms = float(np.sqrt(np.mean((Y - A @ coef) ** 2)))
+        steps = np.diff(Y)
+        monotone = bool(np.all(steps >= 0) or np.all(steps <= 0))
+        lines += ["", "Period error over dt %.3g .. %.3g s: %+.2f .. %+.2f%% (spread %.2f points). A line in dt "
+                  "through them gives %+.2f%% at dt -> 0 (slope %+.2f points per 1e-5 s) with a residual of %.2f "
+                  "points rms; the errors %s in dt. %s" % (
+                      X.min(), X.max(), Y.min(), Y.max(), Y.max() - Y.min(), coef[0], coef[1] * 1e-5, rms,
+                      "change monotonically" if monotone else "do not change monotonically",
+                      "The step's effect is a smooth trend: the dt -> 0 value is the orbit without time-stepping error."
+                      if monotone and rms < 0.25 * max(Y.max() - Y.min(), 1e-9) else
+                      "The step does not move the period along a trend: what changes from one dt to the next is the "
+                      "orbit's sensitivity (any perturbation, a step length among them, moves it by up to the spread "
+                      "above), so single runs at this set-up carry that spread as their uncertainty.")]
     return lines
 
 
@@ -1959,6 +2051,173 @@ def _intrinsic(points, key):
     return k, err, err * max(1.0, math.sqrt(chi2 / dof) if dof > 0 else 1.0), chi2, dof
 
 
+def _batchelor_sweep_runs(d, load):
+    """One sweep's runs (DIR/summary_phi*.json and stress_phi*.csv), sorted by phi, with the
+    total and stresslet estimators re-derived from the stress series (and checked against the
+    study's own eta_rel)."""
+    import glob
+    runs = []
+    for path in glob.glob(os.path.join(d, "summary_phi*.json")):
+        sm, series = load(path)
+        r = sm["results"]
+        par = sm["parameters"]
+        ref = r["eta_solvent"] * par["rate"]
+        window = [x for x in series if float(x["strain"]) >= par["transient"] - 1e-9]
+        tot = _block_average([float(x["sigma_xy"]) / ref for x in window])
+        if abs(tot[0] - r["eta_rel"]) > 1e-9 or abs(tot[1] - r["eta_rel_err"]) > 1e-9:
+            sys.exit("make_reports: the block average of %s does not reproduce the study's eta_rel %.6f +- %.6f "
+                     "(got %.6f +- %.6f)" % (path, r["eta_rel"], r["eta_rel_err"], tot[0], tot[1]))
+        st = _block_average([1 + float(x["bodies_xy"]) / ref for x in window])
+        fl = _block_average([(float(x["sigma_xy"]) - float(x["bodies_xy"])) / ref - 1 for x in window])
+        runs.append({"phi": r["phi_nominal"], "phi_eff": r["phi_effective"], "eta_rel": r["eta_rel"],
+                     "err": max(r["eta_rel_err"], 1e-6), "sm": sm, "series": series,
+                     "stresslet": st[0], "stresslet_err": max(st[1], 1e-6), "excess": fl[0], "excess_err": fl[1],
+                     "converged": tot[2]})
+    runs.sort(key=lambda r: r["phi"])
+    return runs
+
+
+def _batchelor_cells(base, load, main):
+    """The sweep in other cells and with other placements at one resolution
+    (reports/data/batchelor/cells/across<A>_box<L>_seed<S>/, scripts/regenerate_reports.sh
+    batchelor_cells), next to the main sweep at that resolution (`main`: across -> runs).
+    Returns the report's lines and the summary's, and what the summary's verdict needs."""
+    import glob
+    sweeps = []
+    for d in sorted(glob.glob(os.path.join(base, "cells", "across*_box*_seed*"))):
+        runs = _batchelor_sweep_runs(d, load)
+        if runs:
+            par = runs[0]["sm"]["parameters"]
+            sweeps.append({"across": round(par["d"] / par["h"], 6), "box": par["box"], "seed": par["seed"], "runs": runs})
+    if not sweeps:
+        return [], [], None
+    across = sweeps[0]["across"]
+    if any(abs(w["across"] - across) > 1e-6 for w in sweeps):
+        sys.exit("make_reports: the cell-size sweeps in reports/data/batchelor/cells/ are at more than one resolution")
+    if across in main:
+        par = main[across][0]["sm"]["parameters"]
+        sweeps.append({"across": across, "box": par["box"], "seed": par["seed"], "runs": main[across], "main": True})
+    sweeps = [w for w in sweeps if any(r["phi"] > 0 for r in w["runs"])]
+    fullest = max(len(w["runs"]) for w in sweeps)
+    for w in sweeps:
+        w["complete"] = len(w["runs"]) == fullest
+        pos = [r for r in w["runs"] if r["phi"] > 0]
+        w["k"] = _intrinsic(pos, "phi_eff")
+        w["k_nom"] = _intrinsic(pos, "phi")
+        w["k_st"] = _intrinsic([{"phi_eff": r["phi_eff"], "eta_rel": r["stresslet"], "err": r["stresslet_err"]}
+                                for r in pos], "phi_eff")
+        w["dev"] = [100 * (r["eta_rel"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in pos]
+        w["wall"] = sum(r["sm"]["results"]["wall_time_s"] for r in w["runs"])
+    sweeps.sort(key=lambda w: (w["box"], w["seed"]))
+    lines = ["### Cell size and placement at %g across" % across, "",
+             "The same sweep (same fractions, strain and averaging) in larger cells and with other seeds",
+             "(other sphere centres) at %g particles across a sphere, where a run is cheap: does the" % across,
+             "intrinsic viscosity move with the cell, and by how much does it move from one placement to",
+             "the next? `scripts/regenerate_reports.sh batchelor_cells`.", "",
+             "| cell [mm] | cell / d | seed | spheres at the largest phi | particles | k, total (effective phi) | k, total (nominal phi) | k, stresslets (effective phi) | total - Batchelor | wall time, sweep [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for w in sweeps:
+        last = w["runs"][-1]["sm"]["results"]
+        lines.append("| %.3g | %.1f | %d%s | %d | %d | %.2f +- %.2f | %.2f +- %.2f | %.2f +- %.2f | %+.2f%% to %+.2f%% | %.0f |" % (
+            w["box"] * 1e3, w["box"] / 0.32e-3, w["seed"], " (the sweep above)" if w.get("main") else
+            ("" if w["complete"] else " (not finished)"), last["bodies"], last["particles"],
+            w["k"][0], w["k"][2], w["k_nom"][0], w["k_nom"][2], w["k_st"][0], w["k_st"][2], min(w["dev"]), max(w["dev"]),
+            w["wall"]))
+    lines.append("")
+    done = [w for w in sweeps if w["complete"]]
+    out = {}
+    seeds = [w for w in done if abs(w["box"] - min(x["box"] for x in done)) < 1e-12]
+    summary = []
+    if len(seeds) >= 2:
+        ks = [w["k"][0] for w in seeds]
+        mean = sum(ks) / len(ks)
+        sd = math.sqrt(sum((k - mean) ** 2 for k in ks) / (len(ks) - 1))
+        fit_err = sum(w["k"][2] for w in seeds) / len(seeds)
+        out["placement_sd"], out["fit_err"], out["seeds"] = sd, fit_err, len(seeds)
+        lines.append("- Placement (%d seeds, %.3g mm cell): k = %s; mean %.2f, standard deviation %.2f, against a"
+                     " typical fit error of %.2f for one sweep: %s." % (
+                         len(seeds), seeds[0]["box"] * 1e3, ", ".join("%.2f" % k for k in ks), mean, sd, fit_err,
+                         "the block-averaged errors understate how much one placement differs from another"
+                         if sd > 1.5 * fit_err else "one sweep's fit error covers the placement's spread"))
+        summary.append("- Placement and cell size (at %g across, where a sweep takes minutes): over %d seeds in the"
+                       " %.3g mm cell k (total, effective phi) has a standard deviation of %.2f (one sweep's fit error"
+                       " %.2f)." % (across, len(seeds), seeds[0]["box"] * 1e3, sd, fit_err))
+    cells = sorted((w for w in done if w["seed"] == 1), key=lambda w: w["box"])
+    if len(cells) >= 2:
+        a, b = cells[0], cells[-1]
+        diff = b["k"][0] - a["k"][0]
+        err = math.hypot(a["k"][2], b["k"][2])
+        if "placement_sd" in out:
+            err = math.hypot(err, out["placement_sd"] * math.sqrt(2))
+        out["cell_shift"], out["cell_err"], out["cells"] = diff, err, (a["box"], b["box"])
+        lines.append("- Cell size (seed 1): k = %s in cells of %s mm; from the smallest to the largest it moves by"
+                     " %+.2f +- %.2f (%s), %s." % (
+                         ", ".join("%.2f" % w["k"][0] for w in cells), ", ".join("%.3g" % (w["box"] * 1e3) for w in cells),
+                         diff, err, "the fit errors and, where measured, the placement spread of both, in quadrature",
+                         "beyond that uncertainty" if abs(diff) > 2 * err else "within that uncertainty"))
+        summary[-1:] = [(summary[-1] if summary else "- Cell size (at %g across):" % across) +
+                        " From a %.3g mm cell (%.1f d) to %.3g mm (%.1f d) it moves by %+.2f +- %.2f." % (
+                            a["box"] * 1e3, a["box"] / 0.32e-3, b["box"] * 1e3, b["box"] / 0.32e-3, diff, err)]
+    lines.append("")
+    return lines, summary, out
+
+
+def _batchelor_long(base, load):
+    """The 4-across runs over a long strain (reports/data/batchelor/long/, scripts/regenerate_reports.sh
+    batchelor_long): the stress parts strain unit by strain unit."""
+    import glob
+    runs = []
+    for path in glob.glob(os.path.join(base, "long", "summary_phi*.json")):
+        sm, series = load(path)
+        runs.append((sm["results"]["phi_nominal"], sm, series))
+    if not runs:
+        return [], []
+    runs.sort(key=lambda x: x[0])
+    par0 = runs[0][1]["parameters"]
+    lines = ["### A longer strain: is there a steady state?", "",
+             "The %g-across sweep's runs at two fractions (seed %d, %.3g mm cell) continued to strain %g "
+             "(`scripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
+             "in Stokes flow the fluid's viscous part is 1 (the mean strain rate is imposed and the spheres' interiors "
+             "do not strain) and its pressure part 0 (the pressure is isotropic), so the spheres' stresslets alone "
+             "should carry Batchelor's increment eta_B - 1." % (
+                 round(par0["d"] / par0["h"]), par0["seed"], par0["box"] * 1e3, par0["strain"]), "",
+             "| phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
+             "|---|---|---|---|---|---|---|---|"]
+    summary = []
+    for phi, sm, series in runs:
+        ref = sm["results"]["eta_solvent"] * sm["parameters"]["rate"]
+        bt = sm["results"]["eta_batchelor"]
+        end = sm["parameters"]["strain"]
+        late = {}
+        for a in range(int(math.ceil(end - 1e-9))):
+            v = [x for x in series if a - 1e-9 <= float(x["strain"]) < a + 1 - 1e-9]
+            if not v:
+                continue
+            m = lambda col: sum(float(x[col]) for x in v) / len(v) / ref
+            gaps = [float(x["min_gap"]) for x in v if x.get("min_gap") not in (None, "", "nan", "-nan")]
+            row = {"tot": m("sigma_xy"), "bod": m("bodies_xy"), "vis": m("viscous_xy"), "pre": m("pressure_xy")}
+            lines.append("| %.4f | %d-%d | %+.2f%% | %.4f | %.2f | %.4f | %+.4f | %s |" % (
+                phi, a, a + 1, 100 * (row["tot"] / bt - 1), row["bod"], row["bod"] / (bt - 1), row["vis"], row["pre"],
+                ("%.3f" % min(gaps)) if gaps else "-"))
+            if a >= end / 2:
+                for k, val in row.items():
+                    late.setdefault(k, []).append(val)
+        if late:
+            mean = lambda k: sum(late[k]) / len(late[k])
+            summary.append("phi = %.3f over strain %g-%g: total %+.2f%% from Batchelor, the spheres' stresslets %.0f%% of "
+                           "Batchelor's increment, the fluid's pressure part %+.4f and its viscous part %+.4f above 1" % (
+                               phi, math.ceil(end / 2), end, 100 * (mean("tot") / bt - 1), 100 * mean("bod") / (bt - 1),
+                               mean("pre"), mean("vis") - 1))
+    lines.append("")
+    if summary:
+        lines += ["Second half of each run: " + "; ".join(summary) + ". The total settles, but not because the "
+                  "spheres carry Batchelor's stress: a fluid pressure part, which the continuum does not have, "
+                  "makes up much of it. It comes from the SPH particles' arrangement: around the spheres the fluid "
+                  "lattice disorders and the pair pressure forces' virial turns anisotropic in shear.", ""]
+    return lines, ["- A longer strain (%g across, strain %g): " % (round(par0["d"] / par0["h"]), par0["strain"]) +
+                   "; ".join(summary) + "."] if summary else []
+
+
 def _batchelor_stiffness(base, load):
     """The dilute one-sphere cell against the stiffness K = rho0 c0^2 / (eta rate)
     (reports/data/batchelor/dilute_stiffness/, scripts/regenerate_reports.sh batchelor_stiffness)."""
@@ -2034,27 +2293,9 @@ def batchelor():
 
     sweeps = {}
     for d in sorted(glob.glob(os.path.join(base, "across*"))):
-        across = float(os.path.basename(d)[len("across"):])
-        runs = []
-        for path in glob.glob(os.path.join(d, "summary_phi*.json")):
-            sm, series = load(path)
-            r = sm["results"]
-            par = sm["parameters"]
-            ref = r["eta_solvent"] * par["rate"]
-            window = [x for x in series if float(x["strain"]) >= par["transient"] - 1e-9]
-            tot = _block_average([float(x["sigma_xy"]) / ref for x in window])
-            if abs(tot[0] - r["eta_rel"]) > 1e-9 or abs(tot[1] - r["eta_rel_err"]) > 1e-9:
-                sys.exit("make_reports: the block average of %s does not reproduce the study's eta_rel %.6f +- %.6f "
-                         "(got %.6f +- %.6f)" % (path, r["eta_rel"], r["eta_rel_err"], tot[0], tot[1]))
-            st = _block_average([1 + float(x["bodies_xy"]) / ref for x in window])
-            fl = _block_average([(float(x["sigma_xy"]) - float(x["bodies_xy"])) / ref - 1 for x in window])
-            runs.append({"phi": r["phi_nominal"], "phi_eff": r["phi_effective"], "eta_rel": r["eta_rel"],
-                         "err": max(r["eta_rel_err"], 1e-6), "sm": sm, "series": series,
-                         "stresslet": st[0], "stresslet_err": max(st[1], 1e-6), "excess": fl[0], "excess_err": fl[1],
-                         "converged": tot[2]})
-        runs.sort(key=lambda r: r["phi"])
+        runs = _batchelor_sweep_runs(d, load)
         if runs:
-            sweeps[across] = runs
+            sweeps[float(os.path.basename(d)[len("across"):])] = runs
     # A sweep still running (fewer fractions than the fullest) gets its own
     # table below, but the summary, the figure's time series and the
     # extrapolation take the complete ones only.
@@ -2151,6 +2392,7 @@ def batchelor():
         if len(dilute) >= 3:
             a, b, sa, sb = _linear_fit([1.0 / r["across"] for r in dilute], [r["c_eff"] for r in dilute])
             dilute_line = "%.2f +- %.2f" % (a, sa)
+    cell_summary, cell_out, ext_k, long_summary = [], None, {}, []
     if sweeps:
         est = (("eta_rel", "err", "total stress"), ("stresslet", "stresslet_err", "stresslets"))
         fig, ax = p.subplots(1, 2, figsize=(11, 4.4))
@@ -2238,9 +2480,52 @@ def batchelor():
                                    label="extrapolated dx -> 0, %s" % name)
                     f = _intrinsic(ext[key], "phi")
                     if f:
+                        ext_k[key] = f
                         lines.append("- intrinsic viscosity, extrapolated, %s: **k = %.2f +- %.2f** (chi^2 = %.1f, %d dof)"
                                      % (name, f[0], f[2], f[3], f[4]))
             lines.append("")
+        if len(complete) >= 3:
+            # Through every complete resolution: a weighted line in dx/d per sphere count, as for
+            # the dilute series; its error scaled by sqrt(chi^2/dof) when above 1.
+            res = sorted(complete.items())
+            bys = [{r["sm"]["results"]["bodies"]: r for r in rs} for _, rs in res]
+            lines += ["Through all %d resolutions (%s across): a weighted line in dx/d through (eta_rel - 1) / phi_effective"
+                      % (len(res), ", ".join("%g" % a for a, _ in res)),
+                      "for each sphere count, its value at dx -> 0 times the nominal fraction; the columns 'chi^2' give",
+                      "the line's chi^2 (%d dof): a large value says the coefficient is not linear in dx over these" % (len(res) - 2),
+                      "resolutions, and its error is scaled by sqrt(chi^2/dof).", "",
+                      "| spheres | phi nominal | total, extrapolated | chi^2 | stresslets, extrapolated | chi^2 | Batchelor | total - Batchelor | stresslets - Batchelor |",
+                      "|---|---|---|---|---|---|---|---|---|"]
+            ext3 = {key: [] for key, _, _ in est}
+            for nb in sorted(b for b in bys[-1] if b > 0 and all(b in by for by in bys)):
+                row = []
+                for key, ekey, _ in est:
+                    x = [1.0 / a for a, _ in res]
+                    y = [(by[nb][key] - 1) / by[nb]["phi_eff"] for by in bys]
+                    w = [1.0 / (by[nb][ekey] / by[nb]["phi_eff"]) ** 2 for by in bys]
+                    a0, b0, sa, _ = _linear_fit(x, y, w)
+                    chi2 = sum(wi * (yi - a0 - b0 * xi) ** 2 for xi, yi, wi in zip(x, y, w))
+                    sa *= max(1.0, math.sqrt(chi2 / (len(x) - 2)))
+                    phi = bys[-1][nb]["phi"]
+                    ext3[key].append({"phi": phi, "eta_rel": 1 + a0 * phi, "err": sa * phi})
+                    row.append((1 + a0 * phi, sa * phi, chi2))
+                phi = bys[-1][nb]["phi"]
+                bt = 1 + 2.5 * phi + 6.2 * phi ** 2
+                lines.append("| %d | %.4f | %.4f +- %.4f | %.1f | %.4f +- %.4f | %.1f | %.4f | %+.2f%% | %+.2f%% |" % (
+                    nb, phi, row[0][0], row[0][1], row[0][2], row[1][0], row[1][1], row[1][2], bt,
+                    100 * (row[0][0] / bt - 1), 100 * (row[1][0] / bt - 1)))
+            lines.append("")
+            for key, _, name in est:
+                f = _intrinsic(ext3[key], "phi") if ext3[key] else None
+                if f:
+                    ext_k[key + "_line"] = f
+                    lines.append("- intrinsic viscosity, extrapolated through all resolutions, %s: **k = %.2f +- %.2f**"
+                                 " (chi^2 = %.1f, %d dof)" % (name, f[0], f[2], f[3], f[4]))
+            lines.append("")
+        cell_lines, cell_summary, cell_out = _batchelor_cells(base, load, sweeps)
+        lines += cell_lines
+        long_lines, long_summary = _batchelor_long(base, load)
+        lines += long_lines
         # Where the stress sits over time: the parts' means early and late in each run.
         lines += ["### The stress parts over time", "",
                   "Means of the total and of its parts (each / (rate eta_s)) over an early window (from the",
@@ -2310,7 +2595,7 @@ def batchelor():
         dst = [100 * (r["stresslet"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in pos]
         kt = _intrinsic(pos, "phi")
         ks = _intrinsic([{"phi": r["phi"], "eta_rel": r["stresslet"], "err": r["stresslet_err"]} for r in pos], "phi")
-        summary.append("- Sweep at %g across (dx = %.3g mm, close to the paper's h = 0.05 mm), reduced cell of %.1f diameters:"
+        summary.append("- Sweep at %g across (dx = %.3g mm; the paper's h = 0.05 mm is 6.4 across), reduced cell of %.1f diameters:"
                        " the total stress gives eta_rel %+.2f%% to %+.2f%% from Batchelor (target: within 1.5%%), the"
                        " stresslet estimator %+.2f%% to %+.2f%%; intrinsic viscosity **%.2f +- %.2f** (total) and"
                        " **%.2f +- %.2f** (stresslets), target 2.5 +- 0.15."
@@ -2321,6 +2606,8 @@ def batchelor():
                            "scripts/regenerate_reports.sh batchelor` goes on with it): its table below is what it has, "
                            "and the summary, the figure and the extrapolation leave it out." % (
                                a, len(sweeps[a]), fullest, a))
+        summary += cell_summary
+        summary += long_summary
         top = pos[-1]
         par = top["sm"]["parameters"]
         ref = top["sm"]["results"]["eta_solvent"] * par["rate"]
@@ -2337,14 +2624,38 @@ def batchelor():
                        " fluid's pressure part rises from ~0 as the fluid around them disorders."
                        % (top["phi"], early, par["transient"], 100 * (early / bt - 1), late, par["strain"],
                           100 * (late / bt - 1), ("%.2f d" % min(gaps)) if gaps else "not recorded"))
-        summary.append("- What the remaining difference is: resolution first (the dilute coefficient is %s low at this"
-                       " resolution and converges at first order), then the time-dependent artefacts above (a few %%"
-                       " of eta_s over 3 strain units); the statistics (block-averaged errors of 0.1-1%%, lower bounds"
-                       " since the runs are short for their correlation time) and the cell size (4 diameters) come"
-                       " after. The paper's cell (2.5 mm at h = 0.05 mm, 125k particles) needs ~1e9 particle-steps per"
-                       " fraction: `BATCHELOR_BOX=2.5e-3 BATCHELOR_ACROSS=6.4 scripts/regenerate_reports.sh batchelor`."
-                       % (("%.0f%%" % (100 * (1 - min(dilute, key=lambda r: abs(r["across"] - across))["c_eff"] / 2.5)))
-                          if dilute else "?"))
+        # What the remaining difference is, from the numbers above: resolution (the sweeps' k
+        # against dx), the fluid's excess (a stress the continuum does not have), the placement
+        # and the cell (the 4-across series).
+        res = sorted(complete.items())
+        kst = [(a, _intrinsic([{"phi": r["phi"], "eta_rel": r["stresslet"], "err": r["stresslet_err"]}
+                               for r in rs if r["phi"] > 0], "phi")) for a, rs in res]
+        exc = [(a, [r for r in rs if r["phi"] > 0][-1]["excess"]) for a, rs in res]
+        parts = ["resolution: the stresslet estimator's k is %s at %s across%s" % (
+            ", ".join("%.2f" % k[0] for _, k in kst), ", ".join("%g" % a for a, _ in kst),
+            (", and its line in dx/d through them gives %.2f +- %.2f at dx -> 0" % ext_k["stresslet_line"][:3:2])
+            if "stresslet_line" in ext_k else "")]
+        parts.append("the fluid's excess over eta_s rate at phi = %.3f is %s at the same resolutions: it does not shrink "
+                     "with dx over this range, so the total-stress k%s overshoots at dx -> 0, while the stresslets' is "
+                     "Batchelor's own form, in which the fluid carries exactly eta_s rate" % (
+                         top["phi"], ", ".join("%+.4f" % e for _, e in exc),
+                         (" (%.2f +- %.2f through all resolutions)" % ext_k["eta_rel_line"][:3:2])
+                         if "eta_rel_line" in ext_k else ""))
+        if cell_out and "placement_sd" in cell_out:
+            parts.append("statistics: another placement moves k by %.2f (standard deviation over %d seeds at 4 across),"
+                         " more than one sweep's fit error (%.2f)" % (cell_out["placement_sd"], cell_out["seeds"],
+                                                                     cell_out["fit_err"])
+                         if cell_out["placement_sd"] > cell_out["fit_err"] else
+                         "statistics: another placement moves k by %.2f (standard deviation over %d seeds at 4 across),"
+                         " within one sweep's fit error (%.2f)" % (cell_out["placement_sd"], cell_out["seeds"],
+                                                                  cell_out["fit_err"]))
+        if cell_out and "cell_shift" in cell_out:
+            parts.append("cell size: from %.3g to %.3g mm k moves by %+.2f +- %.2f" % (
+                cell_out["cells"][0] * 1e3, cell_out["cells"][1] * 1e3, cell_out["cell_shift"], cell_out["cell_err"]))
+        summary.append("- What the remaining difference is: " + "; ".join(parts) + ". The total stress is also not"
+                       " steady over 3 strain units (above); the 4-across runs over strain 10 say where it settles."
+                       " The paper's cell (2.5 mm at h = 0.05 mm, 125k particles) needs ~1e9 particle-steps per"
+                       " fraction: `BATCHELOR_BOX=2.5e-3 BATCHELOR_ACROSS=6.4 scripts/regenerate_reports.sh batchelor`.")
     summary += k_summary
     summary.append("")
     at = lines.index("## The dilute limit: one sphere, resolution series") if "## The dilute limit: one sphere, resolution series" in lines else len(lines)

@@ -227,6 +227,19 @@ jeffery_imex_box() {
       implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=1
   done
 }
+# The same cells with the imposed advective limit (0.25 h / the wall speed,
+# so dt falls as the cell grows: 7.5 mm ~15 min, 10 mm ~40 min on one
+# thread); the 5 mm cell is imex_paper's imex30 run. JEFFERY_JOBS at a time.
+jeffery_imex_box_imposed() {
+  local dir=reports/data/jeffery/imex_box_imposed
+  mkdir -p "$dir"
+  for L in ${JEFFERY_IMEX_BOX_IMPOSED:-7.5e-3 10e-3}; do
+    while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 5; done
+    jeffery_run "out/report_jeffery_imex_box_imposed/L$L" "$dir" "L$L" h=0.05e-3 box="$L" integrator=imex \
+      implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 &
+  done
+  wait
+}
 # The joint fit of rate and aspect (slurry.reference.fit_orbit) over every
 # committed Jeffery run: reports/data/jeffery/orbit_fits.csv (seconds).
 jeffery_orbit_fits() {
@@ -260,6 +273,20 @@ print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('op
 # target: its accuracy within 0.2 points in 10x less wall time).
 # JEFFERY_IMEX_PAPER lists tag:params (comma-separated); 4-8 min each on one core,
 # run one after another (~45 min for the default list).
+# Is the h = 0.05 mm imex orbit converged in dt? The 5 mm cell of
+# jeffery_imex_box (peculiar advective limit, so the acoustic factor alone
+# sets dt) at the factors of JEFFERY_IMEX_DT (factor 30 is imex_box's 5 mm
+# run); ~3-7 min each on one thread, JEFFERY_JOBS (default 2) at a time.
+jeffery_imex_dt() {
+  local dir=reports/data/jeffery/imex_dt
+  mkdir -p "$dir"
+  for f in ${JEFFERY_IMEX_DT:-15 20 25 35 40}; do
+    while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 5; done
+    jeffery_run "out/report_jeffery_imex_dt/f$f" "$dir" "f$f" h=0.05e-3 box=5e-3 integrator=imex \
+      implicit_acoustic_factor="$f" implicit_advective_speed=peculiar periods=1 &
+  done
+  wait
+}
 jeffery_imex_paper() {
   local dir=reports/data/jeffery/imex_paper
   mkdir -p "$dir"
@@ -367,40 +394,82 @@ r['wall_time_s'], r['operator_applications_per_step'], r['phi_sim']))" >> "$dir/
 # bit-identical to an uninterrupted run), and a run whose summary.json says ok
 # with the same phi, h, box and strain is not run again: a sweep at 8 across
 # (~8 h on one core) can span sessions.
-batchelor() {
-  local d=0.32e-3 box=${BATCHELOR_BOX:-1.28e-3} strain=${BATCHELOR_STRAIN:-3}
-  local jobs=${BATCHELOR_JOBS:-2} every=${BATCHELOR_CHECKPOINT:-0}
-  for across in ${BATCHELOR_ACROSS:-6 4}; do
-    local h dir=reports/data/batchelor/across$across
-    h=$(python3 -c "print($d / $across)")
-    mkdir -p "$dir"
-    run_one() {  # phi [eta_solvent]
-      local out=out/report_batchelor/across$across/phi$1 resume=()
-      if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] && python3 -c "
+# batchelor_sweep ACROSS BOX SEED DATA_DIR OUT_ROOT: phi = 0, then the
+# fractions of BATCHELOR_PHI, BATCHELOR_JOBS at a time, each normalised by
+# that phi = 0 run's viscosity.
+batchelor_sweep() {
+  local across=$1 box=$2 seed=$3 dir=$4 root=$5
+  local d=0.32e-3 strain=${BATCHELOR_STRAIN:-3}
+  local jobs=${BATCHELOR_JOBS:-2} every=${BATCHELOR_CHECKPOINT:-0} h
+  h=$(python3 -c "print($d / $across)")
+  mkdir -p "$dir"
+  run_one() {  # phi [eta_solvent]
+    local out=$root/phi$1 resume=()
+    if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] && python3 -c "
 import json, sys
 s = json.load(open('$out/summary.json'))
 p = s.get('parameters', {})
 same = all(abs(float(p.get(k, 'nan')) - v) <= 1e-12 * abs(v) for k, v in
-           (('phi', $1), ('h', $h), ('box', $box), ('strain', $strain)))
+           (('phi', $1), ('h', $h), ('box', $box), ('strain', $strain), ('seed', $seed)))
 sys.exit(s.get('status') != 'ok' or not same)"; then
-        echo "batchelor: across$across/phi$1 already done with these parameters, not run again" >&2
-      else
-        if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
-        "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" \
-          eta_solvent="${2:-0}" checkpoint_every="$every" --threads 1 --out "$out" --quiet "${resume[@]}"
-      fi
-      cp "$out/stress.csv" "$dir/stress_phi$1.csv"
-      cp "$out/summary.json" "$dir/summary_phi$1.json"
-    }
-    run_one 0
-    local eta_s
-    eta_s=$(python3 -c "import json; print(json.load(open('$dir/summary_phi0.json'))['results']['eta_eff'])")
-    for phi in ${BATCHELOR_PHI:-0.015 0.03 0.045 0.06 0.075}; do
-      while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 5; done
-      run_one "$phi" "$eta_s" &
-    done
-    wait
+      echo "batchelor: $out already done with these parameters, not run again" >&2
+    else
+      if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
+      "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" seed="$seed" \
+        eta_solvent="${2:-0}" checkpoint_every="$every" --threads 1 --out "$out" --quiet "${resume[@]}"
+    fi
+    cp "$out/stress.csv" "$dir/stress_phi$1.csv"
+    cp "$out/summary.json" "$dir/summary_phi$1.json"
+  }
+  run_one 0
+  local eta_s
+  eta_s=$(python3 -c "import json; print(json.load(open('$dir/summary_phi0.json'))['results']['eta_eff'])")
+  for phi in ${BATCHELOR_PHI:-0.015 0.03 0.045 0.06 0.075}; do
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 5; done
+    run_one "$phi" "$eta_s" &
   done
+  wait
+}
+batchelor() {
+  for across in ${BATCHELOR_ACROSS:-6 4}; do
+    batchelor_sweep "$across" "${BATCHELOR_BOX:-1.28e-3}" 1 reports/data/batchelor/across$across \
+      out/report_batchelor/across$across
+  done
+}
+# Is the sweep's remaining difference the cell size or the placement? The
+# same sweep at BATCHELOR_CELL_ACROSS (default 4: ~35 s a run in the 1.28 mm
+# cell, ~2 min in 1.92 mm, ~5 min in 2.56 mm on one core) in other cells and
+# with other seeds: BATCHELOR_CELL_RUNS lists box:seed (default 1.92 mm and
+# 2.56 mm with seed 1, and seeds 2-4 in the 1.28 mm cell; ~40 min on 2 cores).
+batchelor_cells() {
+  local across=${BATCHELOR_CELL_ACROSS:-4}
+  for spec in ${BATCHELOR_CELL_RUNS:-1.92e-3:1 2.56e-3:1 1.28e-3:2 1.28e-3:3 1.28e-3:4}; do
+    local box seed tag
+    IFS=: read -r box seed <<< "$spec"
+    tag=across${across}_box${box}_seed$seed
+    batchelor_sweep "$across" "$box" "$seed" reports/data/batchelor/cells/$tag out/report_batchelor/cells/$tag
+  done
+}
+# Is there a steady state? The 4-across sweep's phi = 0.045 and 0.075 runs
+# (seed 1, the 1.28 mm cell, normalised by that sweep's phi = 0 viscosity)
+# over BATCHELOR_LONG_STRAIN (default 10) strain units: ~4 min each on one
+# core, two at a time; the report splits the stress into its parts strain
+# unit by strain unit.
+batchelor_long() {
+  local dir=reports/data/batchelor/long across=4 d=0.32e-3 h eta_s
+  h=$(python3 -c "print($d / $across)")
+  eta_s=$(python3 -c "import json; print(json.load(open('reports/data/batchelor/across$across/summary_phi0.json'))['results']['eta_eff'])")
+  mkdir -p "$dir"
+  for phi in ${BATCHELOR_LONG_PHI:-0.045 0.075}; do
+    (
+      out=out/report_batchelor/long/phi$phi
+      "$build"/slurry run studies/batchelor.lua phi="$phi" h="$h" box=1.28e-3 strain="${BATCHELOR_LONG_STRAIN:-10}" \
+        eta_solvent="$eta_s" --threads 1 --out "$out" --quiet
+      cp "$out/stress.csv" "$dir/stress_phi$phi.csv"
+      cp "$out/summary.json" "$dir/summary_phi$phi.json"
+    ) &
+  done
+  wait
 }
 # The dilute limit behind it: one sphere in a cell of 3 diameters at each
 # resolution in BATCHELOR_DILUTE (diameter / dx): the Einstein coefficient's
@@ -583,7 +652,11 @@ for r in "$@"; do
     jeffery_3d_c) jeffery_3d_c; jeffery_orbit_fits; report=jeffery ;;
     jeffery_orbit_fits) jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_box) jeffery_imex_box; jeffery_orbit_fits; report=jeffery ;;
+    jeffery_imex_dt) jeffery_imex_dt; report=jeffery ;;
+    jeffery_imex_box_imposed) jeffery_imex_box_imposed; report=jeffery ;;
     batchelor) batchelor ;;
+    batchelor_cells) batchelor_cells; report=batchelor ;;
+    batchelor_long) batchelor_long; report=batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     batchelor_stiffness) batchelor_stiffness; report=batchelor ;;
     flow_field) flow_field ;;
