@@ -1394,8 +1394,10 @@ def _jeffery_imex_dt():
         rms = float(np.sqrt(np.mean((Y - A @ coef) ** 2)))
         steps = np.diff(Y)
         monotone = bool(np.all(steps >= 0) or np.all(steps <= 0))
+        sd = float(np.std(Y, ddof=1))
+        mx = [sm["results"]["max_angle_error_deg"] for sm in runs]
         lines += ["", "Period error over dt %.3g .. %.3g s: %+.2f .. %+.2f%% (spread %.2f points). A line in dt "
-                  "through them gives %+.2f%% at dt -> 0 (slope %+.2f points per 1e-5 s) with a residual of %.2f "
+                  "through them gives %+.2f%% at dt -> 0 (slope %+.3f points per 1e-5 s) with a residual of %.2f "
                   "points rms; the errors %s in dt. %s" % (
                       X.min(), X.max(), Y.min(), Y.max(), Y.max() - Y.min(), coef[0], coef[1] * 1e-5, rms,
                       "change monotonically" if monotone else "do not change monotonically",
@@ -1404,6 +1406,15 @@ def _jeffery_imex_dt():
                       "The step does not move the period along a trend: what changes from one dt to the next is the "
                       "orbit's sensitivity (any perturbation, a step length among them, moves it by up to the spread "
                       "above), so single runs at this set-up carry that spread as their uncertainty.")]
+        lines += ["", "Taken as an ensemble of %d perturbed runs: period error %+.2f +- %.2f%% (mean +- standard "
+                  "deviation; standard error %.2f), max angle error %.2f .. %.2f deg (median %.2f). Against the issue's "
+                  "numbers: the paper's set-up at most its 1.66%%: %s by every run; the best configuration's period "
+                  "under 1%%: %s by the mean (%d of %d runs); its max angle error under 2 deg: %d of the %d runs, so "
+                  "not robustly at this set-up." % (
+                      len(Y), float(np.mean(Y)), sd, sd / math.sqrt(len(Y)), min(mx), max(mx), float(np.median(mx)),
+                      "met" if all(abs(v) <= 1.66 for v in Y) else "not met",
+                      "met" if abs(float(np.mean(Y))) < 1 else "missed", sum(1 for v in Y if abs(v) < 1), len(Y),
+                      sum(1 for v in mx if v < 2), len(mx))]
     return lines
 
 
@@ -2172,17 +2183,20 @@ def _batchelor_long(base, load):
         runs.append((sm["results"]["phi_nominal"], sm, series))
     if not runs:
         return [], []
-    runs.sort(key=lambda x: x[0])
+    runs.sort(key=lambda x: (x[1]["parameters"]["shifting"] != 0.5, x[1]["parameters"]["shifting"], x[0]))
     par0 = runs[0][1]["parameters"]
+    shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
     lines = ["### A longer strain: is there a steady state?", "",
              "The %g-across sweep's runs at two fractions (seed %d, %.3g mm cell) continued to strain %g "
              "(`scripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
              "in Stokes flow the fluid's viscous part is 1 (the mean strain rate is imposed and the spheres' interiors "
              "do not strain) and its pressure part 0 (the pressure is isotropic), so the spheres' stresslets alone "
-             "should carry Batchelor's increment eta_B - 1." % (
-                 round(par0["d"] / par0["h"]), par0["seed"], par0["box"] * 1e3, par0["strain"]), "",
-             "| phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
-             "|---|---|---|---|---|---|---|---|"]
+             "should carry Batchelor's increment eta_B - 1.%s" % (
+                 round(par0["d"] / par0["h"]), par0["seed"], par0["box"] * 1e3, par0["strain"],
+                 "" if len(shifts) == 1 else " The particle-shifting strength A (the study's default 0.5) is varied: "
+                 "how strongly the fluid is pushed back towards a uniform arrangement."), "",
+             "| shifting A | phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
+             "|---|---|---|---|---|---|---|---|---|"]
     summary = []
     for phi, sm, series in runs:
         ref = sm["results"]["eta_solvent"] * sm["parameters"]["rate"]
@@ -2196,15 +2210,16 @@ def _batchelor_long(base, load):
             m = lambda col: sum(float(x[col]) for x in v) / len(v) / ref
             gaps = [float(x["min_gap"]) for x in v if x.get("min_gap") not in (None, "", "nan", "-nan")]
             row = {"tot": m("sigma_xy"), "bod": m("bodies_xy"), "vis": m("viscous_xy"), "pre": m("pressure_xy")}
-            lines.append("| %.4f | %d-%d | %+.2f%% | %.4f | %.2f | %.4f | %+.4f | %s |" % (
-                phi, a, a + 1, 100 * (row["tot"] / bt - 1), row["bod"], row["bod"] / (bt - 1), row["vis"], row["pre"],
+            lines.append("| %g | %.4f | %d-%d | %+.2f%% | %.4f | %.2f | %.4f | %+.4f | %s |" % (
+                sm["parameters"]["shifting"], phi, a, a + 1, 100 * (row["tot"] / bt - 1), row["bod"], row["bod"] / (bt - 1), row["vis"], row["pre"],
                 ("%.3f" % min(gaps)) if gaps else "-"))
             if a >= end / 2:
                 for k, val in row.items():
                     late.setdefault(k, []).append(val)
         if late:
             mean = lambda k: sum(late[k]) / len(late[k])
-            summary.append("phi = %.3f over strain %g-%g: total %+.2f%% from Batchelor, the spheres' stresslets %.0f%% of "
+            summary.append(("A = %g, " % sm["parameters"]["shifting"] if len(shifts) > 1 else "") +
+                           "phi = %.3f over strain %g-%g: total %+.2f%% from Batchelor, the spheres' stresslets %.0f%% of "
                            "Batchelor's increment, the fluid's pressure part %+.4f and its viscous part %+.4f above 1" % (
                                phi, math.ceil(end / 2), end, 100 * (mean("tot") / bt - 1), 100 * mean("bod") / (bt - 1),
                                mean("pre"), mean("vis") - 1))
@@ -2650,8 +2665,10 @@ def batchelor():
                          " within one sweep's fit error (%.2f)" % (cell_out["placement_sd"], cell_out["seeds"],
                                                                   cell_out["fit_err"]))
         if cell_out and "cell_shift" in cell_out:
-            parts.append("cell size: from %.3g to %.3g mm k moves by %+.2f +- %.2f" % (
-                cell_out["cells"][0] * 1e3, cell_out["cells"][1] * 1e3, cell_out["cell_shift"], cell_out["cell_err"]))
+            parts.append("cell size: from %.3g to %.3g mm k moves by %+.2f +- %.2f (%s)" % (
+                cell_out["cells"][0] * 1e3, cell_out["cells"][1] * 1e3, cell_out["cell_shift"], cell_out["cell_err"],
+                "beyond its uncertainty" if abs(cell_out["cell_shift"]) > 2 * cell_out["cell_err"] else
+                "within its uncertainty: no cell-size effect resolved at this level"))
         summary.append("- What the remaining difference is: " + "; ".join(parts) + ". The total stress is also not"
                        " steady over 3 strain units (above); the 4-across runs over strain 10 say where it settles."
                        " The paper's cell (2.5 mm at h = 0.05 mm, 125k particles) needs ~1e9 particle-steps per"

@@ -454,20 +454,28 @@ batchelor_cells() {
 # (seed 1, the 1.28 mm cell, normalised by that sweep's phi = 0 viscosity)
 # over BATCHELOR_LONG_STRAIN (default 10) strain units: ~4 min each on one
 # core, two at a time; the report splits the stress into its parts strain
-# unit by strain unit.
+# unit by strain unit. BATCHELOR_LONG_SHIFTING (default 0.5, the study's)
+# lists particle-shifting strengths: does the fluid's pressure part follow
+# how strongly the fluid is kept ordered? (files tagged _A<strength> for
+# strengths other than 0.5)
 batchelor_long() {
   local dir=reports/data/batchelor/long across=4 d=0.32e-3 h eta_s
   h=$(python3 -c "print($d / $across)")
   eta_s=$(python3 -c "import json; print(json.load(open('reports/data/batchelor/across$across/summary_phi0.json'))['results']['eta_eff'])")
   mkdir -p "$dir"
-  for phi in ${BATCHELOR_LONG_PHI:-0.045 0.075}; do
-    (
-      out=out/report_batchelor/long/phi$phi
-      "$build"/slurry run studies/batchelor.lua phi="$phi" h="$h" box=1.28e-3 strain="${BATCHELOR_LONG_STRAIN:-10}" \
-        eta_solvent="$eta_s" --threads 1 --out "$out" --quiet
-      cp "$out/stress.csv" "$dir/stress_phi$phi.csv"
-      cp "$out/summary.json" "$dir/summary_phi$phi.json"
-    ) &
+  for A in ${BATCHELOR_LONG_SHIFTING:-0.5}; do
+    for phi in ${BATCHELOR_LONG_PHI:-0.045 0.075}; do
+      while [ "$(jobs -rp | wc -l)" -ge "${BATCHELOR_JOBS:-2}" ]; do sleep 5; done
+      (
+        tag=phi$phi
+        [ "$A" = 0.5 ] || tag=${tag}_A$A
+        out=out/report_batchelor/long/$tag
+        "$build"/slurry run studies/batchelor.lua phi="$phi" h="$h" box=1.28e-3 strain="${BATCHELOR_LONG_STRAIN:-10}" \
+          shifting="$A" eta_solvent="$eta_s" --threads 1 --out "$out" --quiet
+        cp "$out/stress.csv" "$dir/stress_$tag.csv"
+        cp "$out/summary.json" "$dir/summary_$tag.json"
+      ) &
+    done
   done
   wait
 }
