@@ -2197,7 +2197,7 @@ def _batchelor_long(base, load):
                  "how strongly the fluid is pushed back towards a uniform arrangement."), "",
              "| shifting A | phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
              "|---|---|---|---|---|---|---|---|---|"]
-    summary = []
+    summary, stats = [], []
     for phi, sm, series in runs:
         ref = sm["results"]["eta_solvent"] * sm["parameters"]["rate"]
         bt = sm["results"]["eta_batchelor"]
@@ -2218,19 +2218,37 @@ def _batchelor_long(base, load):
                     late.setdefault(k, []).append(val)
         if late:
             mean = lambda k: sum(late[k]) / len(late[k])
+            stats.append({"A": sm["parameters"]["shifting"], "phi": phi, "share": mean("bod") / (bt - 1),
+                          "excess": mean("pre") + mean("vis") - 1, "tot": mean("tot") / bt - 1})
             summary.append(("A = %g, " % sm["parameters"]["shifting"] if len(shifts) > 1 else "") +
                            "phi = %.3f over strain %g-%g: total %+.2f%% from Batchelor, the spheres' stresslets %.0f%% of "
                            "Batchelor's increment, the fluid's pressure part %+.4f and its viscous part %+.4f above 1" % (
                                phi, math.ceil(end / 2), end, 100 * (mean("tot") / bt - 1), 100 * mean("bod") / (bt - 1),
                                mean("pre"), mean("vis") - 1))
     lines.append("")
+    verdict = ""
     if summary:
-        lines += ["Second half of each run: " + "; ".join(summary) + ". The total settles, but not because the "
-                  "spheres carry Batchelor's stress: a fluid pressure part, which the continuum does not have, "
-                  "makes up much of it. It comes from the SPH particles' arrangement: around the spheres the fluid "
-                  "lattice disorders and the pair pressure forces' virial turns anisotropic in shear.", ""]
-    return lines, ["- A longer strain (%g across, strain %g): " % (round(par0["d"] / par0["h"]), par0["strain"]) +
-                   "; ".join(summary) + "."] if summary else []
+        lines += ["Second half of each run: " + "; ".join(summary) + ".", ""]
+        shares = [x["share"] for x in stats]
+        verdict = ("The spheres' stresslets carry %.0f-%.0f%% of Batchelor's increment in every run" % (
+            100 * min(shares), 100 * max(shares)))
+        if len(shifts) > 1:
+            by_a = {}
+            for x in stats:
+                by_a.setdefault(x["A"], []).append(x["excess"])
+            verdict += ((", whatever the shifting" if max(shares) - min(shares) < 0.05 else
+                         ", changing with the shifting") + "; the fluid's excess over eta_s rate (pressure and viscous parts) follows "
+                        "the shifting: %s. So the fluid's excess is a numerical artefact of how ordered the SPH fluid "
+                        "stays around the spheres (the pair forces' virial turns anisotropic as it disorders), not "
+                        "suspension physics, and the total-stress estimator depends on a numerical parameter where "
+                        "the stresslets do not" % "; ".join(
+                            "%s at A = %g" % (", ".join("%+.3f" % e for e in v), a) for a, v in sorted(by_a.items())))
+        else:
+            verdict += ("; a fluid pressure part, which the continuum does not have, makes up much of the rest: the "
+                        "SPH fluid disorders around the spheres and the pair pressure forces' virial turns anisotropic")
+        lines += [verdict + ".", ""]
+    return lines, ["- A longer strain (%g across, strain %g, per phi the second half's means): " % (
+        round(par0["d"] / par0["h"]), par0["strain"]) + verdict + "."] if summary else []
 
 
 def _batchelor_stiffness(base, load):
@@ -2651,7 +2669,8 @@ def batchelor():
             (", and its line in dx/d through them gives %.2f +- %.2f at dx -> 0" % ext_k["stresslet_line"][:3:2])
             if "stresslet_line" in ext_k else "")]
         parts.append("the fluid's excess over eta_s rate at phi = %.3f is %s at the same resolutions: it does not shrink "
-                     "with dx over this range, so the total-stress k%s overshoots at dx -> 0, while the stresslets' is "
+                     "with dx over this range (it follows the particle shifting instead: the strain-10 runs), so the "
+                     "total-stress k%s overshoots at dx -> 0, while the stresslets' is "
                      "Batchelor's own form, in which the fluid carries exactly eta_s rate" % (
                          top["phi"], ", ".join("%+.4f" % e for _, e in exc),
                          (" (%.2f +- %.2f through all resolutions)" % ext_k["eta_rel_line"][:3:2])
