@@ -786,6 +786,7 @@ def jeffery():
     lines += _jeffery_low_stiffness_variants()
     lines += _jeffery_tolerance()
     lines += _jeffery_spheroid()
+    lines += _jeffery_spheroid_imex()
     lines += _jeffery_imex_box()
     lines += _jeffery_imex_box_imposed()
     lines += _jeffery_imex_dt()
@@ -1290,6 +1291,46 @@ def _jeffery_box_extrapolation(runs, a):
                       len(pts), coef[0], coef[1], rms, "change monotonically" if monotone else "do not change monotonically",
                       ("met" if abs(coef[0]) < 0.5 else "missed") + ("" if rms < 0.25 else
                       ", but the residual is as large as the effect, so the extrapolation is not to be trusted"))]
+    return lines
+
+
+def _jeffery_spheroid_imex():
+    """The spheroid and the ellipse at two resolutions with the same integrator
+    (reports/data/jeffery/spheroid_imex/, scripts/regenerate_reports.sh jeffery_3d_imex)."""
+    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "spheroid_imex"))]
+    if not runs:
+        return []
+    runs.sort(key=lambda sm: (-float(sm["parameters"]["h"]), sm["parameters"]["dim"]))
+    pct = lambda x, k: "-" if x.get(k) is None else "%+.2f%%" % (100 * x[k])
+    lines = ["", "### Spheroid and ellipse at two resolutions, imex", "",
+             "The same bodies and settings as above (Re 0.1, automatic c0, 0.55 periods, exact lattice start) with imex at "
+             "factor 30 and the peculiar advective limit for both, so that the 3D run at h = 0.1 mm (125k particles) "
+             "takes minutes instead of hours (`scripts/regenerate_reports.sh jeffery_3d_imex`).", "",
+             "| body | h [mm] | particles across b | particles | in the body | t90 error | half-period error | fitted rate | "
+             "fitted aspect | orbit fit: rate, aspect | max angle error [deg] | rms angle error [deg] | steps | "
+             "operator applications / step | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for sm in runs:
+        x, par = sm["results"], sm["parameters"]
+        lines.append("| %s | %.3g | %.1f | %d | %d | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %d | %.1f | %.0f |" % (
+            "3D spheroid" if par["dim"] == 3 else "2D ellipse", float(par["h"]) * 1e3, par["b"] / par["dx"],
+            x["particles"], x["body_particles"], pct(x, "t90_error"), pct(x, "t180_error"), x["fitted_rate"],
+            x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
+            if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"], x["rms_angle_error_deg"], x["steps"],
+            x.get("operator_applications_per_step", float("nan")), x["wall_time_s"]))
+    by = {(sm["parameters"]["dim"], float(sm["parameters"]["h"])): sm["results"] for sm in runs}
+    text = []
+    for h in sorted({float(sm["parameters"]["h"]) for sm in runs}, reverse=True):
+        if (3, h) in by and (2, h) in by:
+            e3, e2 = 100 * by[(3, h)]["t180_error"], 100 * by[(2, h)]["t180_error"]
+            text.append("at h = %.3g mm the spheroid's half-period error is %+.2f%% against the ellipse's %+.2f%% (|3D| %s), "
+                        "fitted aspect %.3f against %.3f" % (h * 1e3, e3, e2, "within |2D|" if abs(e3) <= abs(e2) else
+                                                           "outside |2D|", by[(3, h)]["fitted_aspect"],
+                                                           by[(2, h)]["fitted_aspect"]))
+    if text:
+        true = runs[0]["results"].get("aspect", runs[0]["parameters"]["a"] / runs[0]["parameters"]["b"])
+        lines += ["", "Against the issue's target (the 3D period within the 2D case's error at equal resolution): " +
+                  "; ".join(text) + " (true aspect %.3f)." % true]
     return lines
 
 
@@ -2230,7 +2271,7 @@ def _batchelor_long(base, load):
     if summary:
         lines += ["Second half of each run: " + "; ".join(summary) + ".", ""]
         shares = [x["share"] for x in stats]
-        verdict = ("The spheres' stresslets carry %.0f-%.0f%% of Batchelor's increment in every run" % (
+        verdict = ("the spheres' stresslets carry %.0f-%.0f%% of Batchelor's increment in every run" % (
             100 * min(shares), 100 * max(shares)))
         if len(shifts) > 1:
             by_a = {}
@@ -2246,7 +2287,7 @@ def _batchelor_long(base, load):
         else:
             verdict += ("; a fluid pressure part, which the continuum does not have, makes up much of the rest: the "
                         "SPH fluid disorders around the spheres and the pair pressure forces' virial turns anisotropic")
-        lines += [verdict + ".", ""]
+        lines += [verdict[0].upper() + verdict[1:] + ".", ""]
     return lines, ["- A longer strain (%g across, strain %g, per phi the second half's means): " % (
         round(par0["d"] / par0["h"]), par0["strain"]) + verdict + "."] if summary else []
 
@@ -2639,8 +2680,6 @@ def batchelor():
                            "scripts/regenerate_reports.sh batchelor` goes on with it): its table below is what it has, "
                            "and the summary, the figure and the extrapolation leave it out." % (
                                a, len(sweeps[a]), fullest, a))
-        summary += cell_summary
-        summary += long_summary
         top = pos[-1]
         par = top["sm"]["parameters"]
         ref = top["sm"]["results"]["eta_solvent"] * par["rate"]
@@ -2657,6 +2696,8 @@ def batchelor():
                        " fluid's pressure part rises from ~0 as the fluid around them disorders."
                        % (top["phi"], early, par["transient"], 100 * (early / bt - 1), late, par["strain"],
                           100 * (late / bt - 1), ("%.2f d" % min(gaps)) if gaps else "not recorded"))
+        summary += long_summary
+        summary += cell_summary
         # What the remaining difference is, from the numbers above: resolution (the sweeps' k
         # against dx), the fluid's excess (a stress the continuum does not have), the placement
         # and the cell (the 4-across series).
