@@ -1392,6 +1392,21 @@ def _jeffery_imex_box_imposed():
              "set dt): `scripts/regenerate_reports.sh jeffery_imex_box_imposed`.", ""] + _BOX_HEADER
     lines += _jeffery_box_rows(runs, a)
     lines += _jeffery_box_extrapolation(runs, a)
+    dts = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_dt"))]
+    base = read_summary(os.path.join("jeffery", "imex_box", "summary_L5e-3.json"))
+    if dts and base.get("results"):
+        dts.append(base)  # the dt scan's factor-30 run
+    errs = [100 * sm["results"]["period_error"] for _, sm in runs if sm["results"].get("period_error") is not None]
+    if len(dts) >= 3 and len(errs) >= 2:
+        v = [100 * sm["results"]["period_error"] for sm in dts]
+        sd = math.sqrt(sum((x - sum(v) / len(v)) ** 2 for x in v) / (len(v) - 1))
+        lines += ["", "Here dt falls with the cell (%.3g to %.3g s) and the Mach number grows; in the 5 mm cell the "
+                  "dt scan below scatters the period by %.2f points (standard deviation over %d steps), so the change "
+                  "across these cells (%.2f points) is %.1f times that scatter: %s." % (
+                      runs[0][1]["results"]["dt"], runs[-1][1]["results"]["dt"], sd, len(v), max(errs) - min(errs),
+                      (max(errs) - min(errs)) / sd,
+                      "a trend with the cell, though not separated from the step and Mach changes that come with it"
+                      if max(errs) - min(errs) > 2 * sd else "not resolved from that scatter")]
     return lines
 
 
