@@ -1331,6 +1331,16 @@ def _jeffery_spheroid_imex():
         true = runs[0]["results"].get("aspect", runs[0]["parameters"]["a"] / runs[0]["parameters"]["b"])
         lines += ["", "Against the issue's target (the 3D period within the 2D case's error at equal resolution): " +
                   "; ".join(text) + " (true aspect %.3f)." % true]
+        gaps = [(h, by[(3, h)]["fitted_aspect"] - by[(2, h)]["fitted_aspect"],
+                 by[(3, h)]["t180_error"] - by[(2, h)]["t180_error"])
+                for h in sorted({float(sm["parameters"]["h"]) for sm in runs}, reverse=True) if (3, h) in by and (2, h) in by]
+        if len(gaps) >= 2:
+            lines += ["", "The spheroid minus the ellipse: fitted aspect %s; half-period error %s. %s" % (
+                ", ".join("%+.3f at h = %.3g mm" % (g, h * 1e3) for h, g, _ in gaps),
+                ", ".join("%+.2f points at h = %.3g mm" % (100 * e, h * 1e3) for h, _, e in gaps),
+                "The gap closes with resolution: what separated the 3D orbit from the 2D one on the coarse lattice "
+                "was resolution (4.5 spacings across b), not a difference between the 3D and 2D code." if abs(gaps[-1][1]) < 0.25 * abs(gaps[0][1]) else
+                "The gap does not close with resolution over these two lattices.")]
     return lines
 
 

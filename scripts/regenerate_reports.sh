@@ -206,6 +206,22 @@ jeffery_3d_low_stiffness() {
 # lengths, default "3e-3 1.8e-3"; box_z 4 mm): Jeffery turns them like the
 # ellipse whatever c is, so a long c is a nearly 2D body in the 3D code. The
 # settings of jeffery_3d (K = 1000, explicit, 0.55 periods), ~15 min a run on one core.
+# The spheroid against the ellipse at two resolutions with the same
+# integrator: imex at factor 30 with the peculiar advective limit, 0.55
+# periods, JEFFERY_3D_IMEX_H (default 0.1 and 0.2 mm; the 3D run at h = 0.1 mm,
+# 125k particles, ~30 min on one thread), JEFFERY_JOBS at a time.
+jeffery_3d_imex() {
+  local dir=reports/data/jeffery/spheroid_imex
+  mkdir -p "$dir"
+  for h in ${JEFFERY_3D_IMEX_H:-0.1e-3 0.2e-3}; do
+    for dim in 3 2; do
+      while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 5; done
+      jeffery_run "out/report_jeffery_3d_imex/d${dim}_h$h" "$dir" "d${dim}_h$h" dim="$dim" h="$h" integrator=imex \
+        implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=0.55 &
+    done
+  done
+  wait
+}
 jeffery_3d_c() {
   local dir=reports/data/jeffery/ellipsoid_c
   mkdir -p "$dir"
@@ -658,6 +674,7 @@ for r in "$@"; do
     jeffery_3d) jeffery_3d; report=jeffery ;;
     jeffery_3d_low_stiffness) jeffery_3d_low_stiffness; report=jeffery ;;
     jeffery_3d_c) jeffery_3d_c; jeffery_orbit_fits; report=jeffery ;;
+    jeffery_3d_imex) jeffery_3d_imex; report=jeffery ;;
     jeffery_orbit_fits) jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_box) jeffery_imex_box; jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_dt) jeffery_imex_dt; report=jeffery ;;
