@@ -209,7 +209,7 @@ jeffery_3d_low_stiffness() {
 # The spheroid against the ellipse at two resolutions with the same
 # integrator: imex at factor 30 with the peculiar advective limit, 0.55
 # periods, JEFFERY_3D_IMEX_H (default 0.1 and 0.2 mm; the 3D run at h = 0.1 mm,
-# 125k particles, ~30 min on one thread), JEFFERY_JOBS at a time.
+# 125k particles, ~50 min on one thread next to another run), JEFFERY_JOBS at a time.
 jeffery_3d_imex() {
   local dir=reports/data/jeffery/spheroid_imex
   mkdir -p "$dir"
