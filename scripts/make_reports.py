@@ -787,6 +787,7 @@ def jeffery():
     lines += _jeffery_tolerance()
     lines += _jeffery_spheroid()
     lines += _jeffery_spheroid_imex()
+    lines += _jeffery_shifting()
     lines += _jeffery_imex_box()
     lines += _jeffery_imex_box_imposed()
     lines += _jeffery_imex_dt()
@@ -1341,6 +1342,44 @@ def _jeffery_spheroid_imex():
                 "The gap closes with resolution: what separated the 3D orbit from the 2D one on the coarse lattice "
                 "was resolution (4.5 spacings across b), not a difference between the 3D and 2D code." if abs(gaps[-1][1]) < 0.25 * abs(gaps[0][1]) else
                 "The gap does not close with resolution over these two lattices.")]
+    return lines
+
+
+def _jeffery_shifting():
+    """The ellipse at h = 0.1 mm against the particle-shifting strength (reports/data/jeffery/shifting/,
+    scripts/regenerate_reports.sh jeffery_shifting)."""
+    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "shifting"))]
+    if not runs:
+        return []
+    runs.sort(key=lambda sm: (float(sm["parameters"]["shifting"]), float(sm["parameters"].get("jitter", 0)),
+                              sm["parameters"].get("seed", 0)))
+    pct = lambda x, k: "-" if x.get(k) is None else "%+.2f%%" % (100 * x[k])
+    lines = ["", "### The ellipse against the particle shifting", "",
+             "The 2D run of the table above at h = 0.1 mm (imex factor 30, peculiar limit, 0.55 periods) with other "
+             "particle-shifting strengths A (the study's default 0.5), from the exact lattice and from starts "
+             "jittered by 1% of dx (`scripts/regenerate_reports.sh jeffery_shifting`). The suspension-viscosity report "
+             "found the fluid's excess stress around bodies set by A; here is what A does to the orbit.", "",
+             "| A | start | half-period error | t90 error | fitted aspect | orbit fit: rate, aspect | max angle error [deg] |",
+             "|---|---|---|---|---|---|---|"]
+    groups = {}
+    for sm in runs:
+        x, par = sm["results"], sm["parameters"]
+        jit = float(par.get("jitter", 0)) > 0
+        lines.append("| %g | %s | %s | %s | %.4f | %s | %.2f |" % (
+            par["shifting"], "jitter 1%%, seed %d" % par["seed"] if jit else "exact lattice", pct(x, "t180_error"),
+            pct(x, "t90_error"), x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
+            if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"]))
+        if jit and x.get("t180_error") is not None:
+            groups.setdefault(float(par["shifting"]), []).append(100 * x["t180_error"])
+    text = []
+    for A, v in sorted(groups.items()):
+        if len(v) >= 2:
+            m = sum(v) / len(v)
+            sd = math.sqrt(sum((e - m) ** 2 for e in v) / (len(v) - 1))
+            text.append("A = %g: %+.2f +- %.2f%% (%d seeds)" % (A, m, sd, len(v)))
+    if text:
+        lines += ["", "Half-period error from the jittered starts (mean +- standard deviation): " + "; ".join(text) +
+                  ". One exact-lattice run per A is not a measure of A's effect where the jittered starts scatter this much."]
     return lines
 
 

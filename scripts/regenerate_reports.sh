@@ -222,6 +222,27 @@ jeffery_3d_imex() {
   done
   wait
 }
+# The ellipse against the particle-shifting strength A (the study's default
+# 0.5): the 2D run of jeffery_3d_imex at h = 0.1 mm (~15 s each) from the
+# exact lattice for each A in JEFFERY_SHIFTING (default 0 0.5 1 1.5 2 3), and
+# from starts jittered by 1% of dx for each A:seed in JEFFERY_SHIFTING_JITTER.
+jeffery_shifting() {
+  local dir=reports/data/jeffery/shifting
+  mkdir -p "$dir"
+  local specs=()
+  for A in ${JEFFERY_SHIFTING:-0 0.5 1 1.5 2 3}; do specs+=("A${A}:shifting=$A"); done
+  for spec in ${JEFFERY_SHIFTING_JITTER:-0.5:1 0.5:2 0.5:3 1.5:1 1.5:2 1.5:3}; do
+    specs+=("A${spec%%:*}_s${spec##*:}:shifting=${spec%%:*},jitter=0.01,seed=${spec##*:}")
+  done
+  for spec in "${specs[@]}"; do
+    local tag=${spec%%:*} params=${spec#*:}
+    while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 1; done
+    # shellcheck disable=SC2086
+    jeffery_run "out/report_jeffery_shifting/$tag" "$dir" "$tag" dim=2 h=0.1e-3 integrator=imex \
+      implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=0.55 ${params//,/ } &
+  done
+  wait
+}
 jeffery_3d_c() {
   local dir=reports/data/jeffery/ellipsoid_c
   mkdir -p "$dir"
@@ -675,6 +696,7 @@ for r in "$@"; do
     jeffery_3d_low_stiffness) jeffery_3d_low_stiffness; report=jeffery ;;
     jeffery_3d_c) jeffery_3d_c; jeffery_orbit_fits; report=jeffery ;;
     jeffery_3d_imex) jeffery_3d_imex; report=jeffery ;;
+    jeffery_shifting) jeffery_shifting; report=jeffery ;;
     jeffery_orbit_fits) jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_box) jeffery_imex_box; jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_dt) jeffery_imex_dt; report=jeffery ;;
