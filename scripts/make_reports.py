@@ -1250,6 +1250,26 @@ def _jeffery_spheroid():
     return lines
 
 
+def _pct_cell(v):
+    """A relative error as a table cell: '+1.23%', or '-' when not measured."""
+    return "-" if v is None else "%+.2f%%" % (100 * v)
+
+
+def _orbit_fit_cell(x):
+    """The joint rate-and-aspect fit of a Jeffery summary's results as a table cell."""
+    return ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"])) if "orbit_fit_rate" in x else "-"
+
+
+def _jeffery_imex_dt_runs():
+    """The dt scan's runs (reports/data/jeffery/imex_dt/) and imex_box's factor-30 run in the
+    same 5 mm cell, sorted by dt."""
+    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_dt"))]
+    base = read_summary(os.path.join("jeffery", "imex_box", "summary_L5e-3.json"))
+    if runs and base.get("results"):
+        runs.append(base)
+    return sorted(runs, key=lambda sm: sm["results"]["dt"])
+
+
 _BOX_HEADER = ["| cell [mm] | cell / major axis | particles | in the body | Mach | dt [s] | steps | period error | "
                "half-period error | t90 error | fitted rate | fitted aspect | orbit fit: rate, aspect | "
                "max angle error [deg] | rms angle error [deg] | wall time [s] | revision |",
@@ -1258,16 +1278,14 @@ _BOX_HEADER = ["| cell [mm] | cell / major axis | particles | in the body | Mach
 
 def _jeffery_box_rows(runs, a):
     """Rows of a box-sweep table: runs as (cell edge, summary), a the major axis."""
-    pct = lambda v: "-" if v is None else "%+.2f%%" % (100 * v)
     rows = []
     for L, sm in runs:
         x = sm["results"]
         rows.append("| %.3g | %.2f | %d | %d | %.3f | %.3g | %d | %s | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %.0f | `%s` |" % (
             L * 1e3, L / a, x["particles"], x["body_particles"], x["Mach"], x["dt"], x["steps"],
-            pct(x.get("period_error")), pct(x.get("t180_error")), pct(x.get("t90_error")), x["fitted_rate"],
-            x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
-            if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"], x["rms_angle_error_deg"], x["wall_time_s"],
-            sm.get("revision", "?")[:12]))
+            _pct_cell(x.get("period_error")), _pct_cell(x.get("t180_error")), _pct_cell(x.get("t90_error")),
+            x["fitted_rate"], x["fitted_aspect"], _orbit_fit_cell(x), x["max_angle_error_deg"], x["rms_angle_error_deg"],
+            x["wall_time_s"], sm.get("revision", "?")[:12]))
     return rows
 
 
@@ -1302,7 +1320,6 @@ def _jeffery_spheroid_imex():
     if not runs:
         return []
     runs.sort(key=lambda sm: (-float(sm["parameters"]["h"]), sm["parameters"]["dim"]))
-    pct = lambda x, k: "-" if x.get(k) is None else "%+.2f%%" % (100 * x[k])
     lines = ["", "### Spheroid and ellipse at two resolutions, imex", "",
              "The same bodies and settings as above (Re 0.1, automatic c0, 0.55 periods, exact lattice start) with imex at "
              "factor 30 and the peculiar advective limit for both, so that the 3D run at h = 0.1 mm (125k particles) "
@@ -1315,26 +1332,22 @@ def _jeffery_spheroid_imex():
         x, par = sm["results"], sm["parameters"]
         lines.append("| %s | %.3g | %.1f | %d | %d | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %d | %.1f | %.0f |" % (
             "3D spheroid" if par["dim"] == 3 else "2D ellipse", float(par["h"]) * 1e3, par["b"] / par["dx"],
-            x["particles"], x["body_particles"], pct(x, "t90_error"), pct(x, "t180_error"), x["fitted_rate"],
-            x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
-            if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"], x["rms_angle_error_deg"], x["steps"],
-            x.get("operator_applications_per_step", float("nan")), x["wall_time_s"]))
+            x["particles"], x["body_particles"], _pct_cell(x.get("t90_error")), _pct_cell(x.get("t180_error")),
+            x["fitted_rate"], x["fitted_aspect"], _orbit_fit_cell(x), x["max_angle_error_deg"], x["rms_angle_error_deg"],
+            x["steps"], x.get("operator_applications_per_step", float("nan")), x["wall_time_s"]))
     by = {(sm["parameters"]["dim"], float(sm["parameters"]["h"])): sm["results"] for sm in runs}
-    text = []
-    for h in sorted({float(sm["parameters"]["h"]) for sm in runs}, reverse=True):
-        if (3, h) in by and (2, h) in by:
-            e3, e2 = 100 * by[(3, h)]["t180_error"], 100 * by[(2, h)]["t180_error"]
-            text.append("at h = %.3g mm the spheroid's half-period error is %+.2f%% against the ellipse's %+.2f%% (|3D| %s), "
-                        "fitted aspect %.3f against %.3f" % (h * 1e3, e3, e2, "within |2D|" if abs(e3) <= abs(e2) else
-                                                           "outside |2D|", by[(3, h)]["fitted_aspect"],
-                                                           by[(2, h)]["fitted_aspect"]))
-    if text:
+    # (h, spheroid, ellipse) at each resolution that has both, coarsest first
+    pairs = [(h, by[(3, h)], by[(2, h)]) for h in sorted({h for _, h in by}, reverse=True) if (3, h) in by and (2, h) in by]
+    if pairs:
+        text = ["at h = %.3g mm the spheroid's half-period error is %+.2f%% against the ellipse's %+.2f%% (|3D| %s), "
+                "fitted aspect %.3f against %.3f" % (
+                    h * 1e3, 100 * s3["t180_error"], 100 * s2["t180_error"],
+                    "within |2D|" if abs(s3["t180_error"]) <= abs(s2["t180_error"]) else "outside |2D|",
+                    s3["fitted_aspect"], s2["fitted_aspect"]) for h, s3, s2 in pairs]
         true = runs[0]["results"].get("aspect", runs[0]["parameters"]["a"] / runs[0]["parameters"]["b"])
         lines += ["", "Against the issue's target (the 3D period within the 2D case's error at equal resolution): " +
                   "; ".join(text) + " (true aspect %.3f)." % true]
-        gaps = [(h, by[(3, h)]["fitted_aspect"] - by[(2, h)]["fitted_aspect"],
-                 by[(3, h)]["t180_error"] - by[(2, h)]["t180_error"])
-                for h in sorted({float(sm["parameters"]["h"]) for sm in runs}, reverse=True) if (3, h) in by and (2, h) in by]
+        gaps = [(h, s3["fitted_aspect"] - s2["fitted_aspect"], s3["t180_error"] - s2["t180_error"]) for h, s3, s2 in pairs]
         if len(gaps) >= 2:
             lines += ["", "The spheroid minus the ellipse: fitted aspect %s; half-period error %s. %s" % (
                 ", ".join("%+.3f at h = %.3g mm" % (g, h * 1e3) for h, g, _ in gaps),
@@ -1353,7 +1366,6 @@ def _jeffery_shifting():
         return []
     runs.sort(key=lambda sm: (float(sm["parameters"]["shifting"]), float(sm["parameters"].get("jitter", 0)),
                               sm["parameters"].get("seed", 0)))
-    pct = lambda x, k: "-" if x.get(k) is None else "%+.2f%%" % (100 * x[k])
     lines = ["", "### The ellipse against the particle shifting", "",
              "The 2D run of the table above at h = 0.1 mm (imex factor 30, peculiar limit, 0.55 periods) with other "
              "particle-shifting strengths A (the study's default 0.5), from the exact lattice and from starts "
@@ -1366,9 +1378,9 @@ def _jeffery_shifting():
         x, par = sm["results"], sm["parameters"]
         jit = float(par.get("jitter", 0)) > 0
         lines.append("| %g | %s | %s | %s | %.4f | %s | %.2f |" % (
-            par["shifting"], "jitter 1%%, seed %d" % par["seed"] if jit else "exact lattice", pct(x, "t180_error"),
-            pct(x, "t90_error"), x["fitted_aspect"], ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"]))
-            if "orbit_fit_rate" in x else "-", x["max_angle_error_deg"]))
+            par["shifting"], "jitter 1%%, seed %d" % par["seed"] if jit else "exact lattice",
+            _pct_cell(x.get("t180_error")), _pct_cell(x.get("t90_error")), x["fitted_aspect"], _orbit_fit_cell(x),
+            x["max_angle_error_deg"]))
         if jit and x.get("t180_error") is not None:
             groups.setdefault(float(par["shifting"]), []).append(100 * x["t180_error"])
     text = []
@@ -1441,10 +1453,7 @@ def _jeffery_imex_box_imposed():
              "set dt): `scripts/regenerate_reports.sh jeffery_imex_box_imposed`.", ""] + _BOX_HEADER
     lines += _jeffery_box_rows(runs, a)
     lines += _jeffery_box_extrapolation(runs, a)
-    dts = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_dt"))]
-    base = read_summary(os.path.join("jeffery", "imex_box", "summary_L5e-3.json"))
-    if dts and base.get("results"):
-        dts.append(base)  # the dt scan's factor-30 run
+    dts = _jeffery_imex_dt_runs()
     errs = [100 * sm["results"]["period_error"] for _, sm in runs if sm["results"].get("period_error") is not None]
     if len(dts) >= 3 and len(errs) >= 2:
         v = [100 * sm["results"]["period_error"] for sm in dts]
@@ -1462,14 +1471,9 @@ def _jeffery_imex_box_imposed():
 def _jeffery_imex_dt():
     """The h = 0.05 mm imex orbit against the step (reports/data/jeffery/imex_dt/, with imex_box's
     factor-30 run in the same 5 mm cell)."""
-    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_dt"))]
+    runs = _jeffery_imex_dt_runs()
     if not runs:
         return []
-    base = read_summary(os.path.join("jeffery", "imex_box", "summary_L5e-3.json"))
-    if base.get("results"):
-        runs.append(base)
-    runs.sort(key=lambda sm: sm["results"]["dt"])
-    pct = lambda v: "-" if v is None else "%+.2f%%" % (100 * v)
     lines = ["", "## The h = 0.05 mm imex orbit against the time step", "",
              "The 5 mm cell of the box sweep above (imex, `implicit_advective_speed=peculiar`, so the acoustic "
              "factor alone sets dt; exact lattice start, one period) at other factors "
@@ -1483,10 +1487,9 @@ def _jeffery_imex_dt():
     for sm in runs:
         x, par = sm["results"], sm["parameters"]
         lines.append("| %g | %.3g | %d | %s | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %.1f | %.0f | `%s` |" % (
-            par["implicit_acoustic_factor"], x["dt"], x["steps"], pct(x.get("period_error")), pct(x.get("t180_error")),
-            pct(x.get("t90_error")), x["fitted_rate"], x["fitted_aspect"],
-            ("%.2f, %.4f" % (x["orbit_fit_rate"], x["orbit_fit_aspect"])) if "orbit_fit_rate" in x else "-",
-            x["max_angle_error_deg"], x["rms_angle_error_deg"], x.get("operator_applications_per_step", float("nan")),
+            par["implicit_acoustic_factor"], x["dt"], x["steps"], _pct_cell(x.get("period_error")),
+            _pct_cell(x.get("t180_error")), _pct_cell(x.get("t90_error")), x["fitted_rate"], x["fitted_aspect"],
+            _orbit_fit_cell(x), x["max_angle_error_deg"], x["rms_angle_error_deg"], x.get("operator_applications_per_step", float("nan")),
             x["wall_time_s"], sm.get("revision", "?")[:12]))
     pts = [(sm["results"]["dt"], 100 * sm["results"]["period_error"]) for sm in runs
            if sm["results"].get("period_error") is not None]
@@ -2249,12 +2252,14 @@ def _batchelor_cells(base, load, main):
         mean = sum(ks) / len(ks)
         sd = math.sqrt(sum((k - mean) ** 2 for k in ks) / (len(ks) - 1))
         fit_err = sum(w["k"][2] for w in seeds) / len(seeds)
-        out["placement_sd"], out["fit_err"], out["seeds"] = sd, fit_err, len(seeds)
+        # the fit's error understates the placement's spread when the spread is clearly larger
+        understated = sd > 1.5 * fit_err
+        out.update(placement_sd=sd, fit_err=fit_err, seeds=len(seeds), understated=understated, across=across)
         lines.append("- Placement (%d seeds, %.3g mm cell): k = %s; mean %.2f, standard deviation %.2f, against a"
                      " typical fit error of %.2f for one sweep: %s." % (
                          len(seeds), seeds[0]["box"] * 1e3, ", ".join("%.2f" % k for k in ks), mean, sd, fit_err,
                          "the block-averaged errors understate how much one placement differs from another"
-                         if sd > 1.5 * fit_err else "one sweep's fit error covers the placement's spread"))
+                         if understated else "one sweep's fit error covers the placement's spread"))
         summary.append("- Placement and cell size (at %g across, where a sweep takes minutes): over %d seeds in the"
                        " %.3g mm cell k (total, effective phi) has a standard deviation of %.2f (one sweep's fit error"
                        " %.2f)." % (across, len(seeds), seeds[0]["box"] * 1e3, sd, fit_err))
@@ -2781,13 +2786,11 @@ def batchelor():
                          (" (%.2f +- %.2f through all resolutions)" % ext_k["eta_rel_line"][:3:2])
                          if "eta_rel_line" in ext_k else ""))
         if cell_out and "placement_sd" in cell_out:
-            parts.append("statistics: another placement moves k by %.2f (standard deviation over %d seeds at 4 across),"
-                         " more than one sweep's fit error (%.2f)" % (cell_out["placement_sd"], cell_out["seeds"],
-                                                                     cell_out["fit_err"])
-                         if cell_out["placement_sd"] > cell_out["fit_err"] else
-                         "statistics: another placement moves k by %.2f (standard deviation over %d seeds at 4 across),"
-                         " within one sweep's fit error (%.2f)" % (cell_out["placement_sd"], cell_out["seeds"],
-                                                                  cell_out["fit_err"]))
+            parts.append("statistics: another placement moves k by %.2f (standard deviation over %d seeds at %g across),"
+                         " %s one sweep's fit error (%.2f)" % (
+                             cell_out["placement_sd"], cell_out["seeds"], cell_out["across"],
+                             "%.1f times" % (cell_out["placement_sd"] / cell_out["fit_err"]) if cell_out["understated"]
+                             else "within", cell_out["fit_err"]))
         if cell_out and "cell_shift" in cell_out:
             parts.append("cell size: from %.3g to %.3g mm k moves by %+.2f +- %.2f (%s)" % (
                 cell_out["cells"][0] * 1e3, cell_out["cells"][1] * 1e3, cell_out["cell_shift"], cell_out["cell_err"],

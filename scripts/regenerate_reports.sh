@@ -13,6 +13,10 @@ else
   build=${SLURRY_BUILD_DIR:-build}
 fi
 mkdir -p reports/data
+# Waits until fewer than $1 of this shell's background jobs are running.
+wait_for_slot() {
+  while [ "$(jobs -rp | wc -l)" -ge "$1" ]; do sleep 2; done
+}
 run_study() {  # name script [params...]
   local name=$1 script=$2
   shift 2
@@ -206,6 +210,13 @@ jeffery_3d_low_stiffness() {
 # lengths, default "3e-3 1.8e-3"; box_z 4 mm): Jeffery turns them like the
 # ellipse whatever c is, so a long c is a nearly 2D body in the 3D code. The
 # settings of jeffery_3d (K = 1000, explicit, 0.55 periods), ~15 min a run on one core.
+jeffery_3d_c() {
+  local dir=reports/data/jeffery/ellipsoid_c
+  mkdir -p "$dir"
+  for c in ${JEFFERY_3D_C:-3e-3 1.8e-3}; do
+    jeffery_run "out/report_jeffery_3d_c/c$c" "$dir" "c$c" dim=3 h=0.2e-3 c="$c" box_z=4e-3 periods=0.55
+  done
+}
 # The spheroid against the ellipse at two resolutions with the same
 # integrator: imex at factor 30 with the peculiar advective limit, 0.55
 # periods, JEFFERY_3D_IMEX_H (default 0.1 and 0.2 mm; the 3D run at h = 0.1 mm,
@@ -215,7 +226,7 @@ jeffery_3d_imex() {
   mkdir -p "$dir"
   for h in ${JEFFERY_3D_IMEX_H:-0.1e-3 0.2e-3}; do
     for dim in 3 2; do
-      while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 5; done
+      wait_for_slot "${JEFFERY_JOBS:-2}"
       jeffery_run "out/report_jeffery_3d_imex/d${dim}_h$h" "$dir" "d${dim}_h$h" dim="$dim" h="$h" integrator=imex \
         implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=0.55 &
     done
@@ -236,19 +247,12 @@ jeffery_shifting() {
   done
   for spec in "${specs[@]}"; do
     local tag=${spec%%:*} params=${spec#*:}
-    while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 1; done
+    wait_for_slot "${JEFFERY_JOBS:-2}"
     # shellcheck disable=SC2086
     jeffery_run "out/report_jeffery_shifting/$tag" "$dir" "$tag" dim=2 h=0.1e-3 integrator=imex \
       implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=0.55 ${params//,/ } &
   done
   wait
-}
-jeffery_3d_c() {
-  local dir=reports/data/jeffery/ellipsoid_c
-  mkdir -p "$dir"
-  for c in ${JEFFERY_3D_C:-3e-3 1.8e-3}; do
-    jeffery_run "out/report_jeffery_3d_c/c$c" "$dir" "c$c" dim=3 h=0.2e-3 c="$c" box_z=4e-3 periods=0.55
-  done
 }
 # The box sweep at the paper's h = 0.05 mm with imex at factor 30 (the set-up of
 # jeffery_imex_paper, which meets the period and aspect targets at 5 mm): cells
@@ -271,7 +275,7 @@ jeffery_imex_box_imposed() {
   local dir=reports/data/jeffery/imex_box_imposed
   mkdir -p "$dir"
   for L in ${JEFFERY_IMEX_BOX_IMPOSED:-7.5e-3 10e-3}; do
-    while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 5; done
+    wait_for_slot "${JEFFERY_JOBS:-2}"
     jeffery_run "out/report_jeffery_imex_box_imposed/L$L" "$dir" "L$L" h=0.05e-3 box="$L" integrator=imex \
       implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 &
   done
@@ -310,20 +314,6 @@ print('$h,$tag,$periods,%d,%.4f,%.3f' % (r['steps'], r['wall_time_s'], r.get('op
 # target: its accuracy within 0.2 points in 10x less wall time).
 # JEFFERY_IMEX_PAPER lists tag:params (comma-separated); 4-8 min each on one core,
 # run one after another (~45 min for the default list).
-# Is the h = 0.05 mm imex orbit converged in dt? The 5 mm cell of
-# jeffery_imex_box (peculiar advective limit, so the acoustic factor alone
-# sets dt) at the factors of JEFFERY_IMEX_DT (factor 30 is imex_box's 5 mm
-# run); ~3-7 min each on one thread, JEFFERY_JOBS (default 2) at a time.
-jeffery_imex_dt() {
-  local dir=reports/data/jeffery/imex_dt
-  mkdir -p "$dir"
-  for f in ${JEFFERY_IMEX_DT:-15 20 25 35 40}; do
-    while [ "$(jobs -rp | wc -l)" -ge "${JEFFERY_JOBS:-2}" ]; do sleep 5; done
-    jeffery_run "out/report_jeffery_imex_dt/f$f" "$dir" "f$f" h=0.05e-3 box=5e-3 integrator=imex \
-      implicit_acoustic_factor="$f" implicit_advective_speed=peculiar periods=1 &
-  done
-  wait
-}
 jeffery_imex_paper() {
   local dir=reports/data/jeffery/imex_paper
   mkdir -p "$dir"
@@ -353,6 +343,20 @@ jeffery_explicit_window() {
   mkdir -p "$dir"
   "$build"/slurry run studies/jeffery.lua h=0.05e-3 periods=0.02 --threads 1 --out "$out" --quiet
   cp "$out/summary.json" "$dir/explicit_window.json"
+}
+# Is the h = 0.05 mm imex orbit converged in dt? The 5 mm cell of
+# jeffery_imex_box (peculiar advective limit, so the acoustic factor alone
+# sets dt) at the factors of JEFFERY_IMEX_DT (factor 30 is imex_box's 5 mm
+# run); ~3-7 min each on one thread, JEFFERY_JOBS (default 2) at a time.
+jeffery_imex_dt() {
+  local dir=reports/data/jeffery/imex_dt
+  mkdir -p "$dir"
+  for f in ${JEFFERY_IMEX_DT:-15 20 25 35 40}; do
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    jeffery_run "out/report_jeffery_imex_dt/f$f" "$dir" "f$f" h=0.05e-3 box=5e-3 integrator=imex \
+      implicit_acoustic_factor="$f" implicit_advective_speed=peculiar periods=1 &
+  done
+  wait
 }
 # The imex solve's tolerance on the low-stiffness Jeffery orbit (K = 42, real
 # density, factor 2, h = 0.2 mm, one period; ~35 min on one core):
@@ -462,7 +466,7 @@ sys.exit(s.get('status') != 'ok' or not same)"; then
   local eta_s
   eta_s=$(python3 -c "import json; print(json.load(open('$dir/summary_phi0.json'))['results']['eta_eff'])")
   for phi in ${BATCHELOR_PHI:-0.015 0.03 0.045 0.06 0.075}; do
-    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 5; done
+    wait_for_slot "$jobs"
     run_one "$phi" "$eta_s" &
   done
   wait
@@ -502,7 +506,7 @@ batchelor_long() {
   mkdir -p "$dir"
   for A in ${BATCHELOR_LONG_SHIFTING:-0.5}; do
     for phi in ${BATCHELOR_LONG_PHI:-0.045 0.075}; do
-      while [ "$(jobs -rp | wc -l)" -ge "${BATCHELOR_JOBS:-2}" ]; do sleep 5; done
+      wait_for_slot "${BATCHELOR_JOBS:-2}"
       (
         tag=phi$phi
         [ "$A" = 0.5 ] || tag=${tag}_A$A
