@@ -3103,6 +3103,36 @@ def _tolerance_section(runs, add):
 FULL_ALONE = {"fullimex_r1.5_s2_g16t6": "session 15"}
 
 
+def _longest_per_seed(fullimex, a):
+    """The runs of aspect ratio a, one per seed: a seed run more than once, over different windows,
+    counts once, with its longest window."""
+    longest = {}
+    for r in fullimex:
+        if r["aspect"] == a and r["res"]["sim_minus_theory_err"] > 0:
+            if r["seed"] not in longest or r["res"]["window"][1] > longest[r["seed"]]["res"]["window"][1]:
+                longest[r["seed"]] = r
+    return [longest[k] for k in sorted(longest)]
+
+
+def _paired_mean(rs):
+    """Independent placements' paired sim − Jeffery together: the inverse-variance mean, its error and chi^2."""
+    d = [r["res"]["sim_minus_theory"] for r in rs]
+    w = [1.0 / r["res"]["sim_minus_theory_err"] ** 2 for r in rs]
+    mean = sum(wi * di for wi, di in zip(w, d)) / sum(w)
+    return mean, sum(w) ** -0.5, sum(wi * (di - mean) ** 2 for wi, di in zip(w, d))
+
+
+def _seed_mean(rs):
+    """phi_sim over seeds: the mean, and the larger of the propagated error and the seeds' scatter."""
+    v = [r["res"]["phi_sim"] for r in rs]
+    k = len(v)
+    mean = sum(v) / k
+    err = math.sqrt(sum(r["res"]["phi_sim_err"] ** 2 for r in rs)) / k
+    if k > 1:
+        err = max(err, math.sqrt(sum((x - mean) ** 2 for x in v) / (k - 1) / k))
+    return mean, err
+
+
 def _full_alone(fullimex, add):
     """The cost of a whole full run on an otherwise idle machine, against the issue's 2 h, and
     what a looser tolerance changed against the same seed's run at 1e-8 (same placement, start, dt)."""
@@ -3240,24 +3270,43 @@ def table3():
                                          m1["rtol"], m1["atol"], m1["strain"], m1["window_start"], m1["window_end"],
                                          int(m1["samples"]) + 1, m1["n"]))
     add("")
-    add("| r_e | theory (ours) | ensemble | long-time limit (closed form) | paper theory | ours − paper | paper simulation | our simulation |")
-    add("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    # The paper's cell (180 bodies, h = 4 um, --full-imex), each seed over its longest window, next to the
+    # reduced cell's seeds.
+    fullimex_all = [r for r in runs if r["config"] == "fullimex"]
+    add("| r_e | theory (ours) | ensemble | long-time limit (closed form) | paper theory | ours − paper | "
+        "paper simulation | paper sim − theory | our simulation, the paper's cell | ours sim − theory | "
+        "ours sim − Jeffery, same axes (paired) | our simulation, reduced cell |")
+    add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for a in aspects:
         m = by[a]["main"]
-        sim = "pending: studies/anisotropy.lua"
+        reduced = "pending: studies/anisotropy.lua"
         if sims.get(a):
-            # Mean over the seeds; the error is the larger of the propagated one and the seeds' scatter.
-            v = [r["res"]["phi_sim"] for r in sims[a]]
-            k = len(v)
-            mean = sum(v) / k
-            err = math.sqrt(sum(r["res"]["phi_sim_err"] ** 2 for r in sims[a])) / k
-            if k > 1:
-                err = max(err, math.sqrt(sum((x - mean) ** 2 for x in v) / (k - 1) / k))
-            sim = "%.2f ± %.2f° (%s, %d seed%s)" % (mean, err, main_config, k, "s" if k > 1 else "")
-        add("| %.2f | %.3f ± %.3f° | n = %s, strain %s | %.3f° | %.2f° | %+.3f° | %.2f° | %s |" % (
+            mean, err = _seed_mean(sims[a])
+            k = len(sims[a])
+            reduced = "%.2f ± %.2f° (%s, %d seed%s)" % (mean, err, main_config, k, "s" if k > 1 else "")
+        full, full_diff, paired = "not run", "", ""
+        rs = _longest_per_seed(fullimex_all, a)
+        if rs:
+            mean, err = _seed_mean(rs)
+            windows = sorted({"[%g, %g]" % tuple(r["res"]["window"]) for r in rs})
+            full = "%.2f ± %.2f° (seed%s %s; window %s)" % (
+                mean, err, "s" if len(rs) > 1 else "", ", ".join(str(r["seed"]) for r in rs), ", ".join(windows))
+            full_diff = "%+.2f ± %.2f°" % (mean - float(m["mean_deg"]), err)
+            pm, pe, _ = _paired_mean(rs)
+            paired = "%+.2f ± %.2f°" % (pm, pe)
+        add("| %.2f | %.3f ± %.3f° | n = %s, strain %s | %.3f° | %.2f° | %+.3f° | %.2f° | %+.2f° | %s | %s | %s | %s |" % (
             a, float(m["mean_deg"]), float(m["stderr_deg"]), m["n"], m["strain"], float(m["long_time_deg"]),
             float(m["paper_theory_deg"]), float(m["mean_deg"]) - float(m["paper_theory_deg"]),
-            float(m["paper_sim_deg"]), sim))
+            float(m["paper_sim_deg"]), float(m["paper_sim_deg"]) - float(m["paper_theory_deg"]), full, full_diff,
+            paired, reduced))
+    if fullimex_all:
+        add("")
+        add("The paper's cell: `scripts/anisotropy_table.sh --full-imex` (the section below), each seed once, over "
+            "its longest window; the error of the mean over seeds is the larger of the propagated one and the seeds' "
+            "scatter. Sim − theory compares with the 2000-axis ensemble over strain 500; the paired sim − Jeffery "
+            "compares each body with Jeffery's equation from its own initial axis over the same window, so the "
+            "sampling of initial axes cancels (its error is much smaller), and the seeds are combined by inverse "
+            "variance.")
     add("")
     add("Long-time limit: every orbit's azimuth obeys dphi/dt = gdot/2 (1 + lambda cos 2phi) whatever its orbit "
         "constant, so the infinite-strain average is (2/pi) int_0^{pi/2} atan(r tan s) ds for any ensemble "
@@ -3524,8 +3573,8 @@ def table3():
             add("")
             add("### The full configuration with imex (`scripts/anisotropy_table.sh --full-imex`)")
             add("")
-            add("The paper's cell (180 bodies, h = 4 um, ~287k particles) with `integrator=imex` at 30x the acoustic "
-                "limit, otherwise as above; the step: 'imposed' runs were held by the advective limit 0.25 h / v_ref "
+            add("The paper's cell (180 bodies, h = 4 um, ~287k particles) with `integrator=imex` at FACTOR (the "
+                "column; 30 unless said) times the acoustic limit, otherwise as above; the step: 'imposed' runs were held by the advective limit 0.25 h / v_ref "
                 "(v_ref = rate L / 2) at 0.44x that, 'peculiar' runs take the acoustic factor's step (the motion "
                 "relative to the shear bounds the advective limit instead: the section on dt below). Each row is one run "
                 "over its own strain window (the study's default is [2, 16]; a shorter one has a larger error). "
@@ -3553,9 +3602,9 @@ def table3():
             add("")
             add("| r_e | seed | window | sim (ours) | Jeffery, same axes and window | sim − Jeffery (paired) | / its error | "
                 "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2): sim, Jeffery | particles | "
-                "advective limit | tolerance | dt as run [s] | steps | applications / step | threads | s per step | wall time [h] | "
+                "advective limit | factor | tolerance | dt as run [s] | steps | applications / step | threads | s per step | wall time [h] | "
                 "h per aspect ratio at strain 16 |")
-            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
             for r in fullimex:
                 x, a = r["res"], r["aspect"]
                 pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
@@ -3564,12 +3613,13 @@ def table3():
                 th = by.get(a, {}).get("main")
                 per_step = x["wall_time_s"] / x["steps"]
                 add("| %.2f | %d | [%g, %g] | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %s | %+.2f° | %.3f, %.3f "
-                    "| %d | %s | %g | %.3g | %d | %.1f | %d | %.2f | %.2f | %.2f |" % (
+                    "| %d | %s | %g | %g | %.3g | %d | %.1f | %d | %.2f | %.2f | %.2f |" % (
                         a, r["seed"], x["window"][0], x["window"][1], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
                         x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"],
                         x["sim_minus_theory"] / x["sim_minus_theory_err"] if x["sim_minus_theory_err"] > 0 else float("nan"),
                         ("%+.2f°" % (x["phi_sim"] - float(th["mean_deg"]))) if th else "n/a", ps - pt, x["spin_ratio"],
                         spin_j, x["particles"], r["sm"]["parameters"].get("implicit_advective_speed", "imposed"),
+                        float(r["sm"]["parameters"].get("implicit_acoustic_factor", 30)),
                         float(r["sm"]["parameters"].get("implicit_tolerance", 1e-8)), x["dt_mean"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
                         per_step, x["wall_time_s"] / 3600,
                         16.0 / (r["sm"]["parameters"]["rate"] * x["dt_mean"]) * per_step / 3600))
@@ -3577,19 +3627,10 @@ def table3():
             # placements, so their inverse-variance mean, with chi^2 for their consistency.
             # (A seed run more than once, over different windows, counts once: its longest window.)
             for a in sorted({r["aspect"] for r in fullimex}):
-                longest = {}
-                for r in fullimex:
-                    if r["aspect"] == a and r["res"]["sim_minus_theory_err"] > 0:
-                        if r["seed"] not in longest or r["res"]["window"][1] > longest[r["seed"]]["res"]["window"][1]:
-                            longest[r["seed"]] = r
-                rs = [longest[k] for k in sorted(longest)]
+                rs = _longest_per_seed(fullimex, a)
                 if len(rs) < 2:
                     continue
-                d = [r["res"]["sim_minus_theory"] for r in rs]
-                w = [1.0 / r["res"]["sim_minus_theory_err"] ** 2 for r in rs]
-                mean = sum(wi * di for wi, di in zip(w, d)) / sum(w)
-                err = sum(w) ** -0.5
-                chi2 = sum(wi * (di - mean) ** 2 for wi, di in zip(w, d))
+                mean, err, chi2 = _paired_mean(rs)
                 pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
                 add("")
                 add("r_e = %.2f, seeds %s together: sim − Jeffery (paired) %+.2f ± %.2f° (inverse-variance mean; "
