@@ -512,7 +512,18 @@ int scene_run(lua_State* L) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= ck_seconds;
       if (due_steps || due_wall || signo) write_checkpoint(p);
     }
-    progress.update(t, p.stats.steps, p.stats.operator_applications);
+    progress.update(t, p.stats.steps, p.stats.operator_applications, [&] {
+      // The step the automatic choice takes next and the limit that sets it
+      // (samples and t_end may shorten a step further).
+      if (dt) return std::string("dt given");
+      char note[96];
+      visit_scene(L, [&](auto& s) {
+        const auto l = s.limits();
+        std::snprintf(note, sizeof note, "dt %.3g s (%s limit)", s.config().dt_safety * l.chosen(), l.binding());
+        return 0;
+      });
+      return std::string(note);
+    });
     if (signo) {
       progress.finish();
       std::ostringstream m;

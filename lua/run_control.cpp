@@ -60,7 +60,7 @@ ProgressLine::ProgressLine(bool quiet, double t_start, double t_end)
   start_ = last_ = Clock::now();
 }
 
-std::string ProgressLine::text(double t, long steps, long applications) const {
+std::string ProgressLine::text(double t, long steps, long applications, const std::string& note) const {
   const auto now = Clock::now();
   const double wall = std::chrono::duration<double>(now - start_).count();
   const double done = (t - t_start_) / (t_end_ - t_start_);
@@ -86,10 +86,10 @@ std::string ProgressLine::text(double t, long steps, long applications) const {
   char buf[256];
   std::snprintf(buf, sizeof buf, "run %5.1f%%  t = %.4g of %.4g s  step %ld  %.3g steps/s  ETA %s%s",
                 100 * done, t, t_end_, steps, rate, eta, recent);
-  return buf;
+  return note.empty() ? std::string(buf) : std::string(buf) + "  " + note;
 }
 
-void ProgressLine::update(double t, long steps, long applications) {
+void ProgressLine::update(double t, long steps, long applications, const std::function<std::string()>& note) {
   if (quiet_) return;
   if (steps_start_ < 0) {
     steps_start_ = steps_last_ = steps - 1;
@@ -98,7 +98,7 @@ void ProgressLine::update(double t, long steps, long applications) {
   }
   const auto now = Clock::now();
   if (std::chrono::duration<double>(now - last_).count() < interval_) return;
-  const std::string line = text(t, steps, applications);
+  const std::string line = text(t, steps, applications, note ? note() : std::string());
   last_ = now;
   steps_last_ = steps;
   applications_last_ = applications;

@@ -6,6 +6,7 @@
 #include <lua.hpp>
 
 #include <chrono>
+#include <functional>
 #include <string>
 
 #include "slurry/scene.hpp"
@@ -35,7 +36,9 @@ const char* signal_name(int signo);
 class ProgressLine {
  public:
   ProgressLine(bool quiet, double t_start, double t_end);
-  void update(double t, long steps, long applications = 0);
+  // `note`, called only when a line is due: what else the line says (the
+  // step and the limit that sets it).
+  void update(double t, long steps, long applications = 0, const std::function<std::string()>& note = {});
   void finish();  // ends the terminal line
 
  private:
@@ -45,7 +48,7 @@ class ProgressLine {
   long steps_start_ = -1, steps_last_ = 0, applications_last_ = 0;
   Clock::time_point start_, last_;
   bool shown_ = false;
-  std::string text(double t, long steps, long applications) const;
+  std::string text(double t, long steps, long applications, const std::string& note) const;
 };
 
 // The Lua state a run's continuation needs: the upvalues of on_sample (and

@@ -34,6 +34,13 @@ double TimeStepLimits::chosen() const {
   return implicit ? std::min({acoustic_factor * acoustic, advective, force}) : std::min({acoustic, viscous, force});
 }
 
+const char* TimeStepLimits::binding() const {
+  const double dt = chosen();
+  if (force == dt) return "force";
+  if (implicit) return advective == dt ? "advective" : "acoustic x factor";
+  return viscous == dt ? "viscous" : "acoustic";
+}
+
 namespace {
 using detail::fmt;
 // The viscous compressibility criterion eta rate / (rho0 c0^2) of physics.md

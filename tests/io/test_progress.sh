@@ -13,13 +13,14 @@ export OMP_NUM_THREADS=1
 script=$src/tests/io/resume_study.lua
 fail() { echo "FAIL: $*" >&2; exit 1; }
 SLURRY_PROGRESS_SECONDS=0 "$slurry" run "$script" checkpoint_steps=0 --out "$work/log" 2> "$work/log.err"
-grep -Eq '^slurry: run +[0-9.]+%  t = [0-9.e-]+ of 0.1 s  step [0-9]+  [0-9.e+]+ steps/s  ETA [0-9]+:[0-9]{2}:[0-9]{2}  \(last [0-9]+: [0-9.e+-]+ s/step\)$' "$work/log.err" \
-  || { head "$work/log.err"; fail "no plain progress line"; }
+grep -Eq '^slurry: run +[0-9.]+%  t = [0-9.e-]+ of 0.1 s  step [0-9]+  [0-9.e+]+ steps/s  ETA [0-9]+:[0-9]{2}:[0-9]{2}  \(last [0-9]+: [0-9.e+-]+ s/step\)  dt [0-9.e+-]+ s \((acoustic|viscous|force) limit\)$' "$work/log.err" \
+  || { head "$work/log.err"; fail "no plain progress line (with the step and the limit that sets it)"; }
 grep -q 'run 100.0%  t = 0.15 of 0.15 s' "$work/log.err" || fail "no final progress line of the second run"
 # imex: the solver's operator applications per step since the last line too.
 SLURRY_PROGRESS_SECONDS=0 "$slurry" run "$script" checkpoint_steps=0 strain=0.05 integrator=imex --out "$work/imex" 2> "$work/imex.err"
-grep -Eq '^slurry: run .*ETA [0-9:]+  \(last [0-9]+: [0-9.e+-]+ s/step, [0-9.]+ applications/step\)$' "$work/imex.err" \
-  || { head "$work/imex.err"; fail "no applications per step in an imex run's progress line"; }
+# The step's limit is imex's: the relaxed acoustic one or the advective one.
+grep -Eq '^slurry: run .*ETA [0-9:]+  \(last [0-9]+: [0-9.e+-]+ s/step, [0-9.]+ applications/step\)  dt [0-9.e+-]+ s \((acoustic x factor|advective|force) limit\)$' "$work/imex.err" \
+  || { head "$work/imex.err"; fail "no applications per step or imex limit in an imex run's progress line"; }
 if grep -q $'\r' "$work/log.err"; then fail "carriage return in a log that is not a terminal"; fi
 # The default interval (20 s) prints nothing in this one-second run.
 "$slurry" run "$script" checkpoint_steps=0 --out "$work/default" 2> "$work/default.err"

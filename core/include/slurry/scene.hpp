@@ -244,6 +244,10 @@ struct TimeStepLimits {
   bool implicit = false;
   double acoustic_factor = 1, advective = std::numeric_limits<double>::infinity();
   double chosen() const;
+  // The limit chosen() comes from ("acoustic", "viscous", "force"; imex:
+  // "acoustic x factor", "advective"), for the progress line: a user raising
+  // implicit_acoustic_factor sees when the advective limit takes over.
+  const char* binding() const;
 };
 
 struct RunStats {
