@@ -3133,6 +3133,66 @@ def _seed_mean(rs):
     return mean, err
 
 
+# Full runs whose log has a stretch with the machine to itself from a given step to the end (nothing
+# else ran but light work at the lowest priority): tag -> (first idle step, what shared it before).
+FULL_IDLE_FROM = {
+    "fullimex_r1.0_s1_g16f60": (240, "session 18: a package install, a build and one test at the lowest CPU "
+                                     "priority shared the machine over steps ~60-235"),
+}
+
+
+def _probe_limits_note(r):
+    """Which limit set the steps of a short rerun of run r's start (reports/data/anisotropy/
+    log_probe_limits_<tag>.txt, a binary whose progress line names it), as text for _full_longer_step."""
+    import re
+    path = os.path.join(DATA, "anisotropy", "log_probe_limits_%s.txt" % r["tag"])
+    if not os.path.exists(path):
+        return ""
+    with open(path) as f:
+        found = re.findall(r"step (\d+) .*  dt ([0-9.e+-]+) s \(([a-z x]+) limit\)", f.read())
+    if not found:
+        return ""
+    counts = {}
+    for _, _, name in found:
+        counts[name] = counts.get(name, 0) + 1
+    force = [float(d) for _, d, name in found if name == "force"]
+    return (": a rerun of its start with the binary of 2cbc239 (built from its tree before the commit, so its summary "
+            "says 5b42be6-dirty), whose progress line names the limit of the next step "
+            "(`log_probe_limits_%s.txt`, every step up to step %s), found %s%s" % (
+                r["tag"], found[-1][0], ", ".join("%s %d" % (k, v) for k, v in sorted(counts.items(), key=lambda kv: -kv[1])),
+                "; the force limit 0.25 sqrt(h / a_max), with a_max over every fluid particle's whole acceleration "
+                "(the implicit parts too), allowed steps (dt_safety times the limit) of %.3g .. %.3g s" % (min(force), max(force))
+                if force else ""))
+
+
+def _full_longer_step(fullimex, add):
+    """Full runs at a larger acoustic factor than 30: the step they took against the one the factor allows,
+    and what a whole run costs at the pace of the log's idle stretch (FULL_IDLE_FROM)."""
+    for r in fullimex:
+        x, pp = r["res"], r["sm"]["parameters"]
+        factor = float(pp.get("implicit_acoustic_factor", 30))
+        if factor <= 30:
+            continue
+        add("")
+        text = ("At factor %g (`%s`: r = %.2f, seed %d, tolerance %g, %d threads, revision %s) the set-up step is "
+                "%.3g s (the relaxed acoustic limit times dt_safety: the flow starts as the imposed shear, so nothing "
+                "else binds), but the run took %.3g s on average (%.2f of it; the samples every 0.1 strain alone would "
+                "allow %.3g s): after the start another limit set most steps%s. Strain %g in %d steps at %.1f applications per step, %.2f h wall time, set-up included." % (
+                    factor, r["tag"], r["aspect"], r["seed"], float(pp.get("implicit_tolerance", 1e-8)),
+                    r["sm"].get("threads", 1), r["sm"].get("revision", "?")[:7], x["dt"], x["dt_mean"],
+                    x["dt_mean"] / x["dt"], 0.1 / pp["rate"] / math.ceil(0.1 / pp["rate"] / x["dt"] - 1e-9),
+                    _probe_limits_note(r), float(pp["strain"]), x["steps"], x["operator_applications_per_step"], x["wall_time_s"] / 3600))
+        idle = FULL_IDLE_FROM.get(r["tag"])
+        seg = _idle_segment("log_%s.txt" % r["tag"], 0, idle[0], 10 ** 9) if idle else None
+        if seg:
+            text += (" The machine was not the run's alone throughout (%s); from step %d to %d it was: %.2f s per "
+                     "step at %.1f applications per step, i.e. **%.2f h** for the run's %d steps (set-up and "
+                     "checkpoints not included), against the issue's 2 h per aspect ratio: %s." % (
+                         idle[1], seg[3], seg[4], seg[1], seg[2], seg[1] * x["steps"] / 3600, x["steps"],
+                         "met" if seg[1] * x["steps"] / 3600 <= 2.0 * float(pp["strain"]) / 16 else "missed"))
+        add(text)
+
+
 def _full_alone(fullimex, add):
     """The cost of a whole full run on an otherwise idle machine, against the issue's 2 h, and
     what a looser tolerance changed against the same seed's run at 1e-8 (same placement, start, dt)."""
@@ -3299,6 +3359,15 @@ def table3():
             float(m["paper_theory_deg"]), float(m["mean_deg"]) - float(m["paper_theory_deg"]),
             float(m["paper_sim_deg"]), float(m["paper_sim_deg"]) - float(m["paper_theory_deg"]), full, full_diff,
             paired, reduced))
+    spheres = _longest_per_seed(fullimex_all, 1.0)
+    if spheres:
+        # At r = 1 the mean projected angle of isotropic axes is 45 deg exactly: any deviation is error.
+        mean, err = _seed_mean(spheres)
+        z = (mean - 45.0) / err
+        add("")
+        add("r_e = 1.00 in the paper's cell: the mean projected angle is %.2f ± %.2f°, %+.2f° from 45 (%.1f standard "
+            "errors): %s its statistical uncertainty of 45.00° (the issue's target; the paper's code: %+.2f°)." % (
+                mean, err, mean - 45.0, z, "within" if abs(z) <= 1.0 else "outside", PAPER_TABLE3[1.0][1] - 45.0))
     if fullimex_all:
         add("")
         add("The paper's cell: `scripts/anisotropy_table.sh --full-imex` (the section below), each seed once, over "
@@ -3637,6 +3706,7 @@ def table3():
                     "chi^2 = %.1f for %d dof), the paper's %+.2f°; steps and advective limits as in the rows above." % (
                         a, ", ".join(str(r["seed"]) for r in rs), mean, err, chi2, len(rs) - 1, ps - pt))
             _full_alone(fullimex, add)
+            _full_longer_step(fullimex, add)
         _imex_dt_section(runs, add)
         _tolerance_section(runs, add)
         diluteh4 = sorted([r for r in runs if r["config"] == "diluteh4"], key=lambda r: (r["aspect"], r["seed"]))

@@ -674,6 +674,18 @@ anisotropy_probe_tolerance() {
     cp "$out/summary.json" "reports/data/anisotropy/probe_full_tolerance_t$tol.json"
   done
 }
+# Which limit sets the step of the full configuration at factor 60? The start
+# of fullimex_r1.0_s1_g16f60 (r = 1.0, seed 1, tolerance 1e-6) again over
+# strain 0.6 on two threads, a progress line every step (each names the limit
+# of the next step); ~5 min on an idle machine.
+anisotropy_probe_limits() {
+  local out=out/report_anisotropy_probe_limits
+  mkdir -p reports/data/anisotropy out
+  SLURRY_PROGRESS_SECONDS=0 "$build"/slurry run studies/anisotropy.lua aspect=1.0 seed=1 n=180 h=4e-6 strain=0.6 \
+    transient=0 integrator=imex implicit_acoustic_factor=60 implicit_advective_speed=peculiar implicit_tolerance=1e-6 \
+    --threads 2 --out "$out" 2> "$out.log"
+  cp "$out.log" reports/data/anisotropy/log_probe_limits_fullimex_r1.0_s1_g16f60.txt
+}
 for r in "$@"; do
   report=$r
   case $r in
@@ -683,6 +695,7 @@ for r in "$@"; do
     anisotropy_probe_imex) anisotropy_probe_imex; report=table3 ;;
     anisotropy_probe_imex30) anisotropy_probe_imex30; report=table3 ;;
     anisotropy_probe_tolerance) anisotropy_probe_tolerance; report=table3 ;;
+    anisotropy_probe_limits) anisotropy_probe_limits; report=table3 ;;
     taylor_green) run_study taylor_green studies/taylor_green.lua resolutions=16,32,64,128 --threads 1 ;;
     jeffery) jeffery ;;
     jeffery_jitter) jeffery_jitter; report=jeffery ;;
