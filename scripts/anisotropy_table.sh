@@ -26,7 +26,9 @@
 #                                          r = 1.5 strain-16 run; earlier runs that shared the
 #                                          machine went at 8.6-9.6 s), so ~2.3 h per aspect ratio
 #                                          (reports/table3.md; ADVECTIVE=imposed: 5.4 s, 2400
-#                                          steps, ~3.6 h)
+#                                          steps, ~3.6 h; FACTOR=60 TOL=1e-6: the force limit, not
+#                                          the factor, then sets dt, ~0.00028 s: 963 steps, 2.03 h
+#                                          at an idle machine's pace, r = 1.0)
 #   scripts/anisotropy_table.sh --convergence
 #                                          the reduced runs again on finer lattices (CELLS,
 #                                          default "20 24" spacings across the cell instead
