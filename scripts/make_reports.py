@@ -3136,8 +3136,8 @@ def _seed_mean(rs):
 # Full runs whose log has a stretch with the machine to itself from a given step to the end (nothing
 # else ran but light work at the lowest priority): tag -> (first idle step, what shared it before).
 FULL_IDLE_FROM = {
-    "fullimex_r1.0_s1_g16f60": (240, "session 18: a package install, a build and one test at the lowest CPU "
-                                     "priority shared the machine over steps ~60-235"),
+    "fullimex_r1.0_s1_g16f60": (240, "session 18: a benchmark profile, a package install, a build and one test "
+                                     "at the lowest CPU priority shared the machine over steps ~25-235"),
 }
 
 
