@@ -516,13 +516,12 @@ int scene_run(lua_State* L) {
       // The step the automatic choice takes next and the limit that sets it
       // (samples and t_end may shorten a step further).
       if (dt) return std::string("dt given");
-      char note[96];
-      visit_scene(L, [&](auto& s) {
+      return visit_scene(L, [](auto& s) {
         const auto l = s.limits();
+        char note[96];
         std::snprintf(note, sizeof note, "dt %.3g s (%s limit)", s.config().dt_safety * l.chosen(), l.binding());
-        return 0;
+        return std::string(note);
       });
-      return std::string(note);
     });
     if (signo) {
       progress.finish();

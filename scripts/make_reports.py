@@ -3156,10 +3156,14 @@ def _probe_limits_note(r):
     for _, _, name in found:
         counts[name] = counts.get(name, 0) + 1
     force = [float(d) for _, d, name in found if name == "force"]
-    return (": a rerun of its start with the binary of 2cbc239 (built from its tree before the commit, so its summary "
-            "says 5b42be6-dirty), whose progress line names the limit of the next step "
-            "(`log_probe_limits_%s.txt`, every step up to step %s), found %s%s" % (
-                r["tag"], found[-1][0], ", ".join("%s %d" % (k, v) for k, v in sorted(counts.items(), key=lambda kv: -kv[1])),
+    revision = "?"
+    summary = os.path.join(DATA, "anisotropy", "probe_limits_%s.json" % r["tag"])
+    if os.path.exists(summary):
+        with open(summary) as f:
+            revision = json.load(f).get("revision", "?")
+    return (": a rerun of its start with a later binary (revision %s), whose progress line names the limit of the "
+            "next step (`log_probe_limits_%s.txt`, every step up to step %s), found %s%s" % (
+                revision[:7] + ("-dirty" if revision.endswith("-dirty") else ""), r["tag"], found[-1][0], ", ".join("%s %d" % (k, v) for k, v in sorted(counts.items(), key=lambda kv: -kv[1])),
                 "; the force limit 0.25 sqrt(h / a_max), with a_max over every fluid particle's whole acceleration "
                 "(the implicit parts too), allowed steps (dt_safety times the limit) of %.3g .. %.3g s" % (min(force), max(force))
                 if force else ""))

@@ -685,6 +685,7 @@ anisotropy_probe_limits() {
     transient=0 integrator=imex implicit_acoustic_factor=60 implicit_advective_speed=peculiar implicit_tolerance=1e-6 \
     --threads 2 --out "$out" 2> "$out.log"
   cp "$out.log" reports/data/anisotropy/log_probe_limits_fullimex_r1.0_s1_g16f60.txt
+  cp "$out/summary.json" reports/data/anisotropy/probe_limits_fullimex_r1.0_s1_g16f60.json
 }
 for r in "$@"; do
   report=$r

@@ -18,7 +18,7 @@ grep -Eq '^slurry: run +[0-9.]+%  t = [0-9.e-]+ of 0.1 s  step [0-9]+  [0-9.e+]+
 grep -q 'run 100.0%  t = 0.15 of 0.15 s' "$work/log.err" || fail "no final progress line of the second run"
 # imex: the solver's operator applications per step since the last line too.
 SLURRY_PROGRESS_SECONDS=0 "$slurry" run "$script" checkpoint_steps=0 strain=0.05 integrator=imex --out "$work/imex" 2> "$work/imex.err"
-# The step's limit is imex's: the relaxed acoustic one or the advective one.
+# The step's limit is imex's: the relaxed acoustic one, the advective one or the force limit.
 grep -Eq '^slurry: run .*ETA [0-9:]+  \(last [0-9]+: [0-9.e+-]+ s/step, [0-9.]+ applications/step\)  dt [0-9.e+-]+ s \((acoustic x factor|advective|force) limit\)$' "$work/imex.err" \
   || { head "$work/imex.err"; fail "no applications per step or imex limit in an imex run's progress line"; }
 if grep -q $'\r' "$work/log.err"; then fail "carriage return in a log that is not a terminal"; fi

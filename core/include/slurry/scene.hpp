@@ -246,7 +246,8 @@ struct TimeStepLimits {
   double chosen() const;
   // The limit chosen() comes from ("acoustic", "viscous", "force"; imex:
   // "acoustic x factor", "advective"), for the progress line: a user raising
-  // implicit_acoustic_factor sees when the advective limit takes over.
+  // implicit_acoustic_factor sees when another limit takes over (in the full
+  // anisotropy cell at factor 60: the force limit, reports/table3.md).
   const char* binding() const;
 };
 
