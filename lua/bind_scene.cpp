@@ -91,7 +91,7 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.integrator = integrator == "imex" ? Integrator::imex : Integrator::explicit_kdk;
   for (const char* key :
        {"implicit_tolerance", "implicit_max_iterations", "implicit_acoustic_factor", "implicit_preconditioner",
-        "implicit_preconditioner_blocks", "implicit_advective_speed"}) {
+        "implicit_preconditioner_blocks", "implicit_advective_speed", "implicit_force_displacement"}) {
     if (has_field(L, t, key) && c.integrator != Integrator::imex) {
       throw ScriptError(std::string("scene.") + key + " applies only to integrator = \"imex\"");
     }
@@ -100,6 +100,7 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.implicit_max_iterations = static_cast<int>(opt_integer(L, t, opt, "implicit_max_iterations"));
   c.implicit_preconditioner_blocks = static_cast<int>(opt_integer(L, t, opt, "implicit_preconditioner_blocks"));
   c.implicit_acoustic_factor = opt_number(L, t, opt, "implicit_acoustic_factor");
+  c.implicit_force_displacement = opt_number(L, t, opt, "implicit_force_displacement");
   const std::string preconditioner = opt_choice(L, t, opt, "implicit_preconditioner");
   c.implicit_preconditioner = preconditioner == "diagonal"    ? ImplicitPreconditioner::diagonal
                               : preconditioner == "laplacian" ? ImplicitPreconditioner::nearest_laplacian

@@ -145,14 +145,17 @@ const OptionTable& scene_options() {
                  "imex: the speed v_adv of the advective limit 0.25 h / v_adv; imposed: v_ref, the largest imposed "
                  "speed; peculiar: the largest speed relative to the imposed shear flow + rate 2h, recomputed every "
                  "step (docs/integrators.md)"),
+          number("implicit_force_displacement", "h", "0.0625", 1.0 / 16.0, 1e-6, 1,
+                 "imex: the force limit sqrt(k h / a_max) caps the corrector's move dt^2 a at k h (0.0625: the "
+                 "explicit step's 0.25 sqrt(h / a_max); docs/integrators.md)"),
           integer("renumber_every", "20", 20, 0, 1e9,
                   "steps between renumberings of the particles in cell order (memory locality; round-off only); "
                   "0: never"),
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
       "with `viscosity_model = \"stabilised\"`; `implicit_tolerance`, `implicit_max_iterations`, "
-      "`implicit_acoustic_factor`, `implicit_preconditioner`, `implicit_preconditioner_blocks` and "
-      "`implicit_advective_speed` only with `integrator = \"imex\"`."};
+      "`implicit_acoustic_factor`, `implicit_preconditioner`, `implicit_preconditioner_blocks`, "
+      "`implicit_advective_speed` and `implicit_force_displacement` only with `integrator = \"imex\"`."};
   return t;
 }
 

@@ -68,6 +68,15 @@
 #                                          binary, and 10x looser, ~11% fewer applications);
 #                                          TOL_RUNS (default "1.5:1", aspect:seed); ~14 min a run
 #                                          on one thread
+#   scripts/anisotropy_table.sh --force-limit
+#                                          does the imex force limit's cap on the corrector's move
+#                                          (implicit_force_displacement k, default 1/16) change the
+#                                          result? --imex-dt's 27-body run (strain 6) at the
+#                                          factor:k pairs of FL_RUNS (default "60:0.0625 60:0.25":
+#                                          the full runs' factor, where the force limit set 74 of
+#                                          245 steps here), side by side, one thread each, ~13-15
+#                                          min; FL_ASPECTS (default "1.5:1", aspect:seed). FORCE_K
+#                                          sets k for --full-imex
 # SUFFIX (default empty) is appended to every run's tag (folder, log and data
 # files), so that, say, a strain-16 run (SUFFIX=_g16) keeps a shorter run of
 # the same aspect ratio and seed; RESUME=1 continues each run whose folder
@@ -94,6 +103,7 @@ elif [ "${1:-}" = "--full-imex" ]; then
   params=(n=180 h=4e-6 strain="${STRAIN:-16}" integrator=imex implicit_acoustic_factor="${FACTOR:-30}"
           implicit_advective_speed="${ADVECTIVE:-peculiar}" checkpoint_every=100)
   if [ -n "${TOL:-}" ]; then params+=(implicit_tolerance="$TOL"); fi
+  if [ -n "${FORCE_K:-}" ]; then params+=(implicit_force_displacement="$FORCE_K"); fi
   threads=${THREADS:-2}
   : "${ASPECTS:=1.0}" "${SEEDS:=1}"
 elif [ "${1:-}" = "--convergence" ]; then
@@ -106,8 +116,10 @@ elif [ "${1:-}" = "--dilute-h4" ]; then
   config=diluteh4
 elif [ "${1:-}" = "--tolerance" ]; then
   config=tol
+elif [ "${1:-}" = "--force-limit" ]; then
+  config=forcelim
 elif [ $# -gt 0 ]; then
-  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence, --low-stiffness, --imex-dt, --dilute-h4 or --tolerance)" >&2
+  echo "anisotropy_table: unknown argument $1 (only --full, --full-imex, --convergence, --low-stiffness, --imex-dt, --dilute-h4, --tolerance or --force-limit)" >&2
   exit 2
 fi
 dest=reports/data/anisotropy
@@ -147,6 +159,27 @@ if [ "$config" = imexdt ]; then
     done
   done
   exit 0
+fi
+if [ "$config" = forcelim ]; then
+  # factor:k pairs side by side, one thread each (--imex-dt's cell and window),
+  # a progress line every step (each names the limit of the next step; the
+  # logs go to $dest/log_<tag>.txt, which the report counts).
+  pids=() tags=()
+  for run_spec in ${FL_RUNS:-60:0.0625 60:0.25}; do
+    f=${run_spec%%:*} k=${run_spec##*:}
+    for rs in ${FL_ASPECTS:-1.5:1}; do
+      r=${rs%%:*} seed=${rs##*:}
+      tags+=("forcelim_f${f}_k${k}_r${r}_s${seed}$SUFFIX")
+      SLURRY_PROGRESS_SECONDS=0 run "forcelim_f${f}_k${k}_r${r}_s${seed}" "$r" "$seed" n=27 h=4e-6 strain=6 \
+        integrator=imex implicit_acoustic_factor="$f" implicit_advective_speed=peculiar \
+        implicit_force_displacement="$k" &
+      pids+=($!)
+    done
+  done
+  status=0
+  for p in "${pids[@]}"; do wait "$p" || status=1; done
+  for t in "${tags[@]}"; do cp "out/anisotropy/$t.log" "$dest/log_$t.txt"; done
+  exit $status
 fi
 if [ "$config" = tol ]; then
   for run_spec in ${TOL_RUNS:-1.5:1}; do

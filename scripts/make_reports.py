@@ -3140,6 +3140,12 @@ FULL_IDLE_FROM = {
                                      "at the lowest CPU priority shared the machine over steps ~25-235"),
 }
 
+# Full runs that never had the machine to themselves: tag -> what shared it (their wall time is an upper bound).
+FULL_SHARED = {
+    "fullimex_r1.25_s1_g16f60": "session 19: a build, the CI suite and two short diagnostic probes at the lowest "
+                                "CPU priority, and a profiler attached for 60 s, over the whole run",
+}
+
 
 def _probe_limits_note(r):
     """Which limit set the steps of a short rerun of run r's start (reports/data/anisotropy/
@@ -3162,11 +3168,47 @@ def _probe_limits_note(r):
         with open(summary) as f:
             revision = json.load(f).get("revision", "?")
     return (": a rerun of its start with a later binary (revision %s), whose progress line names the limit of the "
-            "next step (`log_probe_limits_%s.txt`, every step up to step %s), found %s%s" % (
+            "next step (`log_probe_limits_%s.txt`, every step up to step %s), found %s%s%s" % (
                 revision[:7] + ("-dirty" if revision.endswith("-dirty") else ""), r["tag"], found[-1][0], ", ".join("%s %d" % (k, v) for k, v in sorted(counts.items(), key=lambda kv: -kv[1])),
                 "; the force limit 0.25 sqrt(h / a_max), with a_max over every fluid particle's whole acceleration "
                 "(the implicit parts too), allowed steps (dt_safety times the limit) of %.3g .. %.3g s" % (min(force), max(force))
-                if force else ""))
+                if force else "", _velocity_change_note(path, r)))
+
+
+def _velocity_change_note(path, r):
+    """From a log that names every step's limit: the largest velocity change of a step, dv = dt a_max
+    (a_max from the force limit of the next step, dt_safety sqrt(k h / a_max), k = 1/16 unless set),
+    over the steps the force limit followed, and how a_max scales with the step (log-log fit)."""
+    import re
+    pp = r["sm"]["parameters"]
+    h, k = float(pp["h"]), float(pp.get("implicit_force_displacement", 1.0 / 16.0))
+    safety = float(pp.get("dt_safety", 0.9))
+    rows, prev = [], None
+    with open(path) as f:
+        for line in f:
+            m = re.search(r"t = ([0-9.e+-]+) of .* step (\d+) .*  dt ([0-9.e+-]+) s \(([a-z x]+) limit\)", line)
+            if not m:
+                continue
+            t, step, nxt, name = float(m.group(1)), int(m.group(2)), float(m.group(3)), m.group(4)
+            if prev and step == prev[1] + 1 and name == "force":
+                dt = t - prev[0]
+                a = k * h / (nxt / safety) ** 2
+                rows.append((dt, a))
+            prev = (t, step)
+    if len(rows) < 5:
+        return ""
+    lx = [math.log(dt) for dt, _ in rows]
+    ly = [math.log(a) for _, a in rows]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    slope = sum((x - mx) * (y - my) for x, y in zip(lx, ly)) / sum((x - mx) ** 2 for x in lx)
+    dv = sorted(dt * a for dt, a in rows)
+    q = lambda f: dv[int(f * (len(dv) - 1))]
+    return (". Over those %d steps (dt %.2g .. %.2g s; a_max from the next step's limit) the largest velocity "
+            "change of a step, dt a_max, stayed at %.2g .. %.2g m/s (median %.2g; the rate times a body's long semi-axis "
+            "is %.3g m/s), and a_max ~ dt^%.2f: the change hardly shrinks with the step, so a shorter step only "
+            "raises a_max, and dt settles near dt_safety^2 k h / (dt a_max)" % (
+                len(rows), min(dt for dt, _ in rows), max(dt for dt, _ in rows), q(0.1), q(0.9), q(0.5),
+                float(pp["rate"]) * 0.5 * float(r["res"]["axes"][0]), slope))
 
 
 def _full_longer_step(fullimex, add):
@@ -3186,6 +3228,9 @@ def _full_longer_step(fullimex, add):
                     r["sm"].get("threads", 1), r["sm"].get("revision", "?")[:7], x["dt"], x["dt_mean"],
                     x["dt_mean"] / x["dt"], 0.1 / pp["rate"] / math.ceil(0.1 / pp["rate"] / x["dt"] - 1e-9),
                     _probe_limits_note(r), float(pp["strain"]), x["steps"], x["operator_applications_per_step"], x["wall_time_s"] / 3600))
+        if r["tag"] in FULL_SHARED:
+            text += (" The machine was never the run's alone (%s), so its wall time is an upper bound on the "
+                     "cost." % FULL_SHARED[r["tag"]])
         idle = FULL_IDLE_FROM.get(r["tag"])
         seg = _idle_segment("log_%s.txt" % r["tag"], 0, idle[0], 10 ** 9) if idle else None
         if seg:
@@ -3273,6 +3318,92 @@ def _imex_dt_section(runs, add):
                     x["phi_sim"], x["phi_sim_err"], x["sim_minus_theory_paired"], x["sim_minus_theory_err"],
                     x["phi_sim"] - ref["res"]["phi_sim"], largest, rms, x["closest_pair_over_b"], x["rho_min"],
                     x["rho_max"]))
+
+
+def _limit_counts(tag):
+    """Which limit set each step of a run whose log names it every step (SLURRY_PROGRESS_SECONDS=0):
+    {limit: count} from reports/data/anisotropy/log_<tag>.txt, or {} without a log."""
+    import re
+    path = os.path.join(DATA, "anisotropy", "log_%s.txt" % tag)
+    if not os.path.exists(path):
+        return {}
+    counts = {}
+    with open(path) as f:
+        for name in re.findall(r"  dt [0-9.e+-]+ s \(([a-z x]+) limit\)", f.read()):
+            counts[name] = counts.get(name, 0) + 1
+    return counts
+
+
+def _force_limit_section(runs, add):
+    """Does the imex force limit's cap on the corrector's move change the result?
+    (scripts/anisotropy_table.sh --force-limit), against the dt study's smallest step."""
+    fl = [r for r in runs if r["config"] == "forcelim"]
+    if not fl:
+        return
+    add("")
+    add("### Does the force limit's cap change the result? (`scripts/anisotropy_table.sh --force-limit`)")
+    add("")
+    add("In the imex step a fluid particle's whole acceleration is (v' − v) / dt, so its corrector moves it by "
+        "exactly dt² a; the force limit sqrt(k h / a_max) caps that move at k h (k = "
+        "`implicit_force_displacement`, default 1/16, the explicit step's 0.25 sqrt(h / a_max)). The largest "
+        "v' − v hardly shrinks with dt (above), so this limit, not the acoustic factor, set most steps of the "
+        "paper's cell at factor 60. Here the dt study's 27-body cell and window at the same factor, with k at "
+        "the default and 4x it (a cap of h/16 and h/4 on the move), each against the dt study's smallest step "
+        "(same placement and start; the columns as there). Limits: which limit set how many steps (the run's "
+        "log names it every step). One thread, the runs side by side.")
+    add("")
+    add("| r_e | seed | factor | k | dt as run [s] | steps | limits | applications / step | wall time [s] | "
+        "s per unit strain | phi_sim | sim − Jeffery (paired) | change of phi_sim | largest change of the mean | "
+        "RMS change per body | density range |")
+    add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    refs = {}
+    for r in runs:
+        if r["config"] == "imexdt":
+            key = (r["aspect"], r["seed"])
+            if key not in refs or r["res"]["dt_mean"] < refs[key]["res"]["dt_mean"]:
+                refs[key] = r
+    for r in sorted(fl, key=lambda r: (r["aspect"], r["seed"], r["res"]["dt_mean"])):
+        x, pp = r["res"], r["sm"]["parameters"]
+        ref = refs.get((r["aspect"], r["seed"]))
+        strain = x["window"][1]
+        counts = _limit_counts(r["tag"])
+        limits = ", ".join("%s %d" % (k, v) for k, v in sorted(counts.items(), key=lambda kv: -kv[1])) or "no log"
+        if ref:
+            largest, rms = _changes_against(ref, r)
+            change = "%+.2f° | %.2f° | %.2f°" % (x["phi_sim"] - ref["res"]["phi_sim"], largest, rms)
+        else:
+            change = "no dt-study run with this seed | | "
+        add("| %.2f | %d | %g | %g | %.3g | %d | %s | %.1f | %.0f | %.0f | %.2f ± %.2f° | %+.2f ± %.2f° | %s | "
+            "%.3f .. %.3f |" % (
+                r["aspect"], r["seed"], pp["implicit_acoustic_factor"], float(pp["implicit_force_displacement"]),
+                x["dt_mean"], x["steps"], limits, x["operator_applications_per_step"], x["wall_time_s"],
+                x["wall_time_s"] / strain, x["phi_sim"], x["phi_sim_err"], x["sim_minus_theory_paired"],
+                x["sim_minus_theory_err"], change, x["rho_min"], x["rho_max"]))
+    used = sorted({(r["aspect"], r["seed"]) for r in fl} & set(refs))
+    if used:
+        add("")
+        add("Reference: %s." % "; ".join("`%s` (factor %g, dt %.3g s)" % (
+            refs[key]["tag"], refs[key]["sm"]["parameters"]["implicit_acoustic_factor"], refs[key]["res"]["dt_mean"])
+            for key in used))
+    for key in sorted({(r["aspect"], r["seed"]) for r in fl}):
+        g = [r for r in fl if (r["aspect"], r["seed"]) == key]
+        base = [r for r in g if abs(float(r["sm"]["parameters"]["implicit_force_displacement"]) - 1 / 16) < 1e-12]
+        for r in g:
+            k = float(r["sm"]["parameters"]["implicit_force_displacement"])
+            if not base or r is base[0]:
+                continue
+            b, x, y = base[0], base[0]["res"], r["res"]
+            cb, cr = _limit_counts(b["tag"]), _limit_counts(r["tag"])
+            add("")
+            add("r_e = %.2f, seed %d: k = %g instead of 1/16 cut the steps the force limit set from %d to %d, but the "
+                "other limits took most of them over (advective %d against %d): %d steps against %d (dt %+.1f%%) at "
+                "%.1f against %.1f applications per step, %.0f s against %.0f; phi_sim moved by %+.2f° and the paired "
+                "sim − Jeffery by %+.2f° (errors %.2f° and %.2f°)." % (
+                    key[0], key[1], k, cb.get("force", 0), cr.get("force", 0), cr.get("advective", 0),
+                    cb.get("advective", 0), y["steps"], x["steps"], 100 * (y["dt_mean"] / x["dt_mean"] - 1),
+                    y["operator_applications_per_step"], x["operator_applications_per_step"], y["wall_time_s"],
+                    x["wall_time_s"], y["phi_sim"] - x["phi_sim"], y["sim_minus_theory_paired"] - x["sim_minus_theory_paired"],
+                    y["phi_sim_err"], y["sim_minus_theory_err"]))
 
 
 def table3():
@@ -3712,6 +3843,7 @@ def table3():
             _full_alone(fullimex, add)
             _full_longer_step(fullimex, add)
         _imex_dt_section(runs, add)
+        _force_limit_section(runs, add)
         _tolerance_section(runs, add)
         diluteh4 = sorted([r for r in runs if r["config"] == "diluteh4"], key=lambda r: (r["aspect"], r["seed"]))
         if diluteh4:

@@ -51,6 +51,8 @@ local advective_speed = param("implicit_advective_speed", "imposed", "imex: spee
   { choices = { "imposed", "peculiar" } })
 local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solve tolerance, fraction of v_ref", { min = 1e-14, max = 0.1 })
 local implicit_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
+local force_displacement = param("implicit_force_displacement", 1 / 16, "imex: the force limit caps the corrector's "
+  .. "move dt^2 a at this fraction of h (1/16: the explicit step's 0.25 sqrt(h / a_max))", { min = 1e-6, max = 1 })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; 0: none)",
@@ -96,6 +98,7 @@ local sim = slurry.scene{
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
   implicit_preconditioner_blocks = integrator == "imex" and preconditioner_blocks or nil,
   implicit_advective_speed = integrator == "imex" and advective_speed or nil,
+  implicit_force_displacement = integrator == "imex" and force_displacement or nil,
   renumber_every = renumber_every,
 }
 local bodies, members = {}, 0

@@ -238,6 +238,7 @@ TimeStepLimits Scene<D>::limits_for(double rho0, double c0) const {
   l.force = a_max_ > 0 ? 0.25 * std::sqrt(h / a_max_) : std::numeric_limits<double>::infinity();
   if (config_.integrator == Integrator::imex) {
     l.implicit = true;
+    if (a_max_ > 0) l.force = std::sqrt(config_.implicit_force_displacement * h / a_max_);
     l.acoustic_factor = config_.implicit_acoustic_factor;
     double v_adv = v_ref_;
     if (config_.implicit_advective_speed == AdvectiveSpeed::peculiar) {

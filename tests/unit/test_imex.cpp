@@ -175,6 +175,38 @@ BOOST_AUTO_TEST_CASE(peculiar_advective_limit_follows_the_relative_motion) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(force_limit_caps_the_correctors_move) {
+  // The imex step's whole acceleration of a fluid particle is (v' - v) / dt,
+  // so its corrector moves it by dt^2 a, and the force limit
+  // sqrt(k h / a_max) caps that move at k h (k = implicit_force_displacement;
+  // at the default 1/16 the explicit step's 0.25 sqrt(h / a_max)). A
+  // jittered periodic cell gives every particle an acceleration. Measured:
+  // |v' - v - dt a| up to 8e-11 m/s, the residual the solve may leave.
+  for (double k : {1.0 / 16.0, 0.25}) {
+    auto c = periodic_imex_cell<2>(12);
+    c.jitter = 0.05;
+    c.implicit_force_displacement = k;
+    Scene<2> s(c);
+    s.step(c.dt_safety * s.limits().chosen());
+    const std::vector<Vec<2>> v0 = s.velocities();
+    const double dt = c.dt_safety * s.limits().chosen();
+    s.step(dt);
+    double a_max = 0, worst = 0;
+    for (size_t i = 0; i < s.size(); ++i) {
+      const Vec<2>& a = s.accelerations()[i];
+      a_max = std::max(a_max, a.norm());
+      worst = std::max(worst, (s.velocities()[i] - v0[i] - dt * a).norm());
+    }
+    BOOST_TEST_REQUIRE(a_max > 0);
+    // Up to the solve's residual: its goal is implicit_tolerance * v_ref
+    // (1 m/s in a cell at rest, v_ref = 0).
+    const double goal = c.implicit_tolerance * (s.reference_speed() > 0 ? s.reference_speed() : 1.0);
+    BOOST_TEST(worst <= goal,
+               "v' - v - dt a up to " << worst << " m/s, dt a_max " << dt * a_max << " m/s");
+    BOOST_TEST(s.limits().force == std::sqrt(k * c.h / a_max), boost::test_tools::tolerance(1e-12));
+  }
+}
+
 BOOST_AUTO_TEST_CASE(jittered_cell_at_high_viscosity_stays_bounded) {
   // A 5% jittered cell at eta = 10 Pa s (Re ~ 1e-5), dt ~ 2000x the
   // explicit viscous limit: the pressure noise of the jitter is damped, not

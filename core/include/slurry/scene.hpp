@@ -204,6 +204,18 @@ struct SceneConfig {
   // unknowns' order changes the incomplete factor), never on the threads.
   int implicit_preconditioner_blocks = 2;
   AdvectiveSpeed implicit_advective_speed = AdvectiveSpeed::imposed;
+  // imex: the force limit is sqrt(k h / a_max) with k this, the explicit
+  // step's 0.25 sqrt(h / a_max) at the default 1/16. Why a separate knob: in
+  // the imex step a fluid particle's whole acceleration is (v' - v) / dt, so
+  // the corrector moves it by exactly dt^2 a (scene_imex.cpp, step 4) and
+  // this limit caps that move at k h, as the advective limit caps the
+  // predictor's at 0.25 h. The largest v' - v, next to a body, hardly
+  // shrinks with dt: in the full anisotropy cell at factor 60 it stayed at
+  // 4-8e-4 m/s (rate times a sphere's radius: 1.05e-3) for steps of 4e-5 to
+  // 4e-4 s (a_max ~ dt^-0.53), so this limit, not the factor, set dt there,
+  // and a step cut short by a sample shortens the next one too
+  // (reports/table3.md).
+  double implicit_force_displacement = 1.0 / 16.0;
   // Every this many steps the particles are renumbered in the order the
   // neighbour list stores them (cell by cell; 0: never), so that the pair
   // passes find a particle's neighbours' data close together in memory.
