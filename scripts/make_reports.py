@@ -3147,29 +3147,37 @@ FULL_SHARED = {
 }
 
 
+def _progress_limits(path):
+    """The progress lines of a run log whose binary names the limit of the next step
+    ("slurry: run ... t = T of ... step N ... dt D s (NAME limit)"), as [(T, N, D, NAME)] in order."""
+    import re
+    line_re = re.compile(r"t = ([0-9.e+-]+) of .* step (\d+) .*  dt ([0-9.e+-]+) s \(([a-z x]+) limit\)")
+    with open(path) as f:
+        return [(float(m.group(1)), int(m.group(2)), float(m.group(3)), m.group(4))
+                for m in map(line_re.search, f) if m]
+
+
 def _probe_limits_note(r):
     """Which limit set the steps of a short rerun of run r's start (reports/data/anisotropy/
     log_probe_limits_<tag>.txt, a binary whose progress line names it), as text for _full_longer_step."""
-    import re
     path = os.path.join(DATA, "anisotropy", "log_probe_limits_%s.txt" % r["tag"])
     if not os.path.exists(path):
         return ""
-    with open(path) as f:
-        found = re.findall(r"step (\d+) .*  dt ([0-9.e+-]+) s \(([a-z x]+) limit\)", f.read())
+    found = _progress_limits(path)
     if not found:
         return ""
     counts = {}
-    for _, _, name in found:
+    for _, _, _, name in found:
         counts[name] = counts.get(name, 0) + 1
-    force = [float(d) for _, d, name in found if name == "force"]
+    force = [d for _, _, d, name in found if name == "force"]
     revision = "?"
     summary = os.path.join(DATA, "anisotropy", "probe_limits_%s.json" % r["tag"])
     if os.path.exists(summary):
         with open(summary) as f:
             revision = json.load(f).get("revision", "?")
     return (": a rerun of its start with a later binary (revision %s), whose progress line names the limit of the "
-            "next step (`log_probe_limits_%s.txt`, every step up to step %s), found %s%s%s" % (
-                revision[:7] + ("-dirty" if revision.endswith("-dirty") else ""), r["tag"], found[-1][0], ", ".join("%s %d" % (k, v) for k, v in sorted(counts.items(), key=lambda kv: -kv[1])),
+            "next step (`log_probe_limits_%s.txt`, every step up to step %d), found %s%s%s" % (
+                revision[:7] + ("-dirty" if revision.endswith("-dirty") else ""), r["tag"], found[-1][1], ", ".join("%s %d" % (k, v) for k, v in sorted(counts.items(), key=lambda kv: -kv[1])),
                 "; the force limit 0.25 sqrt(h / a_max), with a_max over every fluid particle's whole acceleration "
                 "(the implicit parts too), allowed steps (dt_safety times the limit) of %.3g .. %.3g s" % (min(force), max(force))
                 if force else "", _velocity_change_note(path, r)))
@@ -3179,22 +3187,16 @@ def _velocity_change_note(path, r):
     """From a log that names every step's limit: the largest velocity change of a step, dv = dt a_max
     (a_max from the force limit of the next step, dt_safety sqrt(k h / a_max), k = 1/16 unless set),
     over the steps the force limit followed, and how a_max scales with the step (log-log fit)."""
-    import re
     pp = r["sm"]["parameters"]
     h, k = float(pp["h"]), float(pp.get("implicit_force_displacement", 1.0 / 16.0))
     safety = float(pp.get("dt_safety", 0.9))
     rows, prev = [], None
-    with open(path) as f:
-        for line in f:
-            m = re.search(r"t = ([0-9.e+-]+) of .* step (\d+) .*  dt ([0-9.e+-]+) s \(([a-z x]+) limit\)", line)
-            if not m:
-                continue
-            t, step, nxt, name = float(m.group(1)), int(m.group(2)), float(m.group(3)), m.group(4)
-            if prev and step == prev[1] + 1 and name == "force":
-                dt = t - prev[0]
-                a = k * h / (nxt / safety) ** 2
-                rows.append((dt, a))
-            prev = (t, step)
+    for t, step, nxt, name in _progress_limits(path):
+        if prev and step == prev[1] + 1 and name == "force":
+            dt = t - prev[0]
+            a = k * h / (nxt / safety) ** 2
+            rows.append((dt, a))
+        prev = (t, step)
     if len(rows) < 5:
         return ""
     lx = [math.log(dt) for dt, _ in rows]
@@ -3323,14 +3325,12 @@ def _imex_dt_section(runs, add):
 def _limit_counts(tag):
     """Which limit set each step of a run whose log names it every step (SLURRY_PROGRESS_SECONDS=0):
     {limit: count} from reports/data/anisotropy/log_<tag>.txt, or {} without a log."""
-    import re
     path = os.path.join(DATA, "anisotropy", "log_%s.txt" % tag)
     if not os.path.exists(path):
         return {}
     counts = {}
-    with open(path) as f:
-        for name in re.findall(r"  dt [0-9.e+-]+ s \(([a-z x]+) limit\)", f.read()):
-            counts[name] = counts.get(name, 0) + 1
+    for _, _, _, name in _progress_limits(path):
+        counts[name] = counts.get(name, 0) + 1
     return counts
 
 
