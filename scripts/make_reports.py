@@ -1319,22 +1319,30 @@ def _jeffery_spheroid_imex():
     runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "spheroid_imex"))]
     if not runs:
         return []
-    runs.sort(key=lambda sm: (-float(sm["parameters"]["h"]), sm["parameters"]["dim"]))
+    jittered = lambda sm: float(sm["parameters"].get("jitter", 0)) > 0
+    runs.sort(key=lambda sm: (jittered(sm), -float(sm["parameters"]["h"]), sm["parameters"].get("seed", 0),
+                              sm["parameters"]["dim"]))
     lines = ["", "### Spheroid and ellipse at two resolutions, imex", "",
-             "The same bodies and settings as above (Re 0.1, automatic c0, 0.55 periods, exact lattice start) with imex at "
+             "The same bodies and settings as above (Re 0.1, automatic c0, 0.55 periods) with imex at "
              "factor 30 and the peculiar advective limit for both, so that the 3D run at h = 0.1 mm (125k particles) "
-             "takes minutes instead of hours (`scripts/regenerate_reports.sh jeffery_3d_imex`).", "",
-             "| body | h [mm] | particles across b | particles | in the body | t90 error | half-period error | fitted rate | "
-             "fitted aspect | orbit fit: rate, aspect | max angle error [deg] | rms angle error [deg] | steps | "
-             "operator applications / step | wall time [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "takes minutes instead of hours, from the exact lattice and from starts jittered by 1% of dx "
+             "(`scripts/regenerate_reports.sh jeffery_3d_imex`).", "",
+             "| body | h [mm] | start | particles across b | particles | in the body | t90 error | half-period error | "
+             "fitted rate | fitted aspect | orbit fit: rate, aspect | max angle error [deg] | rms angle error [deg] | "
+             "steps | operator applications / step | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for sm in runs:
         x, par = sm["results"], sm["parameters"]
-        lines.append("| %s | %.3g | %.1f | %d | %d | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %d | %.1f | %.0f |" % (
-            "3D spheroid" if par["dim"] == 3 else "2D ellipse", float(par["h"]) * 1e3, par["b"] / par["dx"],
+        lines.append("| %s | %.3g | %s | %.1f | %d | %d | %s | %s | %.2f | %.4f | %s | %.2f | %.2f | %d | %.1f | %.0f |" % (
+            "3D spheroid" if par["dim"] == 3 else "2D ellipse", float(par["h"]) * 1e3,
+            "jitter 1%%, seed %d" % par["seed"] if jittered(sm) else "exact lattice", par["b"] / par["dx"],
             x["particles"], x["body_particles"], _pct_cell(x.get("t90_error")), _pct_cell(x.get("t180_error")),
             x["fitted_rate"], x["fitted_aspect"], _orbit_fit_cell(x), x["max_angle_error_deg"], x["rms_angle_error_deg"],
             x["steps"], x.get("operator_applications_per_step", float("nan")), x["wall_time_s"]))
+    lines += _spheroid_jitter_gap([sm for sm in runs if jittered(sm)])
+    runs = [sm for sm in runs if not jittered(sm)]
+    if not runs:
+        return lines
     by = {(sm["parameters"]["dim"], float(sm["parameters"]["h"])): sm["results"] for sm in runs}
     # (h, spheroid, ellipse) at each resolution that has both, coarsest first
     pairs = [(h, by[(3, h)], by[(2, h)]) for h in sorted({h for _, h in by}, reverse=True) if (3, h) in by and (2, h) in by]
@@ -1356,6 +1364,43 @@ def _jeffery_spheroid_imex():
                 "was resolution (4.5 spacings across b), not a difference between the 3D and 2D code." if abs(gaps[-1][1]) < 0.25 * abs(gaps[0][1]) else
                 "The gap does not close with resolution over these two lattices.")]
     return lines
+
+
+def _spheroid_jitter_gap(runs):
+    """The spheroid against the ellipse from jittered starts: per resolution, each body's half-period error
+    and fitted aspect as mean +- standard deviation over the seeds, and the 3D - 2D gap against its
+    standard error (sd^2 / n of each body added), so a gap is called resolved only beyond twice that."""
+    groups = {}
+    for sm in runs:
+        x, par = sm["results"], sm["parameters"]
+        if x.get("t180_error") is None:
+            continue
+        groups.setdefault((float(par["h"]), par["dim"]), []).append((100 * x["t180_error"], x["fitted_aspect"]))
+
+    def stats(v):
+        m = sum(v) / len(v)
+        sd = math.sqrt(sum((e - m) ** 2 for e in v) / (len(v) - 1)) if len(v) > 1 else float("nan")
+        return m, sd
+
+    text = []
+    for h in sorted({h for h, _ in groups}, reverse=True):
+        s3, s2 = groups.get((h, 3), []), groups.get((h, 2), [])
+        if len(s3) < 2 or len(s2) < 2:
+            continue
+        (e3, d3), (e2, d2) = stats([e for e, _ in s3]), stats([e for e, _ in s2])
+        (a3, da3), (a2, da2) = stats([a for _, a in s3]), stats([a for _, a in s2])
+        se = math.sqrt(d3 ** 2 / len(s3) + d2 ** 2 / len(s2))
+        sea = math.sqrt(da3 ** 2 / len(s3) + da2 ** 2 / len(s2))
+        text.append("at h = %.3g mm the spheroid's half-period error is %+.2f +- %.2f%% (%d starts) against the "
+                    "ellipse's %+.2f +- %.2f%% (%d starts), a gap of %+.2f +- %.2f points (%s); fitted aspect %.3f +- %.3f "
+                    "against %.3f +- %.3f, a gap of %+.3f +- %.3f (%s)" % (
+                        h * 1e3, e3, d3, len(s3), e2, d2, len(s2), e3 - e2, se,
+                        "resolved" if abs(e3 - e2) > 2 * se else "not resolved", a3, da3, a2, da2, a3 - a2, sea,
+                        "resolved" if abs(a3 - a2) > 2 * sea else "not resolved"))
+    if not text:
+        return []
+    return ["", "From the jittered starts (mean +- standard deviation over the seeds; a gap +- its standard error, "
+            "resolved beyond twice that): " + "; ".join(text) + "."]
 
 
 def _jeffery_shifting():
@@ -3103,6 +3148,12 @@ def _tolerance_section(runs, add):
 FULL_ALONE = {"fullimex_r1.5_s2_g16t6": "session 15"}
 
 
+def _fraction(k):
+    """k as 1/n where n is a whole number (the force limit's 1/16, 1/4), else as a number."""
+    n = 1 / k if k > 0 else 0
+    return "1/%d" % round(n) if n >= 1 and abs(n - round(n)) < 1e-9 else "%g" % k
+
+
 def _longest_per_seed(fullimex, a):
     """The runs of aspect ratio a, one per seed: a seed run more than once, over different windows,
     counts once, with its longest window."""
@@ -3134,7 +3185,8 @@ def _seed_mean(rs):
 
 
 # Full runs whose log has a stretch with the machine to itself from a given step to the end (nothing
-# else ran but light work at the lowest priority): tag -> (first idle step, what shared it before).
+# else ran but light work at the lowest priority): tag -> (first idle step, what shared it before[,
+# which resumed segment of the log the stretch is in: 0, the first run, unless given]).
 FULL_IDLE_FROM = {
     "fullimex_r1.0_s1_g16f60": (240, "session 18: a benchmark profile, a package install, a build and one test "
                                      "at the lowest CPU priority shared the machine over steps ~25-235"),
@@ -3234,7 +3286,7 @@ def _full_longer_step(fullimex, add):
             text += (" The machine was never the run's alone (%s), so its wall time is an upper bound on the "
                      "cost." % FULL_SHARED[r["tag"]])
         idle = FULL_IDLE_FROM.get(r["tag"])
-        seg = _idle_segment("log_%s.txt" % r["tag"], 0, idle[0], 10 ** 9) if idle else None
+        seg = _idle_segment("log_%s.txt" % r["tag"], idle[2] if len(idle) > 2 else 0, idle[0], 10 ** 9) if idle else None
         if seg:
             text += (" The machine was not the run's alone throughout (%s); from step %d to %d it was: %.2f s per "
                      "step at %.1f applications per step, i.e. **%.2f h** for the run's %d steps (set-up and "
@@ -3404,6 +3456,78 @@ def _force_limit_section(runs, add):
                     y["operator_applications_per_step"], x["operator_applications_per_step"], y["wall_time_s"],
                     x["wall_time_s"], y["phi_sim"] - x["phi_sim"], y["sim_minus_theory_paired"] - x["sim_minus_theory_paired"],
                     y["phi_sim_err"], y["sim_minus_theory_err"]))
+    _force_limit_full_cell(add)
+
+
+# Partial runs in the paper's cell with another force-limit k, each against a complete run of the
+# same aspect ratio, seed and settings at k = 1/16: partial tag -> (its k, the complete run's tag).
+FORCE_LIMIT_PARTIAL = {"fullimex_r1.0_s1_g16f60k4": (0.25, "fullimex_r1.0_s1_g16f60")}
+
+
+def _applications_over(log_path, segment, t_lo, t_hi):
+    """Over the progress lines of one segment of a run log (0: the first run, -1: the last resumed one)
+    with t_lo <= t <= t_hi: (steps, operator applications, first t, last t) from the lines'
+    '(last N: x s/step, y applications/step)' intervals, or None."""
+    import re
+    with open(log_path) as f:
+        lines = f.read().splitlines()
+    starts = [-1] + [k for k, l in enumerate(lines) if " resumed from " in l] + [len(lines)]
+    segment = segment % (len(starts) - 1)
+    pat = re.compile(r"t = ([0-9.e+-]+) of .* step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
+    steps = apps = 0.0
+    t0 = t1 = None
+    for l in lines[starts[segment] + 1:starts[segment + 1]]:
+        m = pat.search(l)
+        if not m or not t_lo <= float(m.group(1)) <= t_hi:
+            continue
+        k = int(m.group(3))
+        steps += k
+        apps += k * float(m.group(5))
+        t0 = float(m.group(1)) if t0 is None else t0
+        t1 = float(m.group(1))
+    return (steps, apps, t0, t1) if steps else None
+
+
+def _force_limit_full_cell(add):
+    """The paper's cell at a larger k, from the partial run's log (the last resumed segment) against the
+    complete k = 1/16 run's log over the same simulated time: steps and operator applications per unit
+    time, which the machine's load does not change (wall time here would: the partial run shared it)."""
+    for tag, (k, base) in sorted(FORCE_LIMIT_PARTIAL.items()):
+        part = os.path.join(DATA, "anisotropy", "log_partial_%s.txt" % tag)
+        full = os.path.join(DATA, "anisotropy", "log_%s.txt" % base)
+        if not (os.path.exists(part) and os.path.exists(full)):
+            continue
+        a = _applications_over(part, -1, 0, 1e9)
+        if not a:
+            continue
+        b = _applications_over(full, 0, a[2], a[3])
+        if not b:
+            continue
+        span_a, span_b = a[3] - a[2], b[3] - b[2]
+        sa, sb = a[0] / span_a, b[0] / span_b
+        pa, pb = a[1] / span_a, b[1] / span_b
+        bs = read_summary(os.path.join("anisotropy", "summary_%s.json" % base))
+        rate, solve = float(bs["parameters"]["rate"]), 0.73
+        # The complete run's cost at the pace of its stretch alone on the machine (FULL_IDLE_FROM).
+        idle = FULL_IDLE_FROM.get(base)
+        seg = _idle_segment("log_%s.txt" % base, idle[2] if len(idle) > 2 else 0, idle[0], 10 ** 9) if idle else None
+        hours = seg[1] * bs["results"]["steps"] / 3600 if seg else float("nan")
+        # A step's cost split as the profile found it: the solve's applications (solve) and the rest, per step.
+        ratio = solve * pa / pb + (1 - solve) * sa / sb
+        add("")
+        add("The paper's cell at k = %g (`%s`, stopped at t = %.4g s, strain %.2f, its log kept as "
+            "`log_partial_%s.txt`) against `%s` (k = 1/16) over the same simulated time, t = %.4g .. %.4g s: "
+            "%.0f against %.0f steps per second of simulated time (%+.0f%%) at %.1f against %.1f applications per "
+            "step, so %.0f against %.0f applications per second of simulated time (%+.1f%%): a longer step needs "
+            "more applications (here as dt^%.2f), so the larger k saves only the per-step work outside the "
+            "solve. With the solve at %.0f%% of a step (a 60 s perf profile of `fullimex_r1.25_s1_g16f60`, "
+            "session 19: `StabilisedIncrement::apply`) that predicts %.2f of the k = 1/16 run's "
+            "cost, %.2f h for its %.2f h at an idle pace: a projection, not a measurement (the partial run shared "
+            "the machine, so its wall time says nothing). Whether k = %g moves the result is not known until the "
+            "run completes (`RESUME=1` continues it from its checkpoint); the default stays 1/16 until then." % (
+                k, tag, a[3], a[3] * rate, tag, base, a[2], a[3], sa, sb, 100 * (sa / sb - 1), a[1] / a[0],
+                b[1] / b[0], pa, pb, 100 * (pa / pb - 1),
+                math.log((a[1] / a[0]) / (b[1] / b[0])) / math.log(sb / sa), 100 * solve, ratio, ratio * hours, hours, k))
 
 
 def table3():
@@ -3806,9 +3930,9 @@ def table3():
             add("")
             add("| r_e | seed | window | sim (ours) | Jeffery, same axes and window | sim − Jeffery (paired) | / its error | "
                 "sim − theory (ours, n = 2000) | paper sim − theory | spin / (−rate/2): sim, Jeffery | particles | "
-                "advective limit | factor | tolerance | dt as run [s] | steps | applications / step | threads | s per step | wall time [h] | "
+                "advective limit | factor | tolerance | force k | dt as run [s] | steps | applications / step | threads | s per step | wall time [h] | "
                 "h per aspect ratio at strain 16 |")
-            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
             for r in fullimex:
                 x, a = r["res"], r["aspect"]
                 pt, ps = PAPER_TABLE3.get(a, (float("nan"), float("nan")))
@@ -3817,14 +3941,15 @@ def table3():
                 th = by.get(a, {}).get("main")
                 per_step = x["wall_time_s"] / x["steps"]
                 add("| %.2f | %d | [%g, %g] | %.2f ± %.2f° | %.2f ± %.2f° | %+.2f ± %.2f° | %+.1f | %s | %+.2f° | %.3f, %.3f "
-                    "| %d | %s | %g | %g | %.3g | %d | %.1f | %d | %.2f | %.2f | %.2f |" % (
+                    "| %d | %s | %g | %g | %s | %.3g | %d | %.1f | %d | %.2f | %.2f | %.2f |" % (
                         a, r["seed"], x["window"][0], x["window"][1], x["phi_sim"], x["phi_sim_err"], x["phi_theory"],
                         x["phi_theory_err"], x["sim_minus_theory"], x["sim_minus_theory_err"],
                         x["sim_minus_theory"] / x["sim_minus_theory_err"] if x["sim_minus_theory_err"] > 0 else float("nan"),
                         ("%+.2f°" % (x["phi_sim"] - float(th["mean_deg"]))) if th else "n/a", ps - pt, x["spin_ratio"],
                         spin_j, x["particles"], r["sm"]["parameters"].get("implicit_advective_speed", "imposed"),
                         float(r["sm"]["parameters"].get("implicit_acoustic_factor", 30)),
-                        float(r["sm"]["parameters"].get("implicit_tolerance", 1e-8)), x["dt_mean"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
+                        float(r["sm"]["parameters"].get("implicit_tolerance", 1e-8)),
+                        _fraction(float(r["sm"]["parameters"].get("implicit_force_displacement", 1 / 16))), x["dt_mean"], x["steps"], x["operator_applications_per_step"], r["sm"].get("threads", 1),
                         per_step, x["wall_time_s"] / 3600,
                         16.0 / (r["sm"]["parameters"]["rate"] * x["dt_mean"]) * per_step / 3600))
             # Seeds of one aspect ratio together: the paired differences are independent
