@@ -235,10 +235,15 @@ TimeStepLimits Scene<D>::limits_for(double rho0, double c0) const {
   TimeStepLimits l;
   l.acoustic = 0.25 * h / c0;
   l.viscous = viscous_limit(rho0);
-  l.force = a_max_ > 0 ? 0.25 * std::sqrt(h / a_max_) : std::numeric_limits<double>::infinity();
-  if (config_.integrator == Integrator::imex) {
+  // The force limit sqrt(k h / a_max) caps a step's move under the largest
+  // acceleration, dt^2 a_max, at k h: k = 1/16 is the explicit step's classic
+  // 0.25 sqrt(h / a_max); the imex step lets it be set (its corrector moves a
+  // fluid particle by exactly dt^2 a, docs/integrators.md).
+  const bool imex = config_.integrator == Integrator::imex;
+  const double k = imex ? config_.implicit_force_displacement : 1.0 / 16.0;
+  l.force = a_max_ > 0 ? std::sqrt(k * h / a_max_) : std::numeric_limits<double>::infinity();
+  if (imex) {
     l.implicit = true;
-    if (a_max_ > 0) l.force = std::sqrt(config_.implicit_force_displacement * h / a_max_);
     l.acoustic_factor = config_.implicit_acoustic_factor;
     double v_adv = v_ref_;
     if (config_.implicit_advective_speed == AdvectiveSpeed::peculiar) {
