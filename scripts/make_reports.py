@@ -3156,11 +3156,15 @@ def _fraction(k):
 
 def _longest_per_seed(fullimex, a):
     """The runs of aspect ratio a, one per seed: a seed run more than once, over different windows,
-    counts once, with its longest window."""
+    counts once, with its longest window; of runs over the same window, the one at the default
+    force-limit k (1/16), then the first by tag."""
+    def rank(r):
+        k = float(r["sm"]["parameters"].get("implicit_force_displacement", 1 / 16))
+        return (r["res"]["window"][1], abs(k - 1 / 16) < 1e-12)
     longest = {}
-    for r in fullimex:
+    for r in sorted(fullimex, key=lambda r: r["tag"]):
         if r["aspect"] == a and r["res"]["sim_minus_theory_err"] > 0:
-            if r["seed"] not in longest or r["res"]["window"][1] > longest[r["seed"]]["res"]["window"][1]:
+            if r["seed"] not in longest or rank(r) > rank(longest[r["seed"]]):
                 longest[r["seed"]] = r
     return [longest[k] for k in sorted(longest)]
 
