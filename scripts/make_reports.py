@@ -1339,10 +1339,10 @@ def _jeffery_spheroid_imex():
             x["particles"], x["body_particles"], _pct_cell(x.get("t90_error")), _pct_cell(x.get("t180_error")),
             x["fitted_rate"], x["fitted_aspect"], _orbit_fit_cell(x), x["max_angle_error_deg"], x["rms_angle_error_deg"],
             x["steps"], x.get("operator_applications_per_step", float("nan")), x["wall_time_s"]))
-    lines += _spheroid_jitter_gap([sm for sm in runs if jittered(sm)])
+    jitter_lines = _spheroid_jitter_gap([sm for sm in runs if jittered(sm)])
     runs = [sm for sm in runs if not jittered(sm)]
     if not runs:
-        return lines
+        return lines + jitter_lines
     by = {(sm["parameters"]["dim"], float(sm["parameters"]["h"])): sm["results"] for sm in runs}
     # (h, spheroid, ellipse) at each resolution that has both, coarsest first
     pairs = [(h, by[(3, h)], by[(2, h)]) for h in sorted({h for _, h in by}, reverse=True) if (3, h) in by and (2, h) in by]
@@ -1363,7 +1363,7 @@ def _jeffery_spheroid_imex():
                 "The gap closes with resolution: what separated the 3D orbit from the 2D one on the coarse lattice "
                 "was resolution (4.5 spacings across b), not a difference between the 3D and 2D code." if abs(gaps[-1][1]) < 0.25 * abs(gaps[0][1]) else
                 "The gap does not close with resolution over these two lattices.")]
-    return lines
+    return lines + jitter_lines
 
 
 def _spheroid_jitter_gap(runs):
@@ -1392,15 +1392,26 @@ def _spheroid_jitter_gap(runs):
         se = math.sqrt(d3 ** 2 / len(s3) + d2 ** 2 / len(s2))
         sea = math.sqrt(da3 ** 2 / len(s3) + da2 ** 2 / len(s2))
         text.append("at h = %.3g mm the spheroid's half-period error is %+.2f +- %.2f%% (%d starts) against the "
-                    "ellipse's %+.2f +- %.2f%% (%d starts), a gap of %+.2f +- %.2f points (%s); fitted aspect %.3f +- %.3f "
+                    "ellipse's %+.2f +- %.2f%% (%d starts), a gap of %+.2f +- %.2f points (%s; the issue's target, the 3D period "
+                    "within the 2D case's error, read as the ellipse's spread over starts: %s); fitted aspect %.3f +- %.3f "
                     "against %.3f +- %.3f, a gap of %+.3f +- %.3f (%s)" % (
                         h * 1e3, e3, d3, len(s3), e2, d2, len(s2), e3 - e2, se,
-                        "resolved" if abs(e3 - e2) > 2 * se else "not resolved", a3, da3, a2, da2, a3 - a2, sea,
+                        "resolved" if abs(e3 - e2) > 2 * se else "not resolved",
+                        "within" if abs(e3 - e2) <= d2 else "outside", a3, da3, a2, da2, a3 - a2, sea,
                         "resolved" if abs(a3 - a2) > 2 * sea else "not resolved"))
     if not text:
         return []
+    # The ellipse's jittered runs have the shifting section's settings at A = 0.5 (the default): the same
+    # seeds there must give the same orbit (the runs are deterministic).
+    shifting = {sm["parameters"].get("seed"): sm["results"] for _, sm, _ in _summary_runs(os.path.join("jeffery", "shifting"))
+                if float(sm["parameters"].get("jitter", 0)) > 0 and float(sm["parameters"]["shifting"]) == 0.5}
+    same = [sm for sm in runs if sm["parameters"]["dim"] == 2 and sm["parameters"].get("seed") in shifting]
+    equal = [sm for sm in same if sm["results"].get("t180_error") == shifting[sm["parameters"]["seed"]].get("t180_error")]
+    check = (" The ellipse's jittered runs have the settings of the particle-shifting section's A = 0.5 runs with "
+             "the same seeds, and %d of %d give the same half-period error to the last digit." % (len(equal), len(same))
+             if same else "")
     return ["", "From the jittered starts (mean +- standard deviation over the seeds; a gap +- its standard error, "
-            "resolved beyond twice that): " + "; ".join(text) + "."]
+            "resolved beyond twice that): " + "; ".join(text) + "." + check]
 
 
 def _jeffery_shifting():

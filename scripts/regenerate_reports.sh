@@ -219,16 +219,25 @@ jeffery_3d_c() {
 }
 # The spheroid against the ellipse at two resolutions with the same
 # integrator: imex at factor 30 with the peculiar advective limit, 0.55
-# periods, JEFFERY_3D_IMEX_H (default 0.1 and 0.2 mm; the 3D run at h = 0.1 mm,
-# 125k particles, ~50 min on one thread next to another run), JEFFERY_JOBS at a time.
+# periods, JEFFERY_3D_IMEX_H (default 0.1 and 0.2 mm, empty for none; the 3D run at h = 0.1 mm,
+# 125k particles, ~50 min on one thread next to another run), JEFFERY_JOBS at a time;
+# then both bodies from starts jittered by 1% of dx for each h:seed in
+# JEFFERY_3D_IMEX_JITTER (default 0.1e-3:1 0.1e-3:2), since one exact-lattice
+# start per body cannot tell a 2D-3D gap from the start-to-start scatter.
 jeffery_3d_imex() {
   local dir=reports/data/jeffery/spheroid_imex
   mkdir -p "$dir"
-  for h in ${JEFFERY_3D_IMEX_H:-0.1e-3 0.2e-3}; do
+  local specs=()
+  for h in ${JEFFERY_3D_IMEX_H-0.1e-3 0.2e-3}; do specs+=("$h:"); done
+  for spec in ${JEFFERY_3D_IMEX_JITTER-0.1e-3:1 0.1e-3:2}; do specs+=("$spec"); done
+  for spec in "${specs[@]}"; do
+    local h=${spec%%:*} seed=${spec#*:}
     for dim in 3 2; do
+      local tag="d${dim}_h$h" jitter=()
+      [ -n "$seed" ] && tag="${tag}_s$seed" jitter=(jitter=0.01 seed="$seed")
       wait_for_slot "${JEFFERY_JOBS:-2}"
-      jeffery_run "out/report_jeffery_3d_imex/d${dim}_h$h" "$dir" "d${dim}_h$h" dim="$dim" h="$h" integrator=imex \
-        implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=0.55 &
+      jeffery_run "out/report_jeffery_3d_imex/$tag" "$dir" "$tag" dim="$dim" h="$h" integrator=imex \
+        implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=0.55 "${jitter[@]}" &
     done
   done
   wait
