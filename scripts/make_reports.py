@@ -3538,11 +3538,40 @@ def _force_limit_full_cell(add):
             "solve. With the solve at %.0f%% of a step (a 60 s perf profile of `fullimex_r1.25_s1_g16f60`, "
             "session 19: `StabilisedIncrement::apply`) that predicts %.2f of the k = 1/16 run's "
             "cost, %.2f h for its %.2f h at an idle pace: a projection, not a measurement (the partial run shared "
-            "the machine, so its wall time says nothing). Whether k = %g moves the result is not known until the "
-            "run completes (`RESUME=1` continues it from its checkpoint); the default stays 1/16 until then." % (
+            "the machine, so its wall time says nothing).%s" % (
                 k, tag, a[3], a[3] * rate, tag, base, a[2], a[3], sa, sb, 100 * (sa / sb - 1), a[1] / a[0],
                 b[1] / b[0], pa, pb, 100 * (pa / pb - 1),
-                math.log((a[1] / a[0]) / (b[1] / b[0])) / math.log(sb / sa), 100 * solve, ratio, ratio * hours, hours, k))
+                math.log((a[1] / a[0]) / (b[1] / b[0])) / math.log(sb / sa), 100 * solve, ratio, ratio * hours, hours,
+                _force_limit_full_result(tag, base, k)))
+
+
+def _force_limit_full_result(tag, base, k):
+    """The completed k run against the k = 1/16 one (same placement, start and window), as text; or
+    that it has not completed."""
+    done = read_summary(os.path.join("anisotropy", "summary_%s.json" % tag))
+    ref = read_summary(os.path.join("anisotropy", "summary_%s.json" % base))
+    if done.get("status", "ok") != "ok" or "phi_sim" not in done.get("results", {}):
+        return (" Whether k = %g moves the result is not known until the run completes (`RESUME=1` continues it "
+                "from its checkpoint); the default stays 1/16 until then." % k)
+    x, y = done["results"], ref["results"]
+    text = (" Completed: %d steps against %d at %.1f against %.1f applications per step (%+.1f%% applications in "
+            "all); phi_sim %.2f ± %.2f° against %.2f ± %.2f° (%+.2f°), paired sim − Jeffery %+.2f ± %.2f° against "
+            "%+.2f ± %.2f° (%+.2f°)." % (
+                x["steps"], y["steps"], x["operator_applications_per_step"], y["operator_applications_per_step"],
+                100 * (x["steps"] * x["operator_applications_per_step"] / (y["steps"] * y["operator_applications_per_step"]) - 1),
+                x["phi_sim"], x["phi_sim_err"], y["phi_sim"], y["phi_sim_err"], x["phi_sim"] - y["phi_sim"],
+                x["sim_minus_theory_paired"], x["sim_minus_theory_err"], y["sim_minus_theory_paired"],
+                y["sim_minus_theory_err"], x["sim_minus_theory_paired"] - y["sim_minus_theory_paired"]))
+    idle = FULL_IDLE_FROM.get(tag)
+    seg = _idle_segment("log_%s.txt" % tag, idle[2] if len(idle) > 2 else 0, idle[0], 10 ** 9) if idle else None
+    bidle = FULL_IDLE_FROM.get(base)
+    bseg = _idle_segment("log_%s.txt" % base, bidle[2] if len(bidle) > 2 else 0, bidle[0], 10 ** 9) if bidle else None
+    if seg and bseg:
+        text += (" At the pace of its stretch alone on the machine (steps %d-%d: %.2f s per step) a whole run is "
+                 "%.2f h against %.2f h (steps %d-%d of `%s`: %.2f s per step)." % (
+                     seg[3], seg[4], seg[1], seg[1] * x["steps"] / 3600, bseg[1] * y["steps"] / 3600, bseg[3], bseg[4],
+                     base, bseg[1]))
+    return text
 
 
 def table3():
