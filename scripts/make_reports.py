@@ -3477,6 +3477,9 @@ def _force_limit_section(runs, add):
 # Partial runs in the paper's cell with another force-limit k, each against a complete run of the
 # same aspect ratio, seed and settings at k = 1/16: partial tag -> (its k, the complete run's tag).
 FORCE_LIMIT_PARTIAL = {"fullimex_r1.0_s1_g16f60k4": (0.25, "fullimex_r1.0_s1_g16f60")}
+# Partial runs whose last resumed segment had the machine to itself (light work at the lowest priority
+# aside): tag -> when. Their wall time over it is then compared with the complete run's idle stretch.
+FORCE_LIMIT_PARTIAL_IDLE = {}
 
 
 def _applications_over(log_path, segment, t_lo, t_hi):
@@ -3489,8 +3492,8 @@ def _applications_over(log_path, segment, t_lo, t_hi):
     starts = [-1] + [k for k, l in enumerate(lines) if " resumed from " in l] + [len(lines)]
     segment = segment % (len(starts) - 1)
     pat = re.compile(r"t = ([0-9.e+-]+) of .* step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
-    steps = apps = 0.0
-    t0 = t1 = None
+    steps = apps = wall = 0.0
+    t0 = t1 = first = None
     for l in lines[starts[segment] + 1:starts[segment + 1]]:
         m = pat.search(l)
         if not m or not t_lo <= float(m.group(1)) <= t_hi:
@@ -3498,9 +3501,11 @@ def _applications_over(log_path, segment, t_lo, t_hi):
         k = int(m.group(3))
         steps += k
         apps += k * float(m.group(5))
+        wall += k * float(m.group(4))
         t0 = float(m.group(1)) if t0 is None else t0
+        first = int(m.group(2)) if first is None else first
         t1 = float(m.group(1))
-    return (steps, apps, t0, t1) if steps else None
+    return (steps, apps, t0, t1, wall, first) if steps else None
 
 
 def _force_limit_full_cell(add):
@@ -3529,6 +3534,14 @@ def _force_limit_full_cell(add):
         hours = seg[1] * bs["results"]["steps"] / 3600 if seg else float("nan")
         # A step's cost split as the profile found it: the solve's applications (solve) and the rest, per step.
         ratio = solve * pa / pb + (1 - solve) * sa / sb
+        measured = ""
+        bidle = FULL_IDLE_FROM.get(base)
+        if tag in FORCE_LIMIT_PARTIAL_IDLE and bidle and b[5] >= bidle[0]:
+            wa, wb = a[4] / span_a, b[4] / span_b
+            measured = (" Measured instead, on the last segment of the partial run, which had the machine to itself "
+                        "(%s), against the complete run's stretch alone on the machine over the same simulated time: "
+                        "%.0f against %.0f s of wall time per second of simulated time, **%.2f** of the cost." % (
+                            FORCE_LIMIT_PARTIAL_IDLE[tag], wa, wb, wa / wb))
         add("")
         add("The paper's cell at k = %g (`%s`, stopped at t = %.4g s, strain %.2f, its log kept as "
             "`log_partial_%s.txt`) against `%s` (k = 1/16) over the same simulated time, t = %.4g .. %.4g s: "
@@ -3537,11 +3550,12 @@ def _force_limit_full_cell(add):
             "more applications (here as dt^%.2f), so the larger k saves only the per-step work outside the "
             "solve. With the solve at %.0f%% of a step (a 60 s perf profile of `fullimex_r1.25_s1_g16f60`, "
             "session 19: `StabilisedIncrement::apply`) that predicts %.2f of the k = 1/16 run's "
-            "cost, %.2f h for its %.2f h at an idle pace: a projection, not a measurement (the partial run shared "
-            "the machine, so its wall time says nothing).%s" % (
+            "cost, %.2f h for its %.2f h at an idle pace: a projection%s.%s%s" % (
                 k, tag, a[3], a[3] * rate, tag, base, a[2], a[3], sa, sb, 100 * (sa / sb - 1), a[1] / a[0],
                 b[1] / b[0], pa, pb, 100 * (pa / pb - 1),
                 math.log((a[1] / a[0]) / (b[1] / b[0])) / math.log(sb / sa), 100 * solve, ratio, ratio * hours, hours,
+                "" if measured else ", not a measurement (the partial run shared the machine, so its wall time says nothing)",
+                measured,
                 _force_limit_full_result(tag, base, k)))
 
 
