@@ -3479,7 +3479,8 @@ def _force_limit_section(runs, add):
 FORCE_LIMIT_PARTIAL = {"fullimex_r1.0_s1_g16f60k4": (0.25, "fullimex_r1.0_s1_g16f60")}
 # Partial runs whose last resumed segment had the machine to itself (light work at the lowest priority
 # aside): tag -> when. Their wall time over it is then compared with the complete run's idle stretch.
-FORCE_LIMIT_PARTIAL_IDLE = {}
+FORCE_LIMIT_PARTIAL_IDLE = {"fullimex_r1.0_s1_g16f60k4": "session 20, steps 334-614: the session's notes and reports "
+                                                           "at the lowest CPU priority"}
 
 
 def _applications_over(log_path, segment, t_lo, t_hi):
@@ -3540,8 +3541,13 @@ def _force_limit_full_cell(add):
             wa, wb = a[4] / span_a, b[4] / span_b
             measured = (" Measured instead, on the last segment of the partial run, which had the machine to itself "
                         "(%s), against the complete run's stretch alone on the machine over the same simulated time: "
-                        "%.0f against %.0f s of wall time per second of simulated time, **%.2f** of the cost." % (
-                            FORCE_LIMIT_PARTIAL_IDLE[tag], wa, wb, wa / wb))
+                        "%.0f against %.0f s of wall time per second of simulated time, %.2f of the cost. But the "
+                        "applications per unit time differ by only %+.1f%%, so that is %.3f against %.3f s per "
+                        "application, which k does not touch: the two stretches ran in different sessions, and timings "
+                        "on this machine class differ by up to 50%% between runs (README, benchmarks). So the %.2f points "
+                        "at the machine, not at k; only runs side by side can measure the cost ratio." % (
+                            FORCE_LIMIT_PARTIAL_IDLE[tag], wa, wb, wa / wb, 100 * (pa / pb - 1), a[4] / a[1],
+                            b[4] / b[1], wa / wb))
         add("")
         add("The paper's cell at k = %g (`%s`, stopped at t = %.4g s, strain %.2f, its log kept as "
             "`log_partial_%s.txt`) against `%s` (k = 1/16) over the same simulated time, t = %.4g .. %.4g s: "
