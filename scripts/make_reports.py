@@ -3042,6 +3042,18 @@ def _changes_against(ref, r):
     return largest, rms
 
 
+def _log_segment(path, segment):
+    """The lines of one segment of a run log split at its " resumed from " lines (0: the first run,
+    -1: the last resumed one), or None where the log has no such segment."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    starts = [-1] + [k for k, l in enumerate(lines) if " resumed from " in l] + [len(lines)]
+    if not -(len(starts) - 1) <= segment < len(starts) - 1:
+        return None
+    segment %= len(starts) - 1
+    return lines[starts[segment] + 1:starts[segment + 1]]
+
+
 def _idle_segment(log_name, segment, from_step, to_step):
     """The cost of a step over steps from_step..to_step of the segment-th resumed segment (0: the first run)
     of a run's log (reports/data/anisotropy/<log_name>): the progress lines' '(last N: x s/step,
@@ -3051,12 +3063,9 @@ def _idle_segment(log_name, segment, from_step, to_step):
     path = os.path.join(DATA, "anisotropy", log_name)
     if not os.path.exists(path):
         return None
-    with open(path) as f:
-        lines = f.read().splitlines()
-    starts = [-1] + [k for k, l in enumerate(lines) if " resumed from " in l] + [len(lines)]
-    if segment + 1 >= len(starts):
+    seg = _log_segment(path, segment)
+    if seg is None:
         return None
-    seg = lines[starts[segment] + 1:starts[segment + 1]]
     pat = re.compile(r"step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
     n = t = a = 0.0
     first = last = None
@@ -3488,14 +3497,10 @@ def _applications_over(log_path, segment, t_lo, t_hi):
     with t_lo <= t <= t_hi: (steps, operator applications, first t, last t) from the lines'
     '(last N: x s/step, y applications/step)' intervals, or None."""
     import re
-    with open(log_path) as f:
-        lines = f.read().splitlines()
-    starts = [-1] + [k for k, l in enumerate(lines) if " resumed from " in l] + [len(lines)]
-    segment = segment % (len(starts) - 1)
     pat = re.compile(r"t = ([0-9.e+-]+) of .* step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
     steps = apps = wall = 0.0
     t0 = t1 = first = None
-    for l in lines[starts[segment] + 1:starts[segment + 1]]:
+    for l in _log_segment(log_path, segment) or []:
         m = pat.search(l)
         if not m or not t_lo <= float(m.group(1)) <= t_hi:
             continue
