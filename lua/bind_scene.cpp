@@ -482,7 +482,7 @@ int scene_run(lua_State* L) {
     if (snap_every <= 0 || t < t0 + snaps_taken * snap_every - tol) return;
     while (t0 + snaps_taken * snap_every <= t + tol) ++snaps_taken;
     if (study.replaying()) return;  // a replayed run's snapshots are on disk already
-    auto& series = study.snapshot_series()[snap_prefix.string()];
+    auto& series = study.snapshot_series()[output_key(snap_prefix)];
     char num[32];
     std::snprintf(num, sizeof num, "_%06zu.vtu", series.particles.size());
     const std::string stem = snap_prefix.filename().string();

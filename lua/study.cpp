@@ -462,7 +462,15 @@ void Study::write_summary(const std::string& status, const std::string& error, d
   std::filesystem::rename(tmp, path);
 }
 
-size_t Study::open_csv(const std::string& path, bool& continues) {
+std::string output_key(const std::filesystem::path& path) {
+  std::error_code ec;
+  auto key = std::filesystem::weakly_canonical(path, ec);
+  if (ec) key = std::filesystem::absolute(path).lexically_normal();
+  return key.string();
+}
+
+size_t Study::open_csv(const std::string& file, bool& continues) {
+  const std::string path = output_key(file);
   continues = false;
   if (replaying()) {
     for (const auto& f : resume_->csv) {
@@ -559,7 +567,9 @@ void Study::load_resume() {
   rs->run_index = r.get<std::int64_t>("run index");
   for (auto n = r.get<std::uint64_t>("csv files"); n > 0; --n) {
     CsvFile f;
-    f.path = r.get_string("csv path");
+    // Checkpoints before the output keys named a file as the run wrote it
+    // (relative to the working directory it ran in): taken as relative to this one.
+    f.path = output_key(r.get_string("csv path"));
     f.bytes = r.get<std::uint64_t>("csv length");
     rs->csv.push_back(f);
   }
@@ -574,7 +584,7 @@ void Study::load_resume() {
         part->push_back(e);
       }
     }
-    rs->snapshots[prefix] = series;
+    rs->snapshots[output_key(prefix)] = series;
   }
   rs->lua_state = r.get_string("Lua state");
   rs->run_state = r.rest();

@@ -29,10 +29,17 @@ struct StudyOptions {
 
 // A CSV file the study opened, with its length so far (checkpoints record it).
 struct CsvFile {
-  std::string path;
+  std::string path;  // output_key of the file
   std::uint64_t bytes = 0;
   std::FILE* open = nullptr;  // the writer's handle while it is open (not owned)
 };
+
+// How a checkpoint names an output file or snapshot series: the absolute,
+// normalised path (std::filesystem::weakly_canonical). The run writes its
+// files at paths under the output folder as given (--out, often relative),
+// and a resumed run under the checkpoint's folder (absolute): only the
+// resolved paths say which are the same file.
+std::string output_key(const std::filesystem::path& path);
 
 // A snapshot time series (one per snapshots.path): the entries of its .pvd files.
 struct SnapshotSeries {

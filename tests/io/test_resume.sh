@@ -51,6 +51,23 @@ run --resume "$work/kill/checkpoint.slcp"
 $compare "$work/ref" "$work/kill" "${files[@]}"
 echo "   (killed with $rows_at_kill CSV lines)"
 
+echo "== 1b. a relative --out, resumed without --out (the command an interruption prints)"
+# The checkpoint lists its CSV files by the paths the run wrote them at
+# (relative here); the resumed run's output folder is the checkpoint's,
+# absolute. Matched by path text, the files were reopened truncated and then
+# cut back to their checkpointed length: the rows before the checkpoint
+# turned into zero bytes.
+pushd "$work" > /dev/null
+"$slurry" run "$script" "${args[@]}" --quiet --out rel &
+pid=$!
+wait_for $pid rel/checkpoint.slcp rel/samples.csv 8
+kill -KILL $pid
+rc=0; wait $pid || rc=$?
+[ $rc -eq 137 ] || fail "expected the killed run's status 137, got $rc"
+run --resume rel/checkpoint.slcp
+popd > /dev/null
+$compare "$work/ref" "$work/rel" "${files[@]}"
+
 echo "== 2. SIGINT in the second run, resume"
 "$slurry" run "$script" "${args[@]}" --quiet --out "$work/int" 2> "$work/int.stderr" &
 pid=$!
