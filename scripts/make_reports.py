@@ -3054,32 +3054,32 @@ def _log_segment(path, segment):
     return lines[starts[segment] + 1:starts[segment + 1]]
 
 
+def _progress_rows(lines):
+    """The progress lines of a run log that report an interval, "t = T of ... step N ... (last K: x s/step,
+    y applications/step)", as [(T, N, K, x, y)] in order."""
+    import re
+    pat = re.compile(r"t = ([0-9.e+-]+) of .* step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
+    return [(float(m.group(1)), int(m.group(2)), int(m.group(3)), float(m.group(4)), float(m.group(5)))
+            for m in map(pat.search, lines) if m]
+
+
 def _idle_segment(log_name, segment, from_step, to_step):
     """The cost of a step over steps from_step..to_step of the segment-th resumed segment (0: the first run)
     of a run's log (reports/data/anisotropy/<log_name>): the progress lines' '(last N: x s/step,
     y applications/step)' intervals inside that range, weighted by N.
     Returns (steps, s per step, applications per step, first step, last step) or None."""
-    import re
     path = os.path.join(DATA, "anisotropy", log_name)
     if not os.path.exists(path):
         return None
     seg = _log_segment(path, segment)
     if seg is None:
         return None
-    pat = re.compile(r"step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
-    n = t = a = 0.0
-    first = last = None
-    for l in seg:
-        m = pat.search(l)
-        if not m or int(m.group(1)) - int(m.group(2)) < from_step or int(m.group(1)) > to_step:
-            continue
-        k = int(m.group(2))
-        n += k
-        t += k * float(m.group(3))
-        a += k * float(m.group(4))
-        first = int(m.group(1)) - k if first is None else first
-        last = int(m.group(1))
-    return (n, t / n, a / n, first, last) if n else None
+    rows = [r for r in _progress_rows(seg) if r[1] - r[2] >= from_step and r[1] <= to_step]
+    n = sum(k for _, _, k, _, _ in rows)
+    if not n:
+        return None
+    return (n, sum(k * x for _, _, k, x, _ in rows) / n, sum(k * y for _, _, k, _, y in rows) / n,
+            rows[0][1] - rows[0][2], rows[-1][1])
 
 
 def _imexdt_factor30(runs, r):
@@ -3216,6 +3216,15 @@ FULL_IDLE_FROM = {
                                      "at the lowest CPU priority shared the machine over steps ~25-235"),
 }
 
+# Full runs resumed across sessions whose machines differed: tag -> how (their wall time mixes them).
+FULL_MIXED = {
+    "fullimex_r1.0_s1_g16f60k4": "Its wall time mixes three sessions' machines, which differ in speed (the force-limit section below): "
+                                 "sessions 19 and 20 ran steps 0-334 beside their builds, tests and 3D runs (the first "
+                                 "run's steps 100-184 died with session 19 and were redone from the step-100 "
+                                 "checkpoint), session 20 steps 334-614 alone, session 21 steps 614-756, a build beside "
+                                 "steps ~660-720.",
+}
+
 # Full runs that never had the machine to themselves: tag -> what shared it (their wall time is an upper bound).
 FULL_SHARED = {
     "fullimex_r1.25_s1_g16f60": "session 19: a build, the CI suite and two short diagnostic probes at the lowest "
@@ -3309,6 +3318,8 @@ def _full_longer_step(fullimex, add):
         if r["tag"] in FULL_SHARED:
             text += (" The machine was never the run's alone (%s), so its wall time is an upper bound on the "
                      "cost." % FULL_SHARED[r["tag"]])
+        if r["tag"] in FULL_MIXED:
+            text += " " + FULL_MIXED[r["tag"]]
         idle = FULL_IDLE_FROM.get(r["tag"])
         seg = _idle_segment("log_%s.txt" % r["tag"], idle[2] if len(idle) > 2 else 0, idle[0], 10 ** 9) if idle else None
         if seg:
@@ -3494,24 +3505,13 @@ FORCE_LIMIT_PARTIAL_IDLE = {"fullimex_r1.0_s1_g16f60k4": "session 20, steps 334-
 
 def _applications_over(log_path, segment, t_lo, t_hi):
     """Over the progress lines of one segment of a run log (0: the first run, -1: the last resumed one)
-    with t_lo <= t <= t_hi: (steps, operator applications, first t, last t) from the lines'
-    '(last N: x s/step, y applications/step)' intervals, or None."""
-    import re
-    pat = re.compile(r"t = ([0-9.e+-]+) of .* step (\d+) .*\(last (\d+): ([0-9.]+) s/step, ([0-9.]+) applications/step\)")
-    steps = apps = wall = 0.0
-    t0 = t1 = first = None
-    for l in _log_segment(log_path, segment) or []:
-        m = pat.search(l)
-        if not m or not t_lo <= float(m.group(1)) <= t_hi:
-            continue
-        k = int(m.group(3))
-        steps += k
-        apps += k * float(m.group(5))
-        wall += k * float(m.group(4))
-        t0 = float(m.group(1)) if t0 is None else t0
-        first = int(m.group(2)) if first is None else first
-        t1 = float(m.group(1))
-    return (steps, apps, t0, t1, wall, first) if steps else None
+    with t_lo <= t <= t_hi: (steps, operator applications, first t, last t, wall time, first step) from
+    the lines' '(last N: x s/step, y applications/step)' intervals, or None."""
+    rows = [r for r in _progress_rows(_log_segment(log_path, segment) or []) if t_lo <= r[0] <= t_hi]
+    if not rows:
+        return None
+    return (sum(k for _, _, k, _, _ in rows), sum(k * y for _, _, k, _, y in rows), rows[0][0], rows[-1][0],
+            sum(k * x for _, _, k, x, _ in rows), rows[0][1])
 
 
 def _force_limit_full_cell(add):
@@ -3540,6 +3540,7 @@ def _force_limit_full_cell(add):
         hours = seg[1] * bs["results"]["steps"] / 3600 if seg else float("nan")
         # A step's cost split as the profile found it: the solve's applications (solve) and the rest, per step.
         ratio = solve * pa / pb + (1 - solve) * sa / sb
+        _FORCE_LIMIT_PROJECTED[tag] = (ratio, solve)
         measured = ""
         bidle = FULL_IDLE_FROM.get(base)
         if tag in FORCE_LIMIT_PARTIAL_IDLE and bidle and b[5] >= bidle[0]:
@@ -3561,13 +3562,73 @@ def _force_limit_full_cell(add):
             "more applications (here as dt^%.2f), so the larger k saves only the per-step work outside the "
             "solve. With the solve at %.0f%% of a step (a 60 s perf profile of `fullimex_r1.25_s1_g16f60`, "
             "session 19: `StabilisedIncrement::apply`) that predicts %.2f of the k = 1/16 run's "
-            "cost, %.2f h for its %.2f h at an idle pace: a projection%s.%s%s" % (
+            "cost, %.2f h for its %.2f h at an idle pace: a projection%s.%s%s%s" % (
                 k, tag, a[3], a[3] * rate, tag, base, a[2], a[3], sa, sb, 100 * (sa / sb - 1), a[1] / a[0],
                 b[1] / b[0], pa, pb, 100 * (pa / pb - 1),
                 math.log((a[1] / a[0]) / (b[1] / b[0])) / math.log(sb / sa), 100 * solve, ratio, ratio * hours, hours,
                 "" if measured else ", not a measurement (the partial run shared the machine, so its wall time says nothing)",
                 measured,
-                _force_limit_full_result(tag, base, k)))
+                _force_limit_full_result(tag, base, k), _force_limit_side_by_side(tag, base, k)))
+
+
+_FORCE_LIMIT_PROJECTED = {}  # tag -> the projected cost ratio (_force_limit_full_cell)
+
+
+# The k run and its k = 1/16 run resumed side by side from their last checkpoints near the end of the
+# run, one thread each, on the same machine: tag -> (the k = 1/16 run's head start in wall seconds, how).
+# Logs: reports/data/anisotropy/log_sidebyside_<tag>.txt and log_sidebyside_<base>.txt.
+FORCE_LIMIT_SIDE_BY_SIDE = {
+    "fullimex_r1.0_s1_g16f60k4": (40.0, "session 21, the runs' own binary, revision d7803a7-dirty: "
+                                        "`slurry run studies/anisotropy.lua ... --threads 1 --resume "
+                                        "<run>/checkpoint.slcp` for both at once, the k = 1/16 run from its step 900 "
+                                        "(t = 0.2489 s), the k = 0.25 run from its step 700 (t = 0.2474 s), nothing else "
+                                        "on the machine"),
+}
+
+
+def _force_limit_side_by_side(tag, base, k):
+    """The cost ratio of the k run against the k = 1/16 one from the two resumed side by side
+    (FORCE_LIMIT_SIDE_BY_SIDE): over the wall-clock span both were running, wall time, steps and
+    operator applications per second of simulated time, as text."""
+    if tag not in FORCE_LIMIT_SIDE_BY_SIDE:
+        return ""
+    lead, how = FORCE_LIMIT_SIDE_BY_SIDE[tag]
+    logs = [os.path.join(DATA, "anisotropy", "log_sidebyside_%s.txt" % t) for t in (base, tag)]
+    if not all(os.path.exists(p) for p in logs):
+        return ""
+    clocked = []
+    for path, start in zip(logs, (0.0, lead)):
+        with open(path) as f:
+            wall, rows = start, []
+            for t, _, n, x, y in _progress_rows(f):
+                wall += n * x
+                rows.append((wall, t, n, y))
+        clocked.append(rows)
+    lo, hi = max(r[0][0] for r in clocked), min(r[-1][0] for r in clocked)
+    per = []
+    for rows in clocked:
+        sel = [r for r in rows if lo <= r[0] <= hi]
+        if len(sel) < 3:
+            return ""
+        span_t, span_w = sel[-1][1] - sel[0][1], sel[-1][0] - sel[0][0]
+        steps = sum(r[2] for r in sel[1:])
+        apps = sum(r[2] * r[3] for r in sel[1:])
+        per.append((span_w / span_t, steps / span_t, apps / span_t, span_w / apps, sel[0][1], sel[-1][1], steps))
+    b, a = per
+    return (" Side by side (%s; over the %.0f s of wall time both were running: t = %.4f .. %.4f s for k = 1/16, "
+            "%d steps, and %.4f .. %.4f s for k = %g, %d steps): %.0f against %.0f s of wall time per second of simulated "
+            "time, **%.3f** of the cost, at %.0f against %.0f applications per second of simulated time (%+.1f%%) and "
+            "%.4f against %.4f s per application. So k = %g buys %.1f%% of the cost where the projection above "
+            "said %.0f%%: the projection took everything but `StabilisedIncrement::apply` (%.0f%% of a step) as "
+            "per-step work, but most of it (the preconditioner's sweeps, the solver's vector updates) comes with "
+            "each application too. With the steps per unit time at %.3f of k = 1/16's and the applications at "
+            "%.3f, the measured %.3f leaves ~%.0f%% of a step's cost to the work done once a step (one pair of "
+            "runs: read it to a few per cent). The force limit's k is no lever on the cost; the cost of an "
+            "application is." % (
+                how, hi - lo, b[4], b[5], b[6], a[4], a[5], k, a[6], a[0], b[0], a[0] / b[0], a[2], b[2],
+                100 * (a[2] / b[2] - 1), a[3], b[3], k, 100 * (1 - a[0] / b[0]), 100 * (1 - _FORCE_LIMIT_PROJECTED[tag][0]),
+                100 * (1 - _FORCE_LIMIT_PROJECTED[tag][1]), a[1] / b[1], a[2] / b[2], a[0] / b[0],
+                max(0.0, 100 * (a[0] / b[0] - a[2] / b[2]) / (a[1] / b[1] - a[2] / b[2]))))
 
 
 def _force_limit_full_result(tag, base, k):
