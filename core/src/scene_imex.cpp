@@ -50,6 +50,7 @@
 #include <algorithm>
 #include <type_traits>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -112,10 +113,14 @@ class StabilisedIncrement {
              const std::vector<Mat<D>>& minv, const std::vector<double>& slope, double eta, double alpha, double h,
              double dt) {
     const int n = static_cast<int>(m.size());
+    const size_t np = nl.index.size();
     nl_ = &nl;
     minv_ = &minv;
     eta_ = eta;
-    pairs_.resize(nl.index.size());
+    for (int k = 0; k < D; ++k) r_[k].resize(np);
+    mf_.resize(np);
+    vf_.resize(np);
+    cf_.resize(np);
     rho2_.resize(static_cast<size_t>(n));
     dp_coef_.resize(static_cast<size_t>(n));
     state_.resize(static_cast<size_t>(n));
@@ -133,33 +138,71 @@ class StabilisedIncrement {
       for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const int j = nl.index[s];
         const double f = nl.f[s];
-        Pair& q = pairs_[s];
-        q.d = nl.d[s];
-        q.mf = m[j] * f;
-        q.vf = m[j] / rho[j] * f;
-        q.cf = c * m[j] / (rho[i] * rho[j]) * f / (nl.d[s].squaredNorm() + eps2);
-        mo.g += q.mf * q.d;
-        mo.c2.noalias() += (q.cf * q.d) * q.d.transpose();
-        mo.q.noalias() += (q.cf * q.d) * quadratic_monomials(q.d).transpose();
+        const Vec<D>& r = nl.d[s];
+        for (int k = 0; k < D; ++k) r_[k][s] = r[k];
+        mf_[s] = m[j] * f;
+        vf_[s] = m[j] / rho[j] * f;
+        cf_[s] = c * m[j] / (rho[i] * rho[j]) * f / (r.squaredNorm() + eps2);
+        mo.g += mf_[s] * r;
+        mo.c2.noalias() += (cf_[s] * r) * r.transpose();
+        mo.q.noalias() += (cf_[s] * r) * quadratic_monomials(r).transpose();
       }
     }
   }
   // out = the increment's accelerations; members included (their rows are
-  // the bodies' sums).
+  // the bodies' sums). Both passes take a particle's pairs two at a time,
+  // one in each lane of a two-double vector (what SSE2, in every x86-64,
+  // and NEON hold), the odd one last on its own: the scalar loops spent a
+  // third of their instructions shuffling 3-vectors in and out of SSE2
+  // registers. Measured side by side on one thread each (anisotropy,
+  // factor 60, tolerance 1e-6): 27 bodies, 3 pairs, 0.0219-0.0228 against
+  // 0.0234-0.0254 s per application (-8%); the paper's cell (287k
+  // particles), 24 steps, 0.148 against 0.154 s (-3.6%).
   void apply(const std::vector<Vec<D>>& u, std::vector<Vec<D>>& out) {
     const NeighbourList<D>& nl = *nl_;
     const int n = static_cast<int>(state_.size());
     const int* const order = nl.order().data();
+    const int* const index = nl.index.data();
+    const double* r[D];
+    for (int k = 0; k < D; ++k) r[k] = r_[k].data();
+    const double* const mf = mf_.data();
+    const double* const vf = vf_.data();
+    const double* const cf = cf_.data();
 #pragma omp parallel for schedule(static)
     for (int o = 0; o < n; ++o) {
       const int i = order[o];
-      Mat<D> A = Mat<D>::Zero();
-      double mdiv = 0;
-      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
-        const Pair& q = pairs_[s];
-        const Vec<D> uji = u[nl.index[s]] - u[i];
-        A.noalias() += (q.vf * uji) * q.d.transpose();
-        mdiv += q.mf * uji.dot(q.d);
+      const Vec<D> ui = u[i];
+      V2 A2[D][D] = {};
+      V2 mdiv2 = {};
+      int s = nl.list_begin[i];
+      const int end = nl.list_end[i];
+      for (; s + 1 < end; s += 2) {
+        const Vec<D>& u0 = u[index[s]];
+        const Vec<D>& u1 = u[index[s + 1]];
+        V2 d[D], du[D];
+        for (int k = 0; k < D; ++k) {
+          d[k] = load2(r[k] + s);
+          du[k] = V2{u0[k], u1[k]} - ui[k];
+        }
+        V2 along = du[0] * d[0];
+        for (int k = 1; k < D; ++k) along += du[k] * d[k];
+        mdiv2 += load2(mf + s) * along;
+        const V2 w = load2(vf + s);
+        for (int a = 0; a < D; ++a) {
+          const V2 wa = w * du[a];
+          for (int b = 0; b < D; ++b) A2[a][b] += wa * d[b];
+        }
+      }
+      Mat<D> A;
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) A(a, b) = A2[a][b][0] + A2[a][b][1];
+      double mdiv = mdiv2[0] + mdiv2[1];
+      if (s < end) {
+        const Vec<D> uji = u[index[s]] - ui;
+        Vec<D> d;
+        for (int k = 0; k < D; ++k) d[k] = r[k][s];
+        A.noalias() += (vf[s] * uji) * d.transpose();
+        mdiv += mf[s] * uji.dot(d);
       }
       const Mat<D>& Minv = (*minv_)[i];
       const Mat<D> G = A * Minv;
@@ -167,34 +210,60 @@ class StabilisedIncrement {
       State& st = state_[i];
       st.S = T * Minv.transpose() / rho2_[i] - (dp_coef_[i] * mdiv) * Mat<D>::Identity();
       st.h = symmetric_part_packed(G);
+      st.u = ui;
     }
 #pragma omp parallel for schedule(static)
     for (int o = 0; o < n; ++o) {
       const int i = order[o];
       const State& si = state_[i];
       const Moments& mo = moments_[i];
-      Vec<D> a = Vec<D>::Zero();
-      for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
-        const Pair& q = pairs_[s];
-        const int j = nl.index[s];
-        const State& sj = state_[j];
-        const double along = u[j].dot(q.d) + quadratic_monomials(q.d).dot(sj.h);
-        a.noalias() += q.mf * (sj.S * q.d) - (q.cf * along) * q.d;
+      V2 a2[D] = {};
+      int s = nl.list_begin[i];
+      const int end = nl.list_end[i];
+      for (; s + 1 < end; s += 2) {
+        const State& s0 = state_[index[s]];
+        const State& s1 = state_[index[s + 1]];
+        V2 d[D];
+        for (int k = 0; k < D; ++k) d[k] = load2(r[k] + s);
+        // along = u_j . r + r . H_j r (H_j packed against r's monomials)
+        V2 along = V2{s0.u[0], s1.u[0]} * d[0];
+        for (int k = 1; k < D; ++k) along += V2{s0.u[k], s1.u[k]} * d[k];
+        for (int k = 0; k < D; ++k) along += V2{s0.h[k], s1.h[k]} * (d[k] * d[k]);
+        if constexpr (D == 2) {
+          along += V2{s0.h[2], s1.h[2]} * (d[0] * d[1]);
+        } else {
+          along += V2{s0.h[3], s1.h[3]} * (d[0] * d[1]) + V2{s0.h[4], s1.h[4]} * (d[0] * d[2]) +
+                   V2{s0.h[5], s1.h[5]} * (d[1] * d[2]);
+        }
+        const V2 m2 = load2(mf + s);
+        const V2 ca = load2(cf + s) * along;
+        for (int a = 0; a < D; ++a) {
+          V2 Sd = V2{s0.S(a, 0), s1.S(a, 0)} * d[0];
+          for (int b = 1; b < D; ++b) Sd += V2{s0.S(a, b), s1.S(a, b)} * d[b];
+          a2[a] += m2 * Sd - ca * d[a];
+        }
       }
-      out[i] = a + si.S * mo.g + mo.c2 * u[i] - mo.q * si.h;
+      Vec<D> acc;
+      for (int k = 0; k < D; ++k) acc[k] = a2[k][0] + a2[k][1];
+      if (s < end) {
+        const State& sj = state_[index[s]];
+        Vec<D> d;
+        for (int k = 0; k < D; ++k) d[k] = r[k][s];
+        const double along = sj.u.dot(d) + quadratic_monomials(d).dot(sj.h);
+        acc.noalias() += mf[s] * (sj.S * d) - (cf[s] * along) * d;
+      }
+      out[i] = acc + si.S * mo.g + mo.c2 * si.u - mo.q * si.h;
     }
   }
 
  private:
-  // r_ij is copied next to the coefficients: reading it from the neighbour
-  // list instead (half the memory) made the 2D Jeffery window at h = 0.05 mm
-  // ~35% slower (median 7.0 s against 5.1 s over 6 alternating runs). The
-  // copy costs (D + 3) doubles per pair: the full anisotropy configuration
-  // (287k particles) peaks at 1.27 GB with imex against 0.54 GB explicit.
-  struct Pair {
-    Vec<D> d;
-    double mf, vf, cf;  // m_j F, V_j F, the stabilisation's coefficient times F
-  };
+  // Two doubles, one pair in each lane (GCC's and Clang's vector extension).
+  typedef double V2 __attribute__((vector_size(16)));
+  static V2 load2(const double* p) {
+    V2 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
   // r . H r for a symmetric H depends on D (D + 1) / 2 numbers: H packed
   // as (H_00, H_11, [H_22,] 2 H_01[, 2 H_02, 2 H_12]) dotted with r's
   // monomials (r_0^2, r_1^2, [r_2^2,] r_0 r_1[, r_0 r_2, r_1 r_2]).
@@ -223,6 +292,7 @@ class StabilisedIncrement {
   struct State {
     Mat<D> S;  // S_i - pi_i I (pi_i = dp_i / rho_i^2)
     Sym h;     // H_i = G_i / 2, packed
+    Vec<D> u;  // u_i, so that pass 2 reads one record per neighbour
   };
   // Pass 2's sums over j of what depends on i alone, taken out of the pair
   // loop (the S_i and u_i terms): g_i = sum_j m_j F r_ij, c2_i = sum_j
@@ -240,7 +310,15 @@ class StabilisedIncrement {
   const NeighbourList<D>* nl_ = nullptr;
   const std::vector<Mat<D>>* minv_ = nullptr;
   double eta_ = 0;
-  std::vector<Pair> pairs_;
+  // Per pair, in the neighbour list's order: r_ij by component, m_j F,
+  // V_j F and the stabilisation's coefficient times F, each in its own
+  // array so that two neighbours' values load as one vector.
+  // r_ij is copied next to the coefficients: reading it from the neighbour
+  // list instead (half the memory) made the 2D Jeffery window at h = 0.05 mm
+  // ~35% slower (median 7.0 s against 5.1 s over 6 alternating runs). The
+  // copy costs (D + 3) doubles per pair: the full anisotropy configuration
+  // (287k particles) peaks at 1.27 GB with imex against 0.54 GB explicit.
+  std::vector<double> r_[D], mf_, vf_, cf_;
   std::vector<double> rho2_, dp_coef_;
   std::vector<State> state_;
 };
