@@ -2252,6 +2252,53 @@ def _batchelor_sweep_runs(d, load):
     return runs
 
 
+def _batchelor_shifted(base, load, sweeps):
+    """The sweeps at another particle-shifting strength (reports/data/batchelor/across<A>_A<shifting>/,
+    `scripts/regenerate_reports.sh batchelor_shifted`), each against the sweep at the study's shifting
+    at the same resolution, sphere count by sphere count, as report lines."""
+    import glob
+    lines = []
+    for d in sorted(glob.glob(os.path.join(base, "across*_A*"))):
+        runs = _batchelor_sweep_runs(d, load)
+        if not runs:
+            continue
+        par = runs[0]["sm"]["parameters"]
+        across, A = par["d"] / par["h"], float(par.get("shifting", 0.5))
+        main = next((v for a, v in sweeps.items() if abs(a - across) < 1e-6), [])
+        ref = {r["sm"]["results"]["bodies"]: r for r in main}
+        shift0 = float(main[0]["sm"]["parameters"].get("shifting", 0.5)) if main else 0.5
+        lines += ["### %g across at particle shifting %g (`%s`)" % (across, A, os.path.basename(d)), "",
+                  "The same cell, spheres, resolution and strain as the %g-across sweep above, with shifting A = %g "
+                  "instead of %g, normalised by its own phi = 0 run. At 4 across over strain 10 (the longer runs below) "
+                  "the fluid's excess over eta_s rate followed the shifting while the stresslets did not: does the "
+                  "total estimator's agreement with Batchelor at this resolution survive it?%s" % (
+                      across, A, shift0, "" if len(runs) == len(main) or not main else
+                      " (%d of %d fractions so far.)" % (len(runs), len(main))), "",
+                  "| spheres | phi nominal | total, A = %g | total, A = %g | stresslets, A = %g | stresslets, A = %g | "
+                  "fluid excess, A = %g | fluid excess, A = %g | Batchelor | total - Batchelor, A = %g | "
+                  "stresslets - Batchelor, A = %g | wall time [s] |" % (A, shift0, A, shift0, A, shift0, A, A),
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in runs:
+            q = r["sm"]["results"]
+            o = ref.get(q["bodies"])
+            fmt = lambda x, key, ekey: ("%.4f +- %.4f" % (x[key], x[ekey])) if x else "-"
+            lines.append("| %d | %.4f | %s | %s | %s | %s | %+.4f | %s | %.4f | %+.2f%% | %+.2f%% | %.0f |" % (
+                q["bodies"], q["phi_nominal"], fmt(r, "eta_rel", "err"), fmt(o, "eta_rel", "err"),
+                fmt(r, "stresslet", "stresslet_err"), fmt(o, "stresslet", "stresslet_err"), r["excess"],
+                ("%+.4f" % o["excess"]) if o else "-", q["eta_batchelor"], 100 * (q["eta_rel"] / q["eta_batchelor"] - 1),
+                100 * (r["stresslet"] / q["eta_batchelor"] - 1), q["wall_time_s"]))
+        lines.append("")
+        for key, ekey, name in (("eta_rel", "err", "total stress"), ("stresslet", "stresslet_err", "stresslets")):
+            f = _intrinsic([{"phi": r["phi"], "phi_eff": r["phi_eff"], "eta_rel": r[key], "err": r[ekey]} for r in runs], "phi")
+            g = _intrinsic([{"phi": r["phi"], "phi_eff": r["phi_eff"], "eta_rel": r[key], "err": r[ekey]} for r in main], "phi")
+            if f:
+                lines.append("- intrinsic viscosity, %s, nominal phi, A = %g: **k = %.2f +- %.2f** (chi^2 = %.1f, %d dof)%s"
+                             % (name, A, f[0], f[2], f[3], f[4],
+                                "; at A = %g: %.2f +- %.2f" % (shift0, g[0], g[2]) if g else ""))
+        lines.append("")
+    return lines
+
+
 def _batchelor_cells(base, load, main):
     """The sweep in other cells and with other placements at one resolution
     (reports/data/batchelor/cells/across<A>_box<L>_seed<S>/, scripts/regenerate_reports.sh
@@ -2492,6 +2539,8 @@ def batchelor():
 
     sweeps = {}
     for d in sorted(glob.glob(os.path.join(base, "across*"))):
+        if "_A" in os.path.basename(d):
+            continue  # a sweep at another shifting (_batchelor_shifted)
         runs = _batchelor_sweep_runs(d, load)
         if runs:
             sweeps[float(os.path.basename(d)[len("across"):])] = runs
@@ -2641,6 +2690,7 @@ def batchelor():
         lines += ["Intrinsic viscosity: the weighted fit of reference::fit_intrinsic_viscosity,",
                   "eta_rel - 1 - 6.2 phi^2 = k phi (weights 1/err^2, error scaled by sqrt(chi^2/dof) when above 1).",
                   "Target 2.5 +- 0.15 (DPD reached 2.46 +- 0.26).", ""]
+        lines += _batchelor_shifted(base, load, sweeps)
         if len(complete) >= 2:
             (a1, r1), (a2, r2) = sorted(complete.items())[-2:]
             by1 = {r["sm"]["results"]["bodies"]: r for r in r1}

@@ -447,9 +447,12 @@ r['wall_time_s'], r['operator_applications_per_step'], r['phi_sim']))" >> "$dir/
 # batchelor_sweep ACROSS BOX SEED DATA_DIR OUT_ROOT: phi = 0, then the
 # fractions of BATCHELOR_PHI, BATCHELOR_JOBS at a time, each normalised by
 # that phi = 0 run's viscosity.
+# BATCHELOR_SWEEP_SHIFTING, if set, is every run's particle-shifting strength
+# (the study's default otherwise).
 batchelor_sweep() {
   local across=$1 box=$2 seed=$3 dir=$4 root=$5
-  local d=0.32e-3 strain=${BATCHELOR_STRAIN:-3}
+  local d=0.32e-3 strain=${BATCHELOR_STRAIN:-3} shifting=()
+  if [ -n "${BATCHELOR_SWEEP_SHIFTING:-}" ]; then shifting=(shifting="$BATCHELOR_SWEEP_SHIFTING"); fi
   local jobs=${BATCHELOR_JOBS:-2} every=${BATCHELOR_CHECKPOINT:-0} h
   h=$(python3 -c "print($d / $across)")
   mkdir -p "$dir"
@@ -461,12 +464,13 @@ s = json.load(open('$out/summary.json'))
 p = s.get('parameters', {})
 same = all(abs(float(p.get(k, 'nan')) - v) <= 1e-12 * abs(v) for k, v in
            (('phi', $1), ('h', $h), ('box', $box), ('strain', $strain), ('seed', $seed)))
+same = same and float(p.get('shifting', 0.5)) == float('${BATCHELOR_SWEEP_SHIFTING:-0.5}')
 sys.exit(s.get('status') != 'ok' or not same)"; then
       echo "batchelor: $out already done with these parameters, not run again" >&2
     else
       if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
       "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" seed="$seed" \
-        eta_solvent="${2:-0}" checkpoint_every="$every" --threads 1 --out "$out" --quiet "${resume[@]}"
+        eta_solvent="${2:-0}" checkpoint_every="$every" "${shifting[@]}" --threads 1 --out "$out" --quiet "${resume[@]}"
     fi
     cp "$out/stress.csv" "$dir/stress_phi$1.csv"
     cp "$out/summary.json" "$dir/summary_phi$1.json"
@@ -485,6 +489,17 @@ batchelor() {
     batchelor_sweep "$across" "${BATCHELOR_BOX:-1.28e-3}" 1 reports/data/batchelor/across$across \
       out/report_batchelor/across$across
   done
+}
+# Does the total-stress estimator's agreement at a resolution survive a
+# stronger particle shifting? (At 4 across over strain 10 the fluid's excess
+# over eta_s rate followed the shifting: the long runs below.) The sweep at
+# BATCHELOR_SHIFTED_ACROSS (default 8) with shifting BATCHELOR_SHIFTED_A
+# (default 1.5), its own phi = 0 run normalising it: ~1.5 h on 2 cores at 8
+# across; with BATCHELOR_CHECKPOINT and RESUME=1 it can span sessions.
+batchelor_shifted() {
+  local across=${BATCHELOR_SHIFTED_ACROSS:-8} A=${BATCHELOR_SHIFTED_A:-1.5}
+  BATCHELOR_SWEEP_SHIFTING=$A batchelor_sweep "$across" "${BATCHELOR_BOX:-1.28e-3}" 1 \
+    reports/data/batchelor/across${across}_A$A out/report_batchelor/across${across}_A$A
 }
 # Is the sweep's remaining difference the cell size or the placement? The
 # same sweep at BATCHELOR_CELL_ACROSS (default 4: ~35 s a run in the 1.28 mm
@@ -730,6 +745,7 @@ for r in "$@"; do
     jeffery_imex_box_imposed) jeffery_imex_box_imposed; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
+    batchelor_shifted) batchelor_shifted; report=batchelor ;;
     batchelor_long) batchelor_long; report=batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     batchelor_stiffness) batchelor_stiffness; report=batchelor ;;
