@@ -2255,9 +2255,9 @@ def _batchelor_sweep_runs(d, load):
 def _batchelor_shifted(base, load, sweeps):
     """The sweeps at another particle-shifting strength (reports/data/batchelor/across<A>_A<shifting>/,
     `scripts/regenerate_reports.sh batchelor_shifted`), each against the sweep at the study's shifting
-    at the same resolution, sphere count by sphere count, as report lines."""
+    at the same resolution, sphere count by sphere count: (report lines, summary lines)."""
     import glob
-    lines = []
+    lines, summary = [], []
     for d in sorted(glob.glob(os.path.join(base, "across*_A*"))):
         runs = _batchelor_sweep_runs(d, load)
         if not runs:
@@ -2288,15 +2288,39 @@ def _batchelor_shifted(base, load, sweeps):
                 ("%+.4f" % o["excess"]) if o else "-", q["eta_batchelor"], 100 * (q["eta_rel"] / q["eta_batchelor"] - 1),
                 100 * (r["stresslet"] / q["eta_batchelor"] - 1), q["wall_time_s"]))
         lines.append("")
+        pairs = [(r, ref[r["sm"]["results"]["bodies"]]) for r in runs
+                 if r["phi"] > 0 and r["sm"]["results"]["bodies"] in ref]
+        if pairs:
+            dex = [r["excess"] - o["excess"] for r, o in pairs]
+            dst = [r["stresslet"] - o["stresslet"] for r, o in pairs]
+            est_err = [math.hypot(r["stresslet_err"], o["stresslet_err"]) for r, o in pairs]
+            lines += ["From A = %g to A = %g, over the %d fractions with spheres: the fluid's excess over eta_s rate "
+                      "moves by %+.4f .. %+.4f (mean %+.4f), the stresslet estimator by %+.4f .. %+.4f (mean %+.4f; "
+                      "the errors of those differences %.4f .. %.4f)." % (
+                          shift0, A, len(pairs), min(dex), max(dex), sum(dex) / len(dex), min(dst), max(dst),
+                          sum(dst) / len(dst), min(est_err), max(est_err)), ""]
+        fits = {}
         for key, ekey, name in (("eta_rel", "err", "total stress"), ("stresslet", "stresslet_err", "stresslets")):
             f = _intrinsic([{"phi": r["phi"], "phi_eff": r["phi_eff"], "eta_rel": r[key], "err": r[ekey]} for r in runs], "phi")
             g = _intrinsic([{"phi": r["phi"], "phi_eff": r["phi_eff"], "eta_rel": r[key], "err": r[ekey]} for r in main], "phi")
+            fits[key] = (f, g)
             if f:
                 lines.append("- intrinsic viscosity, %s, nominal phi, A = %g: **k = %.2f +- %.2f** (chi^2 = %.1f, %d dof)%s"
                              % (name, A, f[0], f[2], f[3], f[4],
                                 "; at A = %g: %.2f +- %.2f" % (shift0, g[0], g[2]) if g else ""))
         lines.append("")
-    return lines
+        (ft, gt), (fs, gs) = fits["eta_rel"], fits["stresslet"]
+        pos = [r for r in runs if r["phi"] > 0]
+        if pairs and ft and gt and fs and gs and len(runs) == len(main):
+            tb = [100 * (r["eta_rel"] / r["sm"]["results"]["eta_batchelor"] - 1) for r in pos]
+            summary.append("- The %g-across sweep at particle shifting %g instead of %g: the total stress %+.2f%% to %+.2f%% "
+                           "from Batchelor, intrinsic viscosity %.2f +- %.2f (total, against %.2f +- %.2f) and %.2f +- %.2f "
+                           "(stresslets, against %.2f +- %.2f); the fluid's excess over eta_s rate moves by %+.4f on "
+                           "average over strain %g-%g (the strain-10 runs above: a stronger shifting lowers it later on). "
+                           "The total estimator's k moves with a numerical parameter by %+.2f, the stresslets' by %+.2f." % (
+                               across, A, shift0, min(tb), max(tb), ft[0], ft[2], gt[0], gt[2], fs[0], fs[2], gs[0], gs[2],
+                               sum(dex) / len(dex), par["transient"], par["strain"], ft[0] - gt[0], fs[0] - gs[0]))
+    return lines, summary
 
 
 def _batchelor_cells(base, load, main):
@@ -2640,7 +2664,7 @@ def batchelor():
         if len(dilute) >= 3:
             a, b, sa, sb = _linear_fit([1.0 / r["across"] for r in dilute], [r["c_eff"] for r in dilute])
             dilute_line = "%.2f +- %.2f" % (a, sa)
-    cell_summary, cell_out, ext_k, long_summary = [], None, {}, []
+    cell_summary, cell_out, ext_k, long_summary, shifted_summary = [], None, {}, [], []
     if sweeps:
         est = (("eta_rel", "err", "total stress"), ("stresslet", "stresslet_err", "stresslets"))
         fig, ax = p.subplots(1, 2, figsize=(11, 4.4))
@@ -2690,7 +2714,8 @@ def batchelor():
         lines += ["Intrinsic viscosity: the weighted fit of reference::fit_intrinsic_viscosity,",
                   "eta_rel - 1 - 6.2 phi^2 = k phi (weights 1/err^2, error scaled by sqrt(chi^2/dof) when above 1).",
                   "Target 2.5 +- 0.15 (DPD reached 2.46 +- 0.26).", ""]
-        lines += _batchelor_shifted(base, load, sweeps)
+        shifted_lines, shifted_summary = _batchelor_shifted(base, load, sweeps)
+        lines += shifted_lines
         if len(complete) >= 2:
             (a1, r1), (a2, r2) = sorted(complete.items())[-2:]
             by1 = {r["sm"]["results"]["bodies"]: r for r in r1}
@@ -2872,6 +2897,7 @@ def batchelor():
                        % (top["phi"], early, par["transient"], 100 * (early / bt - 1), late, par["strain"],
                           100 * (late / bt - 1), ("%.2f d" % min(gaps)) if gaps else "not recorded"))
         summary += long_summary
+        summary += shifted_summary
         summary += cell_summary
         # What the remaining difference is, from the numbers above: resolution (the sweeps' k
         # against dx), the fluid's excess (a stress the continuum does not have), the placement
