@@ -3616,7 +3616,6 @@ def _force_limit_full_cell(add):
         hours = seg[1] * bs["results"]["steps"] / 3600 if seg else float("nan")
         # A step's cost split as the profile found it: the solve's applications (solve) and the rest, per step.
         ratio = solve * pa / pb + (1 - solve) * sa / sb
-        _FORCE_LIMIT_PROJECTED[tag] = (ratio, solve)
         measured = ""
         bidle = FULL_IDLE_FROM.get(base)
         if tag in FORCE_LIMIT_PARTIAL_IDLE and bidle and b[5] >= bidle[0]:
@@ -3644,10 +3643,7 @@ def _force_limit_full_cell(add):
                 math.log((a[1] / a[0]) / (b[1] / b[0])) / math.log(sb / sa), 100 * solve, ratio, ratio * hours, hours,
                 "" if measured else ", not a measurement (the partial run shared the machine, so its wall time says nothing)",
                 measured,
-                _force_limit_full_result(tag, base, k), _force_limit_side_by_side(tag, base, k)))
-
-
-_FORCE_LIMIT_PROJECTED = {}  # tag -> the projected cost ratio (_force_limit_full_cell)
+                _force_limit_full_result(tag, base, k), _force_limit_side_by_side(tag, base, k, ratio, solve)))
 
 
 # The k run and its k = 1/16 run resumed side by side from their last checkpoints near the end of the
@@ -3662,10 +3658,11 @@ FORCE_LIMIT_SIDE_BY_SIDE = {
 }
 
 
-def _force_limit_side_by_side(tag, base, k):
+def _force_limit_side_by_side(tag, base, k, projected, solve):
     """The cost ratio of the k run against the k = 1/16 one from the two resumed side by side
     (FORCE_LIMIT_SIDE_BY_SIDE): over the wall-clock span both were running, wall time, steps and
-    operator applications per second of simulated time, as text."""
+    operator applications per second of simulated time, against the projected ratio (the solve
+    taken as the fraction `solve` of a step), as text."""
     if tag not in FORCE_LIMIT_SIDE_BY_SIDE:
         return ""
     lead, how = FORCE_LIMIT_SIDE_BY_SIDE[tag]
@@ -3702,8 +3699,8 @@ def _force_limit_side_by_side(tag, base, k):
             "runs: read it to a few per cent). The force limit's k is no lever on the cost; the cost of an "
             "application is." % (
                 how, hi - lo, b[4], b[5], b[6], a[4], a[5], k, a[6], a[0], b[0], a[0] / b[0], a[2], b[2],
-                100 * (a[2] / b[2] - 1), a[3], b[3], k, 100 * (1 - a[0] / b[0]), 100 * (1 - _FORCE_LIMIT_PROJECTED[tag][0]),
-                100 * (1 - _FORCE_LIMIT_PROJECTED[tag][1]), a[1] / b[1], a[2] / b[2], a[0] / b[0],
+                100 * (a[2] / b[2] - 1), a[3], b[3], k, 100 * (1 - a[0] / b[0]), 100 * (1 - projected),
+                100 * (1 - solve), a[1] / b[1], a[2] / b[2], a[0] / b[0],
                 max(0.0, 100 * (a[0] / b[0] - a[2] / b[2]) / (a[1] / b[1] - a[2] / b[2]))))
 
 
