@@ -3733,6 +3733,85 @@ def _force_limit_full_result(tag, base, k):
     return text
 
 
+def _block_largest(x):
+    """The anisotropy study's block error of a series (studies/anisotropy.lua): the standard error of
+    the mean of consecutive blocks, blocks doubling in length, the largest over levels with >= 4 blocks."""
+    err = 0.0
+    while len(x) >= 4:
+        m = sum(x) / len(x)
+        err = max(err, math.sqrt(sum((v - m) ** 2 for v in x) / (len(x) - 1) / len(x)))
+        x = [0.5 * (x[2 * k] + x[2 * k + 1]) for k in range(len(x) // 2)]
+    return err
+
+
+TENSOR_KEYS = (("xx", "pxx"), ("yy", "pyy"), ("zz", "pzz"), ("xy", "pxy"))
+
+
+def _tensor_section(rows, add):
+    """The orientation tensor <p p> of runs (label, run) over their windows, next to Jeffery's from the
+    same initial axes over the same window (the reference module), the start's, and the halves of the
+    window for <p_z p_z>: Jeffery's equation conserves each body's orbit constant, so a drift of <p_z p_z>
+    (the vorticity component) is what Jeffery's single-body orbits cannot do."""
+    add("")
+    add("## Orientation tensor")
+    add("")
+    add("<p_a p_b> averaged over the bodies and over the window (trapezoidal rule, as the angle), against "
+        "`slurry.reference.jeffery_ensemble` from the same initial axes over the same window (`tensor_sim`, "
+        "`tensor_theory` and `tensor_initial` of each run's summary.json). The sim's error is the block error "
+        "of its ensemble-mean series (as phi_sim's block part: collective fluctuations; the series is in "
+        "orientation.csv); Jeffery from the same axes has no sampling error of its own against the sim. "
+        "The last columns: <p_z p_z> over the first and second half of the window. Each body's Jeffery orbit "
+        "is periodic, so Jeffery's <p_z p_z> only oscillates with the ensemble's coherent half period; for "
+        "spheres (r = 1) it is constant, the start's value.")
+    add("")
+    add("| r_e | run | window | <p_x p_x> sim | Jeffery | <p_y p_y> sim | Jeffery | <p_z p_z> sim | Jeffery | "
+        "<p_x p_y> sim | Jeffery | start (xx, yy, zz, xy) | <p_z p_z> sim, first half | second half |")
+    add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    drifts = []
+    for label, r in rows:
+        res = r["res"]
+        lo, hi = res["window"]
+        g = [float(x["strain"]) for x in r["series"]]
+        inwin = [x for x, s in zip(r["series"], g) if s >= lo - 1e-9]
+        cells = []
+        for k, col in TENSOR_KEYS:
+            e = _block_largest([float(x[col]) for x in inwin])
+            cells.append("%.4f ± %.4f | %.4f" % (res["tensor_sim"][k], e, res["tensor_theory"][k]))
+        t0 = res["tensor_initial"]
+        mid = 0.5 * (lo + hi)
+        zz = [float(x["pzz"]) for x in r["series"]]
+        h1, h2 = _trapezoid(g, zz, lo, mid), _trapezoid(g, zz, mid, hi)
+        add("| %.2f | %s | [%g, %g] | %s | %.3f, %.3f, %.3f, %+.3f | %.4f | %.4f |" % (
+            r["aspect"], label, lo, hi, " | ".join(cells), t0["xx"], t0["yy"], t0["zz"], t0["xy"], h1, h2))
+        drifts.append((r, h1, h2, res["tensor_sim"]["zz"] - res["tensor_theory"]["zz"]))
+    full = [(r, h1, h2, dz) for r, h1, h2, dz in drifts if r["config"] == "fullimex"]
+    if full:
+        add("")
+        add("- In the paper's cell <p_z p_z> (sim − Jeffery over the window) is %s; from the window's first half "
+            "to its second it changes by %s." % (
+                ", ".join("%+.4f (r = %.2f, seed %d)" % (dz, r["aspect"], r["seed"]) for r, _, _, dz in full),
+                ", ".join("%+.4f" % (h2 - h1) for _, h1, h2, _ in full)))
+        above = sum(1 for r, _, _, dz in full if r["aspect"] > 1.0 and dz > 0)
+        aniso = sum(1 for r, _, _, _ in full if r["aspect"] > 1.0)
+        n = sorted({r["res"]["bodies"] for r, _, _, _ in drifts})
+        add("- At r = 1 Jeffery keeps each axis on its circle about z, so its <p_z p_z> stays at the start's; "
+            "wherever the sim's moves, the neighbours have turned the axes out of their orbits (hydrodynamic "
+            "interaction, the lattice's noise): a rotary diffusion Jeffery's single-body equation has not. "
+            "An ensemble whose axes that diffusion has fully randomised scatters about 1/3 by sqrt(4/45 / n) "
+            "(%s), as large as the excesses here, so the sign of the excess at r > 1 (above Jeffery's in %d "
+            "of %d runs in the paper's cell) is not, from these runs, evidence of a drift towards the vorticity "
+            "axis. A drift across orbits alone would not move the mean projected angle (every orbit's azimuth "
+            "obeys the same dphi/dt: the long-time limit above); what moves it is how long the bodies stay near "
+            "the flow direction: <p_x p_x> above Jeffery's and <p_y p_y> below it in %d of the %d runs at r > 1 "
+            "in the table." % (
+                ", ".join("%.3f for %d bodies" % (math.sqrt(4.0 / 45.0 / k), k) for k in reversed(n)), above, aniso,
+                sum(1 for r, _, _, _ in drifts if r["aspect"] > 1.0
+                    and r["res"]["tensor_sim"]["xx"] > r["res"]["tensor_theory"]["xx"]
+                    and r["res"]["tensor_sim"]["yy"] < r["res"]["tensor_theory"]["yy"]),
+                sum(1 for r, _, _, _ in drifts if r["aspect"] > 1.0)))
+    return drifts
+
+
 def table3():
     theory_rows = read_csv("table3_theory.csv")
     tsum = read_summary("table3_theory_summary.json")
@@ -3842,6 +3921,10 @@ def table3():
     add("Long-time limit: every orbit's azimuth obeys dphi/dt = gdot/2 (1 + lambda cos 2phi) whatever its orbit "
         "constant, so the infinite-strain average is (2/pi) int_0^{pi/2} atan(r tan s) ds for any ensemble "
         "(`jeffery_mean_projected_angle`, closed form with the dilogarithm).")
+    tensor_rows = [("the paper's cell, seed %d" % r["seed"], r) for a in aspects for r in _longest_per_seed(fullimex_all, a)]
+    tensor_rows += [("%s, seed %d" % (main_config, r["seed"]), r) for a in aspects for r in sims.get(a, [])]
+    if tensor_rows:
+        _tensor_section(tensor_rows, add)
     variants = [v for v in ("main", "half_n", "half_strain", "strain_50") if v in by[aspects[0]]]
     if len(variants) > 1:
         add("")
