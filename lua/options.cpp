@@ -397,6 +397,7 @@ const OptionTable& param_options() {
       {
           other("min", "number", "", "nil", "smallest accepted value (number parameters)"),
           other("max", "number", "", "nil", "largest accepted value (number parameters)"),
+          other("above", "number", "", "nil", "the value must exceed this (number parameters; above = 0: positive)"),
           other("choices", "list", "", "nil", "the accepted values"),
       },
       "A parameter's type is its default's (number, integer, string, boolean); an override that does not parse, "

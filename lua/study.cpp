@@ -48,7 +48,7 @@ bool is_identifier(const std::string& s) {
   return true;
 }
 
-// param(name, default, description [, {min=, max=, choices={...}}])
+// param(name, default, description [, {min=, max=, above=, choices={...}}])
 int lua_param(lua_State* L) { return study_of(L).declare_parameter(L); }
 
 int lua_out_dir(lua_State* L) {
@@ -288,7 +288,7 @@ Study::~Study() {
 int Study::declare_parameter(lua_State* L) {
   int nargs = lua_gettop(L);
   if (nargs < 3 || nargs > 4) {
-    throw ScriptError("param(name, default, description [, {min=, max=, choices=}]) takes 3 or 4 arguments, got " +
+    throw ScriptError("param(name, default, description [, {min=, max=, above=, choices=}]) takes 3 or 4 arguments, got " +
                       std::to_string(nargs));
   }
   if (lua_type(L, 1) != LUA_TSTRING) throw ScriptError("param: the name must be a string");
@@ -311,12 +311,13 @@ int Study::declare_parameter(lua_State* L) {
   }
   p.default_text = lua_value_text(L, 2);
 
-  std::optional<double> lo, hi;
+  std::optional<double> lo, hi, above;
   std::vector<std::string> choices;
   if (nargs == 4) {
     check_keys(L, 4, "param '" + name + "' options", param_options().keys());
     if (has_field(L, 4, "min")) lo = get_number(L, 4, "min", "param '" + name + "'");
     if (has_field(L, 4, "max")) hi = get_number(L, 4, "max", "param '" + name + "'");
+    if (has_field(L, 4, "above")) above = get_number(L, 4, "above", "param '" + name + "'");
     lua_getfield(L, 4, "choices");
     if (!lua_isnil(L, -1)) {
       lua_Integer n = luaL_len(L, -1);
@@ -366,8 +367,16 @@ int Study::declare_parameter(lua_State* L) {
   const std::string label = p.overridden ? "parameter " + name + " (from the command line)" : "parameter " + name;
   if (lua_type(L, value) == LUA_TNUMBER) {
     double v = lua_tonumber(L, value);
-    if (lo && v < *lo) throw ScriptError(label + " = " + lua_value_text(L, value) + " is below its minimum " + std::to_string(*lo));
-    if (hi && v > *hi) throw ScriptError(label + " = " + lua_value_text(L, value) + " is above its maximum " + std::to_string(*hi));
+    auto text = [](double b) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.10g", b);
+      return std::string(buf);
+    };
+    if (lo && v < *lo) throw ScriptError(label + " = " + lua_value_text(L, value) + " is below its minimum " + text(*lo));
+    if (hi && v > *hi) throw ScriptError(label + " = " + lua_value_text(L, value) + " is above its maximum " + text(*hi));
+    if (above && !(v > *above)) {
+      throw ScriptError(label + " = " + lua_value_text(L, value) + " must be above " + text(*above) + " (" + p.description + ")");
+    }
   }
   if (!choices.empty()) {
     std::string v = lua_value_text(L, value);

@@ -23,21 +23,22 @@
 -- (tests/io/test_resume_anisotropy.sh).
 
 -- Parameters -------------------------------------------------------------------
-local aspect     = param("aspect", 1.0, "aspect ratio r = a/b of the prolate spheroids (1.0: spheres; Table 3: 1.0, 1.25, 1.5)",
-                         { min = 1 })
+local aspect     = param("aspect", 1.0, "aspect ratio r = a/b of the spheroids, a along the symmetry axis (> 1: prolate, "
+                         .. "< 1: oblate, 1.0: spheres; Table 3: 1.0, 1.25, 1.5)", { above = 0 })
 local phi        = param("phi", 0.22, "target volume fraction (nominal shapes over the cell)", { min = 1e-3, max = 0.35 })
 local n          = param("n", 180, "number of bodies (the cell edge follows from n, phi and the body volume)", { min = 1 })
 local d          = param("d", 35e-6, "volume-equivalent diameter [m]: a b^2 = d^3 with a = r b (the paper's particle size)",
-                         { min = 0 })
-local h          = param("h", 4e-6, "smoothing length [m]")
-local dx         = param("dx", h, "largest lattice spacing [m] (default h; lowered to fit a whole number across the cell)")
-local rate       = param("rate", 60.0, "shear rate [1/s]", { min = 0 })
-local eta        = param("viscosity", 0.42, "solvent viscosity [Pa s]", { min = 0 })
+                         { above = 0 })
+local h          = param("h", 4e-6, "smoothing length [m]", { above = 0 })
+local dx         = param("dx", h, "largest lattice spacing [m] (default h; lowered to fit a whole number across the cell)",
+                         { above = 0 })
+local rate       = param("rate", 60.0, "shear rate [1/s]", { above = 0 })
+local eta        = param("viscosity", 0.42, "solvent viscosity [Pa s]", { above = 0 })
 local strain     = param("strain", 16.0, "total strain rate * t (16: about two Jeffery half periods after the transient)", { min = 0 })
 local transient  = param("transient", 2.0, "strain left out of the averages (start-up of the flow around the bodies)",
                          { min = 0 })
 local seed       = param("seed", 1, "placement seed (centres and axes)", { min = 0 })
-local Re         = param("Re", 0.1, "particle Reynolds number rho rate (d/2)^2 / eta (sets the scaled density)", { min = 0 })
+local Re         = param("Re", 0.1, "particle Reynolds number rho rate (d/2)^2 / eta (sets the scaled density)", { above = 0 })
 local per_strain = param("samples_per_strain", 10, "orientation samples per unit strain", { min = 1 })
 local shifting   = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
@@ -75,6 +76,7 @@ local R = slurry.reference
 local b_len = d / aspect^(1 / 3)
 local a_len = aspect * b_len
 local v_body = math.pi / 6 * a_len * b_len * b_len
+local minor = math.min(a_len, b_len)  -- the shortest full axis (b prolate, a oblate)
 -- Cell edge from n, phi and the body volume. The scene needs a whole number
 -- of lattice spacings across it: rather than round the edge (which moves the
 -- fraction by 3 dx / L, 6% for a reduced cell of 11 dx), the spacing is
@@ -118,9 +120,9 @@ bcsv:close()
 -- differs from the nominal shapes by O(dx / d) (physics.md section 5).
 local phi_effective = members * dx_used^3 / L^3
 local info = sim:info()
-slurry.log(string.format("anisotropy: r = %.3g, %d bodies (a = %.3g um, b = %.3g um, %.1f lattice spacings across b), cell %.4g um = %d dx, " ..
+slurry.log(string.format("anisotropy: r = %.3g, %d bodies (a = %.3g um, b = %.3g um, %.1f lattice spacings across %s), cell %.4g um = %d dx, " ..
                          "%d particles (%d in bodies), phi nominal %.4f effective %.4f, rho %.4g kg/m^3, dt %.3g s",
-                         aspect, #bodies, a_len * 1e6, b_len * 1e6, b_len / dx_used, L * 1e6, cells,
+                         aspect, #bodies, a_len * 1e6, b_len * 1e6, minor / dx_used, aspect < 1 and "a" or "b", L * 1e6, cells,
                          sim:particle_count(), members, phi_nominal, phi_effective, rho, info.dt))
 
 -- Theory: Jeffery from the bodies' own initial axes --------------------------------
@@ -153,7 +155,7 @@ local function projected_deg(p)
 end
 
 -- Closest pair of centres (Lees-Edwards images: crossing y shifts x by the
--- offset rate Ly t), in units of the minor axis b: below 1 two bodies overlap
+-- offset rate Ly t), in units of the shortest axis (b, or a if oblate): below 1 two bodies overlap
 -- for certain (there is no contact force; only the SPH pressure between the
 -- member particles keeps them apart).
 local function closest_pair_over_b(t)
@@ -172,7 +174,7 @@ local function closest_pair_over_b(t)
       best = math.min(best, math.sqrt(rx * rx + ry * ry + rz * rz))
     end
   end
-  return best / b_len
+  return best / minor
 end
 
 local csv = slurry.csv("orientation.csv", { "t", "strain", "mean_angle_deg", "running_average_deg", "pxx", "pyy", "pzz",
@@ -300,7 +302,8 @@ local results = {
   initial_angle_deg = theory.initial_angle_deg,
   spin_ratio = spin_sum / math.max(spin_n, 1), closest_pair_over_b = closest_min,
   bodies = nb, body_particles = members, particles = sim:particle_count(), cell = L,
-  axes = { a_len, b_len }, lattice_across_b = b_len / dx_used, dx = dx_used, cells_across = cells,
+  axes = { a_len, b_len }, lattice_across_b = b_len / dx_used,
+  lattice_across_minor = minor / dx_used, dx = dx_used, cells_across = cells,
   steps = stats.steps, wall_time_s = stats.wall_time_s, particle_steps_per_s = stats.particle_steps_per_s,
   -- dt: the set-up's; dt_min, dt_max, dt_mean: the run's (a sample time or
   -- the force limit can cut a step below dt).
@@ -314,7 +317,7 @@ local results = {
 }
 slurry.result(results)
 slurry.log(string.format("anisotropy: r = %.3g: phi_sim %.3f +- %.3f deg (ensemble %.3f, block %.3f), theory %.3f +- %.3f, " ..
-                         "sim - theory %+.3f +- %.3f (paired); spin %.3f of -rate/2, closest pair %.3f b; %d steps in %.1f s (%.3g particle-steps/s)",
+                         "sim - theory %+.3f +- %.3f (paired); spin %.3f of -rate/2, closest pair %.3f %s; %d steps in %.1f s (%.3g particle-steps/s)",
                          aspect, phi_sim, phi_sim_err, err_ensemble, err_block, theory.mean_angle_deg, theory.stderr_deg,
-                         phi_sim - theory.mean_angle_deg, diff_err, results.spin_ratio, closest_min, stats.steps, stats.wall_time_s,
+                         phi_sim - theory.mean_angle_deg, diff_err, results.spin_ratio, closest_min, aspect < 1 and "a" or "b", stats.steps, stats.wall_time_s,
                          stats.particle_steps_per_s))

@@ -8,13 +8,13 @@
 -- Angles as in studies/jeffery.lua: phi from the gradient direction y
 -- towards the flow x, unwrapped (180 is the start orientation again, after
 -- the disturbance flow has developed; at t = 0 the fluid is still in pure shear).
-local h        = param("h", 0.2e-3, "smoothing length = lattice spacing [m]")
-local a        = param("a", 1.3e-3, "major axis, full length [m]")
-local b        = param("b", 0.9e-3, "minor axis, full length [m]")
-local L        = param("box", 5e-3, "cell edge [m]")
-local rate     = param("rate", 30.0, "shear rate [1/s]", { min = 0 })
-local eta      = param("viscosity", 3.0, "dynamic viscosity [Pa s]")
-local Re       = param("Re", 0.1, "particle Reynolds number rate (a/2)^2 rho / eta (sets the density)")
+local h        = param("h", 0.2e-3, "smoothing length = lattice spacing [m]", { above = 0 })
+local a        = param("a", 1.3e-3, "major axis, full length [m]", { above = 0 })
+local b        = param("b", 0.9e-3, "minor axis, full length [m]", { above = 0 })
+local L        = param("box", 5e-3, "cell edge [m]", { above = 0 })
+local rate     = param("rate", 30.0, "shear rate [1/s]", { above = 0 })
+local eta      = param("viscosity", 3.0, "dynamic viscosity [Pa s]", { above = 0 })
+local Re       = param("Re", 0.1, "particle Reynolds number rate (a/2)^2 rho / eta (sets the density)", { above = 0 })
 local angles_s = param("angles", "45,180", "orientation angles [deg] at which to sample, comma-separated, increasing")
 local n        = param("n", 100, "grid points along each edge of the cell")
 local digits   = param("digits", 17, "significant digits in the CSV (17: exact)")

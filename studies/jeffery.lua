@@ -6,17 +6,17 @@
 -- 90 and 180 degrees and the angle errors as results.
 local dim      = param("dim", 2, "dimension (2: elliptic cylinder; 3: prolate spheroid, axis in the flow-gradient plane)",
                        { choices = { 2, 3 } })
-local h        = param("h", 0.2e-3, "smoothing length [m]")
-local dx       = param("dx", h, "lattice spacing [m] (default h)")
-local a        = param("a", 1.3e-3, "major axis, full length [m]")
-local b        = param("b", 0.9e-3, "minor axis, full length [m]")
+local h        = param("h", 0.2e-3, "smoothing length [m]", { above = 0 })
+local dx       = param("dx", h, "lattice spacing [m] (default h)", { above = 0 })
+local a        = param("a", 1.3e-3, "major axis, full length [m]", { above = 0 })
+local b        = param("b", 0.9e-3, "minor axis, full length [m]", { above = 0 })
 local c        = param("c", 0.0, "3D: the third axis, along the vorticity z, full length [m] (0: b, the prolate spheroid; "
                        .. "Jeffery's in-plane rotation of an ellipsoid with an axis along z does not depend on it)", { min = 0 })
-local L        = param("box", 5e-3, "cell edge [m]")
+local L        = param("box", 5e-3, "cell edge [m]", { above = 0 })
 local Lz       = param("box_z", L, "3D: cell edge along the vorticity direction z [m]")
-local rate     = param("rate", 30.0, "shear rate [1/s]", { min = 0 })
-local eta      = param("viscosity", 3.0, "dynamic viscosity [Pa s]")
-local Re       = param("Re", 0.1, "particle Reynolds number rate (a/2)^2 rho / eta (sets the density)")
+local rate     = param("rate", 30.0, "shear rate [1/s]", { above = 0 })
+local eta      = param("viscosity", 3.0, "dynamic viscosity [Pa s]", { above = 0 })
+local Re       = param("Re", 0.1, "particle Reynolds number rate (a/2)^2 rho / eta (sets the density)", { above = 0 })
 local periods  = param("periods", 1.0, "simulated time in Jeffery periods")
 local kernel   = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_spline", "wendland_c2" } })
 local model    = param("viscosity_model", "stabilised", "viscous operator",

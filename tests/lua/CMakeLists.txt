@@ -13,6 +13,14 @@ slurry_lua_test(lua_bad_parameter_value ${D}/params.lua ARGS n=abc
   EXPECT_ERROR "params.lua:3: command-line parameter n=abc: not a number")
 slurry_lua_test(lua_param_overrides ${D}/params.lua ARGS h=2.5e-4 n=7 label=abc flag=true
   CHECK_SUMMARY ${D}/check_params_summary.lua)
+slurry_lua_test(lua_param_above ${D}/params_bounds.lua ARGS rate=0
+  EXPECT_ERROR "params_bounds.lua:2: parameter rate \\(from the command line\\) = 0 must be above 0 \\(shear rate \\[1/s\\]\\)")
+slurry_lua_test(lua_param_max ${D}/params_bounds.lua ARGS phi=0.5
+  EXPECT_ERROR "params_bounds.lua:3: parameter phi \\(from the command line\\) = 0.5 is above its maximum 0\\.3($|[^0-9])")
+slurry_lua_test(lua_param_in_bounds ${D}/params_bounds.lua ARGS rate=1e-9 phi=0)
+# A study's zero rate is refused at its declaration, not as an infinite density further on.
+slurry_lua_test(lua_study_zero_rate ${PROJECT_SOURCE_DIR}/studies/anisotropy.lua ARGS rate=0
+  EXPECT_ERROR "anisotropy.lua:[0-9]+: parameter rate \\(from the command line\\) = 0 must be above 0")
 # slurry.reference (issue 4): theory the simulations are judged by.
 slurry_lua_test(reference_closed_form ${CMAKE_CURRENT_SOURCE_DIR}/reference_closed_form.lua)
 slurry_lua_test(reference_orbit ${CMAKE_CURRENT_SOURCE_DIR}/reference_orbit.lua)
