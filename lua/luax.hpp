@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <new>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,9 @@ int protect(lua_State* L) {
   } catch (const LocatedError& e) {
     message = e.what();
     located = true;
+  } catch (const std::bad_alloc&) {
+    message = "out of memory (std::bad_alloc): this call needed more memory than the machine has; "
+              "a coarser dx or a smaller box needs less";
   } catch (const std::exception& e) {
     message = e.what();
   }

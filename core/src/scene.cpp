@@ -8,8 +8,11 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <numbers>
 #include <numeric>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace slurry {
 
@@ -82,6 +85,31 @@ Scene<D>::Scene(SceneConfig<D> config)
   evaluate(false);
 }
 
+// A scene too large for the machine is refused before it is allocated (a
+// std::bad_alloc half-way through, or the kernel's OOM killer, names nothing).
+// The estimate is a lower bound: the neighbour list's entries (index, image,
+// d, W, F: 21 + 8 D bytes each, for 0.8 of the lattice sites within the
+// support) and the particles' own x, v, v_est, a, rho, p, m; the passes'
+// other arrays (and the imex solve's) come on top.
+template <int D>
+void Scene<D>::check_memory(size_t particles) const {
+  const double support = std::visit([](const auto& k) { return k.support(); }, kernel_);
+  const double ball = D == 2 ? std::numbers::pi * support * support
+                             : 4.0 / 3.0 * std::numbers::pi * support * support * support;
+  const double neighbours = 0.8 * ball / std::pow(config_.dx, D);
+  const double bytes = static_cast<double>(particles) * (neighbours * (21 + 8 * D) + (4 * D + 3) * 8);
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return;
+  const double memory = static_cast<double>(pages) * static_cast<double>(page);
+  if (bytes > memory) {
+    constexpr double GiB = 1024.0 * 1024.0 * 1024.0;
+    throw std::invalid_argument("the lattice would hold " + std::to_string(particles) + " particles with ~" +
+                                fmt(std::round(neighbours)) + " neighbours each, which need at least " +
+                                fmt(bytes / GiB) + " GiB, more than this machine's " + fmt(memory / GiB) +
+                                " GiB: raise dx or shrink the box");
+  }
+}
+
 template <int D>
 void Scene<D>::place_lattice() {
   std::array<int, D> n;
@@ -97,7 +125,8 @@ void Scene<D>::place_lattice() {
     }
     total *= static_cast<size_t>(n[k]);
   }
-  if (total > 200'000'000) throw std::invalid_argument("scene would need " + std::to_string(total) + " particles");
+  if (total > 200'000'000) throw std::invalid_argument("the lattice would hold " + std::to_string(total) + " particles, more than 200000000");
+  check_memory(total);
   x_.resize(total);
   v_.assign(total, Vec<D>::Zero());
   id_.resize(total);

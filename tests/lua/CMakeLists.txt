@@ -128,3 +128,6 @@ slurry_lua_test(anisotropy_empty_window ${CMAKE_SOURCE_DIR}/studies/anisotropy.l
 slurry_lua_test(anisotropy_reduced ${CMAKE_SOURCE_DIR}/studies/anisotropy.lua
   ARGS aspect=1.0 n=27 h=8.75e-6 strain=0.6 transient=0.3 seed=1 --threads 1
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_anisotropy_reduced.lua)
+# A scene larger than the machine's memory is refused before it is allocated, with its size.
+slurry_lua_test(lua_scene_too_large ${D}/scene_too_large.lua
+  EXPECT_ERROR "scene_too_large.lua:3: scene: the lattice would hold [0-9]+ particles with ~[0-9]+ neighbours each, which need at least [0-9.]+ GiB, more than this machine's [0-9.]+ GiB: raise dx or shrink the box")

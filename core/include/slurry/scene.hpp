@@ -494,6 +494,7 @@ class Scene {
   std::vector<Mat<D>> G_;                 // stabilised model: velocity gradient
 
   void place_lattice();
+  void check_memory(size_t particles) const;
   void set_masses();
   void choose_sound_speed();
   double automatic_sound_speed(double rho0) const;
