@@ -26,7 +26,8 @@
 local aspect     = param("aspect", 1.0, "aspect ratio r = a/b of the spheroids, a along the symmetry axis (> 1: prolate, "
                          .. "< 1: oblate, 1.0: spheres; Table 3: 1.0, 1.25, 1.5)", { above = 0 })
 local phi        = param("phi", 0.22, "target volume fraction (nominal shapes over the cell)", { min = 1e-3, max = 0.35 })
-local n          = param("n", 180, "number of bodies (the cell edge follows from n, phi and the body volume)", { min = 1 })
+local n          = param("n", 180, "number of bodies (the cell edge follows from n, phi and the body volume; at least 2: "
+                         .. "the errors are spreads over the bodies)", { min = 2 })
 local d          = param("d", 35e-6, "volume-equivalent diameter [m]: a b^2 = d^3 with a = r b (the paper's particle size)",
                          { above = 0 })
 local h          = param("h", 4e-6, "smoothing length [m]", { above = 0 })
