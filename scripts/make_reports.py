@@ -2410,12 +2410,13 @@ def _batchelor_cells(base, load, main):
     return lines, summary, out
 
 
-def _batchelor_long(base, load):
-    """The 4-across runs over a long strain (reports/data/batchelor/long/, scripts/regenerate_reports.sh
-    batchelor_long): the stress parts strain unit by strain unit."""
+def _batchelor_long(base, load, sub="long"):
+    """The runs of one sweep over a long strain (reports/data/batchelor/long/ at 4 across, long_across<A>/
+    at another resolution; scripts/regenerate_reports.sh batchelor_long): the stress parts strain unit by
+    strain unit."""
     import glob
     runs = []
-    for path in glob.glob(os.path.join(base, "long", "summary_phi*.json")):
+    for path in glob.glob(os.path.join(base, sub, "summary_phi*.json")):
         sm, series = load(path)
         runs.append((sm["results"]["phi_nominal"], sm, series))
     if not runs:
@@ -2423,13 +2424,15 @@ def _batchelor_long(base, load):
     runs.sort(key=lambda x: (x[1]["parameters"]["shifting"] != 0.5, x[1]["parameters"]["shifting"], x[0]))
     par0 = runs[0][1]["parameters"]
     shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
-    lines = ["### A longer strain: is there a steady state?", "",
+    across = round(par0["d"] / par0["h"])
+    lines = ["### A longer strain: is there a steady state?%s" % ("" if sub == "long" else " (%d across)" % across), "",
              "The %g-across sweep's runs at two fractions (seed %d, %.3g mm cell) continued to strain %g "
-             "(`scripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
+             "(`%sscripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
              "in Stokes flow the fluid's viscous part is 1 (the mean strain rate is imposed and the spheres' interiors "
              "do not strain) and its pressure part 0 (the pressure is isotropic), so the spheres' stresslets alone "
              "should carry Batchelor's increment eta_B - 1.%s" % (
-                 round(par0["d"] / par0["h"]), par0["seed"], par0["box"] * 1e3, par0["strain"],
+                 across, par0["seed"], par0["box"] * 1e3, par0["strain"],
+                 "" if sub == "long" else "BATCHELOR_LONG_ACROSS=%d BATCHELOR_LONG_STRAIN=%g " % (across, par0["strain"]),
                  "" if len(shifts) == 1 else " The particle-shifting strength A (the study's default 0.5) is varied: "
                  "how strongly the fluid is pushed back towards a uniform arrangement."), "",
              "| shifting A | phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
@@ -2800,6 +2803,10 @@ def batchelor():
         lines += cell_lines
         long_lines, long_summary = _batchelor_long(base, load)
         lines += long_lines
+        for sub in sorted(os.path.basename(p) for p in glob.glob(os.path.join(base, "long_across*"))):
+            more_lines, more_summary = _batchelor_long(base, load, sub)
+            lines += more_lines
+            long_summary += more_summary
         # Where the stress sits over time: the parts' means early and late in each run.
         lines += ["### The stress parts over time", "",
                   "Means of the total and of its parts (each / (rate eta_s)) over an early window (from the",
@@ -3305,6 +3312,9 @@ FULL_MIXED = {
 FULL_SHARED = {
     "fullimex_r1.25_s1_g16f60": "session 19: a build, the CI suite and two short diagnostic probes at the lowest "
                                 "CPU priority, and a profiler attached for 60 s, over the whole run",
+    "fullimex_r1.25_s2_g16f60": "session 22: three builds of the binary and the tests, ~20 short tests (the "
+                                "reduced anisotropy test among them), two small study runs and a package install, "
+                                "all at the lowest CPU priority, over steps ~40-640",
 }
 
 
@@ -3392,8 +3402,11 @@ def _full_longer_step(fullimex, add):
                     x["dt_mean"] / x["dt"], 0.1 / pp["rate"] / math.ceil(0.1 / pp["rate"] / x["dt"] - 1e-9),
                     _probe_limits_note(r), float(pp["strain"]), x["steps"], x["operator_applications_per_step"], x["wall_time_s"] / 3600))
         if r["tag"] in FULL_SHARED:
+            hours, strain = x["wall_time_s"] / 3600, float(pp["strain"])
             text += (" The machine was never the run's alone (%s), so its wall time is an upper bound on the "
-                     "cost." % FULL_SHARED[r["tag"]])
+                     "cost%s." % (FULL_SHARED[r["tag"]],
+                                  ": **%.2f h**, within the issue's 2 h per aspect ratio" % hours
+                                  if hours <= 2.0 * strain / 16.0 else ""))
         if r["tag"] in FULL_MIXED:
             text += " " + FULL_MIXED[r["tag"]]
         idle = FULL_IDLE_FROM.get(r["tag"])
@@ -3405,6 +3418,69 @@ def _full_longer_step(fullimex, add):
                          idle[1], seg[3], seg[4], seg[1], seg[2], seg[1] * x["steps"] / 3600, x["steps"],
                          "met" if seg[1] * x["steps"] / 3600 <= 2.0 * float(pp["strain"]) / 16 else "missed"))
         add(text)
+
+
+# Machine calibrations: a full run's first steps rerun on the same machine with an earlier binary
+# (reports/data/anisotropy/log_calib_<revision>_<tag>.txt, the same parameters to strain 0.7): what the
+# code change between the two is worth there, apart from the machine. tag -> (revision, what the earlier
+# binary lacks, the earlier runs on other machines whose cost is compared: (tag, first idle step)).
+FULL_CALIBRATION = {
+    "fullimex_r1.25_s2_g16f60": ("67be56d", "the stabilised operator's two-lane pair passes (8088edc)",
+                                 ("fullimex_r1.0_s1_g16f60", 240)),
+}
+
+
+def _full_calibration(fullimex, add):
+    """How much of a full run's cost is the code and how much the machine (FULL_CALIBRATION)."""
+    for r in fullimex:
+        if r["tag"] not in FULL_CALIBRATION:
+            continue
+        rev, lacks, (other, idle_from) = FULL_CALIBRATION[r["tag"]]
+        path = os.path.join(DATA, "anisotropy", "log_calib_%s_%s.txt" % (rev, r["tag"]))
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            old_rows = _progress_rows(f.read().splitlines())
+        last = old_rows[-1][1]
+        new = _idle_segment("log_%s.txt" % r["tag"], 0, 0, last)
+        old = _idle_segment(os.path.basename(path), 0, 0, last)
+        ref = _idle_segment("log_%s.txt" % other, 0, idle_from, 10 ** 9)
+        if not (new and old and ref):
+            continue
+        s_new, s_old = new[1] / new[2], old[1] / old[2]  # seconds per operator application
+        s_ref = ref[1] / ref[2]
+        late = _idle_segment("log_%s.txt" % r["tag"], 0, idle_from, 10 ** 9)  # the same stretch of this run
+        s_late = late[1] / late[2]
+        hours = r["res"]["wall_time_s"] / 3600
+        add("")
+        add("Code or machine? The first %d steps of `%s` rerun on the same machine with the binary of %s, which "
+            "lacks %s, same parameters and threads, nothing else running: %.1f against %.1f s (%.1f against %.1f "
+            "applications per step), %.4f against %.4f s per application: the later binary takes %.3f of the "
+            "time here, so with the earlier one the whole run would have taken ~%.2f h. A run of a binary with the "
+            "same solver as that one, `%s` (revision %s, another session's machine), went at %.4f s per "
+            "application over steps %d-%d (that machine otherwise idle); this run, over steps %d-%d, at %.4f, "
+            "i.e. ~%.4f with the earlier binary: that machine took %.2fx as long per application, so most of the "
+            "difference between these runs' wall times is the machine. If the later binary gained the same %.3f "
+            "there, that run would take ~%.2f h (a projection, not a measurement)." % (
+                new[0], r["tag"], rev, lacks, new[0] * new[1], old[0] * old[1], new[2], old[2], s_new, s_old,
+                s_new / s_old, hours * s_old / s_new, other, _tag_revision(fullimex, other), s_ref, ref[3], ref[4],
+                late[3], late[4], s_late, s_late * s_old / s_new, s_ref / (s_late * s_old / s_new),
+                s_new / s_old, _tag_hours(fullimex, other, ref) * s_new / s_old))
+
+
+def _tag_revision(fullimex, tag):
+    for r in fullimex:
+        if r["tag"] == tag:
+            return r["sm"].get("revision", "?")[:7]
+    return "?"
+
+
+def _tag_hours(fullimex, tag, seg):
+    """A run's cost at its idle pace: its steps at the idle segment's seconds per step, in hours."""
+    for r in fullimex:
+        if r["tag"] == tag:
+            return r["res"]["steps"] * seg[1] / 3600
+    return float("nan")
 
 
 def _full_alone(fullimex, add):
@@ -4252,6 +4328,7 @@ def table3():
                     "chi^2 = %.1f for %d dof), the paper's %+.2f°; steps and advective limits as in the rows above." % (
                         a, ", ".join(str(r["seed"]) for r in rs), mean, err, chi2, len(rs) - 1, ps - pt))
             _full_alone(fullimex, add)
+            _full_calibration(fullimex, add)
             _full_longer_step(fullimex, add)
         _imex_dt_section(runs, add)
         _force_limit_section(runs, add)

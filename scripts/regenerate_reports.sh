@@ -522,9 +522,12 @@ batchelor_cells() {
 # unit by strain unit. BATCHELOR_LONG_SHIFTING (default 0.5, the study's)
 # lists particle-shifting strengths: does the fluid's pressure part follow
 # how strongly the fluid is kept ordered? (files tagged _A<strength> for
-# strengths other than 0.5)
+# strengths other than 0.5) BATCHELOR_LONG_ACROSS (default 4) picks the
+# sweep (its phi = 0 run normalises): at 8 across the data go to
+# reports/data/batchelor/long_across8/ (strain 6: ~35-50 min a run on one core).
 batchelor_long() {
-  local dir=reports/data/batchelor/long across=4 d=0.32e-3 h eta_s
+  local across=${BATCHELOR_LONG_ACROSS:-4} dir=reports/data/batchelor/long d=0.32e-3 h eta_s
+  [ "$across" = 4 ] || dir=reports/data/batchelor/long_across$across
   h=$(python3 -c "print($d / $across)")
   eta_s=$(python3 -c "import json; print(json.load(open('reports/data/batchelor/across$across/summary_phi0.json'))['results']['eta_eff'])")
   mkdir -p "$dir"
@@ -534,7 +537,7 @@ batchelor_long() {
       (
         tag=phi$phi
         [ "$A" = 0.5 ] || tag=${tag}_A$A
-        out=out/report_batchelor/long/$tag
+        out=out/report_batchelor/$(basename "$dir")/$tag
         "$build"/slurry run studies/batchelor.lua phi="$phi" h="$h" box=1.28e-3 strain="${BATCHELOR_LONG_STRAIN:-10}" \
           shifting="$A" eta_solvent="$eta_s" --threads 1 --out "$out" --quiet
         cp "$out/stress.csv" "$dir/stress_$tag.csv"
