@@ -28,7 +28,9 @@
 #                                          (reports/table3.md; ADVECTIVE=imposed: 5.4 s, 2400
 #                                          steps, ~3.6 h; FACTOR=60 TOL=1e-6: the force limit, not
 #                                          the factor, then sets dt, ~0.00028 s: 963 steps, 2.03 h
-#                                          at an idle machine's pace, r = 1.0)
+#                                          at an idle machine's pace, r = 1.0; with the two-lane
+#                                          passes on a machine 1.36x faster per operator application,
+#                                          968 steps in 1.36 h, r = 1.25, seed 2: reports/table3.md)
 #   scripts/anisotropy_table.sh --convergence
 #                                          the reduced runs again on finer lattices (CELLS,
 #                                          default "20 24" spacings across the cell instead
