@@ -2484,8 +2484,18 @@ def _batchelor_long(base, load, sub="long"):
                         "the stresslets do not" % "; ".join(
                             "%s at A = %g" % (", ".join("%+.3f" % e for e in v), a) for a, v in sorted(by_a.items())))
         else:
-            verdict += ("; a fluid pressure part, which the continuum does not have, makes up much of the rest: the "
-                        "SPH fluid disorders around the spheres and the pair pressure forces' virial turns anisotropic")
+            tots = [x["tot"] for x in stats]
+            excess = [x["excess"] for x in stats]
+            if min(tots) > 0:
+                verdict += ("; the fluid's excess over eta_s rate (pressure and viscous parts, which the continuum does "
+                            "not have: %s) more than makes up the rest, so the total overshoots Batchelor by %.2f-%.2f%% "
+                            "(the sweep's target: within 1.5%%): the SPH fluid disorders around the spheres and the "
+                            "pair forces' virial turns anisotropic" % (
+                                ", ".join("%+.3f" % e for e in excess), 100 * min(tots), 100 * max(tots)))
+            else:
+                verdict += ("; a fluid pressure part, which the continuum does not have, makes up much of the rest "
+                            "(the total %+.2f to %+.2f%% from Batchelor): the SPH fluid disorders around the spheres "
+                            "and the pair pressure forces' virial turns anisotropic" % (100 * min(tots), 100 * max(tots)))
         lines += [verdict[0].upper() + verdict[1:] + ".", ""]
     return lines, ["- A longer strain (%g across, strain %g, per phi the second half's means): " % (
         round(par0["d"] / par0["h"]), par0["strain"]) + verdict + "."] if summary else []
