@@ -12,6 +12,9 @@
 //   bench_sph --steps-scale 0.02   fewer steps (for callgrind instruction counts)
 //   bench_sph --only 2             one dimension
 //   bench_sph --repeat 5           best of 5 runs per figure (default 3)
+//   bench_sph --lammps 4.23,1.20   LAMMPS's 1-rank figures (M particle-steps/s, 2D and 3D) measured on
+//                                  this machine (../shared/peers/lammps/run_all.sh), for a same-machine
+//                                  ratio; the default is the peer README's figures, from another machine
 #include <omp.h>
 
 #include <chrono>
@@ -110,6 +113,8 @@ int main(int argc, char** argv) {
   bool large = false;
   double scale = 1.0;
   int only = 0, repeat = 3;
+  double lammps2 = 2.83, lammps3 = 1.12;  // ../shared/peers/lammps/README.md (another machine of the class)
+  bool lammps_here = false;
   ViscosityModel model = ViscosityModel::morris;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--large")) {
@@ -118,6 +123,13 @@ int main(int argc, char** argv) {
       scale = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--lammps") && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%lf,%lf", &lammps2, &lammps3) != 2 || !(lammps2 > 0) || !(lammps3 > 0)) {
+        std::fprintf(stderr, "bench_sph: --lammps takes the 2D and 3D figures as X,Y (M particle-steps/s), got '%s'\n",
+                     argv[i]);
+        return 2;
+      }
+      lammps_here = true;
     } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
       only = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--model") && i + 1 < argc) {
@@ -127,16 +139,18 @@ int main(int argc, char** argv) {
               : m == "central" ? ViscosityModel::central
                                : ViscosityModel::morris;
     } else {
-      std::fprintf(stderr, "usage: bench_sph [--large] [--only 2|3] [--steps-scale S] [--repeat N] [--model morris|stabilised|stress_tensor|central]\n");
+      std::fprintf(stderr, "usage: bench_sph [--large] [--only 2|3] [--steps-scale S] [--repeat N] [--lammps X2D,X3D] [--model morris|stabilised|stress_tensor|central]\n");
       return 2;
     }
   }
-  std::printf("viscosity model: %s; LAMMPS 1-rank figures from ../shared/peers/lammps (same machine class)\n",
-              to_string(model));
+  std::printf("viscosity model: %s; LAMMPS 1-rank figures %.3g (2D), %.3g (3D) M particle-steps/s, %s\n",
+              to_string(model), lammps2, lammps3,
+              lammps_here ? "measured on this machine (--lammps)"
+                          : "from ../shared/peers/lammps (another machine of the class: --lammps X,Y for this one's)");
   std::printf("dim N         nbrs  Mps/s(1t) Mps/s(2t) per-core  speedup  KE/KE0    analytic  vs LAMMPS/core\n");
   auto steps = [&](int n) { return std::max(1, static_cast<int>(n * scale)); };
-  if (only != 3) report<2>(100, steps(500), model, 2.83, repeat);
-  if (only != 2) report<3>(40, steps(100), model, 1.12, repeat);
+  if (only != 3) report<2>(100, steps(500), model, lammps2, repeat);
+  if (only != 2) report<3>(40, steps(100), model, lammps3, repeat);
   if (large) {
     if (only != 3) report<2>(1000, steps(20), model, 0, repeat);
     if (only != 2) report<3>(100, steps(10), model, 0, repeat);
