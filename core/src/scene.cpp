@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <numbers>
 #include <numeric>
 #include <sstream>
 
@@ -88,15 +87,22 @@ Scene<D>::Scene(SceneConfig<D> config)
 // A scene too large for the machine is refused before it is allocated (a
 // std::bad_alloc half-way through, or the kernel's OOM killer, names nothing).
 // The estimate is a lower bound: the neighbour list's entries (index, image,
-// d, W, F: 21 + 8 D bytes each, for 0.8 of the lattice sites within the
-// support) and the particles' own x, v, v_est, a, rho, p, m; the passes'
-// other arrays (and the imex solve's) come on top.
+// d, W, F: 21 + 8 D bytes each, for the lattice sites within the support)
+// and the particles' own x, v, v_est, a, rho, p, m; the passes' other arrays
+// (and the imex solve's) come on top.
 template <int D>
 void Scene<D>::check_memory(size_t particles) const {
-  const double support = std::visit([](const auto& k) { return k.support(); }, kernel_);
-  const double ball = D == 2 ? std::numbers::pi * support * support
-                             : 4.0 / 3.0 * std::numbers::pi * support * support * support;
-  const double neighbours = 0.8 * ball / std::pow(config_.dx, D);
+  const double q = std::visit([](const auto& k) { return k.support(); }, kernel_) / config_.dx;
+  const int reach = static_cast<int>(std::ceil(q));
+  double neighbours = 0;  // lattice sites at 0 < r < support: the list of a particle of the start
+  for (int i = -reach; i <= reach; ++i) {
+    for (int j = -reach; j <= reach; ++j) {
+      for (int k = (D == 3 ? -reach : 0); k <= (D == 3 ? reach : 0); ++k) {
+        const double r2 = static_cast<double>(i * i + j * j + k * k);
+        if (r2 > 0 && r2 < q * q) neighbours += 1;
+      }
+    }
+  }
   const double bytes = static_cast<double>(particles) * (neighbours * (21 + 8 * D) + (4 * D + 3) * 8);
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   if (pages <= 0 || page <= 0) return;
