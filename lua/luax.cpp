@@ -12,13 +12,14 @@ bool is_internal_source(const char* source) {
   return source == nullptr || std::string_view(source).starts_with("=[slurry");
 }
 
+}  // namespace
+
 std::string format_number(double v) {
   std::ostringstream s;
   s.precision(10);
   s << v;
   return s.str();
 }
-}  // namespace
 
 std::string script_where(lua_State* L) {
   lua_Debug ar;

@@ -35,6 +35,9 @@ struct LocatedError : std::runtime_error {
 // script (skipping C functions and slurry's own embedded Lua chunks).
 std::string script_where(lua_State* L);
 
+// A number as error messages print it (10 significant digits: 0.35, 1e-06).
+std::string format_number(double v);
+
 // Raise a Lua error from C++ code that was called from Lua (never returns).
 [[noreturn]] void raise(lua_State* L, const std::string& message);
 

@@ -367,15 +367,11 @@ int Study::declare_parameter(lua_State* L) {
   const std::string label = p.overridden ? "parameter " + name + " (from the command line)" : "parameter " + name;
   if (lua_type(L, value) == LUA_TNUMBER) {
     double v = lua_tonumber(L, value);
-    auto text = [](double b) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.10g", b);
-      return std::string(buf);
-    };
-    if (lo && v < *lo) throw ScriptError(label + " = " + lua_value_text(L, value) + " is below its minimum " + text(*lo));
-    if (hi && v > *hi) throw ScriptError(label + " = " + lua_value_text(L, value) + " is above its maximum " + text(*hi));
+    const std::string shown = lua_value_text(L, value);
+    if (lo && v < *lo) throw ScriptError(label + " = " + shown + " is below its minimum " + format_number(*lo));
+    if (hi && v > *hi) throw ScriptError(label + " = " + shown + " is above its maximum " + format_number(*hi));
     if (above && !(v > *above)) {
-      throw ScriptError(label + " = " + lua_value_text(L, value) + " must be above " + text(*above) + " (" + p.description + ")");
+      throw ScriptError(label + " = " + shown + " must be above " + format_number(*above) + " (" + p.description + ")");
     }
   }
   if (!choices.empty()) {

@@ -2498,7 +2498,7 @@ def _batchelor_long(base, load, sub="long"):
                             "and the pair pressure forces' virial turns anisotropic" % (100 * min(tots), 100 * max(tots)))
         lines += [verdict[0].upper() + verdict[1:] + ".", ""]
     return lines, ["- A longer strain (%g across, strain %g, per phi the second half's means): " % (
-        round(par0["d"] / par0["h"]), par0["strain"]) + verdict + "."] if summary else []
+        across, par0["strain"]) + verdict + "."] if summary else []
 
 
 def _batchelor_stiffness(base, load):
@@ -3446,16 +3446,11 @@ def _full_calibration(fullimex, add):
         if r["tag"] not in FULL_CALIBRATION:
             continue
         rev, lacks, (other, idle_from) = FULL_CALIBRATION[r["tag"]]
-        path = os.path.join(DATA, "anisotropy", "log_calib_%s_%s.txt" % (rev, r["tag"]))
-        if not os.path.exists(path):
-            continue
-        with open(path) as f:
-            old_rows = _progress_rows(f.read().splitlines())
-        last = old_rows[-1][1]
-        new = _idle_segment("log_%s.txt" % r["tag"], 0, 0, last)
-        old = _idle_segment(os.path.basename(path), 0, 0, last)
+        old = _idle_segment("log_calib_%s_%s.txt" % (rev, r["tag"]), 0, 0, 10 ** 9)  # the rerun's steps
+        new = _idle_segment("log_%s.txt" % r["tag"], 0, 0, old[4]) if old else None
         ref = _idle_segment("log_%s.txt" % other, 0, idle_from, 10 ** 9)
-        if not (new and old and ref):
+        base = next((b for b in fullimex if b["tag"] == other), None)
+        if not (new and old and ref and base):
             continue
         s_new, s_old = new[1] / new[2], old[1] / old[2]  # seconds per operator application
         s_ref = ref[1] / ref[2]
@@ -3473,24 +3468,10 @@ def _full_calibration(fullimex, add):
             "difference between these runs' wall times is the machine. If the later binary gained the same %.3f "
             "there, that run would take ~%.2f h (a projection, not a measurement)." % (
                 new[0], r["tag"], rev, lacks, new[0] * new[1], old[0] * old[1], new[2], old[2], s_new, s_old,
-                s_new / s_old, hours * s_old / s_new, other, _tag_revision(fullimex, other), s_ref, ref[3], ref[4],
-                late[3], late[4], s_late, s_late * s_old / s_new, s_ref / (s_late * s_old / s_new),
-                s_new / s_old, _tag_hours(fullimex, other, ref) * s_new / s_old))
-
-
-def _tag_revision(fullimex, tag):
-    for r in fullimex:
-        if r["tag"] == tag:
-            return r["sm"].get("revision", "?")[:7]
-    return "?"
-
-
-def _tag_hours(fullimex, tag, seg):
-    """A run's cost at its idle pace: its steps at the idle segment's seconds per step, in hours."""
-    for r in fullimex:
-        if r["tag"] == tag:
-            return r["res"]["steps"] * seg[1] / 3600
-    return float("nan")
+                s_new / s_old, hours * s_old / s_new, other, base["sm"].get("revision", "?")[:7], s_ref, ref[3],
+                ref[4], late[3], late[4], s_late, s_late * s_old / s_new, s_ref / (s_late * s_old / s_new),
+                # that run's steps at its idle pace, times the later binary's gain
+                s_new / s_old, base["res"]["steps"] * ref[1] / 3600 * s_new / s_old))
 
 
 def _full_alone(fullimex, add):
@@ -3895,7 +3876,6 @@ def _tensor_section(rows, add):
                     and r["res"]["tensor_sim"]["xx"] > r["res"]["tensor_theory"]["xx"]
                     and r["res"]["tensor_sim"]["yy"] < r["res"]["tensor_theory"]["yy"]),
                 sum(1 for r, _, _, _ in drifts if r["aspect"] > 1.0)))
-    return drifts
 
 
 def table3():

@@ -78,6 +78,7 @@ local b_len = d / aspect^(1 / 3)
 local a_len = aspect * b_len
 local v_body = math.pi / 6 * a_len * b_len * b_len
 local minor = math.min(a_len, b_len)  -- the shortest full axis (b prolate, a oblate)
+local minor_name = aspect < 1 and "a" or "b"
 -- Cell edge from n, phi and the body volume. The scene needs a whole number
 -- of lattice spacings across it: rather than round the edge (which moves the
 -- fraction by 3 dx / L, 6% for a reduced cell of 11 dx), the spacing is
@@ -123,7 +124,7 @@ local phi_effective = members * dx_used^3 / L^3
 local info = sim:info()
 slurry.log(string.format("anisotropy: r = %.3g, %d bodies (a = %.3g um, b = %.3g um, %.1f lattice spacings across %s), cell %.4g um = %d dx, " ..
                          "%d particles (%d in bodies), phi nominal %.4f effective %.4f, rho %.4g kg/m^3, dt %.3g s",
-                         aspect, #bodies, a_len * 1e6, b_len * 1e6, minor / dx_used, aspect < 1 and "a" or "b", L * 1e6, cells,
+                         aspect, #bodies, a_len * 1e6, b_len * 1e6, minor / dx_used, minor_name, L * 1e6, cells,
                          sim:particle_count(), members, phi_nominal, phi_effective, rho, info.dt))
 
 -- Theory: Jeffery from the bodies' own initial axes --------------------------------
@@ -320,5 +321,5 @@ slurry.result(results)
 slurry.log(string.format("anisotropy: r = %.3g: phi_sim %.3f +- %.3f deg (ensemble %.3f, block %.3f), theory %.3f +- %.3f, " ..
                          "sim - theory %+.3f +- %.3f (paired); spin %.3f of -rate/2, closest pair %.3f %s; %d steps in %.1f s (%.3g particle-steps/s)",
                          aspect, phi_sim, phi_sim_err, err_ensemble, err_block, theory.mean_angle_deg, theory.stderr_deg,
-                         phi_sim - theory.mean_angle_deg, diff_err, results.spin_ratio, closest_min, aspect < 1 and "a" or "b", stats.steps, stats.wall_time_s,
+                         phi_sim - theory.mean_angle_deg, diff_err, results.spin_ratio, closest_min, minor_name, stats.steps, stats.wall_time_s,
                          stats.particle_steps_per_s))
