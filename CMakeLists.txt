@@ -17,6 +17,10 @@ option(SLURRY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(SLURRY_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# No errno from the math functions and no floating-point traps (slurry reads
+# neither): std::sqrt is then one instruction and the selects of the pair
+# kernels' loops vectorise (kernels.hpp W_F). No value changes.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 if(SLURRY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

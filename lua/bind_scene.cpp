@@ -87,6 +87,7 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.jitter = opt_number(L, t, opt, "jitter");
   c.seed = static_cast<unsigned long>(opt_integer(L, t, opt, "seed"));
   c.renumber_every = static_cast<int>(opt_integer(L, t, opt, "renumber_every"));
+  c.neighbour_skin = opt_number(L, t, opt, "neighbour_skin");
   const std::string integrator = opt_choice(L, t, opt, "integrator");
   c.integrator = integrator == "imex" ? Integrator::imex : Integrator::explicit_kdk;
   for (const char* key :

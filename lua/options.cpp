@@ -151,6 +151,10 @@ const OptionTable& scene_options() {
           integer("renumber_every", "20", 20, 0, 1e9,
                   "steps between renumberings of the particles in cell order (memory locality; round-off only); "
                   "0: never"),
+          number("neighbour_skin", "support", "0.05", 0.05, 0, 1,
+                 "explicit integrator: the neighbour search lists candidates within the kernel support plus this "
+                 "skin and runs again only once a pair could have closed it; in between, each step recomputes the "
+                 "candidates' pair data (round-off only; capped where the cell is small); 0: a search every step"),
       },
       "`fluid` is required. `initial_velocity = \"shear\"` needs a non-zero `shear_rate`; `stabilisation` only "
       "with `viscosity_model = \"stabilised\"`; `implicit_tolerance`, `implicit_max_iterations`, "

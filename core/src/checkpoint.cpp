@@ -218,6 +218,10 @@ void Scene<D>::transfer_state(Archive& ar) {
   ar.matrix(virial_.viscous, "viscous stress sum");
   ar.scalar(last_applications_, "operator applications");
   ar.scalar(bodies_ready_, "bodies ready");
+  ar.scalar(t_listed_, "neighbour list time");
+  ar.scalar(t_checked_, "neighbour check time");
+  ar.scalar(list_builds_, "neighbour list builds");
+  ar.scalar(renumbered_build_, "renumbered build");
   for (auto& b : bodies_) {
     b.rigid.transfer_state(ar);
     ar.block(b.members, "body members");
@@ -247,7 +251,8 @@ std::vector<std::pair<std::string, double>> fingerprint(const SceneConfig<D>& c,
       {"integrator", static_cast<double>(c.integrator)},
       {"implicit_tolerance", c.implicit_tolerance},
       {"implicit_preconditioner", static_cast<double>(resolved_preconditioner(c))},
-      {"renumber_every", static_cast<double>(c.renumber_every)}};
+      {"renumber_every", static_cast<double>(c.renumber_every)},
+      {"neighbour_skin", c.neighbour_skin}};
   for (int k = 0; k < D; ++k) f.push_back({"box[" + std::to_string(k + 1) + "]", c.box[k]});
   return f;
 }
@@ -293,12 +298,18 @@ void Scene<D>::load_state(StateReader& r) {
   // The next step's shifting reads the pair data of the last evaluation: the
   // list is a function of the positions and the cell alone, so rebuilding it
   // from the restored state gives the saved scene's list exactly.
-  // (imex: from the positions it was built from, before the corrector drift.)
-  if (x_listed_.size() == x_.size()) {
-    std::visit([&](const auto& kernel) { neighbours_.build(x_listed_, cell_, kernel); }, kernel_);
-  } else {
-    std::visit([&](const auto& kernel) { neighbours_.build(x_, cell_, kernel); }, kernel_);
-  }
+  // (imex: from the positions it was built from, before the corrector drift.
+  // The candidates of a skin from the positions of their search, in the cell
+  // of that time; their pair data as the last check refreshed them.)
+  Cell<D> listed_cell = cell_;
+  if (skin_ > 0) listed_cell.set_time(t_listed_);
+  const auto& positions = x_listed_.size() == x_.size() ? x_listed_ : x_;
+  std::visit(
+      [&](const auto& kernel) {
+        neighbours_.build(positions, listed_cell, kernel, skin_);
+        if (skin_ > 0 && x_checked_.size() == x_.size()) neighbours_.refresh(x_checked_, cell_, kernel);
+      },
+      kernel_);
 }
 
 template void RigidBody<2>::save_state(StateWriter&) const;

@@ -71,6 +71,14 @@ Scene<D>::Scene(SceneConfig<D> config)
   }
   cell_.L = config_.box;
   cell_.shear_rate = config_.shear_rate;
+  if (!(config_.neighbour_skin >= 0)) throw std::invalid_argument("neighbour_skin must be >= 0");
+  if (config_.integrator == Integrator::explicit_kdk && config_.neighbour_skin > 0) {
+    // Each edge must exceed 2 (support + skin): the candidates then hold
+    // each neighbour once, whatever the images.
+    const double support = std::visit([](const auto& k) { return k.support(); }, kernel_);
+    skin_ = std::min(config_.neighbour_skin * support, 0.999 * (0.5 * cell_.L.minCoeff() - support));
+    if (!(skin_ > 1e-3 * support)) skin_ = 0;
+  }
   place_lattice();
   set_masses();
   choose_sound_speed();
@@ -87,12 +95,13 @@ Scene<D>::Scene(SceneConfig<D> config)
 // A scene too large for the machine is refused before it is allocated (a
 // std::bad_alloc half-way through, or the kernel's OOM killer, names nothing).
 // The estimate is a lower bound: the neighbour list's entries (index, image,
-// d, W, F: 21 + 8 D bytes each, for the lattice sites within the support)
-// and the particles' own x, v, v_est, a, rho, p, m; the passes' other arrays
-// (and the imex solve's) come on top.
+// d, W, F: 21 + 8 D bytes each, and with a skin the candidate's index, 4
+// more, for the lattice sites within the support, plus the skin) and the
+// particles' own x, v, v_est, a, rho, p, m; the passes' other arrays (and
+// the imex solve's) come on top.
 template <int D>
 void Scene<D>::check_memory(size_t particles) const {
-  const double q = std::visit([](const auto& k) { return k.support(); }, kernel_) / config_.dx;
+  const double q = (std::visit([](const auto& k) { return k.support(); }, kernel_) + skin_) / config_.dx;
   const int reach = static_cast<int>(std::ceil(q));
   double neighbours = 0;  // lattice sites at 0 < r < support: the list of a particle of the start
   for (int i = -reach; i <= reach; ++i) {
@@ -103,7 +112,7 @@ void Scene<D>::check_memory(size_t particles) const {
       }
     }
   }
-  const double bytes = static_cast<double>(particles) * (neighbours * (21 + 8 * D) + (4 * D + 3) * 8);
+  const double bytes = static_cast<double>(particles) * (neighbours * (21 + 8 * D + (skin_ > 0 ? 4 : 0)) + (4 * D + 3) * 8);
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   if (pages <= 0 || page <= 0) return;
   const double memory = static_cast<double>(pages) * static_cast<double>(page);
@@ -533,15 +542,59 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
 
 template <int D>
 void Scene<D>::build_neighbours() {
-  std::visit([&](const auto& kernel) { neighbours_.build(x_, cell_, kernel); }, kernel_);
-  // imex: the corrector moves the particles after the list is built, so the
-  // list's own positions are kept for a checkpoint to rebuild it from.
-  if (config_.integrator == Integrator::imex) x_listed_ = x_;
+  std::visit([&](const auto& kernel) { neighbours_.build(x_, cell_, kernel, skin_); }, kernel_);
+  ++list_builds_;
+  // imex: the corrector moves the particles after the list is built; with a
+  // skin the candidates outlive their positions: the positions of the
+  // search are kept for a checkpoint to rebuild the list from.
+  if (config_.integrator == Integrator::imex || skin_ > 0) x_listed_ = x_;
+  if (skin_ > 0) {
+    xi_.assign(x_.size(), Vec<D>::Zero());
+    x_checked_ = x_;
+    t_listed_ = t_checked_ = t_;
+  }
+}
+
+// With a skin (SceneConfig::neighbour_skin) the candidates hold every pair
+// closer than support + skin at the search, and cover the neighbours while
+// no pair from outside can have closed the skin. Separations change by the
+// particles' displacements relative to the imposed shear flow (xi_, summed
+// check by check with the minimum image, so a boundary crossing is no jump)
+// plus the shear's own deformation of the pair, which moves a pair within
+// support + skin by at most |rate| (support + skin) per unit time: the
+// search runs again once 2 max |xi| + |rate| (support + skin) (t - t_listed)
+// reaches the skin, and otherwise only the candidates' pair data are
+// recomputed. Without a skin: the search at every call.
+template <int D>
+void Scene<D>::update_neighbours() {
+  const int n = static_cast<int>(x_.size());
+  if (skin_ == 0 || static_cast<int>(xi_.size()) != n) {
+    build_neighbours();
+    return;
+  }
+  const double dt = t_ - t_checked_;
+  double xi2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : xi2)
+  for (int i = 0; i < n; ++i) {
+    int image;
+    Vec<D> moved = cell_.displacement(x_[i], x_checked_[i], image);
+    if (cell_.sheared()) moved[0] -= cell_.shear_velocity(x_checked_[i][1] + 0.5 * moved[1]) * dt;
+    xi_[i] += moved;
+    x_checked_[i] = x_[i];
+    xi2 = std::max(xi2, xi_[i].squaredNorm());
+  }
+  t_checked_ = t_;
+  const double support = std::visit([](const auto& k) { return k.support(); }, kernel_);
+  if (2 * std::sqrt(xi2) + std::fabs(config_.shear_rate) * (support + skin_) * (t_ - t_listed_) >= skin_) {
+    build_neighbours();
+  } else {
+    std::visit([&](const auto& kernel) { neighbours_.refresh(x_, cell_, kernel); }, kernel_);
+  }
 }
 
 template <int D>
 void Scene<D>::evaluate(bool virial) {
-  build_neighbours();
+  update_neighbours();
   const double w0 = std::visit([&](const auto& kernel) { return kernel.W(0.0); }, kernel_);
   density_summation(w0);
   equation_of_state();
@@ -643,12 +696,18 @@ template <int D>
 void Scene<D>::reevaluate() {
   for (size_t i = 0; i < x_.size(); ++i) cell_.wrap(x_[i], v_[i]);
   v_est_ = v_;
+  xi_.clear();  // the positions may have jumped anywhere: search again
   evaluate(false);
 }
 
 template <int D>
 void Scene<D>::step(double dt) {
-  if (config_.renumber_every > 0 && steps_ > 0 && steps_ % config_.renumber_every == 0) renumber_particles();
+  // (Not again before the next search: the numbering is still its order.)
+  if (config_.renumber_every > 0 && steps_ > 0 && steps_ % config_.renumber_every == 0 &&
+      list_builds_ != renumbered_build_) {
+    renumber_particles();
+    renumbered_build_ = list_builds_;
+  }
   if (config_.integrator == Integrator::imex) {
     step_imex(dt);
   } else {

@@ -3,12 +3,15 @@
 #define BOOST_TEST_MODULE neighbours
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
+#include <map>
 #include <random>
 #include <set>
 #include <tuple>
 
 #include "slurry/kernels.hpp"
 #include "slurry/neighbours.hpp"
+#include "slurry/scene.hpp"
 
 using namespace slurry;
 
@@ -196,7 +199,7 @@ BOOST_AUTO_TEST_CASE(list_regions_grow_and_shrink) {
 // a sheared cell (with a stale list from other positions first, so the
 // regions hold more than one build's data), 2D and 3D, on two threads.
 template <int D>
-void relabel_matches_rebuild(Vec<D> L, int n, unsigned seed) {
+void relabel_matches_rebuild(Vec<D> L, int n, unsigned seed, double skin = 0.0) {
   Cell<D> cell;
   cell.L = L;
   cell.shear_rate = 1.5;
@@ -213,9 +216,9 @@ void relabel_matches_rebuild(Vec<D> L, int n, unsigned seed) {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(2);
   NeighbourList<D> nl;
-  nl.build(random_points(), cell, kernel);
+  nl.build(random_points(), cell, kernel, skin);
   const std::vector<Vec<D>> x = random_points();
-  nl.build(x, cell, kernel);
+  nl.build(x, cell, kernel, skin);
   const std::vector<int> order = nl.order();
   std::vector<int> new_of_old(n);
   std::vector<Vec<D>> renumbered(n);
@@ -227,8 +230,9 @@ void relabel_matches_rebuild(Vec<D> L, int n, unsigned seed) {
   for (int s = 0; s < n; ++s) moved = moved || order[s] != s;
   BOOST_TEST(moved);  // random numbering: the renumbering is not the identity
   nl.relabel(new_of_old);
+  if (skin > 0) nl.refresh(renumbered, cell, kernel);  // from the relabelled candidates
   NeighbourList<D> fresh;
-  fresh.build(renumbered, cell, kernel);
+  fresh.build(renumbered, cell, kernel, skin);
   BOOST_TEST(nl.pairs() == fresh.pairs());
   int differing = 0;
   for (int i = 0; i < n; ++i) {
@@ -254,3 +258,155 @@ void relabel_matches_rebuild(Vec<D> L, int n, unsigned seed) {
 BOOST_AUTO_TEST_CASE(relabel_matches_rebuild_2d) { relabel_matches_rebuild<2>(Vec<2>(1.0, 0.9), 500, 41); }
 
 BOOST_AUTO_TEST_CASE(relabel_matches_rebuild_3d) { relabel_matches_rebuild<3>(Vec<3>(0.8, 0.7, 0.6), 700, 43); }
+
+// The same for a list with a skin: its candidates relabelled, then refreshed.
+BOOST_AUTO_TEST_CASE(relabel_matches_rebuild_skin) {
+  relabel_matches_rebuild<2>(Vec<2>(1.0, 0.9), 500, 45, 0.05);
+  relabel_matches_rebuild<3>(Vec<3>(0.8, 0.7, 0.6), 700, 47, 0.05);
+}
+
+// A list with a skin, searched once and then only refreshed while the
+// particles drift (randomly, and uniformly across the cell's edges, wrapped
+// with the Lees-Edwards remap) and the offset advances, by less in all than
+// the skin: at every refresh the listed pairs are exactly the brute-force
+// pairs within the support, and the pair data those of a search at the same
+// positions (the same pairs in another order: compared pair by pair).
+template <int D>
+void skin_refresh(double shear_rate, Vec<D> L, int n, unsigned seed) {
+  Cell<D> cell;
+  cell.L = L;
+  cell.shear_rate = shear_rate;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0), step(-1.0, 1.0);
+  std::vector<Vec<D>> x(n), v(n, Vec<D>::Zero());
+  for (auto& p : x)
+    for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
+  CubicSpline<D> kernel(0.11);
+  const double rc = kernel.support(), skin = 0.3 * rc;
+  NeighbourList<D> nl;
+  nl.build(x, cell, kernel, skin);
+  BOOST_TEST(nl.candidates.size() >= nl.pairs());
+  double t = 0;
+  // Per call: a pair's separation changes by at most 2 x 0.003 rc sqrt(D)
+  // (the random steps) plus the offset's advance |rate| Ly 0.0004 for a pair
+  // across the sheared boundary: over 20 calls < 0.2 rc + 0.03 Ly |rate| < skin.
+  for (int c = 0; c < 20; ++c) {
+    for (auto& p : x) {
+      for (int k = 0; k < D; ++k) p[k] += 0.003 * rc * step(rng);
+      p[0] += 0.05 * rc;  // particles cross the x edges
+      p[1] += 0.02 * rc;  // and the sheared y ones
+    }
+    t += 0.0004;
+    cell.set_time(t);
+    for (int i = 0; i < n; ++i) cell.wrap(x[i], v[i]);
+    nl.refresh(x, cell, kernel);
+    const auto brute = brute_force_pairs(x, cell, rc);
+    const auto listed = listed_pairs(nl, kernel);
+    BOOST_TEST((listed == brute), "call " << c << ": " << listed.size() << " listed, " << brute.size() << " brute force");
+    NeighbourList<D> fresh;
+    fresh.build(x, cell, kernel);
+    std::map<std::pair<int, int>, int> at;
+    for (int i = 0; i < n; ++i)
+      for (int e = fresh.list_begin[i]; e < fresh.list_end[i]; ++e) at[{i, fresh.index[e]}] = e;
+    double worst = 0;
+    for (int i = 0; i < n; ++i)
+      for (int e = nl.list_begin[i]; e < nl.list_end[i]; ++e) {
+        const auto it = at.find({i, nl.index[e]});
+        if (it == at.end()) continue;  // (a missing pair failed above)
+        const int g = it->second;
+        BOOST_TEST(nl.image[e] == fresh.image[g]);
+        worst = std::max({worst, (nl.d[e] - fresh.d[g]).norm() / rc, std::abs(nl.w[e] - fresh.w[g]) / kernel.W(0),
+                          std::abs(nl.f[e] - fresh.f[g]) * rc / std::abs(kernel.dWdr(0.5 * rc))});
+      }
+    BOOST_TEST(worst < 1e-13, "call " << c << ": worst relative difference " << worst);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(skin_refresh_2d) {
+  skin_refresh<2>(3.0, Vec<2>(1.0, 0.9), 400, 51);
+  skin_refresh<2>(0.0, Vec<2>(1.0, 0.9), 400, 52);
+}
+
+BOOST_AUTO_TEST_CASE(skin_refresh_3d) { skin_refresh<3>(-2.0, Vec<3>(0.8, 0.7, 0.6), 500, 53); }
+
+// The kernels' vectorised W_F gives W and dW/dr / r to the bit (the search
+// stores those; a list without a skin is then what it was before W_F).
+BOOST_AUTO_TEST_CASE(kernel_w_f_equals_w_and_dwdr) {
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> u(1e-6, 1.0);
+  auto check = [&](const auto& k) {
+    std::vector<double> r(1000), w(1000), f(1000);
+    for (size_t i = 0; i < r.size(); ++i) {
+      r[i] = k.support() * u(rng);
+      w[i] = r[i] * r[i];
+    }
+    k.W_F(w.data(), f.data(), static_cast<int>(r.size()));
+    int differing = 0;
+    for (size_t i = 0; i < r.size(); ++i) {
+      const double rr = std::sqrt(r[i] * r[i]);
+      differing += w[i] != k.W(rr) || f[i] != k.dWdr(rr) / rr;
+    }
+    BOOST_TEST(differing == 0);
+  };
+  check(CubicSpline<2>(0.13));
+  check(CubicSpline<3>(0.13));
+  check(WendlandC2<2>(0.13));
+  check(WendlandC2<3>(0.13));
+}
+
+// A scene's list with a skin (SceneConfig::neighbour_skin) through a
+// sheared run with a body crossing the Lees-Edwards boundary, at a step
+// large enough that the list is searched again every few tens of steps: at
+// every step the scene's pairs are those of a fresh search at its positions,
+// and the run ends where the same run without a skin does, to round-off.
+template <int D>
+void scene_with_skin(int steps) {
+  SceneConfig<D> c;
+  c.dx = 0.1e-3;
+  c.h = c.dx;
+  c.box = Vec<D>::Constant(1.6e-3);
+  c.fluid.viscosity = 0.01;
+  c.fluid.density = 1000;
+  c.shear_rate = 30;
+  c.jitter = 0.05;
+  Shape<D> body = make_ellipsoid<D>(Vec<D>::Constant(0.8e-3) + Vec<D>::UnitY() * 0.6e-3,
+                                    Vec<D>::Constant(0.5e-3) + Vec<D>::UnitX() * 0.3e-3, Vec<D>::UnitX() + Vec<D>::UnitY());
+  Scene<D> with(c);
+  with.add_body(body);
+  BOOST_TEST(with.neighbour_skin() > 0);
+  c.neighbour_skin = 0;
+  Scene<D> without(c);
+  without.add_body(body);
+  BOOST_TEST(without.neighbour_skin() == 0);
+  const long builds0 = with.neighbour_builds();
+  int missing = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double dt = 0.9 * with.limits().chosen();
+    with.step(dt);
+    without.step(dt);
+    NeighbourList<D> fresh;
+    std::visit([&](const auto& kernel) { fresh.build(with.positions(), with.cell(), kernel); }, with.kernel());
+    missing += std::llround(with.mean_neighbours() * static_cast<double>(with.size())) != static_cast<long long>(fresh.pairs());
+  }
+  BOOST_TEST(missing == 0);
+  const long builds = with.neighbour_builds() - builds0;
+  BOOST_TEST(builds > 1);      // searched again on the way,
+  BOOST_TEST(builds < steps / 4);  // but far from every step
+  // (Particle by particle as built: the two renumber at different steps.)
+  std::vector<Vec<D>> x_with(with.size()), x_without(with.size());
+  for (size_t i = 0; i < with.size(); ++i) {
+    x_with[with.particle_ids()[i]] = with.positions()[i];
+    x_without[without.particle_ids()[i]] = without.positions()[i];
+  }
+  double dx_max = 0;
+  for (size_t i = 0; i < with.size(); ++i) dx_max = std::max(dx_max, (x_with[i] - x_without[i]).norm());
+  BOOST_TEST_MESSAGE(D << "D: " << builds << " searches in " << steps << " steps; positions differ by up to "
+                        << dx_max / c.dx << " dx from the run without a skin");
+  BOOST_TEST(dx_max / c.dx < 1e-9, "largest position difference " << dx_max / c.dx << " dx");
+  BOOST_TEST(std::abs(with.stress().total()(0, 1) - without.stress().total()(0, 1)) <
+             1e-8 * std::abs(without.stress().total()(0, 1)));
+}
+
+BOOST_AUTO_TEST_CASE(scene_with_skin_2d) { scene_with_skin<2>(300); }
+
+BOOST_AUTO_TEST_CASE(scene_with_skin_3d) { scene_with_skin<3>(120); }

@@ -31,7 +31,7 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: the IMEX integrator's state; 3: particle ids (renumbering)
+inline constexpr std::uint32_t kCheckpointVersion = 4;  // 2: the IMEX integrator's state; 3: particle ids (renumbering); 4: the neighbour skin's state
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;

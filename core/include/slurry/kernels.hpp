@@ -2,6 +2,7 @@
 // Each kernel gives W(r) and dW/dr; grad_i W_ij = (x_i - x_j) / r * dW/dr.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -36,6 +37,20 @@ struct CubicSpline {
     }
     return 0.0;
   }
+  // W and F = (dW/dr) / r of n pairs from their squared distances (in w on
+  // entry): both pieces computed, then selected, so that the loop
+  // vectorises (the branches of W and dWdr also mispredicted at random
+  // distances); per pair the same operations as W(r) and dWdr(r) / r, so
+  // the same values to the bit (beyond the support: W = 0 and F = -0).
+  void W_F(double* w, double* f, int n) const {
+    for (int k = 0; k < n; ++k) {
+      const double r = std::sqrt(w[k]), q = r * inv_h, t = std::max(2.0 - q, 0.0);
+      const double w_in = sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q), w_out = sigma * 0.25 * t * t * t;
+      const double f_in = sigma * inv_h * (-3.0 * q + 2.25 * q * q), f_out = -sigma * inv_h * 0.75 * t * t;
+      w[k] = q < 1.0 ? w_in : w_out;
+      f[k] = (q < 1.0 ? f_in : f_out) / r;
+    }
+  }
 };
 
 // Wendland (1995) C2, support 2h: W = a_d (1 - q/2)^4 (2q + 1); free of the
@@ -61,6 +76,16 @@ struct WendlandC2 {
     if (q >= 2.0) return 0.0;
     const double t = 1.0 - 0.5 * q;
     return -5.0 * sigma * inv_h * q * t * t * t;
+  }
+  // W and F = (dW/dr) / r of n pairs from their squared distances (in w on
+  // entry), vectorisable; the same values as W and dWdr / r to the bit
+  // (beyond the support: W = 0, F = -0; see CubicSpline::W_F).
+  void W_F(double* w, double* f, int n) const {
+    for (int k = 0; k < n; ++k) {
+      const double r = std::sqrt(w[k]), q = r * inv_h, t = std::max(1.0 - 0.5 * q, 0.0), t2 = t * t;
+      w[k] = sigma * t2 * t2 * (2.0 * q + 1.0);
+      f[k] = -5.0 * sigma * inv_h * q * t * t * t / r;
+    }
   }
 };
 

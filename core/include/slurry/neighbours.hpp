@@ -32,6 +32,18 @@ class NeighbourList {
   std::vector<Vec<D>> d;
   std::vector<double> w, f;
 
+  // Built with a skin (build(..., skin > 0)), the cell search lists the
+  // candidates closer than support + skin, particle i's being
+  // candidates[list_begin[i] .. candidates_end[i]), and refresh() stores the
+  // pair data of those within the support at the positions of the moment, in
+  // place (list_begin[i] .. list_end[i], a prefix of i's candidate range). A
+  // refresh skips the cell search: 0.43 us per particle against 0.59 for a
+  // search with its pair data (3D, 80 neighbours, one core), and a candidate
+  // list stays valid for as many steps as the particles take to close the
+  // skin (Scene::update_neighbours). Both are bound by the pair data (the
+  // sqrt, the division and the kernel; Kernel::W_F), not by the search.
+  std::vector<int> candidates, candidates_end;
+
   size_t pairs() const { return pairs_; }
 
   // The particles in the order their lists are stored (cell by cell): a pass
@@ -69,6 +81,16 @@ class NeighbourList {
     for (int i = 0; i < n; ++i) {
       for (int s = list_begin[i]; s < list_end[i]; ++s) idx[s] = new_of_old[idx[s]];
     }
+    if (!candidates_end.empty()) {
+      std::vector<int> cend(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i) cend[new_of_old[i]] = candidates_end[i];
+      candidates_end.swap(cend);
+      int* const cand = candidates.data();
+#pragma omp parallel for schedule(static)
+      for (int i = 0; i < n; ++i) {
+        for (int s = list_begin[i]; s < candidates_end[i]; ++s) cand[s] = new_of_old[cand[s]];
+      }
+    }
     for (int& i : sorted_) i = new_of_old[i];
   }
 
@@ -77,9 +99,76 @@ class NeighbourList {
   // candidates of 1; 3 and 4 spend more on short loops over nearly empty cells.
   int subdivision = 2;
 
+  // skin > 0: the candidates within support + skin, then refresh(x).
   template <class Kernel>
-  void build(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel) {
-    const double cutoff = kernel.support();
+  void build(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel, double skin = 0.0) {
+    if (skin > 0) {
+      search<true>(x, cell, kernel, kernel.support() + skin);
+      refresh(x, cell, kernel);
+    } else {
+      candidates.clear();
+      candidates_end.clear();
+      search<false>(x, cell, kernel, kernel.support());
+    }
+  }
+
+  // The pair data of the candidates within the support at positions x
+  // (any positions the candidates still cover).
+  template <class Kernel>
+  void refresh(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel) {
+    const int n = static_cast<int>(x.size());
+    const double support = kernel.support(), support2 = support * support;
+    const int* const cand = candidates.data();
+    int* const index_ = index.data();
+    signed char* const image_ = image.data();
+    Vec<D>* const d_ = d.data();
+    double* const w_ = w.data();
+    double* const f_ = f.data();
+    const Vec<D>* const xp = x.data();
+    // (Raw pointers and local bounds: the writes through them could
+    // otherwise alias the vectors' own pointers and force reloads per pair.)
+    const int* const sorted = sorted_.data();
+    const int* const begin = list_begin.data();
+    const int* const cend = candidates_end.data();
+    int* const lend = list_end.data();
+    const Vec<D> L = cell.L;
+    size_t total = 0;
+#pragma omp parallel for schedule(static) reduction(+ : total)
+    for (int o = 0; o < n; ++o) {
+      const int i = sorted[o];  // the storage order: the writes go front to back
+      const Vec<D> xi = xp[i];
+      // A particle at least a support from every face has each neighbour
+      // within the support inside the cell, unshifted; x_i - x_j of any
+      // other image is longer than L - support > support: no image search.
+      bool inside = true;
+      for (int k = 0; k < D; ++k) inside = inside && xi[k] >= support && xi[k] <= L[k] - support;
+      const int first = begin[i], last = cend[i];
+      int at = first;
+      for (int s = first; s < last; ++s) {
+        const int j = cand[s];
+        int img = 0;
+        const Vec<D> dij = inside ? Vec<D>(xi - xp[j]) : cell.displacement(xi, xp[j], img);
+        const double r2 = dij.squaredNorm();
+        if (r2 < support2) {
+          index_[at] = j;
+          image_[at] = static_cast<signed char>(img);
+          d_[at] = dij;
+          w_[at] = r2;
+          ++at;
+        }
+      }
+      kernel.W_F(w_ + first, f_ + first, at - first);
+      lend[i] = at;
+      total += static_cast<size_t>(at - first);
+    }
+    pairs_ = total;
+  }
+
+ private:
+  // The cell search: Candidates, every j within `cutoff` into candidates
+  // (index only); otherwise the pair data of those within the support.
+  template <bool Candidates, class Kernel>
+  void search(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel, double cutoff) {
     const int n = static_cast<int>(x.size());
     for (int k = 0; k < D; ++k) {
       if (cell.L[k] < 2.0 * cutoff) {
@@ -127,6 +216,8 @@ class NeighbourList {
     const double rc2 = cutoff * cutoff;
     list_begin.resize(n);
     list_end.resize(n);
+    if (Candidates) candidates_end.resize(n);
+    int* const ends = Candidates ? candidates_end.data() : list_end.data();
     const int nt_max = omp_get_max_threads();
     if (static_cast<int>(region_.size()) != nt_max) region_.assign(static_cast<size_t>(nt_max), Region{});
     // (Raw pointers and local bounds: the writes through int arrays could
@@ -143,6 +234,7 @@ class NeighbourList {
       if (total > static_cast<size_t>(std::numeric_limits<int>::max())) {
         throw std::runtime_error("neighbour list: more than 2^31 pairs");
       }
+      if (Candidates) candidates.resize(total);
       index.resize(total);
       image.resize(total);
       d.resize(total);
@@ -161,7 +253,7 @@ class NeighbourList {
         Region& region = region_[static_cast<size_t>(tid)];
         const size_t end = region.offset + region.capacity;
         size_t at = region.offset;
-        int* const index_ = index.data();
+        int* const index_ = Candidates ? candidates.data() : index.data();
         signed char* const image_ = image.data();
         Vec<D>* const d_ = d.data();
         double* const w_ = w.data();
@@ -188,18 +280,19 @@ class NeighbourList {
                 const double r2 = dij.squaredNorm();
                 if (r2 < rc2 && s != si) {
                   if (at < end) {
-                    const double r = std::sqrt(r2);
                     index_[at] = sorted[s];
-                    image_[at] = e.image;
-                    d_[at] = dij;
-                    w_[at] = kernel.W(r);
-                    f_[at] = kernel.dWdr(r) / r;
+                    if constexpr (!Candidates) {
+                      image_[at] = e.image;
+                      d_[at] = dij;
+                      w_[at] = r2;  // W and F below, for the whole list at once
+                    }
                   }
                   ++at;
                 }
               }
             }
-            list_end[i] = static_cast<int>(std::min(at, end));
+            ends[i] = static_cast<int>(std::min(at, end));
+            if constexpr (!Candidates) kernel.W_F(w_ + list_begin[i], f_ + list_begin[i], ends[i] - list_begin[i]);
           }
         }
         region.used = at - region.offset;

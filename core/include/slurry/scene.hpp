@@ -225,7 +225,19 @@ struct SceneConfig {
   // ~4.5 to ~7 s over its first few hundred steps with the same number of
   // solver iterations. A renumbering changes no physics, only the order of
   // the sums over particles (round-off); particle_ids() keeps track.
+  // Skipped where no neighbour search ran since the last one (the numbering
+  // is then the list's order already; see neighbour_skin).
   int renumber_every = 20;
+  // The explicit step's neighbour search lists the candidates within the
+  // kernel support plus a skin of this fraction of it, and keeps them until
+  // a pair from outside could have come within the support
+  // (Scene::update_neighbours); each evaluation in between only recomputes
+  // the pair data of the candidates (NeighbourList::refresh), without the
+  // cell search. 0: the search at every evaluation (the imex step's way,
+  // since its corrector moves the particles after the search). Capped where
+  // the cell is too small for it (each edge must exceed twice the support
+  // plus the skin). Changes the order of the pair sums only (round-off).
+  double neighbour_skin = 0.05;
 };
 
 // The preconditioner a scene's imex solve uses (automatic resolved).
@@ -365,6 +377,10 @@ class Scene {
   double reference_speed() const { return v_ref_; }
   double reynolds() const;  // rho0 v_ref L_min / eta
   double mean_neighbours() const;
+  // How many times the neighbours were searched for (the cell search; every
+  // evaluation without a skin), and the skin they are listed with [m] (0: none).
+  long neighbour_builds() const { return list_builds_; }
+  double neighbour_skin() const { return skin_; }
   // Smallest distance between neighbouring particles, / dx.
   double min_pair_distance() const;
   // RMS of the particle velocity relative to the imposed shear [m/s].
@@ -471,8 +487,16 @@ class Scene {
   int last_applications_ = 0;
   int last_preconditioner_blocks_ = 0;
   std::vector<Vec<D>> a_p_;       // imex: the pressure accelerations at the predicted positions
-  std::vector<Vec<D>> x_listed_;  // imex: the positions the neighbour list was built from
+  std::vector<Vec<D>> x_listed_;  // imex, a list with a skin: the positions the neighbour list was built from
   void build_neighbours();
+  // The neighbour skin (SceneConfig::neighbour_skin; 0: none) and what
+  // decides when the candidates are searched for again.
+  double skin_ = 0;
+  double t_listed_ = 0, t_checked_ = 0;  // the times of the search and of the last check
+  std::vector<Vec<D>> x_checked_;        // the positions at the last check
+  std::vector<Vec<D>> xi_;               // displacements since the search, less the imposed shear's
+  long list_builds_ = 0, renumbered_build_ = -1;
+  void update_neighbours();
 
   SceneConfig<D> config_;
   Cell<D> cell_;
@@ -546,6 +570,8 @@ class Scene {
     f(fc_, "constraint forces");
     f(a_p_, "pressure accelerations");
     f(x_listed_, "listed positions");
+    f(x_checked_, "checked positions");
+    f(xi_, "displacements since the neighbour search");
   }
 };
 
