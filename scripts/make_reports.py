@@ -2426,12 +2426,12 @@ def _batchelor_long(base, load, sub="long"):
     shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
     across = round(par0["d"] / par0["h"])
     lines = ["### A longer strain: is there a steady state?%s" % ("" if sub == "long" else " (%d across)" % across), "",
-             "The %g-across sweep's runs at two fractions (seed %d, %.3g mm cell) continued to strain %g "
+             "The %g-across sweep's runs at %s fractions (seed %d, %.3g mm cell) continued to strain %g "
              "(`%sscripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
              "in Stokes flow the fluid's viscous part is 1 (the mean strain rate is imposed and the spheres' interiors "
              "do not strain) and its pressure part 0 (the pressure is isotropic), so the spheres' stresslets alone "
              "should carry Batchelor's increment eta_B - 1.%s" % (
-                 across, par0["seed"], par0["box"] * 1e3, par0["strain"],
+                 across, _count_word(len({round(phi, 6) for phi, _, _ in runs})), par0["seed"], par0["box"] * 1e3, par0["strain"],
                  "" if sub == "long" else "BATCHELOR_LONG_ACROSS=%d BATCHELOR_LONG_STRAIN=%g " % (across, par0["strain"]),
                  "" if len(shifts) == 1 else " The particle-shifting strength A (the study's default 0.5) is varied: "
                  "how strongly the fluid is pushed back towards a uniform arrangement."), "",
@@ -2497,8 +2497,31 @@ def _batchelor_long(base, load, sub="long"):
                             "(the total %+.2f to %+.2f%% from Batchelor): the SPH fluid disorders around the spheres "
                             "and the pair pressure forces' virial turns anisotropic" % (100 * min(tots), 100 * max(tots)))
         lines += [verdict[0].upper() + verdict[1:] + ".", ""]
+        # With three or more fractions at the study's shifting: the sweep's own fit over the long window.
+        base_runs = [(phi, sm) for phi, sm, _ in runs if sm["parameters"]["shifting"] == 0.5]
+        if len(base_runs) >= 3:
+            pts = lambda key, ekey: [{"phi": phi, "eta_rel": sm["results"][key], "err": sm["results"][ekey]}
+                                     for phi, sm in base_runs]
+            ft = _intrinsic(pts("eta_rel", "eta_rel_err"), "phi")
+            fs = _intrinsic(pts("eta_rel_stresslet", "eta_rel_stresslet_err"), "phi")
+            if ft and fs:
+                tr = base_runs[0][1]["parameters"]["transient"]
+                fit = ("over strain %g-%g (the study's window) the intrinsic viscosity of the %d fractions is "
+                       "**%.2f +- %.2f** from the total stress (chi^2 = %.1f, %d dof) and **%.2f +- %.2f** from the "
+                       "stresslets (chi^2 = %.1f; the target 2.5 +- 0.15)" % (
+                           tr, par0["strain"], len(base_runs), ft[0], ft[2], ft[3], ft[4], fs[0], fs[2], fs[3]))
+                lines += ["The sweep's fit, " + fit + ". Per fraction, eta_rel over that window against Batchelor: " +
+                          ", ".join("%.3f: %+.2f%% (stresslets %+.2f%%)" % (
+                              phi, 100 * (sm["results"]["eta_rel"] / sm["results"]["eta_batchelor"] - 1),
+                              100 * (sm["results"]["eta_rel_stresslet"] / sm["results"]["eta_batchelor"] - 1))
+                              for phi, sm in sorted(base_runs)) + ".", ""]
+                verdict += "; " + fit
     return lines, ["- A longer strain (%g across, strain %g, per phi the second half's means): " % (
         across, par0["strain"]) + verdict + "."] if summary else []
+
+
+def _count_word(n):
+    return {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}.get(n, str(n))
 
 
 def _batchelor_stiffness(base, load):
