@@ -117,6 +117,7 @@ class StateReader {
   }
   void take(void* p, size_t n, const char* what) {
     need(n, what);
+    if (n == 0) return;  // (an empty array's data() may be null, which memcpy must not get)
     std::memcpy(p, bytes_.data() + pos_, n);
     pos_ += n;
   }
