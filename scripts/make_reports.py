@@ -2424,6 +2424,7 @@ def _batchelor_long(base, load, sub="long"):
     runs.sort(key=lambda x: (x[1]["parameters"]["shifting"] != 0.5, x[1]["parameters"]["shifting"], x[0]))
     par0 = runs[0][1]["parameters"]
     shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
+    phis = ["%g" % p for p in sorted({sm["parameters"]["phi"] for _, sm, _ in runs})]  # the requested fractions
     across = round(par0["d"] / par0["h"])
     lines = ["### A longer strain: is there a steady state?%s" % ("" if sub == "long" else " (%d across)" % across), "",
              "The %g-across sweep's runs at %s fractions (seed %d, %.3g mm cell) continued to strain %g "
@@ -2432,7 +2433,8 @@ def _batchelor_long(base, load, sub="long"):
              "do not strain) and its pressure part 0 (the pressure is isotropic), so the spheres' stresslets alone "
              "should carry Batchelor's increment eta_B - 1.%s" % (
                  across, _count_word(len({round(phi, 6) for phi, _, _ in runs})), par0["seed"], par0["box"] * 1e3, par0["strain"],
-                 "" if sub == "long" else "BATCHELOR_LONG_ACROSS=%d BATCHELOR_LONG_STRAIN=%g " % (across, par0["strain"]),
+                 ("" if sub == "long" else "BATCHELOR_LONG_ACROSS=%d BATCHELOR_LONG_STRAIN=%g " % (across, par0["strain"])) +
+                 ("" if phis == ["0.045", "0.075"] else "BATCHELOR_LONG_PHI=\"%s\" " % " ".join(phis)),
                  "" if len(shifts) == 1 else " The particle-shifting strength A (the study's default 0.5) is varied: "
                  "how strongly the fluid is pushed back towards a uniform arrangement."), "",
              "| shifting A | phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
