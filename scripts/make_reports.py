@@ -2422,26 +2422,31 @@ def _batchelor_long(base, load, sub="long"):
     if not runs:
         return [], []
     runs.sort(key=lambda x: (x[1]["parameters"]["shifting"] != 0.5, x[1]["parameters"]["shifting"], x[0]))
-    par0 = runs[0][1]["parameters"]
+    par0 = next((sm["parameters"] for phi, sm, _ in runs if phi > 0), runs[0][1]["parameters"])
     shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
-    phis = ["%g" % p for p in sorted({sm["parameters"]["phi"] for _, sm, _ in runs})]  # the requested fractions
+    phis = ["%g" % p for p in sorted({sm["parameters"]["phi"] for _, sm, _ in runs} - {0})]  # the requested fractions
     across = round(par0["d"] / par0["h"])
     lines = ["### A longer strain: is there a steady state?%s" % ("" if sub == "long" else " (%d across)" % across), "",
-             "The %g-across sweep's runs at %s fractions (seed %d, %.3g mm cell) continued to strain %g "
+             "The %g-across sweep's runs at %s fractions%s (seed %d, %.3g mm cell) continued to strain %g "
              "(`%sscripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
              "in Stokes flow the fluid's viscous part is 1 (the mean strain rate is imposed and the spheres' interiors "
              "do not strain) and its pressure part 0 (the pressure is isotropic), so the spheres' stresslets alone "
              "should carry Batchelor's increment eta_B - 1.%s" % (
-                 across, _count_word(len({round(phi, 6) for phi, _, _ in runs})), par0["seed"], par0["box"] * 1e3, par0["strain"],
+                 across, _count_word(len({round(phi, 6) for phi, _, _ in runs if phi > 0})),
+                 " and without spheres" if any(phi == 0 for phi, _, _ in runs) else "", par0["seed"], par0["box"] * 1e3, par0["strain"],
                  ("" if sub == "long" else "BATCHELOR_LONG_ACROSS=%d BATCHELOR_LONG_STRAIN=%g " % (across, par0["strain"])) +
                  ("" if phis == ["0.045", "0.075"] else "BATCHELOR_LONG_PHI=\"%s\" " % " ".join(phis)),
                  "" if len(shifts) == 1 else " The particle-shifting strength A (the study's default 0.5) is varied: "
                  "how strongly the fluid is pushed back towards a uniform arrangement."), "",
              "| shifting A | phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
              "|---|---|---|---|---|---|---|---|---|"]
-    summary, stats = [], []
+    summary, stats, fluid = [], [], []
+    # A pure-fluid run (phi = 0) measures its own eta_s; it is shown against the eta_s that
+    # normalises the suspensions (the strain-3 sweep's), so that a drift of the fluid alone shows.
+    eta_s = next((sm["results"]["eta_solvent"] for phi, sm, _ in runs if phi > 0), None)
     for phi, sm, series in runs:
-        ref = sm["results"]["eta_solvent"] * sm["parameters"]["rate"]
+        pure = phi == 0
+        ref = (eta_s if pure and eta_s else sm["results"]["eta_solvent"]) * sm["parameters"]["rate"]
         bt = sm["results"]["eta_batchelor"]
         end = sm["parameters"]["strain"]
         late = {}
@@ -2452,13 +2457,19 @@ def _batchelor_long(base, load, sub="long"):
             m = lambda col: sum(float(x[col]) for x in v) / len(v) / ref
             gaps = [float(x["min_gap"]) for x in v if x.get("min_gap") not in (None, "", "nan", "-nan")]
             row = {"tot": m("sigma_xy"), "bod": m("bodies_xy"), "vis": m("viscous_xy"), "pre": m("pressure_xy")}
-            lines.append("| %g | %.4f | %d-%d | %+.2f%% | %.4f | %.2f | %.4f | %+.4f | %s |" % (
-                sm["parameters"]["shifting"], phi, a, a + 1, 100 * (row["tot"] / bt - 1), row["bod"], row["bod"] / (bt - 1), row["vis"], row["pre"],
+            lines.append("| %g | %.4f | %d-%d | %+.2f%% | %s | %s | %.4f | %+.4f | %s |" % (
+                sm["parameters"]["shifting"], phi, a, a + 1, 100 * (row["tot"] / bt - 1),
+                "-" if pure else "%.4f" % row["bod"], "-" if pure else "%.2f" % (row["bod"] / (bt - 1)), row["vis"], row["pre"],
                 ("%.3f" % min(gaps)) if gaps else "-"))
             if a >= end / 2:
                 for k, val in row.items():
                     late.setdefault(k, []).append(val)
-        if late:
+        if late and pure:
+            mean = lambda k: sum(late[k]) / len(late[k])
+            fluid.append("the pure fluid (phi = 0, its own run to strain %g) over strain %g-%g: %+.2f%% above the "
+                         "strain-3 sweep's eta_s (viscous part %+.4f, pressure part %+.4f above 1)" % (
+                             end, math.ceil(end / 2), end, 100 * (mean("tot") - 1), mean("vis") - 1, mean("pre")))
+        elif late:
             mean = lambda k: sum(late[k]) / len(late[k])
             stats.append({"A": sm["parameters"]["shifting"], "phi": phi, "share": mean("bod") / (bt - 1),
                           "excess": mean("pre") + mean("vis") - 1, "tot": mean("tot") / bt - 1})
@@ -2471,6 +2482,8 @@ def _batchelor_long(base, load, sub="long"):
     verdict = ""
     if summary:
         lines += ["Second half of each run: " + "; ".join(summary) + ".", ""]
+        if fluid:
+            lines += ["Without spheres: " + "; ".join(fluid) + ".", ""]
         shares = [x["share"] for x in stats]
         verdict = ("the spheres' stresslets carry %.0f-%.0f%% of Batchelor's increment in every run" % (
             100 * min(shares), 100 * max(shares)))
@@ -2500,7 +2513,7 @@ def _batchelor_long(base, load, sub="long"):
                             "and the pair pressure forces' virial turns anisotropic" % (100 * min(tots), 100 * max(tots)))
         lines += [verdict[0].upper() + verdict[1:] + ".", ""]
         # With three or more fractions at the study's shifting: the sweep's own fit over the long window.
-        base_runs = [(phi, sm) for phi, sm, _ in runs if sm["parameters"]["shifting"] == 0.5]
+        base_runs = [(phi, sm) for phi, sm, _ in runs if sm["parameters"]["shifting"] == 0.5 and phi > 0]
         if len(base_runs) >= 3:
             pts = lambda key, ekey: [{"phi": phi, "eta_rel": sm["results"][key], "err": sm["results"][ekey]}
                                      for phi, sm in base_runs]
