@@ -2424,7 +2424,7 @@ def _batchelor_long(base, load, sub="long"):
     runs.sort(key=lambda x: (x[1]["parameters"]["shifting"] != 0.5, x[1]["parameters"]["shifting"], x[0]))
     par0 = next((sm["parameters"] for phi, sm, _ in runs if phi > 0), runs[0][1]["parameters"])
     shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
-    phis = ["%g" % p for p in sorted({sm["parameters"]["phi"] for _, sm, _ in runs} - {0})]  # the requested fractions
+    phis = ["%g" % p for p in sorted({sm["parameters"]["phi"] for _, sm, _ in runs})]  # the requested fractions
     across = round(par0["d"] / par0["h"])
     lines = ["### A longer strain: is there a steady state?%s" % ("" if sub == "long" else " (%d across)" % across), "",
              "The %g-across sweep's runs at %s fractions%s (seed %d, %.3g mm cell) continued to strain %g "
@@ -2479,6 +2479,10 @@ def _batchelor_long(base, load, sub="long"):
                                phi, math.ceil(end / 2), end, 100 * (mean("tot") / bt - 1), 100 * mean("bod") / (bt - 1),
                                mean("pre"), mean("vis") - 1))
     lines.append("")
+    revisions = {}
+    for phi, sm, _ in runs:
+        revisions.setdefault(sm["revision"][:7], []).append("%g" % sm["parameters"]["phi"])
+    lines += ["Built from: " + "; ".join("%s (phi = %s)" % (r, ", ".join(v)) for r, v in sorted(revisions.items())) + ".", ""]
     verdict = ""
     if summary:
         lines += ["Second half of each run: " + "; ".join(summary) + ".", ""]
