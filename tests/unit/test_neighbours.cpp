@@ -15,6 +15,16 @@
 
 using namespace slurry;
 
+// n positions uniform in the cell [0, L).
+template <int D>
+std::vector<Vec<D>> random_positions(const Vec<D>& L, int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec<D>> x(n);
+  for (auto& p : x)
+    for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
+  return x;
+}
+
 // Brute force: every pair within rc over every image of j, written out
 // explicitly (not via displacement()): {i, j, Lees-Edwards image}.
 template <int D>
@@ -137,10 +147,8 @@ void drifting_list(double shear_rate, Vec<D> L, int n, unsigned seed) {
   cell.L = L;
   cell.shear_rate = shear_rate;
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0), step(-1.0, 1.0);
-  std::vector<Vec<D>> x(n), v(n, Vec<D>::Zero());
-  for (auto& p : x)
-    for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
+  std::uniform_real_distribution<double> step(-1.0, 1.0);
+  std::vector<Vec<D>> x = random_positions(L, n, rng), v(n, Vec<D>::Zero());
   CubicSpline<D> kernel(0.11);
   const double rc = kernel.support();
   NeighbourList<D> nl;  // one object: its regions are resized as the pair count changes
@@ -277,10 +285,8 @@ void skin_refresh(double shear_rate, Vec<D> L, int n, unsigned seed) {
   cell.L = L;
   cell.shear_rate = shear_rate;
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0), step(-1.0, 1.0);
-  std::vector<Vec<D>> x(n), v(n, Vec<D>::Zero());
-  for (auto& p : x)
-    for (int k = 0; k < D; ++k) p[k] = u(rng) * L[k];
+  std::uniform_real_distribution<double> step(-1.0, 1.0);
+  std::vector<Vec<D>> x = random_positions(L, n, rng), v(n, Vec<D>::Zero());
   CubicSpline<D> kernel(0.11);
   const double rc = kernel.support(), skin = 0.3 * rc;
   NeighbourList<D> nl;
