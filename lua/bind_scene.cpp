@@ -635,7 +635,7 @@ int scene_stress(lua_State* L) {
 int scene_stress_parts(lua_State* L) {
   visit_scene(L, [&](auto& s) {
     auto parts = s.stress();
-    lua_createtable(L, 0, 5);
+    lua_createtable(L, 0, 8);
     push_tensor(L, parts.kinetic);
     lua_setfield(L, -2, "kinetic");
     push_tensor(L, parts.pressure);
@@ -644,6 +644,12 @@ int scene_stress_parts(lua_State* L) {
     lua_setfield(L, -2, "viscous");
     push_tensor(L, parts.bodies);
     lua_setfield(L, -2, "bodies");
+    push_tensor(L, parts.fluid_body);
+    lua_setfield(L, -2, "fluid_body");
+    push_tensor(L, parts.body_body);
+    lua_setfield(L, -2, "body_body");
+    push_tensor(L, parts.intra_body);
+    lua_setfield(L, -2, "intra_body");
     push_tensor(L, parts.total());
     lua_setfield(L, -2, "total");
     return 0;

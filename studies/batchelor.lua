@@ -97,7 +97,8 @@ local function min_gap_over_d(t)
 end
 
 local csv = slurry.csv("stress.csv", { "t", "strain", "sigma_xy", "eta_eff", "kinetic_xy", "pressure_xy",
-                                       "viscous_xy", "bodies_xy", "N1", "N2", "min_gap" })
+                                       "viscous_xy", "bodies_xy", "N1", "N2", "min_gap",
+                                       "fluid_body_xy", "body_body_xy", "intra_body_xy" })
 local smallest_gap = math.huge
 local xy, n1, n2, sxy, fxy = {}, {}, {}, {}, {}
 local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate),
@@ -109,7 +110,8 @@ local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate
   local N1, N2 = tot.xx - tot.yy, tot.yy - tot.zz
   local gap = min_gap_over_d(s:time())
   if gap == gap then smallest_gap = math.min(smallest_gap, gap) end
-  csv:row(s:time(), gam, tot.xy, tot.xy / rate, p.kinetic.xy, p.pressure.xy, p.viscous.xy, p.bodies.xy, N1, N2, gap)
+  csv:row(s:time(), gam, tot.xy, tot.xy / rate, p.kinetic.xy, p.pressure.xy, p.viscous.xy, p.bodies.xy, N1, N2, gap,
+          p.fluid_body.xy, p.body_body.xy, p.intra_body.xy)
   if gam >= transient - 1e-9 then
     xy[#xy + 1], n1[#n1 + 1], n2[#n2 + 1] = tot.xy, N1, N2
     sxy[#sxy + 1], fxy[#fxy + 1] = p.bodies.xy, tot.xy - p.bodies.xy

@@ -466,9 +466,11 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
   double amax2 = 0;
   // Per-particle virials, summed afterwards in particle order: the stress
   // does not depend on the thread count.
+  [[maybe_unused]] const bool classify = Virial && !body_of_.empty();
   if constexpr (Virial) {
     particle_virial_.resize(x_.size());
     pressure_virial_.resize(x_.size());
+    if (classify) class_virial_.resize(x_.size());
   }
   const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel
@@ -481,6 +483,8 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
       if constexpr (Model == ViscosityModel::central) qi = viscous_pressure_[i] / (rho_[i] * rho_[i]);
       Vec<D> ap = Vec<D>::Zero(), av = Vec<D>::Zero();
       [[maybe_unused]] Mat<D> local_vi = Mat<D>::Zero(), local_pi = Mat<D>::Zero();
+      [[maybe_unused]] std::array<Mat<D>, 3> local_c{Mat<D>::Zero(), Mat<D>::Zero(), Mat<D>::Zero()};
+      [[maybe_unused]] const int body_i = Virial && classify ? body_of_[i] : -1;
       const auto& nl = neighbours_;
       for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const int j = nl.index[s];
@@ -516,6 +520,11 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
           // xy is then the x-force per area across planes normal to y.
           local_pi.noalias() += (0.5 * m_[i]) * fp * d.transpose();
           local_vi.noalias() += (0.5 * m_[i]) * fv * d.transpose();
+          if (classify) {
+            const int body_j = body_of_[j];
+            const int c = body_i < 0 ? (body_j < 0 ? -1 : 0) : (body_j < 0 ? 0 : (body_i == body_j ? 2 : 1));
+            if (c >= 0) local_c[c].noalias() += (0.5 * m_[i]) * (fp + fv) * d.transpose();
+          }
         }
       }
       out[i] = ap + av;
@@ -523,6 +532,7 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
       if constexpr (Virial) {
         particle_virial_[i] = local_vi;
         pressure_virial_[i] = local_pi;
+        if (classify) class_virial_[i] = local_c;
       }
       amax2 = std::max(amax2, out[i].squaredNorm());
     }
@@ -536,6 +546,15 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
     }
     virial_.pressure = -vir_p / cell_.volume();
     virial_.viscous = -vir_v / cell_.volume();
+    if (classify) {
+      std::array<Mat<D>, 3> vir_c{Mat<D>::Zero(), Mat<D>::Zero(), Mat<D>::Zero()};
+      for (int i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c) vir_c[c] += class_virial_[i][c];
+      }
+      virial_.fluid_body = -vir_c[0] / cell_.volume();
+      virial_.body_body = -vir_c[1] / cell_.volume();
+      virial_.intra_body = -vir_c[2] / cell_.volume();
+    }
   }
   return std::sqrt(amax2);
 }

@@ -127,6 +127,71 @@ BOOST_AUTO_TEST_CASE(no_bodies_no_constraint_stress) {
   BOOST_TEST(s.constraint_forces().empty());
 }
 
+// StressParts' pair classes (fluid-body, body-body, intra-body) against a
+// brute-force sum over all pairs: a fluid at rest on the lattice with only a
+// background pressure p_b, so every pair's force is -m_j (2 p_b / rho^2) F d
+// and its virial is known without the force pass. Two spheres whose surfaces
+// are 0.2 dx apart (members of both 1 dx apart, within the support) and a third far away.
+BOOST_AUTO_TEST_CASE(pair_virial_classes_against_brute_force) {
+  SceneConfig<3> c;
+  c.dx = c.h = 0.1;
+  c.box = Vec<3>::Constant(2.4);
+  c.start = SceneConfig<3>::Start::rest;
+  c.fluid.background_pressure = 50.0;
+  c.fluid.sound_speed = 1.0;
+  Scene<3> s(c);
+  const Vec<3> d = Vec<3>::Constant(0.6), up = Vec<3>::Unit(1);
+  s.add_body(make_ellipsoid<3>(Vec<3>(0.62, 0.63, 0.61), d, up));
+  s.add_body(make_ellipsoid<3>(Vec<3>(1.24, 0.63, 0.61), d, up));  // surfaces 0.02 apart, members 1 dx
+  s.add_body(make_ellipsoid<3>(Vec<3>(0.97, 1.83, 1.81), d, up));
+  const auto parts = s.stress();
+  const CubicSpline<3> kernel(c.h);
+  const auto& x = s.positions();
+  const auto& m = s.masses();
+  const auto& rho = s.densities();
+  const auto& body = s.body_of();
+  Mat<3> brute[4] = {Mat<3>::Zero(), Mat<3>::Zero(), Mat<3>::Zero(), Mat<3>::Zero()};  // ff, fb, bb, intra
+  for (size_t i = 0; i < x.size(); ++i) {
+    for (size_t j = 0; j < x.size(); ++j) {
+      if (i == j) continue;
+      Vec<3> r = x[i] - x[j];
+      for (int k = 0; k < 3; ++k) r[k] -= c.box[k] * std::round(r[k] / c.box[k]);
+      const double dist = r.norm();
+      if (dist >= kernel.support()) continue;
+      const double pi = c.fluid.background_pressure / (rho[i] * rho[i]), pj = c.fluid.background_pressure / (rho[j] * rho[j]);
+      const Vec<3> f = -m[j] * (pi + pj) * (kernel.dWdr(dist) / dist) * r;
+      const int cls = body[i] < 0 && body[j] < 0 ? 0 : (body[i] < 0 || body[j] < 0 ? 1 : (body[i] == body[j] ? 3 : 2));
+      brute[cls] -= 0.5 * m[i] * f * r.transpose() / c.box.prod();
+    }
+  }
+  BOOST_TEST_MESSAGE("pressure trace / 3: ff " << brute[0].trace() / 3 << ", fb " << brute[1].trace() / 3 << ", bb "
+                     << brute[2].trace() / 3 << ", intra " << brute[3].trace() / 3 << " (p_b 50)");
+  const double scale = parts.pressure.norm();
+  BOOST_TEST(parts.viscous.norm() == 0.0);
+  BOOST_TEST((parts.fluid_body - brute[1]).norm() < 1e-12 * scale);
+  BOOST_TEST((parts.body_body - brute[2]).norm() < 1e-12 * scale);
+  BOOST_TEST((parts.intra_body - brute[3]).norm() < 1e-12 * scale);
+  BOOST_TEST((parts.pressure - brute[0] - brute[1] - brute[2] - brute[3]).norm() < 1e-12 * scale);
+  // Each class is there: the near pair's members see each other.
+  const double tiny = 1e-6 * std::fabs(brute[0].trace());
+  BOOST_TEST(brute[2].trace() < -tiny);
+  BOOST_TEST(brute[1].trace() < -tiny);
+  BOOST_TEST(brute[3].trace() < -tiny);
+}
+
+BOOST_AUTO_TEST_CASE(no_bodies_no_pair_classes) {
+  SceneConfig<2> c;
+  c.dx = c.h = 0.1;
+  c.box = Vec<2>(1.0, 1.0);
+  c.shear_rate = 1.0;
+  Scene<2> s(c);
+  const auto parts = s.stress();
+  BOOST_TEST(parts.fluid_body.norm() == 0.0);
+  BOOST_TEST(parts.body_body.norm() == 0.0);
+  BOOST_TEST(parts.intra_body.norm() == 0.0);
+  BOOST_TEST(parts.viscous.norm() > 0.0);
+}
+
 BOOST_AUTO_TEST_CASE(block_average_of_correlated_series) {
   // AR(1) series x_k = a x_{k-1} + noise: the standard error of the mean is
   // sigma_noise / (1 - a) / sqrt(n) for long series (here 0.2 / sqrt(n) * 5 = ...).

@@ -29,6 +29,7 @@
 // positions, one implicit solve for the velocities, corrector drift).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -256,6 +257,17 @@ struct StressParts {
   // (physics.md section 5): what the constraints add to the virial of the
   // SPH pair forces. Zero in a scene without bodies.
   Mat<D> bodies = Mat<D>::Zero();
+  // The pair virial (pressure + viscous) of the pairs joining a fluid particle
+  // and a body member, members of two different bodies, and members of one
+  // body; the fluid-fluid pairs' is pressure + viscous less these. Zero in a
+  // scene without bodies. Diagnosis only, already in pressure + viscous: the
+  // intra-body part cancels against the same body's share of `bodies` (both
+  // are internal to a rigid body), so bodies + intra_body is the stresslet of
+  // the forces from outside each body, (1/V) sum_B sum_{i in B} f_i^ext (x) (x_i - X_B),
+  // up to the members' rigid accelerations.
+  Mat<D> fluid_body = Mat<D>::Zero();
+  Mat<D> body_body = Mat<D>::Zero();
+  Mat<D> intra_body = Mat<D>::Zero();
   Mat<D> total() const { return kinetic + pressure + viscous + bodies; }
 };
 
@@ -508,6 +520,9 @@ class Scene {
   double viscous_stiffness_ = 1;  // operator diagonal relative to the cubic spline at h = dx
   StressParts<D> virial_;
   std::vector<Mat<D>> particle_virial_, pressure_virial_;
+  // Per particle, the pair virial by StressParts' pair classes (fluid-body,
+  // body-body, intra-body), only in a scene with bodies and a stress pass.
+  std::vector<std::array<Mat<D>, 3>> class_virial_;
 
   std::vector<Vec<D>> x_, v_, v_est_, a_;
   std::vector<double> m_, rho_, p_;
