@@ -66,6 +66,9 @@ SceneConfig<D> read_config(lua_State* L, int t) {
                             : model == "stabilised"    ? ViscosityModel::stabilised
                                                        : ViscosityModel::morris;
   c.fluid.stabilisation = opt_number(L, t, opt, "stabilisation");
+  c.fluid.pressure_gradient = opt_choice(L, t, opt, "pressure_gradient") == "renormalised"
+                                  ? PressureGradient::renormalised
+                                  : PressureGradient::symmetric;
   if (has_field(L, t, "stabilisation") && model != "stabilised") {
     throw ScriptError("scene.stabilisation applies only to viscosity_model = \"stabilised\"");
   }

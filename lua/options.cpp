@@ -116,6 +116,10 @@ const OptionTable& scene_options() {
           other("fluid", "table", "", "", "the fluid: the table scene.fluid below"),
           choice("viscosity_model", "stabilised", {"stabilised", "stress_tensor", "central", "morris"},
                  "viscous operator (README, core/include/slurry/scene.hpp)"),
+          choice("pressure_gradient", "symmetric", {"symmetric", "renormalised"},
+                 "pressure term of eq. (1): symmetric, the paper's; renormalised: p M^-1 like the viscous stress, "
+                 "so the particles' arrangement turns no pressure into shear stress (needs viscosity_model "
+                 "stabilised or stress_tensor and the explicit integrator; core/include/slurry/scene.hpp)"),
           number("stabilisation", "", "1", 1.0, 0, 10,
                  "stabilised model only: strength of the damping of the part of v_ij the gradient does not explain"),
           number("shear_rate", "1/s", "0", 0.0, -inf, inf,

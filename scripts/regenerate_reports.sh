@@ -525,12 +525,27 @@ batchelor_cells() {
 # strengths other than 0.5) BATCHELOR_LONG_ACROSS (default 4) picks the
 # sweep (its phi = 0 run normalises): at 8 across the data go to
 # reports/data/batchelor/long_across8/ (strain 6: ~35-50 min a run on one core).
+# BATCHELOR_LONG_PRESSURE=renormalised runs the study's pressure_gradient =
+# renormalised instead (data in long[_across<A>]_renormalised/); it first runs
+# its own pure fluid to strain 1.5 (the sheared lattice repeats every unit of
+# strain, so strain 0.5-1.5 is its exact mean) and normalises by that.
 batchelor_long() {
   local across=${BATCHELOR_LONG_ACROSS:-4} dir=reports/data/batchelor/long d=0.32e-3 h eta_s
+  local pg=${BATCHELOR_LONG_PRESSURE:-symmetric}
   [ "$across" = 4 ] || dir=reports/data/batchelor/long_across$across
+  [ "$pg" = symmetric ] || dir=${dir}_$pg
   h=$(python3 -c "print($d / $across)")
-  eta_s=$(python3 -c "import json; print(json.load(open('reports/data/batchelor/across$across/summary_phi0.json'))['results']['eta_eff'])")
   mkdir -p "$dir"
+  if [ "$pg" = symmetric ]; then
+    eta_s=$(python3 -c "import json; print(json.load(open('reports/data/batchelor/across$across/summary_phi0.json'))['results']['eta_eff'])")
+  else
+    out=out/report_batchelor/$(basename "$dir")/phi0
+    "$build"/slurry run studies/batchelor.lua phi=0 h="$h" box=1.28e-3 strain=1.5 pressure_gradient="$pg" \
+      --threads "${BATCHELOR_FLUID_THREADS:-2}" --out "$out" --quiet
+    cp "$out/stress.csv" "$dir/stress_phi0.csv"
+    cp "$out/summary.json" "$dir/summary_phi0.json"
+    eta_s=$(python3 -c "import json; print(json.load(open('$dir/summary_phi0.json'))['results']['eta_eff'])")
+  fi
   for A in ${BATCHELOR_LONG_SHIFTING:-0.5}; do
     for phi in ${BATCHELOR_LONG_PHI:-0.045 0.075}; do
       wait_for_slot "${BATCHELOR_JOBS:-2}"
@@ -539,7 +554,7 @@ batchelor_long() {
         [ "$A" = 0.5 ] || tag=${tag}_A$A
         out=out/report_batchelor/$(basename "$dir")/$tag
         "$build"/slurry run studies/batchelor.lua phi="$phi" h="$h" box=1.28e-3 strain="${BATCHELOR_LONG_STRAIN:-10}" \
-          shifting="$A" eta_solvent="$eta_s" --threads 1 --out "$out" --quiet
+          shifting="$A" pressure_gradient="$pg" eta_solvent="$eta_s" --threads 1 --out "$out" --quiet
         cp "$out/stress.csv" "$dir/stress_$tag.csv"
         cp "$out/summary.json" "$dir/summary_$tag.json"
       ) &

@@ -33,6 +33,9 @@ local kernel  = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_s
 local model   = param("viscosity_model", "stabilised", "viscous operator",
                       { choices = { "stabilised", "stress_tensor", "central" } })
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local pressure_gradient = param("pressure_gradient", "symmetric",
+  "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit only; docs/options.md)",
+  { choices = { "symmetric", "renormalised" } })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
@@ -49,6 +52,7 @@ local V = L^3
 local sim = slurry.scene{
   dim = 3, box = { L, L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil }, shear_rate = rate, shifting = shifting, integrator = integrator,
+  pressure_gradient = pressure_gradient,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_preconditioner = integrator == "imex" and preconditioner or nil,
 }

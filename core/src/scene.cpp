@@ -60,6 +60,17 @@ Scene<D>::Scene(SceneConfig<D> config)
   if (!(config_.h > 0)) throw std::invalid_argument("h must be > 0");
   if (!(f.viscosity >= 0)) throw std::invalid_argument("fluid.viscosity must be >= 0");
   if (!(f.shifting >= 0)) throw std::invalid_argument("fluid.shifting must be >= 0");
+  if (f.pressure_gradient == PressureGradient::renormalised) {
+    if (f.viscosity_model != ViscosityModel::stabilised && f.viscosity_model != ViscosityModel::stress_tensor) {
+      throw std::invalid_argument(
+          "pressure_gradient = \"renormalised\" needs viscosity_model \"stabilised\" or \"stress_tensor\" "
+          "(they compute the renormalisation matrix it uses)");
+    }
+    if (config_.integrator == Integrator::imex) {
+      throw std::invalid_argument("pressure_gradient = \"renormalised\" is not available with integrator = \"imex\" "
+                                  "(its linearised pressure solve uses the symmetric form)");
+    }
+  }
   if (!(f.density > 0)) throw std::invalid_argument("fluid.density must be > 0");
   for (int k = 0; k < D; ++k) {
     if (!(config_.box[k] > 0)) throw std::invalid_argument("box edges must be > 0");
@@ -398,6 +409,8 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
   // drho_dt u (pressure_correction, fused: one pass over the pairs less).
   const bool density_change = drho_dt > 0;
   if (density_change) dp_.resize(x_.size());
+  const bool renormalised_p = !minv && config_.fluid.pressure_gradient == PressureGradient::renormalised;
+  if (renormalised_p) P_.resize(x_.size());
   const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
   for (int o = 0; o < n; ++o) {
@@ -420,6 +433,7 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
     const Mat<D> G = A * Minv;
     const Mat<D> T = eta * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
     S_[i] = T * Minv.transpose() / (rho_[i] * rho_[i]);
+    if (renormalised_p) P_[i] = (p_[i] / (rho_[i] * rho_[i])) * Minv.transpose();
     if (keep_gradient) G_[i] = G;
     if (density_change) {
       dp_[i] = -pressure_slope(rho_[i]) * drho_dt * mdiv;
@@ -460,6 +474,10 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
   const std::vector<double>& press = Part == ForcePart::implicit ? dp_ : p_;
   const int n = static_cast<int>(x_.size());
   const bool keep_pressure = Part == ForcePart::all && !a_p_.empty();
+  // The renormalised pressure gradient (PressureGradient): P_ from viscous_stress.
+  const bool renormalised_p = Part == ForcePart::all && (Model == ViscosityModel::stabilised ||
+                                                         Model == ViscosityModel::stress_tensor) &&
+                              config_.fluid.pressure_gradient == PressureGradient::renormalised;
   const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
   const double eps2 = 0.01 * config_.h * config_.h;
   const double alpha = config_.fluid.stabilisation;
@@ -494,8 +512,12 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
         const Vec<D> gradW = nl.f[s] * d;
         Vec<D> fp = Vec<D>::Zero(), fv = Vec<D>::Zero();
         if constexpr (pressure) {
-          const double pj = press[j] / (rho_[j] * rho_[j]);
-          fp = -m_[j] * (pi + pj) * gradW;
+          if (renormalised_p) {
+            fp = -m_[j] * ((P_[i] + P_[j]) * gradW);
+          } else {
+            const double pj = press[j] / (rho_[j] * rho_[j]);
+            fp = -m_[j] * (pi + pj) * gradW;
+          }
         }
         Vec<D> vij = u[i] - u[j];
         vij[0] -= image * jump;

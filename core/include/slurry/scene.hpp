@@ -83,6 +83,21 @@ enum class EquationOfState { linear, tait };
 //                 exactly for a rigid rotation.
 enum class ViscosityModel { stabilised, stress_tensor, morris, central };
 
+// The pressure term of eq. (1) (FluidConfig::pressure_gradient).
+// symmetric: the paper's -m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij.
+// renormalised: -m_j (p_i M_i^-T/rho_i^2 + p_j M_j^-T/rho_j^2) grad_i W_ij,
+//   with M_i the viscous stress's renormalisation matrix, i.e. the whole stress
+//   sigma = -p I + T of eq. (1) renormalised as the stress models already do T:
+//   still antisymmetric in i, j (momentum conserved), and its pair virial is
+//   sum_i V_i (-p_i I) up to rho_j / rho_i - 1, whatever the particle
+//   arrangement. The symmetric form's virial weighs each p_i by the local pair
+//   structure instead, so a sheared, disordered fluid turns pressure into
+//   shear stress: around rigid spheres at phi 0.075 the fluid's shear stress
+//   rises +7% of eta rate over strain 6 that way (reports/batchelor.md).
+//   Needs viscosity_model stabilised or stress_tensor (they compute M_i^-1)
+//   and the explicit integrator.
+enum class PressureGradient { symmetric, renormalised };
+
 // Time integrators.
 //  explicit_kdk: the kick-drift-kick step above; dt under the acoustic,
 //                viscous and force limits. The default.
@@ -147,6 +162,7 @@ struct FluidConfig {
   EquationOfState eos = EquationOfState::linear;
   double tait_gamma = 7.0;
   ViscosityModel viscosity_model = ViscosityModel::stabilised;
+  PressureGradient pressure_gradient = PressureGradient::symmetric;
   // Strength of the stabilised model's residual damping, relative to the
   // central operator's viscosity (0: the plain stress_tensor form).
   double stabilisation = 1.0;
@@ -530,6 +546,7 @@ class Scene {
   void renumber_particles();
   std::vector<double> viscous_pressure_;  // central model: (1 + 2/d) eta div v
   std::vector<Mat<D>> S_;                 // stress models: T M^-T / rho^2
+  std::vector<Mat<D>> P_;                 // renormalised pressure gradient: p M^-T / rho^2 (scratch)
   std::vector<Mat<D>> G_;                 // stabilised model: velocity gradient
 
   void place_lattice();
