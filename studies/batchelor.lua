@@ -104,7 +104,7 @@ local csv = slurry.csv("stress.csv", { "t", "strain", "sigma_xy", "eta_eff", "ki
                                        "viscous_xy", "bodies_xy", "N1", "N2", "min_gap",
                                        "fluid_body_xy", "body_body_xy", "intra_body_xy" })
 local smallest_gap = math.huge
-local xy, n1, n2, sxy, fxy = {}, {}, {}, {}, {}
+local xy, n1, n2, sxy, fxy, pxy = {}, {}, {}, {}, {}, {}
 local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate),
                        checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
                        on_sample = function(s)
@@ -118,7 +118,7 @@ local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (samples * rate
           p.fluid_body.xy, p.body_body.xy, p.intra_body.xy)
   if gam >= transient - 1e-9 then
     xy[#xy + 1], n1[#n1 + 1], n2[#n2 + 1] = tot.xy, N1, N2
-    sxy[#sxy + 1], fxy[#fxy + 1] = p.bodies.xy, tot.xy - p.bodies.xy
+    sxy[#sxy + 1], fxy[#fxy + 1], pxy[#pxy + 1] = p.bodies.xy, tot.xy - p.bodies.xy, p.pressure.xy
   end
 end }
 csv:close()
@@ -131,10 +131,12 @@ local s_xy, s_n1, s_n2 = ref.block_average(xy), ref.block_average(n1), ref.block
 -- Batchelor (1970): sigma = -p I + 2 eta_s <E> + n <S>. The mean strain rate
 -- is imposed, so in Stokes flow the fluid part is exactly eta_s rate and the
 -- spheres' stresslets carry the whole increment: eta_rel_stresslet =
--- 1 + <sum S_xy / V> / (eta_s rate). The SPH fluid part drifts above
--- eta_s rate as the fluid around the spheres disorders (fluid_excess;
--- reports/batchelor.md), which this estimator leaves out.
-local s_s, s_f = ref.block_average(sxy), ref.block_average(fxy)
+-- 1 + <sum S_xy / V> / (eta_s rate). With the symmetric pressure gradient
+-- the SPH fluid part drifts above eta_s rate as the fluid around the spheres
+-- disorders, mostly through its pressure part (fluid_excess,
+-- fluid_pressure_part; reports/batchelor.md), which this estimator leaves
+-- out; pressure_gradient = renormalised keeps that pressure part at ~0.
+local s_s, s_f, s_p = ref.block_average(sxy), ref.block_average(fxy), ref.block_average(pxy)
 local eta_eff = s_xy.mean / rate
 local eta_s = eta_solvent > 0 and eta_solvent or eta
 local results = {
@@ -147,6 +149,8 @@ local results = {
   eta_rel_nominal_solvent = eta_eff / eta,
   eta_rel_stresslet = 1 + s_s.mean / (rate * eta_s), eta_rel_stresslet_err = s_s.error / (rate * eta_s),
   fluid_excess = s_f.mean / (rate * eta_s) - 1, fluid_excess_err = s_f.error / (rate * eta_s),
+  fluid_pressure_part = s_p.mean / (rate * eta_s), fluid_pressure_part_err = s_p.error / (rate * eta_s),
+  pressure_gradient = pressure_gradient,
   block_converged = s_xy.converged, block_size = s_xy.block_size, blocks = s_xy.blocks,
   stress_samples = #xy,
   eta_einstein = ref.einstein(phi_nominal), eta_batchelor = ref.batchelor(phi_nominal),

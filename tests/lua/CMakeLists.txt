@@ -95,6 +95,11 @@ slurry_lua_test(tiny_reynolds_imex ${CMAKE_SOURCE_DIR}/studies/tiny_reynolds.lua
 slurry_lua_test(batchelor_small ${CMAKE_SOURCE_DIR}/studies/batchelor.lua
   ARGS n=3 box=0.96e-3 h=0.08e-3 strain=0.6 transient=0.2
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_batchelor_small.lua)
+# The fluid's pressure part of the shear stress in a suspension with the renormalised
+# pressure gradient: 9 spheres at phi 0.075, 4 across, strain 2-3 (~30 s).
+slurry_lua_test(batchelor_renormalised_pressure ${CMAKE_SOURCE_DIR}/studies/batchelor.lua
+  ARGS phi=0.075 h=8e-5 box=1.28e-3 strain=3 transient=2 pressure_gradient=renormalised
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_batchelor_pressure.lua)
 # Snapshots and checkpoints (issue 9): option errors
 slurry_lua_test(lua_snapshots_bad_field ${D}/snapshots_bad_field.lua
   EXPECT_ERROR "snapshots_bad_field.lua:2: run.snapshots.fields: unknown field 'densty' \\(did you mean 'density'\\?\\); known: position velocity density pressure body_id shear_rate")

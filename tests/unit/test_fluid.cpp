@@ -109,7 +109,8 @@ struct TaylorGreen {
   double momentum_drift;   // |P(t) - P(0)| / (M U)
 };
 
-TaylorGreen taylor_green(int n, double background_pressure, ViscosityModel model = ViscosityModel::stabilised) {
+TaylorGreen taylor_green(int n, double background_pressure, ViscosityModel model = ViscosityModel::stabilised,
+                         PressureGradient gradient = PressureGradient::symmetric) {
   SceneConfig<2> c;
   c.box = Vec<2>::Constant(kL);
   c.dx = kL / n;
@@ -118,6 +119,7 @@ TaylorGreen taylor_green(int n, double background_pressure, ViscosityModel model
   c.fluid.density = kRho;
   c.fluid.viscosity_model = model;
   c.fluid.background_pressure = background_pressure;
+  c.fluid.pressure_gradient = gradient;
   const double U = 1e-3, k = 2 * std::numbers::pi / kL;
   c.start = SceneConfig<2>::Start::function;
   c.initial_velocity = [&](const Vec<2>& x) {
@@ -207,4 +209,46 @@ BOOST_AUTO_TEST_CASE(shifting_off_reproduces_the_disorder) {
   s.run(10 * T, std::nullopt, 0, nullptr);
   BOOST_TEST_MESSAGE("without shifting: noise " << s.velocity_noise() / s.reference_speed());
   BOOST_TEST(s.velocity_noise() / s.reference_speed() > 0.01);
+}
+
+BOOST_AUTO_TEST_CASE(renormalised_pressure_gradient) {
+  // pressure_gradient = renormalised (PressureGradient): the pair virial of the
+  // pressure forces is sum_i V_i (-p_i I) up to rho_j / rho_i - 1. On a
+  // sheared lattice (a Lees-Edwards cell at strain 0.25, a background pressure
+  // 10 times eta rate) every particle is alike, so that is exact: the
+  // symmetric form's pressure xy is p_b times the lattice's pair anisotropy,
+  // the renormalised one's round-off. Measured: symmetric -8.7e-3 of p_b,
+  // renormalised 4e-19.
+  for (auto gradient : {PressureGradient::symmetric, PressureGradient::renormalised}) {
+    auto c = shear_config<2>(20, ViscosityModel::stabilised);
+    c.fluid.background_pressure = 10 * kEta * kRate;
+    c.fluid.pressure_gradient = gradient;
+    Scene<2> s(c);
+    s.run(0.25 / kRate, std::nullopt, 0, nullptr);
+    const double xy = s.stress().pressure(0, 1) / c.fluid.background_pressure;
+    const double mean = -s.stress().pressure.trace() / 2 / c.fluid.background_pressure;
+    BOOST_TEST_MESSAGE((gradient == PressureGradient::symmetric ? "symmetric" : "renormalised")
+                       << ": pressure xy / p_b on the lattice at strain 0.25 " << xy << ", -tr/2 / p_b " << mean);
+    if (gradient == PressureGradient::symmetric) {
+      BOOST_TEST(std::fabs(xy) > 1e-4);  // guards the test: the lattice is anisotropic there
+    } else {
+      BOOST_TEST(std::fabs(xy) < 1e-12);
+    }
+  }
+  // Momentum conserved to round-off (each pair's force is antisymmetric) and
+  // the Taylor-Green decay rate as accurate as the symmetric form's
+  // (measured -0.39% symmetric; bound as taylor_green_decay_and_momentum).
+  const auto tg = taylor_green(32, 0.0, ViscosityModel::stabilised, PressureGradient::renormalised);
+  BOOST_TEST_MESSAGE("Taylor-Green, renormalised: decay-rate error " << tg.rate_error << ", momentum drift "
+                                                                     << tg.momentum_drift);
+  BOOST_TEST(std::fabs(tg.rate_error) < 0.02);
+  BOOST_TEST(tg.momentum_drift < 1e-12);
+  // Refused where M^-1 is not computed, or with the imex solve.
+  auto bad = shear_config<2>(20, ViscosityModel::morris);
+  bad.fluid.pressure_gradient = PressureGradient::renormalised;
+  BOOST_CHECK_THROW(Scene<2>{bad}, std::invalid_argument);
+  bad = shear_config<2>(20, ViscosityModel::stabilised);
+  bad.fluid.pressure_gradient = PressureGradient::renormalised;
+  bad.integrator = Integrator::imex;
+  BOOST_CHECK_THROW(Scene<2>{bad}, std::invalid_argument);
 }
