@@ -2426,7 +2426,17 @@ def _batchelor_long(base, load, sub="long"):
     shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
     phis = ["%g" % p for p in sorted({sm["parameters"]["phi"] for _, sm, _ in runs})]  # the requested fractions
     across = round(par0["d"] / par0["h"])
-    lines = ["### A longer strain: is there a steady state?%s" % ("" if sub == "long" else " (%d across)" % across), "",
+    pg = par0.get("pressure_gradient", "symmetric")
+    renorm = pg != "symmetric"
+    # The renormalised sets carry their own solvent run to strain 1.5 (the sheared lattice's period from
+    # the transient): it is the eta_s that normalises them, shown as such, not as a long run.
+    solvent = [(phi, sm) for phi, sm, _ in runs if phi == 0 and sm["parameters"]["strain"] < 3]
+    runs = [r for r in runs if not (r[0] == 0 and r[1]["parameters"]["strain"] < 3)]
+    if not runs:
+        return [], []
+    lines = ["### A longer strain: is there a steady state?%s%s" % (
+                 "" if sub == "long" else " (%d across)" % across,
+                 ", renormalised pressure gradient" if renorm else ""), "",
              "The %g-across sweep's runs at %s fractions%s (seed %d, %.3g mm cell) continued to strain %g "
              "(`%sscripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
              "in Stokes flow the fluid's viscous part is 1 (the mean strain rate is imposed and the spheres' interiors "
@@ -2435,9 +2445,19 @@ def _batchelor_long(base, load, sub="long"):
                  across, _count_word(len({round(phi, 6) for phi, _, _ in runs if phi > 0})),
                  " and without spheres" if any(phi == 0 for phi, _, _ in runs) else "", par0["seed"], par0["box"] * 1e3, par0["strain"],
                  ("" if sub == "long" else "BATCHELOR_LONG_ACROSS=%d BATCHELOR_LONG_STRAIN=%g " % (across, par0["strain"])) +
+                 ("BATCHELOR_LONG_PRESSURE=%s " % pg if renorm else "") +
                  ("" if phis == ["0.045", "0.075"] else "BATCHELOR_LONG_PHI=\"%s\" " % " ".join(phis)),
                  "" if len(shifts) == 1 else " The particle-shifting strength A (the study's default 0.5) is varied: "
                  "how strongly the fluid is pushed back towards a uniform arrangement."), "",
+             ] + ([
+             "With `pressure_gradient = renormalised` (core/include/slurry/scene.hpp): the pressure term of eq. (1) "
+             "takes the stress models' renormalisation matrix, so its pair virial is sum_i V_i (-p_i I) whatever the "
+             "particles' arrangement. " + (
+                 "The solvent at this resolution, its own run (strain 0.5-1.5, the sheared lattice's period): "
+                 "eta_s = %.5f Pa s (%+.3f%% from the nominal %g), which normalises these runs." % (
+                     solvent[0][1]["results"]["eta_eff"],
+                     100 * (solvent[0][1]["results"]["eta_eff"] / solvent[0][1]["parameters"]["viscosity"] - 1),
+                     solvent[0][1]["parameters"]["viscosity"]) if solvent else ""), ""] if renorm else []) + [
              "| shifting A | phi nominal | strain | total - Batchelor | spheres | spheres / (eta_B - 1) | fluid viscous | fluid pressure | smallest gap / d |",
              "|---|---|---|---|---|---|---|---|---|"]
     summary, stats, fluid = [], [], []
@@ -2472,7 +2492,7 @@ def _batchelor_long(base, load, sub="long"):
         elif late:
             mean = lambda k: sum(late[k]) / len(late[k])
             stats.append({"A": sm["parameters"]["shifting"], "phi": phi, "share": mean("bod") / (bt - 1),
-                          "excess": mean("pre") + mean("vis") - 1, "tot": mean("tot") / bt - 1})
+                          "excess": mean("pre") + mean("vis") - 1, "tot": mean("tot") / bt - 1, "pre": mean("pre")})
             summary.append(("A = %g, " % sm["parameters"]["shifting"] if len(shifts) > 1 else "") +
                            "phi = %.3f over strain %g-%g: total %+.2f%% from Batchelor, the spheres' stresslets %.0f%% of "
                            "Batchelor's increment, the fluid's pressure part %+.4f and its viscous part %+.4f above 1" % (
@@ -2502,6 +2522,13 @@ def _batchelor_long(base, load, sub="long"):
                         "suspension physics, and the total-stress estimator depends on a numerical parameter where "
                         "the stresslets do not" % "; ".join(
                             "%s at A = %g" % (", ".join("%+.3f" % e for e in v), a) for a, v in sorted(by_a.items())))
+        elif renorm:
+            tots = [x["tot"] for x in stats]
+            verdict += ("; with the renormalised pressure gradient the fluid's pressure part stays at %s and its "
+                        "pressure and viscous parts together at %s above 1, so the total (%+.2f to %+.2f%% from "
+                        "Batchelor) follows the stresslets" % (
+                            ", ".join("%+.4f" % x["pre"] for x in stats), ", ".join("%+.4f" % x["excess"] for x in stats),
+                            100 * min(tots), 100 * max(tots)))
         else:
             tots = [x["tot"] for x in stats]
             excess = [x["excess"] for x in stats]
@@ -2535,8 +2562,8 @@ def _batchelor_long(base, load, sub="long"):
                               100 * (sm["results"]["eta_rel_stresslet"] / sm["results"]["eta_batchelor"] - 1))
                               for phi, sm in sorted(base_runs)) + ".", ""]
                 verdict += "; " + fit
-    return lines, ["- A longer strain (%g across, strain %g, per phi the second half's means): " % (
-        across, par0["strain"]) + verdict + "."] if summary else []
+    return lines, ["- A longer strain (%g across, strain %g%s, per phi the second half's means): " % (
+        across, par0["strain"], ", renormalised pressure gradient" if renorm else "") + verdict + "."] if summary else []
 
 
 def _count_word(n):

@@ -252,3 +252,21 @@ BOOST_AUTO_TEST_CASE(renormalised_pressure_gradient) {
   bad.integrator = Integrator::imex;
   BOOST_CHECK_THROW(Scene<2>{bad}, std::invalid_argument);
 }
+
+BOOST_AUTO_TEST_CASE(renormalised_pressure_keeps_a_disordering_cell_viscous) {
+  // The jittered Lees-Edwards cell without shifting (as above), strain 19..20:
+  // with the symmetric pressure gradient its apparent viscosity drifts to
+  // +30% (measured 1.334 at strain 18-19, 1.297 at 19-20; README: +38%),
+  // the pressure forces' virial over the disordering particles; with the
+  // renormalised one it measured 0.964 (the disordered viscous operator's own
+  // deficit). Bound 6%, against the symmetric form's 30%.
+  auto c = shear_config<2>(20, ViscosityModel::stabilised);
+  c.jitter = 0.05;
+  c.fluid.shifting = 0.0;
+  c.fluid.pressure_gradient = PressureGradient::renormalised;
+  Scene<2> s(c);
+  s.run(19 / kRate, std::nullopt, 0, nullptr);
+  const double eta = mean_viscosity(s, 20);
+  BOOST_TEST_MESSAGE("jittered cell without shifting, renormalised pressure: eta/eta0 over strain 19..20 " << eta / kEta);
+  BOOST_TEST(std::fabs(eta / kEta - 1) < 0.06);
+}
