@@ -23,6 +23,9 @@ local model    = param("viscosity_model", "stabilised", "viscous operator",
                        { choices = { "stabilised", "stress_tensor", "central" } })
 local samples  = param("samples", 400, "orientation samples per period")
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local pressure_gradient = param("pressure_gradient", "symmetric",
+  "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit only; docs/options.md)",
+  { choices = { "symmetric", "renormalised" } })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })
 local dt_safety = param("dt_safety", 0.9, "dt = dt_safety * the smallest stable limit", { min = 1e-6, max = 1 })
@@ -60,6 +63,7 @@ local sim = slurry.scene{
   dim = dim, box = dim == 3 and { L, L, Lz } or { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
   shear_rate = rate, shifting = shifting, integrator = integrator, dt_safety = dt_safety,
+  pressure_gradient = pressure_gradient,
   jitter = jitter, seed = seed,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
   implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
