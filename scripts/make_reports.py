@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -2410,7 +2411,7 @@ def _batchelor_cells(base, load, main):
     return lines, summary, out
 
 
-def _batchelor_long(base, load, sub="long"):
+def _batchelor_long(base, load, sub="long", fits=None):
     """The runs of one sweep over a long strain (reports/data/batchelor/long/ at 4 across, long_across<A>/
     at another resolution; scripts/regenerate_reports.sh batchelor_long): the stress parts strain unit by
     strain unit."""
@@ -2421,6 +2422,12 @@ def _batchelor_long(base, load, sub="long"):
         runs.append((sm["results"]["phi_nominal"], sm, series))
     if not runs:
         return [], []
+    # The renormalised sets carry their own solvent run to strain 1.5 (the sheared lattice's period from
+    # the transient): it is the eta_s that normalises them, shown as such, not as a long run.
+    solvent = [(phi, sm) for phi, sm, _ in runs if phi == 0 and sm["parameters"]["strain"] < 3]
+    runs = [r for r in runs if not (r[0] == 0 and r[1]["parameters"]["strain"] < 3)]
+    if not runs:
+        return [], []
     runs.sort(key=lambda x: (x[1]["parameters"]["shifting"] != 0.5, x[1]["parameters"]["shifting"], x[0]))
     par0 = next((sm["parameters"] for phi, sm, _ in runs if phi > 0), runs[0][1]["parameters"])
     shifts = sorted({sm["parameters"]["shifting"] for _, sm, _ in runs})
@@ -2428,22 +2435,17 @@ def _batchelor_long(base, load, sub="long"):
     across = round(par0["d"] / par0["h"])
     pg = par0.get("pressure_gradient", "symmetric")
     renorm = pg != "symmetric"
-    # The renormalised sets carry their own solvent run to strain 1.5 (the sheared lattice's period from
-    # the transient): it is the eta_s that normalises them, shown as such, not as a long run.
-    solvent = [(phi, sm) for phi, sm, _ in runs if phi == 0 and sm["parameters"]["strain"] < 3]
-    runs = [r for r in runs if not (r[0] == 0 and r[1]["parameters"]["strain"] < 3)]
-    if not runs:
-        return [], []
     lines = ["### A longer strain: is there a steady state?%s%s" % (
                  "" if sub == "long" else " (%d across)" % across,
                  ", renormalised pressure gradient" if renorm else ""), "",
-             "The %g-across sweep's runs at %s fractions%s (seed %d, %.3g mm cell) continued to strain %g "
+             "The %g-across sweep's runs at %s fractions%s (seed %d, %.3g mm cell) %s to strain %g "
              "(`%sscripts/regenerate_reports.sh batchelor_long`). Means over each unit of strain, each part / (rate eta_s); "
              "in Stokes flow the fluid's viscous part is 1 (the mean strain rate is imposed and the spheres' interiors "
              "do not strain) and its pressure part 0 (the pressure is isotropic), so the spheres' stresslets alone "
              "should carry Batchelor's increment eta_B - 1.%s" % (
                  across, _count_word(len({round(phi, 6) for phi, _, _ in runs if phi > 0})),
-                 " and without spheres" if any(phi == 0 for phi, _, _ in runs) else "", par0["seed"], par0["box"] * 1e3, par0["strain"],
+                 " and without spheres" if any(phi == 0 for phi, _, _ in runs) else "", par0["seed"], par0["box"] * 1e3,
+                 "run" if renorm else "continued", par0["strain"],
                  ("" if sub == "long" else "BATCHELOR_LONG_ACROSS=%d BATCHELOR_LONG_STRAIN=%g " % (across, par0["strain"])) +
                  ("BATCHELOR_LONG_PRESSURE=%s " % pg if renorm else "") +
                  ("" if phis == ["0.045", "0.075"] else "BATCHELOR_LONG_PHI=\"%s\" " % " ".join(phis)),
@@ -2550,6 +2552,8 @@ def _batchelor_long(base, load, sub="long"):
                                      for phi, sm in base_runs]
             ft = _intrinsic(pts("eta_rel", "eta_rel_err"), "phi")
             fs = _intrinsic(pts("eta_rel_stresslet", "eta_rel_stresslet_err"), "phi")
+            if ft and fs and fits is not None:
+                fits[(pg, across)] = (ft, fs)
             if ft and fs:
                 tr = base_runs[0][1]["parameters"]["transient"]
                 fit = ("over strain %g-%g (the study's window) the intrinsic viscosity of the %d fractions is "
@@ -2882,10 +2886,38 @@ def batchelor():
         lines += cell_lines
         long_lines, long_summary = _batchelor_long(base, load)
         lines += long_lines
-        for sub in sorted(os.path.basename(p) for p in glob.glob(os.path.join(base, "long_across*"))):
-            more_lines, more_summary = _batchelor_long(base, load, sub)
+        # long_across<A>[_renormalised], long_renormalised: the symmetric sets first, then by resolution
+        def _long_key(sub):
+            m = re.match(r"long(?:_across(\d+))?(_.*)?$", sub)
+            return (m.group(2) or "", int(m.group(1) or 4)) if m else ("~", 0)
+        long_fits = {}
+        for sub in sorted((os.path.basename(p) for p in glob.glob(os.path.join(base, "long_*"))), key=_long_key):
+            more_lines, more_summary = _batchelor_long(base, load, sub, long_fits)
             lines += more_lines
             long_summary += more_summary
+        # The long sets' intrinsic viscosity against the resolution, per pressure gradient.
+        for pg in sorted({k[0] for k in long_fits}):
+            res = sorted(a for g, a in long_fits if g == pg)
+            if len(res) < 2:
+                continue
+            trend = []
+            for i, name in ((0, "total stress"), (1, "stresslets")):
+                ks = [long_fits[(pg, a)][i] for a in res]
+                text = "%s %s" % (name, ", ".join("%.2f +- %.2f" % (f[0], f[2]) for f in ks))
+                if len(res) >= 3:
+                    a0, b0, sa, _ = _linear_fit([1.0 / a for a in res], [f[0] for f in ks], [1.0 / f[2] ** 2 for f in ks])
+                    chi2 = sum((f[0] - a0 - b0 / a) ** 2 / f[2] ** 2 for f, a in zip(ks, res))
+                    sa *= max(1.0, math.sqrt(chi2 / (len(res) - 2)))
+                    text += " (a line in dx/d through them: %.2f +- %.2f at dx -> 0, chi^2 %.1f)" % (a0, sa, chi2)
+                trend.append(text)
+            line = ("- The long runs' intrinsic viscosity over strain 0.5-6 at %s across, %s pressure gradient: %s. "
+                    % (", ".join("%d" % a for a in res), pg, "; ".join(trend)))
+            rising = all(long_fits[(pg, res[i + 1])][0][0] > long_fits[(pg, res[i])][0][0] for i in range(len(res) - 1))
+            if rising:
+                line += ("It still rises with the resolution, so the value at %d across is not a converged one: "
+                         "resolution is what remains, not the cell or statistics (each fit's error is %.2f or less)." % (
+                             res[-1], max(long_fits[(pg, a)][0][2] for a in res)))
+            long_summary.append(line)
         # Where the stress sits over time: the parts' means early and late in each run.
         lines += ["### The stress parts over time", "",
                   "Means of the total and of its parts (each / (rate eta_s)) over an early window (from the",

@@ -246,6 +246,26 @@ jeffery_3d_imex() {
 # 0.5): the 2D run of jeffery_3d_imex at h = 0.1 mm (~15 s each) from the
 # exact lattice for each A in JEFFERY_SHIFTING (default 0 0.5 1 1.5 2 3), and
 # from starts jittered by 1% of dx for each A:seed in JEFFERY_SHIFTING_JITTER.
+# The 2D orbit at h = 0.1 mm (explicit, the paper's set-up) with
+# pressure_gradient = renormalised, from the exact lattice and two starts
+# jittered by 1% of dx (~5 min each on one core; README, issue 5's notes).
+jeffery_renormalised() {
+  local dir=reports/data/jeffery/renormalised
+  mkdir -p "$dir"
+  for cfg in "jitter=0 seed=1" "jitter=0.01 seed=1" "jitter=0.01 seed=2"; do
+    local tag out
+    tag=$(echo "$cfg" | tr ' =' '_-')
+    out=out/report_jeffery_renormalised/$tag
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    (
+      # shellcheck disable=SC2086
+      "$build"/slurry run studies/jeffery.lua h=0.1e-3 pressure_gradient=renormalised $cfg --threads 1 --out "$out" --quiet
+      cp "$out/orientation.csv" "$dir/orientation_h0.1e-3_$tag.csv"
+      cp "$out/summary.json" "$dir/summary_h0.1e-3_$tag.json"
+    ) &
+  done
+  wait
+}
 jeffery_shifting() {
   local dir=reports/data/jeffery/shifting
   mkdir -p "$dir"
@@ -757,6 +777,7 @@ for r in "$@"; do
     jeffery_3d_c) jeffery_3d_c; jeffery_orbit_fits; report=jeffery ;;
     jeffery_3d_imex) jeffery_3d_imex; report=jeffery ;;
     jeffery_shifting) jeffery_shifting; report=jeffery ;;
+    jeffery_renormalised) jeffery_renormalised; report=jeffery ;;
     jeffery_orbit_fits) jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_box) jeffery_imex_box; jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_dt) jeffery_imex_dt; report=jeffery ;;
