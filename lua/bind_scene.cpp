@@ -7,7 +7,9 @@
 #include <iostream>
 #include <sstream>
 #include <memory>
+#include <iterator>
 #include <numbers>
+#include <utility>
 #include <variant>
 
 #include "bind_grid.hpp"
@@ -637,24 +639,16 @@ int scene_stress(lua_State* L) {
 
 int scene_stress_parts(lua_State* L) {
   visit_scene(L, [&](auto& s) {
-    auto parts = s.stress();
-    lua_createtable(L, 0, 8);
-    push_tensor(L, parts.kinetic);
-    lua_setfield(L, -2, "kinetic");
-    push_tensor(L, parts.pressure);
-    lua_setfield(L, -2, "pressure");
-    push_tensor(L, parts.viscous);
-    lua_setfield(L, -2, "viscous");
-    push_tensor(L, parts.bodies);
-    lua_setfield(L, -2, "bodies");
-    push_tensor(L, parts.fluid_body);
-    lua_setfield(L, -2, "fluid_body");
-    push_tensor(L, parts.body_body);
-    lua_setfield(L, -2, "body_body");
-    push_tensor(L, parts.intra_body);
-    lua_setfield(L, -2, "intra_body");
-    push_tensor(L, parts.total());
-    lua_setfield(L, -2, "total");
+    const auto parts = s.stress();
+    const std::pair<const char*, decltype(parts.total())> fields[] = {
+        {"kinetic", parts.kinetic},       {"pressure", parts.pressure},   {"viscous", parts.viscous},
+        {"bodies", parts.bodies},         {"fluid_body", parts.fluid_body}, {"body_body", parts.body_body},
+        {"intra_body", parts.intra_body}, {"total", parts.total()}};
+    lua_createtable(L, 0, static_cast<int>(std::size(fields)));
+    for (const auto& [name, tensor] : fields) {
+      push_tensor(L, tensor);
+      lua_setfield(L, -2, name);
+    }
     return 0;
   });
   return 1;

@@ -502,7 +502,7 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
       Vec<D> ap = Vec<D>::Zero(), av = Vec<D>::Zero();
       [[maybe_unused]] Mat<D> local_vi = Mat<D>::Zero(), local_pi = Mat<D>::Zero();
       [[maybe_unused]] std::array<Mat<D>, 3> local_c{Mat<D>::Zero(), Mat<D>::Zero(), Mat<D>::Zero()};
-      [[maybe_unused]] const int body_i = Virial && classify ? body_of_[i] : -1;
+      [[maybe_unused]] const int body_i = classify ? body_of_[i] : -1;
       const auto& nl = neighbours_;
       for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
         const int j = nl.index[s];

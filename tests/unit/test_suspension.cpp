@@ -123,8 +123,14 @@ BOOST_AUTO_TEST_CASE(no_bodies_no_constraint_stress) {
   c.box = Vec<2>(1.0, 1.0);
   c.shear_rate = 1.0;
   Scene<2> s(c);
-  BOOST_TEST(s.stress().bodies.norm() == 0.0);
+  const auto parts = s.stress();
+  BOOST_TEST(parts.bodies.norm() == 0.0);
   BOOST_TEST(s.constraint_forces().empty());
+  // Nor pair classes: every pair is fluid-fluid.
+  BOOST_TEST(parts.fluid_body.norm() == 0.0);
+  BOOST_TEST(parts.body_body.norm() == 0.0);
+  BOOST_TEST(parts.intra_body.norm() == 0.0);
+  BOOST_TEST(parts.viscous.norm() > 0.0);
 }
 
 // StressParts' pair classes (fluid-body, body-body, intra-body) against a
@@ -177,19 +183,6 @@ BOOST_AUTO_TEST_CASE(pair_virial_classes_against_brute_force) {
   BOOST_TEST(brute[2].trace() < -tiny);
   BOOST_TEST(brute[1].trace() < -tiny);
   BOOST_TEST(brute[3].trace() < -tiny);
-}
-
-BOOST_AUTO_TEST_CASE(no_bodies_no_pair_classes) {
-  SceneConfig<2> c;
-  c.dx = c.h = 0.1;
-  c.box = Vec<2>(1.0, 1.0);
-  c.shear_rate = 1.0;
-  Scene<2> s(c);
-  const auto parts = s.stress();
-  BOOST_TEST(parts.fluid_body.norm() == 0.0);
-  BOOST_TEST(parts.body_body.norm() == 0.0);
-  BOOST_TEST(parts.intra_body.norm() == 0.0);
-  BOOST_TEST(parts.viscous.norm() > 0.0);
 }
 
 BOOST_AUTO_TEST_CASE(block_average_of_correlated_series) {

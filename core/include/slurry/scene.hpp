@@ -92,8 +92,9 @@ enum class ViscosityModel { stabilised, stress_tensor, morris, central };
 //   sum_i V_i (-p_i I) up to rho_j / rho_i - 1, whatever the particle
 //   arrangement. The symmetric form's virial weighs each p_i by the local pair
 //   structure instead, so a sheared, disordered fluid turns pressure into
-//   shear stress: around rigid spheres at phi 0.075 the fluid's shear stress
-//   rises +7% of eta rate over strain 6 that way (reports/batchelor.md).
+//   shear stress: around rigid spheres at phi 0.075 (4 across) the fluid's
+//   pressure part of the shear stress is +5% of eta rate over strain 3-6
+//   that way, +0.05% renormalised (reports/batchelor.md).
 //   Needs viscosity_model stabilised or stress_tensor (they compute M_i^-1)
 //   and the explicit integrator.
 enum class PressureGradient { symmetric, renormalised };
