@@ -121,7 +121,9 @@ const OptionTable& scene_options() {
                  "so the particles' arrangement turns no pressure into shear stress (needs viscosity_model "
                  "stabilised or stress_tensor and the explicit integrator; core/include/slurry/scene.hpp)"),
           number("stabilisation", "", "1", 1.0, 0, 10,
-                 "stabilised model only: strength of the damping of the part of v_ij the gradient does not explain"),
+                 "stabilised model only: strength of the damping of the part of v_ij the gradient does not explain; "
+                 "it sets the short-wave dissipation (a shear wave's is exact at 2.0 along a lattice axis, "
+                 "1.2 along the diagonal in 2D; test_operators)"),
           number("shear_rate", "1/s", "0", 0.0, -inf, inf,
                  "Lees-Edwards simple shear u = rate (y - Ly/2) e_x; 0: periodic cell"),
           other("initial_velocity", "\"shear\", \"rest\" or function(x, y[, z]) -> vx, vy[, vz]", "m/s",

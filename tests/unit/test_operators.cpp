@@ -175,3 +175,81 @@ BOOST_AUTO_TEST_CASE(sine_laplacian) {
     BOOST_TEST(e13 < bound);
   }
 }
+
+namespace {
+// The stabilised operator's dissipation of a shear wave v = e sin(k . x)
+// (e normal to k, one wavelength across the unit cell along an axis or a
+// lattice diagonal, N particles per edge, h = dx, the lattice) over the exact
+// nu |k|^2 <|v|^2> per mass: sum_i m_i v_i . a_i / (-nu |k|^2 <|v|^2> sum_i m_i).
+template <int D>
+double shear_wave_dissipation(double alpha, int N, bool diagonal) {
+  auto c = base_config<D>(ViscosityModel::stabilised, 0.0);
+  c.dx = 1.0 / N;
+  c.h = c.dx;
+  c.fluid.stabilisation = alpha;
+  const double k = 2 * std::numbers::pi;
+  auto field = [&](const Vec<D>& x) {
+    Vec<D> v = Vec<D>::Zero();
+    if (diagonal) {
+      v[0] = std::sin(k * (x[0] + x[1])) / std::sqrt(2.0);
+      v[1] = -v[0];
+    } else {
+      v[0] = std::sin(k * x[1]);
+    }
+    return v;
+  };
+  c.start = SceneConfig<D>::Start::function;
+  c.initial_velocity = field;
+  Scene<D> s(c);
+  // Per unit mass (the masses carry the lattice's kernel-sum error, which the
+  // renormalised accelerations do not see).
+  double power = 0, mass = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    power += s.masses()[i] * field(s.positions()[i]).dot(s.accelerations()[i]);
+    mass += s.masses()[i];
+  }
+  const double k2 = (diagonal ? 2 : 1) * k * k;
+  return power / (-c.fluid.viscosity / c.fluid.density * k2 * 0.5 * mass);
+}
+
+template <int D>
+void short_wave_dissipation(int N, double axis_lo, double axis_hi, double diag_lo, double diag_hi) {
+  double r[2][3];
+  for (int diag = 0; diag < 2; ++diag)
+    for (int a = 0; a < 3; ++a) r[diag][a] = shear_wave_dissipation<D>(a, N, diag == 1);
+  // alpha = 0 is the plain stress form, two passes of the renormalised
+  // gradient; at h = dx only neighbours one spacing away in y differ in
+  // sin(k y), so each pass is the central difference sin(k dx) / dx whatever
+  // the kernel's weights: the dissipation is exactly sinc^2(k dx) of the exact.
+  const double kdx = 2 * std::numbers::pi / N, sinc2 = std::pow(std::sin(kdx) / kdx, 2);
+  BOOST_TEST(std::fabs(r[0][0] - sinc2) < 1e-6);
+  // The damping enters linearly: R(alpha) = R(0) + alpha (R(1) - R(0)).
+  for (int diag = 0; diag < 2; ++diag) BOOST_TEST(std::fabs(r[diag][2] - 2 * r[diag][1] + r[diag][0]) < 1e-9);
+  const double axis = (1 - r[0][0]) / (r[0][1] - r[0][0]), diag = (1 - r[1][0]) / (r[1][1] - r[1][0]);
+  BOOST_TEST_MESSAGE("D=" << D << " N=" << N << ": dissipation / exact along an axis " << r[0][0] << ", " << r[0][1]
+                          << ", " << r[0][2] << " and along the diagonal " << r[1][0] << ", " << r[1][1] << ", "
+                          << r[1][2] << " at stabilisation 0, 1, 2; exact at " << axis << " and " << diag);
+  BOOST_TEST(axis > axis_lo);
+  BOOST_TEST(axis < axis_hi);
+  BOOST_TEST(diag > diag_lo);
+  BOOST_TEST(diag < diag_hi);
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(stabilisation_sets_the_short_wave_dissipation) {
+  // What the stabilised model's damping strength does to a resolved flow:
+  // the stress form alone under-dissipates a shear wave by the two passes'
+  // sinc^2(k dx) (-3.2% at 20 per wavelength in 2D); the damping adds
+  // dissipation in proportion to its strength, and the strength that makes
+  // the wave's dissipation exact depends on the wave's direction on the
+  // lattice. Measured (h = dx, cubic spline): 2D, 20 per wavelength: 2.03
+  // along an axis, 1.18 along the diagonal; 3D, 16 per wavelength: 1.89 and
+  // 1.07 (Wendland C2: 2.49 along an axis in 2D; h = 1.3 dx: 1.68). No one
+  // strength cancels the leading dispersion error in every direction, so a
+  // result at a finite resolution moves with it (reports/batchelor.md,
+  // reports/jeffery.md: the stabilisation sweeps), an O(dx^2 k^2) error of
+  // the resolved flow. The bands (+-0.15 around the measured values) hold the
+  // finding: the default 1 is the diagonal's value, about half the axis's.
+  short_wave_dissipation<2>(20, 1.88, 2.18, 1.03, 1.33);
+  short_wave_dissipation<3>(16, 1.74, 2.04, 0.92, 1.22);
+}

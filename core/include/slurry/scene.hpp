@@ -70,7 +70,14 @@ enum class EquationOfState { linear, tait };
 //                 linear and, to leading order, every quadratic velocity field,
 //                 so it changes neither the viscosity nor the zero force and
 //                 stress of a rigid rotation; it damps only the modes the
-//                 stress form cannot see. The default.
+//                 stress form cannot see. The default. Its strength does move
+//                 a resolved flow at O(k^2 dx^2): the stress form alone
+//                 dissipates a shear wave at sinc^2(k dx) of the exact rate,
+//                 the damping adds in proportion to its strength, and the
+//                 strength that makes it exact depends on the wave's direction
+//                 on the lattice (cubic spline, h = dx: 2.03 along an axis,
+//                 1.18 along the diagonal in 2D; 1.89, 1.07 in 3D;
+//                 test_operators), so no one strength removes that error.
 //  morris:        Morris et al. (1997); its pair force along v_ij is the
 //                 stress eta grad v, which is not symmetric: a rigid rotation
 //                 is not stress-free, so it is refused in scenes with bodies.
