@@ -794,6 +794,7 @@ def jeffery():
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
+    lines += _jeffery_smoothing()
     lines += [
         "",
         "Not in this report yet: " + ", ".join(
@@ -869,6 +870,106 @@ def _jeffery_stabilisation():
             "h = %g mm, strength %g, seed %d: period %+.2f%%, max angle error %.2f deg, fitted aspect %.3f" % (
                 h * 1e3, st, seed, 100 * r["period_error"], r["max_angle_error_deg"], r["fitted_aspect"])
             for h, st, _, seed, r in jittered) + ".", ""]
+    return lines
+
+
+def _jeffery_smoothing():
+    """The orbit's sensitivity to its start against h/dx (reports/data/jeffery/smoothing/,
+    scripts/regenerate_reports.sh jeffery_smoothing), next to the h = dx ensembles of jitter/ and
+    stabilisation/ (the same study defaults otherwise)."""
+    def stats(v):
+        m = sum(v) / len(v)
+        sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
+        return m, sd
+
+    groups = {}
+    for sub in ("", "jitter", "stabilisation", "imex_paper", "smoothing"):  # a later set's lattice run replaces an earlier's
+        for tag, sm, series in _summary_runs(os.path.join("jeffery", sub) if sub else "jeffery"):
+            pr = sm["parameters"]
+            integ = pr.get("integrator", "explicit")
+            if pr.get("box", 5e-3) != 5e-3 or (sub not in ("smoothing", "imex_paper") and integ != "explicit"):
+                continue
+            if sub == "imex_paper" and (pr.get("implicit_tolerance") != 1e-8 or pr.get("implicit_acoustic_factor") != 30):
+                continue  # the factor-30 ensemble at the default tolerance
+            dx, h = pr.get("dx", pr["h"]), pr["h"]
+            integ = "explicit" if integ == "explicit" else "imex %g" % pr["implicit_acoustic_factor"]
+            key = (dx, round(h / dx, 3), pr.get("stabilisation", 1.0), integ)
+            groups.setdefault(key, {"jittered": [], "lattice": None, "subs": set()})
+            groups[key]["subs"].add(sub)
+            # The torque's noise: the standard deviation over the samples of the body's turn between two
+            # samples over Jeffery's, minus 1.
+            phi = [(float(x["phi_sim"]), float(x["phi_ref"])) for x in series]
+            rel = [(b[0] - a[0]) / (b[1] - a[1]) - 1 for a, b in zip(phi, phi[1:]) if b[1] != a[1]]
+            first = [abs(a - b) for a, b in phi if b <= 180]
+            res = dict(sm["results"], rate_noise=stats(rel)[1] if len(rel) > 2 else float("nan"),
+                       first_half=max(first) if first else float("nan"))
+            if pr.get("jitter", 0) > 0:
+                groups[key]["jittered"].append(res)
+            else:
+                groups[key]["lattice"] = res
+    if not any("smoothing" in g["subs"] for g in groups.values()):
+        return []
+
+    lines = ["", "### The start's sensitivity against the smoothing length", "",
+             "The study's defaults (2D, explicit, Re 0.1 by density scaling, automatic c0) from starts jittered by",
+             "1% of dx, at h = dx (the ensembles above) and at h = 1.5 dx, which sums each particle's pairs over",
+             "~28 neighbours instead of ~12 (`scripts/regenerate_reports.sh jeffery_smoothing`; the h = dx sets",
+             "are `jitter/` (revision 838934ce4ba8; seeds 1 and 2 at dx = 0.2 mm rerun with this session's",
+             "binary give the same max angle errors to 0.01 deg), `stabilisation/` and `imex_paper/` (factor 30,",
+             "tolerance 1e-8), their exact-lattice runs the main table's, `stabilisation/`'s and `imex_paper/`'s).",
+             "The body is the same",
+             "lattice cut at a given dx; h sets how far each particle's sums reach. Mean +- standard deviation",
+             "over the starts; the orbit fit's aspect is `slurry.reference.fit_orbit`'s (rate and aspect",
+             "together). Rate noise: the standard deviation, over the 400 sample intervals of a period, of the",
+             "body's turn in an interval over Jeffery's, minus 1 (mean over the starts): the torque's",
+             "fluctuation, which the max angle error integrates. First half: the largest angle error while",
+             "Jeffery's angle is at most 180 deg.", "",
+             "| dx [mm] | h / dx | strength | integrator | starts | max angle error [deg] | period error | fitted aspect | "
+             "orbit fit aspect | rate noise | max angle error, first half [deg] | steps | wall time [s] | "
+             "exact lattice: max angle error, period |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    summary, noise = [], {}
+    for (dx, hdx, st, integ), g in sorted(groups.items(), key=lambda q: (-q[0][0], q[0][1], q[0][2], q[0][3])):
+        v = g["jittered"]
+        if len(v) < 2:
+            continue
+        ma, pe = stats([r["max_angle_error_deg"] for r in v]), stats([100 * r["period_error"] for r in v])
+        fa = stats([r["fitted_aspect"] for r in v])
+        oa = stats([r["orbit_fit_aspect"] for r in v if "orbit_fit_aspect" in r] or [float("nan")])
+        lat = g["lattice"]
+        fh = stats([r["first_half"] for r in v])
+        lines.append("| %g | %g | %g | %s | %d | %.2f +- %.2f (%.2f .. %.2f) | %+.2f +- %.2f%% | %.4f +- %.4f | %s | %.3f | %.2f +- %.2f | %d | %.0f | %s |" % (
+            dx * 1e3, hdx, st, integ, len(v), ma[0], ma[1], min(r["max_angle_error_deg"] for r in v),
+            max(r["max_angle_error_deg"] for r in v), pe[0], pe[1], fa[0], fa[1],
+            "%.4f +- %.4f" % oa if oa[0] == oa[0] else "-", stats([r["rate_noise"] for r in v])[0], fh[0], fh[1],
+            v[0]["steps"],
+            sum(r["wall_time_s"] for r in v) / len(v),
+            "%.2f deg, %+.2f%%" % (lat["max_angle_error_deg"], 100 * lat["period_error"]) if lat else "-"))
+        summary.append((dx, hdx, "%g, %s" % (st, integ), len(v), ma, pe))
+        noise.setdefault((dx, integ), []).append((hdx, st, stats([r["rate_noise"] for r in v])[0], ma, fh))
+    lines.append("")
+    # h = dx at the default strength against the widest h at this dx: noise, spread and the first half.
+    for (dx, integ), rows in sorted(noise.items(), reverse=True):
+        base = [q for q in rows if q[0] == 1 and q[1] == 1.0]
+        wide = sorted([q for q in rows if q[0] > 1], key=lambda q: (q[0], q[1]))
+        if base and wide:
+            b, w = base[0], wide[-1]
+            lines.append("At dx = %g mm (%s), h = %g dx (strength %g) against h = dx: the rate noise %.3f against %.3f "
+                         "(%.1fx less), the max angle error's spread over the starts %.2f against %.2f deg, its mean "
+                         "%.2f against %.2f deg, and over the first half period %.2f against %.2f deg." % (
+                             dx * 1e3, integ, w[0], w[1], w[2], b[2], b[2] / w[2], w[3][1], b[3][1], w[3][0], b[3][0],
+                             w[4][0], b[4][0]))
+    lines.append("")
+    for dx in sorted({q[0] for q in summary}, reverse=True):
+        rows = [q for q in summary if q[0] == dx]
+        lines.append("At dx = %g mm: %s." % (dx * 1e3, "; ".join(
+            "h = %g dx, strength %s: max angle error %.2f +- %.2f deg, period %+.2f +- %.2f%% (%d starts)" % (
+                hdx, st, ma[0], ma[1], pe[0], pe[1], n) for _, hdx, st, n, ma, pe in rows)))
+    lines += ["", "Against the best-configuration targets (max angle error under 2 deg, period under 1%, fitted "
+              "aspect within 2%, from jittered starts): " + "; ".join(
+                  "dx = %g mm, h = %g dx, strength %s: %s" % (
+                      dx * 1e3, hdx, st, "met by the mean" if ma[0] < 2 and abs(pe[0]) < 1 else "missed")
+                  for dx, hdx, st, n, ma, pe in summary) + ".", ""]
     return lines
 
 
@@ -2622,6 +2723,24 @@ def _batchelor_long(base, load, sub="long", fits=None):
         (", contact repulsion from a gap of %g mm" % (contact * 1e3) if contact else "")) + verdict + "."] if summary else []
 
 
+def _k_limit(fs):
+    """k at dx -> 0 from [(across, fit)]: a weighted line in dx/d through the fits' k, its error scaled up by
+    sqrt(chi^2 / dof) where that exceeds 1. Returns (k, error, chi^2)."""
+    x = [1.0 / across for across, _ in fs]
+    a0, b0, sa, _ = _linear_fit(x, [f[0] for _, f in fs], [1.0 / f[2] ** 2 for _, f in fs])
+    chi2 = sum((f[0] - a0 - b0 * xi) ** 2 / f[2] ** 2 for xi, (_, f) in zip(x, fs))
+    return a0, sa * max(1.0, math.sqrt(chi2 / (len(fs) - 2))), chi2
+
+
+# The label of batchelor_fixed's sets (placement gap, contact range in metres).
+FIXED_LABEL = "same spheres (gap %g m), renormalised, contact %g m"
+
+
+def _short_set(label):
+    """A window set's label short enough for a legend."""
+    return "same spheres" if label.startswith("same spheres") else label.split(" 0")[0]
+
+
 def _batchelor_windows(base, load):
     """The renormalised long sets (long[_across<A>]_renormalised[_contact<range>]/) and the strain-3 sweeps
     (across<A>/) fitted window by window
@@ -2630,17 +2749,24 @@ def _batchelor_windows(base, load):
     for each window a line in dx/d through the resolutions."""
     import glob
     sets = {}
-    for path in glob.glob(os.path.join(base, "long*_renormalised*")) + glob.glob(os.path.join(base, "across*")):
+    for path in (glob.glob(os.path.join(base, "long*_renormalised*")) + glob.glob(os.path.join(base, "across*")) +
+                 glob.glob(os.path.join(base, "fixed_across*"))):
         m = re.match(r"long(?:_across(\d+))?_renormalised(?:_contact(.+))?$", os.path.basename(path))
         sweep = re.match(r"across(\d+)$", os.path.basename(path))
-        if not m and not sweep:
+        fixed = re.match(r"fixed_across(\d+)$", os.path.basename(path))
+        if not m and not sweep and not fixed:
             continue
         runs = []
         for f in glob.glob(os.path.join(path, "summary_phi*.json")):
             sm, series = load(f)
             if sm["results"]["phi_nominal"] > 0:
                 runs.append((sm, series))
-        if len(runs) >= 3:
+        if len(runs) >= 3 and fixed:
+            # batchelor_fixed: the placement's gap in metres, so the same centres at every d / dx.
+            p0 = runs[0][0]["parameters"]
+            key = (FIXED_LABEL % (p0["min_gap"], p0["contact_range"]), int(fixed.group(1)))
+            sets[key] = sorted(runs, key=lambda r: r[0]["results"]["phi_nominal"])
+        elif len(runs) >= 3:
             key = ("symmetric, strain-3 sweep", int(sweep.group(1))) if sweep else (
                 "renormalised" + (", contact %s m" % m.group(2) if m.group(2) else ""), int(m.group(1) or 4))
             sets[key] = sorted(runs, key=lambda r: r[0]["results"]["phi_nominal"])
@@ -2664,7 +2790,11 @@ def _batchelor_windows(base, load):
              "spheres only down to a gap of ~h, so in shear they close up and interpenetrate. Sets marked",
              "'contact' add the scene's contact repulsion (`contact_range`, batchelor.lua's `contact_strength`",
              "times 6 pi eta rate (d/2)^2 at zero gap; `BATCHELOR_LONG_CONTACT=<range> scripts/regenerate_reports.sh",
-             "batchelor_long`), which keeps them apart; its pair virial is part of the total.", "",
+             "batchelor_long`), which keeps them apart; its pair virial is part of the total. The 'same spheres'",
+             "sets (strain 3, `scripts/regenerate_reports.sh batchelor_fixed`) are placed with a smallest gap fixed",
+             "in metres (d/8) instead of dx, so every resolution has the same centres and a line in dx/d through",
+             "them extrapolates one configuration per fraction; at 8 across d/8 is dx, so their 8-across runs",
+             "repeat the contact set's first 3 strain units (the same to the last digit printed).", "",
              "| set | d / dx | strain | k, total stress | smallest gap / d (median over fractions) | contacts' part at the largest phi |",
              "|---|---|---|---|---|---|"]
     fits, per, gapmed = {}, {}, {}
@@ -2703,10 +2833,7 @@ def _batchelor_windows(base, load):
     for (contact, (a, b)), fs in sorted(fits.items()):
         if len(fs) < 3:
             continue
-        x = [1.0 / across for across, _ in fs]
-        a0, b0, sa, _ = _linear_fit(x, [f[0] for _, f in fs], [1.0 / f[2] ** 2 for _, f in fs])
-        chi2 = sum((f[0] - a0 - b0 * xi) ** 2 / f[2] ** 2 for xi, (_, f) in zip(x, fs))
-        sa *= max(1.0, math.sqrt(chi2 / (len(fs) - 2)))
+        a0, sa, chi2 = _k_limit(fs)
         summary.append("strain %g-%g, %s: %s at %s across, a line in dx/d through them **%.2f +- %.2f** at dx -> 0 "
                        "(chi^2 %.1f)" % (a, b, contact,
                                          ", ".join("%.2f" % f[0] for _, f in fs),
@@ -2734,7 +2861,9 @@ def _batchelor_windows(base, load):
     if table:
         lines += ["Per fraction, (eta_rel - 1) / phi nominal on a weighted line in dx/d through the resolutions "
                   "(%s across; the same seed, so the same number of spheres, placed with a gap of at least dx, so "
-                  "not quite the same positions), its value at dx -> 0 against Batchelor's 2.5 + 6.2 phi:" % (
+                  "not quite the same positions, except in the 'same spheres' sets, placed with a gap fixed in metres: "
+                  "there the centres are the same at every d / dx), its value at dx -> 0 against Batchelor's "
+                  "2.5 + 6.2 phi:" % (
                       ", ".join("%d" % a for a in sorted({a for rows in per.values() for a, _, _ in rows}))), "",
                   "| set | strain | phi nominal | eta_rel at each d / dx | (eta_rel - 1) / phi at dx -> 0 | "
                   "Batchelor's | eta_rel at dx -> 0 | Batchelor | difference |",
@@ -2749,14 +2878,15 @@ def _batchelor_windows(base, load):
             grid = [i * 0.08 / 50 for i in range(51)]
             ax.plot(grid, [1 + 2.5 * v + 6.2 * v * v for v in grid], "k--", label="Batchelor")
             ax.plot(grid, [1 + 2.5 * v for v in grid], "k:", label="Einstein")
-            for label, mark in (("renormalised", "o"), (contact_label, "s")):
+            fixed_label = next((lab for lab, _ in sorted(sets) if lab.startswith("same spheres")), None)
+            for label, mark in (("renormalised", "o"), (contact_label, "s"), (fixed_label, "^")):
                 rows = [(phi_req, r) for (c, w, phi_req), r in sorted(per.items()) if c == label and w == win]
                 if not rows:
                     continue
                 for across in sorted({a for _, r in rows for a, _, _ in r}):
                     pts = [(pt["phi"], pt["eta_rel"], pt["err"]) for _, r in rows for a, pt, _ in r if a == across]
                     ax.errorbar([q[0] for q in pts], [q[1] for q in pts], yerr=[q[2] for q in pts], fmt=mark,
-                                ms=4, alpha=0.45, capsize=2, label="%s, %d across" % (label.split(" 0")[0], across))
+                                ms=4, alpha=0.45, capsize=2, label="%s, %d across" % (_short_set(label), across))
                 ext = []
                 for _, r in rows:
                     if len(r) < 3:
@@ -2768,8 +2898,8 @@ def _batchelor_windows(base, load):
                     ext.append((r[0][1]["phi"], 1 + c0 * r[0][1]["phi"], sc * r[0][1]["phi"]))
                 if ext:
                     ax.errorbar([q[0] for q in ext], [q[1] for q in ext], yerr=[q[2] for q in ext], fmt=mark, ms=7,
-                                color="k" if label == "renormalised" else "tab:red", capsize=3,
-                                label="%s, dx -> 0" % label.split(" 0")[0])
+                                color={"o": "k", "s": "tab:red", "^": "tab:blue"}[mark], capsize=3,
+                                label="%s, dx -> 0" % _short_set(label))
             ax.set_title("strain %g-%g" % win)
             ax.set_xlabel("phi (nominal)")
             ax.grid(alpha=0.3)
@@ -2786,10 +2916,7 @@ def _batchelor_windows(base, load):
     fs = fits.get(("renormalised", first), [])
     v = spans.get(("renormalised", first))
     if len(fs) >= 3 and v:
-        x = [1.0 / across for across, _ in fs]
-        a0, b0, sa, _ = _linear_fit(x, [f[0] for _, f in fs], [1.0 / f[2] ** 2 for _, f in fs])
-        chi2 = sum((f[0] - a0 - b0 * xi) ** 2 / f[2] ** 2 for xi, (_, f) in zip(x, fs))
-        sa *= max(1.0, math.sqrt(chi2 / (len(fs) - 2)))
+        a0, sa, chi2 = _k_limit(fs)
         late = spans.get(("renormalised", windows[-1]), [])
         # Runs whose spheres never come within half a diameter of each other, at the finest resolution.
         apart = ""
@@ -2839,6 +2966,25 @@ def _batchelor_windows(base, load):
                         (" (strain %g-%g, extrapolated: %+.2f .. %+.2f%%)" % (windows[-1][0], windows[-1][1],
                                                                              100 * min(late), 100 * max(late)))
                         if late else "", apart))
+    # The same spheres at every resolution (batchelor_fixed): window by window, extrapolated.
+    fixed_label = next((lab for lab, _ in sorted(sets) if lab.startswith("same spheres")), None)
+    parts = []
+    for win in windows:
+        fs = fits.get((fixed_label, win), [])
+        v = spans.get((fixed_label, win))
+        if len(fs) < 3 or not v:
+            continue
+        a0, sa, chi2 = _k_limit(fs)
+        parts.append("over strain %g-%g eta_rel %+.2f .. %+.2f%% from Batchelor at every fraction, k **%.2f +- %.2f** "
+                     "(%s at %s across)" % (win[0], win[1], 100 * min(v), 100 * max(v), a0, sa,
+                                          ", ".join("%.2f" % f[0] for _, f in fs),
+                                          ", ".join("%d" % a for a, _ in fs)))
+    if parts:
+        p0 = sets[next(k for k in sets if k[0] == fixed_label)][0][0]["parameters"]
+        head.append("- **The same spheres at every resolution** (placement gap %.3g d in metres, not dx; pressure "
+                    "gradient renormalised; contact repulsion from a gap of %.3g d; `scripts/regenerate_reports.sh "
+                    "batchelor_fixed`), extrapolated to dx -> 0: %s." % (
+                        p0["min_gap"] / p0["d"], p0["contact_range"] / p0["d"], "; ".join(parts)))
     return lines, (["- Window by window: " + "; ".join(summary) + "."] if summary else []), head
 
 

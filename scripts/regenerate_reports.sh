@@ -628,6 +628,85 @@ batchelor_long() {
   done
   wait
 }
+# The orbit's sensitivity to its start against the smoothing length: h = 1.5
+# dx averages each pair sum over ~2.3x the neighbours of h = dx (2D).
+# JEFFERY_SMOOTH_RUNS lists dx:h:strength:seed[:factor] (seed 0: the exact
+# lattice, else a start jittered by 1% of dx with that seed; factor: imex at
+# that implicit_acoustic_factor, else explicit); data in
+# reports/data/jeffery/smoothing/. Explicit: ~30 s a run at dx = 0.2 mm, ~6 min
+# at 0.1 mm; imex factor 30 at 0.05 mm: ~10 min (one core each); JEFFERY_JOBS
+# (default 2) at a time.
+jeffery_smoothing() {
+  local dir=reports/data/jeffery/smoothing spec dx h st seed factor tag out
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_SMOOTH_RUNS:-0.2e-3:0.3e-3:1:1 0.2e-3:0.3e-3:1:2 0.2e-3:0.3e-3:1:3 0.2e-3:0.3e-3:1:4 \
+      0.2e-3:0.3e-3:1.5:1 0.2e-3:0.3e-3:1.5:2 0.2e-3:0.3e-3:1.5:3 0.2e-3:0.3e-3:1.5:4 \
+      0.1e-3:0.15e-3:1.5:1 0.1e-3:0.15e-3:1.5:2 0.1e-3:0.15e-3:1.5:3 0.1e-3:0.15e-3:1.5:4 0.1e-3:0.15e-3:1.5:0 \
+      0.05e-3:0.075e-3:1.5:1:30 0.05e-3:0.075e-3:1.5:2:30 0.05e-3:0.075e-3:1.5:3:30}; do
+    IFS=: read -r dx h st seed factor <<< "$spec"
+    local params=(h="$h" dx="$dx" stabilisation="$st")
+    tag="dx${dx}_h${h}_s${st}"
+    if [ -n "$factor" ]; then params+=(integrator=imex implicit_acoustic_factor="$factor"); tag="${tag}_imex$factor"; fi
+    if [ "$seed" = 0 ]; then tag="${tag}_lattice"; else params+=(jitter=0.01 seed="$seed"); tag="${tag}_seed$seed"; fi
+    out=out/report_jeffery_smoothing/$tag
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    (
+      "$build"/slurry run studies/jeffery.lua "${params[@]}" --threads 1 --out "$out" --quiet
+      cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
+      cp "$out/summary.json" "$dir/summary_$tag.json"
+    ) &
+  done
+  wait
+}
+# The same spheres at every resolution: with the study's default gap of dx the
+# placement's draws change with dx (861aa00), so the sweeps above extrapolate
+# over different configurations. Here the smallest placement gap is
+# BATCHELOR_FIXED_GAP metres (default 0.04e-3 = d/8) at every d/dx in
+# BATCHELOR_FIXED_ACROSS (default 8 6 4), pressure gradient renormalised,
+# contact repulsion from BATCHELOR_FIXED_CONTACT (default 0.02e-3 = d/16, strength 10),
+# strain BATCHELOR_FIXED_STRAIN (default 3), the 1.28 mm cell, seed 1. Data in
+# reports/data/batchelor/fixed_across<A>/, normalised by the renormalised
+# solvent of long[_across<A>]_renormalised/ where there is one (its own
+# strain-1.5 run otherwise: no spheres, so nothing to place). The fractions
+# of all resolutions go through one queue, longest first, BATCHELOR_JOBS
+# (default 2) at a time: ~1 h on 2 cores for 8, 6, 4 across.
+batchelor_fixed() {
+  local d=0.32e-3 gap=${BATCHELOR_FIXED_GAP:-0.04e-3} contact=${BATCHELOR_FIXED_CONTACT:-0.02e-3}
+  local strain=${BATCHELOR_FIXED_STRAIN:-3} across dir solvent h eta_s out
+  declare -A eta
+  for across in ${BATCHELOR_FIXED_ACROSS:-8 6 4}; do
+    dir=reports/data/batchelor/fixed_across$across
+    solvent=reports/data/batchelor/long_across${across}_renormalised
+    [ "$across" = 4 ] && solvent=reports/data/batchelor/long_renormalised
+    h=$(python3 -c "print($d / $across)")
+    mkdir -p "$dir"
+    if [ -f "$solvent/summary_phi0.json" ]; then
+      cp "$solvent/stress_phi0.csv" "$solvent/summary_phi0.json" "$dir/"
+    else
+      out=out/report_batchelor/fixed_across$across/phi0
+      "$build"/slurry run studies/batchelor.lua phi=0 h="$h" box=1.28e-3 strain=1.5 pressure_gradient=renormalised \
+        --threads "${BATCHELOR_FLUID_THREADS:-2}" --out "$out" --quiet
+      cp "$out/stress.csv" "$dir/stress_phi0.csv"
+      cp "$out/summary.json" "$dir/summary_phi0.json"
+    fi
+    eta[$across]=$(python3 -c "import json; print(json.load(open('$dir/summary_phi0.json'))['results']['eta_eff'])")
+  done
+  for across in ${BATCHELOR_FIXED_ACROSS:-8 6 4}; do
+    for phi in ${BATCHELOR_FIXED_PHI:-0.075 0.06 0.045 0.03 0.015}; do
+      wait_for_slot "${BATCHELOR_JOBS:-2}"
+      (
+        dir=reports/data/batchelor/fixed_across$across
+        out=out/report_batchelor/fixed_across$across/phi$phi
+        "$build"/slurry run studies/batchelor.lua phi="$phi" h="$(python3 -c "print($d / $across)")" box=1.28e-3 \
+          strain="$strain" seed=1 min_gap="$gap" pressure_gradient=renormalised contact_range="$contact" \
+          contact_strength=10 eta_solvent="${eta[$across]}" --threads 1 --out "$out" --quiet
+        cp "$out/stress.csv" "$dir/stress_phi$phi.csv"
+        cp "$out/summary.json" "$dir/summary_phi$phi.json"
+      ) &
+    done
+  done
+  wait
+}
 # The dilute limit behind it: one sphere in a cell of 3 diameters at each
 # resolution in BATCHELOR_DILUTE (diameter / dx): the Einstein coefficient's
 # convergence in dx (~40 min on 1 core with 10 across).
@@ -847,6 +926,7 @@ for r in "$@"; do
     jeffery_shifting) jeffery_shifting; report=jeffery ;;
     jeffery_renormalised) jeffery_renormalised; report=jeffery ;;
     jeffery_stabilisation) jeffery_stabilisation; report=jeffery ;;
+    jeffery_smoothing) jeffery_smoothing; report=jeffery ;;
     jeffery_orbit_fits) jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_box) jeffery_imex_box; jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_dt) jeffery_imex_dt; report=jeffery ;;
@@ -855,6 +935,7 @@ for r in "$@"; do
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
     batchelor_long) batchelor_long; report=batchelor ;;
+    batchelor_fixed) batchelor_fixed; report=batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     batchelor_stiffness) batchelor_stiffness; report=batchelor ;;
     batchelor_stabilisation) batchelor_stabilisation; report=batchelor ;;
