@@ -791,6 +791,7 @@ def jeffery():
     lines += _jeffery_shifting()
     lines += _jeffery_imex_box()
     lines += _jeffery_imex_box_imposed()
+    lines += _jeffery_imex_box_jitter()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -910,10 +911,12 @@ def _jeffery_smoothing():
     if not any("smoothing" in g["subs"] for g in groups.values()):
         return []
 
-    lines = ["", "### The start's sensitivity against the smoothing length", "",
-             "The study's defaults (2D, explicit, Re 0.1 by density scaling, automatic c0) from starts jittered by",
+    lines = ["", "### The start's sensitivity against the smoothing length and the damping strength", "",
+             "The study's defaults (2D, Re 0.1 by density scaling, automatic c0) from starts jittered by",
              "1% of dx, at h = dx (the ensembles above) and at h = 1.5 dx, which sums each particle's pairs over",
-             "~28 neighbours instead of ~12 (`scripts/regenerate_reports.sh jeffery_smoothing`; the h = dx sets",
+             "~28 neighbours instead of ~12, and at other strengths of the stabilised operator's damping",
+             "(test_operators: the strength that makes a shear wave's dissipation exact is 2.03 along a lattice",
+             "axis, 1.18 along its diagonal at h = dx in 2D) (`scripts/regenerate_reports.sh jeffery_smoothing`; the h = dx sets",
              "are `jitter/` (revision 838934ce4ba8; seeds 1 and 2 at dx = 0.2 mm rerun with this session's",
              "binary give the same max angle errors to 0.01 deg), `stabilisation/` and `imex_paper/` (factor 30,",
              "tolerance 1e-8), their exact-lattice runs the main table's, `stabilisation/`'s and `imex_paper/`'s).",
@@ -928,23 +931,28 @@ def _jeffery_smoothing():
              "orbit fit aspect | rate noise | max angle error, first half [deg] | steps | wall time [s] | "
              "exact lattice: max angle error, period |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    summary, noise = [], {}
+    summary, noise, periods = [], {}, {}
     for (dx, hdx, st, integ), g in sorted(groups.items(), key=lambda q: (-q[0][0], q[0][1], q[0][2], q[0][3])):
         v = g["jittered"]
-        if len(v) < 2:
+        if not v:
             continue
         ma, pe = stats([r["max_angle_error_deg"] for r in v]), stats([100 * r["period_error"] for r in v])
         fa = stats([r["fitted_aspect"] for r in v])
         oa = stats([r["orbit_fit_aspect"] for r in v if "orbit_fit_aspect" in r] or [float("nan")])
         lat = g["lattice"]
         fh = stats([r["first_half"] for r in v])
-        lines.append("| %g | %g | %g | %s | %d | %.2f +- %.2f (%.2f .. %.2f) | %+.2f +- %.2f%% | %.4f +- %.4f | %s | %.3f | %.2f +- %.2f | %d | %.0f | %s |" % (
-            dx * 1e3, hdx, st, integ, len(v), ma[0], ma[1], min(r["max_angle_error_deg"] for r in v),
-            max(r["max_angle_error_deg"] for r in v), pe[0], pe[1], fa[0], fa[1],
-            "%.4f +- %.4f" % oa if oa[0] == oa[0] else "-", stats([r["rate_noise"] for r in v])[0], fh[0], fh[1],
+        def pm(q, f, fsd="%.2f"):  # mean +- sd, the mean alone for one start
+            return (f + " +- " + fsd) % q if len(v) > 1 else f % q[0]
+        lines.append("| %g | %g | %g | %s | %d | %s (%.2f .. %.2f) | %s%% | %s | %s | %.3f | %s | %d | %.0f | %s |" % (
+            dx * 1e3, hdx, st, integ, len(v), pm(ma, "%.2f"), min(r["max_angle_error_deg"] for r in v),
+            max(r["max_angle_error_deg"] for r in v), pm(pe, "%+.2f"), pm(fa, "%.4f", "%.4f"),
+            pm(oa, "%.4f", "%.4f") if oa[0] == oa[0] else "-", stats([r["rate_noise"] for r in v])[0], pm(fh, "%.2f"),
             v[0]["steps"],
             sum(r["wall_time_s"] for r in v) / len(v),
             "%.2f deg, %+.2f%%" % (lat["max_angle_error_deg"], 100 * lat["period_error"]) if lat else "-"))
+        periods.setdefault((dx, integ), []).append((hdx, st, pe[0], len(v)))
+        if len(v) < 2:
+            continue  # in the table, not in the comparisons
         summary.append((dx, hdx, "%g, %s" % (st, integ), len(v), ma, pe))
         noise.setdefault((dx, integ), []).append((hdx, st, stats([r["rate_noise"] for r in v])[0], ma, fh))
     lines.append("")
@@ -959,6 +967,22 @@ def _jeffery_smoothing():
                          "%.2f against %.2f deg, and over the first half period %.2f against %.2f deg." % (
                              dx * 1e3, integ, w[0], w[1], w[2], b[2], b[2] / w[2], w[3][1], b[3][1], w[3][0], b[3][0],
                              w[4][0], b[4][0]))
+    # Is a wider h's period shift the strength's or h's? The wide-h runs at each strength against h = dx.
+    for (dx, integ), rows in sorted(periods.items(), reverse=True):
+        wide = sorted(q for q in rows if q[0] > 1)
+        base = [q for q in rows if q[0] == 1 and q[1] == 1.0 and q[3] > 1]
+        if len({q[1] for q in wide}) >= 2 and base:
+            shifts = [q[2] - base[0][2] for q in wide]
+            spread = max(q[2] for q in wide) - min(q[2] for q in wide)
+            same = all(abs(d) > 0.5 for d in shifts) and len({d > 0 for d in shifts}) == 1 and \
+                spread < 0.5 * min(abs(d) for d in shifts)
+            lines.append("At dx = %g mm (%s) the period at h = %s dx is %s at strength %s (%s starts), against %+.2f%% "
+                         "at h = dx, strength 1: %s." % (
+                             dx * 1e3, integ, "/".join("%g" % h for h in sorted({q[0] for q in wide})),
+                             ", ".join("%+.2f%%" % q[2] for q in wide), ", ".join("%g" % q[1] for q in wide),
+                             ", ".join("%d" % q[3] for q in wide), base[0][2],
+                             "a shift that comes with h / dx, not with the strength" if same else
+                             "no shift with h / dx resolved from the strengths' spread"))
     lines.append("")
     for dx in sorted({q[0] for q in summary}, reverse=True):
         rows = [q for q in summary if q[0] == dx]
@@ -1671,6 +1695,64 @@ def _jeffery_imex_box_imposed():
                       (max(errs) - min(errs)) / sd,
                       "a trend with the cell, though not separated from the step and Mach changes that come with it"
                       if max(errs) - min(errs) > 2 * sd else "not resolved from that scatter")]
+    return lines
+
+
+def _jeffery_imex_box_jitter():
+    """The imposed-limit box sweep from jittered starts (reports/data/jeffery/imex_box_jitter/, the 5 mm cell
+    imex_paper's factor-30 jittered runs at the default tolerance): ensembles per cell and the period's
+    extrapolation to an infinite cell with the ensembles' standard errors."""
+    cells = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_jitter")):
+        cells.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    if not cells:
+        return []
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper")):
+        pr = sm["parameters"]
+        if (pr.get("jitter", 0) > 0 and pr.get("implicit_tolerance") == 1e-8 and pr.get("implicit_acoustic_factor") == 30
+                and pr.get("implicit_advective_speed", "imposed") == "imposed"):
+            cells.setdefault(float(pr["box"]), []).append(sm)
+    a = float(next(iter(cells.values()))[0]["parameters"]["a"])
+
+    def ms(v):
+        m = sum(v) / len(v)
+        sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else float("nan")
+        return m, sd
+
+    lines = ["", "### The imposed-limit cells from jittered starts", "",
+             "The cells above (imex factor 30, imposed advective limit, h = 0.05 mm) from starts jittered by 1% of "
+             "dx, so that each cell's period has the spread of its starts as its error "
+             "(`scripts/regenerate_reports.sh jeffery_imex_box_jitter`; the 5 mm cell: `imex_paper`'s jittered "
+             "factor-30 runs). Mean +- standard deviation over the starts; the period's standard error is that "
+             "over sqrt(starts).", "",
+             "| cell [mm] | (a/L)^2 | starts | period error | half-period error | max angle error [deg] | "
+             "fitted aspect | orbit fit: rate, aspect | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    pts = []
+    for L, v in sorted(cells.items()):
+        pe = ms([100 * sm["results"]["period_error"] for sm in v])
+        hp = ms([100 * sm["results"]["t180_error"] for sm in v])
+        ma = ms([sm["results"]["max_angle_error_deg"] for sm in v])
+        fa = ms([sm["results"]["fitted_aspect"] for sm in v])
+        orr = [sm["results"] for sm in v if "orbit_fit_rate" in sm["results"]]
+        lines.append("| %g | %.4f | %d | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.4f +- %.4f | %s | %.0f |" % (
+            L * 1e3, (a / L) ** 2, len(v), pe[0], pe[1], hp[0], hp[1], ma[0], ma[1], fa[0], fa[1],
+            "%.2f, %.4f" % (ms([r["orbit_fit_rate"] for r in orr])[0], ms([r["orbit_fit_aspect"] for r in orr])[0])
+            if len(orr) >= 2 else "-", sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+        if len(v) >= 2:
+            pts.append(((a / L) ** 2, pe[0], pe[1] / math.sqrt(len(v))))
+    lines.append("")
+    if len(pts) >= 3:
+        a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+        chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
+        sa *= max(1.0, math.sqrt(chi2 / (len(pts) - 2)))
+        lines += ["Mean period error against (a/L)^2, weighted by the ensembles' standard errors: %+.2f +- %.2f%% in an "
+                  "infinite cell, slope %+.1f +- %.1f%% per unit (a/L)^2 (chi^2 %.1f, %d dof; the error scaled by "
+                  "sqrt(chi^2/dof) where that exceeds 1). Against the issue's target (under 0.5%% once the box effect is "
+                  "extrapolated away): %s." % (
+                      a0, sa, b0, sb, chi2, len(pts) - 2,
+                      "met" if abs(a0) + sa < 0.5 else ("met by the value, not beyond its error" if abs(a0) < 0.5
+                                                         else "missed")), ""]
     return lines
 
 

@@ -344,6 +344,23 @@ jeffery_imex_box_imposed() {
   done
   wait
 }
+# The imposed-limit cells from jittered starts (1% of dx): the single runs
+# above cannot tell the images from the orbit's sensitivity to its start.
+# JEFFERY_BOX_JITTER lists cell:seed (default 7.5 and 10 mm, seeds 1-3; the
+# 5 mm ensemble is imex_paper's factor-30 jittered runs); data in
+# reports/data/jeffery/imex_box_jitter/. ~6 min (7.5 mm) and ~13 min (10 mm)
+# a run on one core; JEFFERY_JOBS (default 2) at a time, longest first.
+jeffery_imex_box_jitter() {
+  local dir=reports/data/jeffery/imex_box_jitter spec L seed
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_BOX_JITTER:-10e-3:1 10e-3:2 10e-3:3 7.5e-3:1 7.5e-3:2 7.5e-3:3}; do
+    IFS=: read -r L seed <<< "$spec"
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    jeffery_run "out/report_jeffery_imex_box_jitter/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 box="$L" \
+      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 jitter=0.01 seed="$seed" &
+  done
+  wait
+}
 # The joint fit of rate and aspect (slurry.reference.fit_orbit) over every
 # committed Jeffery run: reports/data/jeffery/orbit_fits.csv (seconds).
 jeffery_orbit_fits() {
@@ -628,8 +645,10 @@ batchelor_long() {
   done
   wait
 }
-# The orbit's sensitivity to its start against the smoothing length: h = 1.5
-# dx averages each pair sum over ~2.3x the neighbours of h = dx (2D).
+# The orbit's sensitivity to its start against the smoothing length and the
+# damping strength: h = 1.5 dx averages each pair sum over ~2.3x the
+# neighbours of h = dx (2D); at dx = 0.05 mm with imex also h = dx at
+# strengths 1.5 and 2 (the imex_paper ensemble is strength 1).
 # JEFFERY_SMOOTH_RUNS lists dx:h:strength:seed[:factor] (seed 0: the exact
 # lattice, else a start jittered by 1% of dx with that seed; factor: imex at
 # that implicit_acoustic_factor, else explicit); data in
@@ -642,7 +661,9 @@ jeffery_smoothing() {
   for spec in ${JEFFERY_SMOOTH_RUNS:-0.2e-3:0.3e-3:1:1 0.2e-3:0.3e-3:1:2 0.2e-3:0.3e-3:1:3 0.2e-3:0.3e-3:1:4 \
       0.2e-3:0.3e-3:1.5:1 0.2e-3:0.3e-3:1.5:2 0.2e-3:0.3e-3:1.5:3 0.2e-3:0.3e-3:1.5:4 \
       0.1e-3:0.15e-3:1.5:1 0.1e-3:0.15e-3:1.5:2 0.1e-3:0.15e-3:1.5:3 0.1e-3:0.15e-3:1.5:4 0.1e-3:0.15e-3:1.5:0 \
-      0.05e-3:0.075e-3:1.5:1:30 0.05e-3:0.075e-3:1.5:2:30 0.05e-3:0.075e-3:1.5:3:30}; do
+      0.05e-3:0.075e-3:1.5:1:30 0.05e-3:0.075e-3:1.5:2:30 0.05e-3:0.075e-3:1.5:3:30 0.05e-3:0.075e-3:1:1:30 \
+      0.05e-3:0.05e-3:1.5:1:30 0.05e-3:0.05e-3:1.5:2:30 0.05e-3:0.05e-3:1.5:3:30 0.05e-3:0.05e-3:1.5:4:30 \
+      0.05e-3:0.05e-3:1.5:5:30 0.05e-3:0.05e-3:2:1:30 0.05e-3:0.05e-3:2:2:30}; do
     IFS=: read -r dx h st seed factor <<< "$spec"
     local params=(h="$h" dx="$dx" stabilisation="$st")
     tag="dx${dx}_h${h}_s${st}"
@@ -931,6 +952,7 @@ for r in "$@"; do
     jeffery_imex_box) jeffery_imex_box; jeffery_orbit_fits; report=jeffery ;;
     jeffery_imex_dt) jeffery_imex_dt; report=jeffery ;;
     jeffery_imex_box_imposed) jeffery_imex_box_imposed; report=jeffery ;;
+    jeffery_imex_box_jitter) jeffery_imex_box_jitter; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
