@@ -540,7 +540,9 @@ sys.exit(s.get('status') != 'ok' or not same)"; then
       echo "batchelor: $out already done with these parameters, not run again" >&2
     else
       if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
+      # What the study's defaults were when these sets ran (placement gap dx, symmetric pressure gradient, no contacts).
       "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" seed="$seed" \
+        min_gap="$h" pressure_gradient=symmetric contact_range=0 \
         eta_solvent="${2:-0}" checkpoint_every="$every" "${shifting[@]}" --threads 1 --out "$out" --quiet "${resume[@]}"
     fi
     cp "$out/stress.csv" "$dir/stress_phi$1.csv"
@@ -636,7 +638,7 @@ batchelor_long() {
         [ "$A" = 0.5 ] || tag=${tag}_A$A
         out=out/report_batchelor/$(basename "$dir")/$tag
         "$build"/slurry run studies/batchelor.lua phi="$phi" h="$h" box=1.28e-3 strain="${BATCHELOR_LONG_STRAIN:-10}" \
-          shifting="$A" pressure_gradient="$pg" eta_solvent="$eta_s" contact_range="$contact" \
+          shifting="$A" pressure_gradient="$pg" eta_solvent="$eta_s" contact_range="$contact" min_gap="$h" \
           contact_strength="${BATCHELOR_LONG_CONTACT_STRENGTH:-10}" --threads 1 --out "$out" --quiet
         cp "$out/stress.csv" "$dir/stress_$tag.csv"
         cp "$out/summary.json" "$dir/summary_$tag.json"
@@ -740,7 +742,7 @@ dilute_sphere() {
   h=$(python3 -c "print($d / $across)")
   box=$(python3 -c "print(3 * $d)")
   out=out/report_batchelor/$(basename "$dir")/$tag
-  "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain="${DILUTE_STRAIN:-1}" transient=0.2 "$@" \
+  "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain="${DILUTE_STRAIN:-1}" transient=0.2 contact_range=0 "$@" \
     --threads 1 --out "$out" --quiet
   cp "$out/stress.csv" "$dir/stress_$tag.csv"
   cp "$out/summary.json" "$dir/summary_$tag.json"
@@ -749,7 +751,7 @@ batchelor_dilute() {
   local dir=reports/data/batchelor/dilute
   mkdir -p "$dir"
   for across in ${BATCHELOR_DILUTE:-4 5 6 8 10}; do
-    dilute_sphere "$dir" "across$across" "$across"
+    dilute_sphere "$dir" "across$across" "$across" pressure_gradient=symmetric
   done
 }
 # The dilute coefficient against the stiffness K = rho0 c0^2 / (eta rate):
@@ -762,7 +764,7 @@ batchelor_stiffness() {
   for spec in ${BATCHELOR_K_RUNS:-4:0.008 4:0.0164 4:0.0253 4:0 4:0.16 4:0.32 6:0 6:0.16 6:0.32 8:0 8:0.16}; do
     local across c0
     IFS=: read -r across c0 <<< "$spec"
-    dilute_sphere "$dir" "across${across}_c$c0" "$across" sound_speed="$c0"
+    dilute_sphere "$dir" "across${across}_c$c0" "$across" sound_speed="$c0" pressure_gradient=symmetric
   done
 }
 # The dilute sphere against the stabilised operator's damping strength: one

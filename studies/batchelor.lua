@@ -25,7 +25,8 @@ local transient = param("transient", 0.5, "strain skipped before averaging", { m
 local seed    = param("seed", 1, "placement seed")
 local Re      = param("Re", 0.1, "particle Reynolds number rate (d/2)^2 rho / eta (sets the density; 0: no scaling, "
                       .. "rho = 1000 kg/m^3)", { min = 0 })
-local min_gap = param("min_gap", dx, "smallest surface gap at placement [m] (default dx)", { min = 0 })
+local min_gap = param("min_gap", d / 8, "smallest surface gap at placement [m] (default d/8, not dx: the same "
+                      .. "spheres at every resolution, so a series in dx extrapolates one configuration)", { min = 0 })
 local samples = param("samples", 20, "stress samples per unit strain", { min = 1 })
 local eta_solvent = param("eta_solvent", 0.0,
   "solvent viscosity measured at this resolution [Pa s] (0: the nominal viscosity); eta_rel is normalised by it", { min = 0 })
@@ -34,20 +35,27 @@ local model   = param("viscosity_model", "stabilised", "viscous operator",
                       { choices = { "stabilised", "stress_tensor", "central" } })
 local jitter  = param("jitter", 0.0, "random displacement of the starting lattice, fraction of dx (seeded by seed; 0: none)",
                       { min = 0, max = 0.5 })
-local contact_range = param("contact_range", 0.0,
-  "contact repulsion between the spheres: surface gap [m] below which it pushes a pair apart (0: off; docs/options.md)",
-  { min = 0 })
+local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
+                         { choices = { "explicit", "imex" } })
+local explicit = integrator == "explicit"
+-- Defaults: what reports/batchelor.md found to work, where the scene allows
+-- it (the contact repulsion and the renormalised pressure gradient are
+-- explicit only): with nothing but the SPH forces between them the spheres
+-- interpenetrate once the shear brings them together, and the symmetric
+-- pressure gradient turns the disordering fluid's pressure into shear stress.
+local contact_range = param("contact_range", explicit and d / 16 or 0.0,
+  "contact repulsion between the spheres: surface gap [m] below which it pushes a pair apart (default d/16 with "
+  .. "the explicit integrator, 0 with imex; 0: off; docs/options.md)", { min = 0 })
 local contact_strength = param("contact_strength", 10.0,
   "the contact force at zero gap / (6 pi eta rate (d/2)^2), the viscous force scale of a sphere in the shear", { above = 0 })
 local stabilisation = param("stabilisation", 1.0,
   "stabilised model: strength of the damping of the part of v_ij the velocity gradient does not explain", { min = 0, max = 10 })
 local dt_safety = param("dt_safety", 0.9, "time step = dt_safety * the smallest stability limit", { above = 0, max = 1 })
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
-local pressure_gradient = param("pressure_gradient", "symmetric",
-  "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit only; docs/options.md)",
-  { choices = { "symmetric", "renormalised" } })
-local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
-                         { choices = { "explicit", "imex" } })
+local pressure_gradient = param("pressure_gradient",
+  (explicit and (model == "stabilised" or model == "stress_tensor")) and "renormalised" or "symmetric",
+  "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit, stabilised or stress_tensor only; "
+  .. "the default where it applies; docs/options.md)", { choices = { "symmetric", "renormalised" } })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",

@@ -1,6 +1,8 @@
 -- Checks the summary.json of studies/batchelor.lua in a small cell: 3 spheres,
--- 4 particles across (h = 0.08 mm), cell 0.96 mm (phi = 0.058), strain 0.6.
--- Measured: eta_rel 1.092, i.e. (eta_rel - 1) / phi_effective = 1.57. The
+-- 4 particles across (h = 0.08 mm), cell 0.96 mm (phi = 0.058), strain 0.6,
+-- the study's defaults (renormalised pressure gradient, contact repulsion,
+-- placement gap d/8). Measured: eta_rel 1.0906, i.e. (eta_rel - 1) /
+-- phi_effective = 1.55 (1.57 with the symmetric form and a gap of dx). The
 -- committed report (reports/batchelor.md) puts the dilute coefficient at 4
 -- across at 1.65 (it converges at first order in dx to ~2.5), and Batchelor's
 -- pair term adds at most 6.2 phi = 0.36 at this fraction; [1.3, 2.1] is that
