@@ -742,7 +742,8 @@ dilute_sphere() {
   h=$(python3 -c "print($d / $across)")
   box=$(python3 -c "print(3 * $d)")
   out=out/report_batchelor/$(basename "$dir")/$tag
-  "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain="${DILUTE_STRAIN:-1}" transient=0.2 contact_range=0 "$@" \
+  "$build"/slurry run studies/batchelor.lua n=1 h="$h" box="$box" strain="${DILUTE_STRAIN:-1}" transient=0.2 min_gap="$h" \
+    contact_range=0 "$@" \
     --threads 1 --out "$out" --quiet
   cp "$out/stress.csv" "$dir/stress_$tag.csv"
   cp "$out/summary.json" "$dir/summary_$tag.json"
