@@ -244,7 +244,8 @@ BOOST_AUTO_TEST_CASE(stabilisation_sets_the_short_wave_dissipation) {
   // the wave's dissipation exact depends on the wave's direction on the
   // lattice. Measured (h = dx, cubic spline): 2D, 20 per wavelength: 2.03
   // along an axis, 1.18 along the diagonal; 3D, 16 per wavelength: 1.89 and
-  // 1.07 (Wendland C2: 2.49 along an axis in 2D; h = 1.3 dx: 1.68). No one
+  // 1.07 (Wendland C2: 2.49 along an axis in 2D; h = 1.3 dx: 1.68 and 1.35;
+  // h = 1.5 dx, nearly isotropic: 1.57 and 1.45, at 40 per wavelength). No one
   // strength cancels the leading dispersion error in every direction, so a
   // result at a finite resolution moves with it (reports/batchelor.md,
   // reports/jeffery.md: the stabilisation sweeps), an O(dx^2 k^2) error of
