@@ -346,14 +346,14 @@ jeffery_imex_box_imposed() {
 }
 # The imposed-limit cells from jittered starts (1% of dx): the single runs
 # above cannot tell the images from the orbit's sensitivity to its start.
-# JEFFERY_BOX_JITTER lists cell:seed (default 7.5 and 10 mm, seeds 1-2; the
+# JEFFERY_BOX_JITTER lists cell:seed (default 7.5 and 10 mm, seeds 1-3; the
 # 5 mm ensemble is imex_paper's factor-30 jittered runs); data in
 # reports/data/jeffery/imex_box_jitter/. ~10 min (7.5 mm) and ~20 min (10 mm)
 # a run on one core; JEFFERY_JOBS (default 2) at a time, longest first.
 jeffery_imex_box_jitter() {
   local dir=reports/data/jeffery/imex_box_jitter spec L seed
   mkdir -p "$dir"
-  for spec in ${JEFFERY_BOX_JITTER:-10e-3:1 10e-3:2 7.5e-3:1 7.5e-3:2}; do
+  for spec in ${JEFFERY_BOX_JITTER:-10e-3:1 10e-3:2 10e-3:3 7.5e-3:1 7.5e-3:2 7.5e-3:3}; do
     IFS=: read -r L seed <<< "$spec"
     wait_for_slot "${JEFFERY_JOBS:-2}"
     jeffery_run "out/report_jeffery_imex_box_jitter/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 box="$L" \
