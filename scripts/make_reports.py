@@ -878,10 +878,8 @@ def _jeffery_smoothing():
     """The orbit's sensitivity to its start against h/dx (reports/data/jeffery/smoothing/,
     scripts/regenerate_reports.sh jeffery_smoothing), next to the h = dx ensembles of jitter/ and
     stabilisation/ (the same study defaults otherwise)."""
-    def stats(v):
-        m = sum(v) / len(v)
-        sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
-        return m, sd
+    def stats(v):  # mean, standard deviation
+        return _spread(v)[:2]
 
     groups = {}
     for sub in ("", "jitter", "stabilisation", "imex_paper", "smoothing"):  # a later set's lattice run replaces an earlier's
@@ -1714,11 +1712,6 @@ def _jeffery_imex_box_jitter():
             cells.setdefault(float(pr["box"]), []).append(sm)
     a = float(next(iter(cells.values()))[0]["parameters"]["a"])
 
-    def ms(v):
-        m = sum(v) / len(v)
-        sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else float("nan")
-        return m, sd
-
     lines = ["", "### The imposed-limit cells from jittered starts", "",
              "The cells above (imex factor 30, imposed advective limit, h = 0.05 mm) from starts jittered by 1% of "
              "dx, so that each cell's period has the spread of its starts as its error "
@@ -1730,14 +1723,14 @@ def _jeffery_imex_box_jitter():
              "|---|---|---|---|---|---|---|---|---|"]
     pts = []
     for L, v in sorted(cells.items()):
-        pe = ms([100 * sm["results"]["period_error"] for sm in v])
-        hp = ms([100 * sm["results"]["t180_error"] for sm in v])
-        ma = ms([sm["results"]["max_angle_error_deg"] for sm in v])
-        fa = ms([sm["results"]["fitted_aspect"] for sm in v])
+        pe = _spread([100 * sm["results"]["period_error"] for sm in v])[:2]
+        hp = _spread([100 * sm["results"]["t180_error"] for sm in v])[:2]
+        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in v])[:2]
+        fa = _spread([sm["results"]["fitted_aspect"] for sm in v])[:2]
         orr = [sm["results"] for sm in v if "orbit_fit_rate" in sm["results"]]
         lines.append("| %g | %.4f | %d | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.4f +- %.4f | %s | %.0f |" % (
             L * 1e3, (a / L) ** 2, len(v), pe[0], pe[1], hp[0], hp[1], ma[0], ma[1], fa[0], fa[1],
-            "%.2f, %.4f" % (ms([r["orbit_fit_rate"] for r in orr])[0], ms([r["orbit_fit_aspect"] for r in orr])[0])
+            "%.2f, %.4f" % (_spread([r["orbit_fit_rate"] for r in orr])[0], _spread([r["orbit_fit_aspect"] for r in orr])[0])
             if len(orr) >= 2 else "-", sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
         if len(v) >= 2:
             pts.append(((a / L) ** 2, pe[0], pe[1] / math.sqrt(len(v))))

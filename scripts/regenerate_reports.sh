@@ -695,19 +695,19 @@ jeffery_smoothing() {
 # (default 2) at a time: ~1 h on 2 cores for 8, 6, 4 across.
 batchelor_fixed() {
   local d=0.32e-3 gap=${BATCHELOR_FIXED_GAP:-0.04e-3} contact=${BATCHELOR_FIXED_CONTACT:-0.02e-3}
-  local strain=${BATCHELOR_FIXED_STRAIN:-3} across dir solvent h eta_s out
-  declare -A eta
+  local strain=${BATCHELOR_FIXED_STRAIN:-3} across dir solvent out
+  declare -A eta h
   for across in ${BATCHELOR_FIXED_ACROSS:-8 6 4}; do
     dir=reports/data/batchelor/fixed_across$across
     solvent=reports/data/batchelor/long_across${across}_renormalised
     [ "$across" = 4 ] && solvent=reports/data/batchelor/long_renormalised
-    h=$(python3 -c "print($d / $across)")
+    h[$across]=$(python3 -c "print($d / $across)")
     mkdir -p "$dir"
     if [ -f "$solvent/summary_phi0.json" ]; then
       cp "$solvent/stress_phi0.csv" "$solvent/summary_phi0.json" "$dir/"
     else
       out=out/report_batchelor/fixed_across$across/phi0
-      "$build"/slurry run studies/batchelor.lua phi=0 h="$h" box=1.28e-3 strain=1.5 pressure_gradient=renormalised \
+      "$build"/slurry run studies/batchelor.lua phi=0 h="${h[$across]}" box=1.28e-3 strain=1.5 pressure_gradient=renormalised \
         --threads "${BATCHELOR_FLUID_THREADS:-2}" --out "$out" --quiet
       cp "$out/stress.csv" "$dir/stress_phi0.csv"
       cp "$out/summary.json" "$dir/summary_phi0.json"
@@ -720,7 +720,7 @@ batchelor_fixed() {
       (
         dir=reports/data/batchelor/fixed_across$across
         out=out/report_batchelor/fixed_across$across/phi$phi
-        "$build"/slurry run studies/batchelor.lua phi="$phi" h="$(python3 -c "print($d / $across)")" box=1.28e-3 \
+        "$build"/slurry run studies/batchelor.lua phi="$phi" h="${h[$across]}" box=1.28e-3 \
           strain="$strain" seed=1 min_gap="$gap" pressure_gradient=renormalised contact_range="$contact" \
           contact_strength=10 eta_solvent="${eta[$across]}" --threads 1 --out "$out" --quiet
         cp "$out/stress.csv" "$dir/stress_phi$phi.csv"
