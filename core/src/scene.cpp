@@ -372,6 +372,7 @@ template <int D>
 void Scene<D>::viscous_divergence(const std::vector<Vec<D>>& u, double jump) {
   const int n = static_cast<int>(x_.size());
   const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
+  const Vec<D> jump_x = jump * Vec<D>::UnitX();  // (see forces: no partial write to u_ji)
   const auto& nl = neighbours_;
   const int* const order = neighbours_.order().data();  // the lists' storage order
 #pragma omp parallel for schedule(static)
@@ -380,8 +381,7 @@ void Scene<D>::viscous_divergence(const std::vector<Vec<D>>& u, double jump) {
     double mdiv = 0;
     for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
       const int j = nl.index[s];
-      Vec<D> uji = u[j] - u[i];
-      uji[0] += nl.image[s] * jump;
+      const Vec<D> uji = u[j] - u[i] + nl.image[s] * jump_x;
       mdiv += m_[j] * nl.f[s] * uji.dot(nl.d[s]);
     }
     viscous_pressure_[i] = bulk * mdiv / rho_[i];
@@ -424,6 +424,7 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
                               double drho_dt) {
   const int n = static_cast<int>(x_.size());
   const double eta = config_.fluid.viscosity;
+  const Vec<D> jump_x = jump * Vec<D>::UnitX();  // (see forces: no partial write to u_ji)
   const bool keep_gradient = !G_.empty();
   // imex: M^-1 depends on the positions only, so a solve passes it in; with
   // drho_dt > 0 the pass also gives the pressure change of moving by
@@ -444,8 +445,7 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
       const Vec<D>& d = nl.d[s];
       const Vec<D> gradW = nl.f[s] * d;
       const double Vj = m_[j] / rho_[j];
-      Vec<D> uji = u[j] - u[i];
-      uji[0] += nl.image[s] * jump;
+      const Vec<D> uji = u[j] - u[i] + nl.image[s] * jump_x;
       A.noalias() += Vj * uji * gradW.transpose();
       if (!minv) M.noalias() -= Vj * d * gradW.transpose();
       if (density_change) mdiv += m_[j] * uji.dot(gradW);
@@ -502,6 +502,10 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
   const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
   const double eps2 = 0.01 * config_.h * config_.h;
   const double alpha = config_.fluid.stabilisation;
+  // The Lees-Edwards jump as a vector: v_ij in one vector expression (writing
+  // its x component alone made the compiler store v_ij, overwrite half of it
+  // and reload it whole, a store-forwarding stall on every pair).
+  const Vec<D> jump_x = jump * Vec<D>::UnitX();
   double amax2 = 0;
   // Per-particle virials, summed afterwards in particle order: the stress
   // does not depend on the thread count.
@@ -540,8 +544,7 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
             fp = -m_[j] * (pi + pj) * gradW;
           }
         }
-        Vec<D> vij = u[i] - u[j];
-        vij[0] -= image * jump;
+        const Vec<D> vij = u[i] - u[j] - image * jump_x;
         if constexpr (!viscous) {
         } else if constexpr (Model == ViscosityModel::morris) {
           // r_ij . grad_i W_ij = r dW/dr = F r^2
