@@ -516,12 +516,23 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
     if (classify) class_virial_.resize(x_.size());
   }
   const int* const order = neighbours_.order().data();  // the lists' storage order
+  pressure_rho2_.resize(x_.size());
+  volume_.resize(x_.size());
+  const double* const pr2 = pressure_rho2_.data();
+  const double* const vol = volume_.data();
 #pragma omp parallel
   {
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      pressure_rho2_[i] = pressure ? press[i] / (rho_[i] * rho_[i]) : 0.0;
+      volume_[i] = m_[i] / rho_[i];
+    }
 #pragma omp for schedule(static) reduction(max : amax2)
     for (int o = 0; o < n; ++o) {
       const int i = order[o];
-      const double pi = pressure ? press[i] / (rho_[i] * rho_[i]) : 0.0;
+      const double pi = pr2[i];
+      // Morris and the damping: m_j (eta_i + eta_j) / (rho_i rho_j) = eta2_i V_j
+      const double eta2_i = eta2 / rho_[i];
       double qi = 0;
       if constexpr (Model == ViscosityModel::central) qi = viscous_pressure_[i] / (rho_[i] * rho_[i]);
       Vec<D> ap = Vec<D>::Zero(), av = Vec<D>::Zero();
@@ -540,15 +551,14 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
           if (renormalised_p) {
             fp = -m_[j] * ((P_[i] + P_[j]) * gradW);
           } else {
-            const double pj = press[j] / (rho_[j] * rho_[j]);
-            fp = -m_[j] * (pi + pj) * gradW;
+            fp = -m_[j] * (pi + pr2[j]) * gradW;
           }
         }
         const Vec<D> vij = u[i] - u[j] - image * jump_x;
         if constexpr (!viscous) {
         } else if constexpr (Model == ViscosityModel::morris) {
           // r_ij . grad_i W_ij = r dW/dr = F r^2
-          fv = (m_[j] * eta2 / (rho_[i] * rho_[j]) * nl.f[s] * r2 / (r2 + eps2)) * vij;
+          fv = (eta2_i * vol[j] * nl.f[s] * r2 / (r2 + eps2)) * vij;
         } else if constexpr (Model == ViscosityModel::central) {
           const double qj = viscous_pressure_[j] / (rho_[j] * rho_[j]);
           fv = (m_[j] * ((D + 2) * eta2 / (rho_[i] * rho_[j]) * vij.dot(d) / (r2 + eps2) - (qi + qj))) * gradW;
@@ -556,7 +566,7 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
           fv = m_[j] * (S_[i] + S_[j]) * gradW;
           if constexpr (Model == ViscosityModel::stabilised) {
             const Vec<D> dv = vij - 0.5 * (G_[i] + G_[j]) * d;
-            fv += (alpha * m_[j] * (D + 2) * eta2 / (rho_[i] * rho_[j]) * dv.dot(d) / (r2 + eps2)) * gradW;
+            fv += (alpha * (D + 2) * eta2_i * vol[j] * dv.dot(d) / (r2 + eps2)) * gradW;
           }
         }
         ap += fp;

@@ -149,13 +149,15 @@ class NeighbourList {
         int img = 0;
         const Vec<D> dij = inside ? Vec<D>(xi - xp[j]) : cell.displacement(xi, xp[j], img);
         const double r2 = dij.squaredNorm();
-        if (r2 < support2) {
-          index_[at] = j;
-          image_[at] = static_cast<signed char>(img);
-          d_[at] = dij;
-          w_[at] = r2;
-          ++at;
-        }
+        // Written whether or not j is within the support and kept by
+        // advancing `at` only if it is: no branch to mispredict on the ~15%
+        // of candidates in the skin. (at <= s: the slot is this candidate's
+        // own or one already read; the candidates are a separate array.)
+        index_[at] = j;
+        image_[at] = static_cast<signed char>(img);
+        d_[at] = dij;
+        w_[at] = r2;
+        at += r2 < support2;
       }
       kernel.W_F(w_ + first, f_ + first, at - first);
       lend[i] = at;

@@ -584,6 +584,10 @@ class Scene {
   std::vector<Mat<D>> S_;                 // stress models: T M^-T / rho^2
   std::vector<Mat<D>> P_;                 // renormalised pressure gradient: p M^-T / rho^2 (scratch)
   std::vector<Mat<D>> G_;                 // stabilised model: velocity gradient
+  // forces(), per particle (scratch): p / rho^2 and the volume m / rho, so
+  // that the pair loop divides once per pair (Morris's r^2 + eps^2), not
+  // three times: the divider bounded that loop.
+  std::vector<double> pressure_rho2_, volume_;
 
   void place_lattice();
   void check_memory(size_t particles) const;
