@@ -434,6 +434,10 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
   const bool renormalised_p = !minv && config_.fluid.pressure_gradient == PressureGradient::renormalised;
   if (renormalised_p) P_.resize(x_.size());
   const int* const order = neighbours_.order().data();  // the lists' storage order
+  volume_.resize(x_.size());
+  double* const vol = volume_.data();  // V_j = m_j / rho_j: no division per pair
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) vol[i] = m_[i] / rho_[i];
 #pragma omp parallel for schedule(static)
   for (int o = 0; o < n; ++o) {
     const int i = order[o];
@@ -444,7 +448,7 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
       const int j = nl.index[s];
       const Vec<D>& d = nl.d[s];
       const Vec<D> gradW = nl.f[s] * d;
-      const double Vj = m_[j] / rho_[j];
+      const double Vj = vol[j];
       const Vec<D> uji = u[j] - u[i] + nl.image[s] * jump_x;
       A.noalias() += Vj * uji * gradW.transpose();
       if (!minv) M.noalias() -= Vj * d * gradW.transpose();
