@@ -859,9 +859,14 @@ void Scene<D>::shift_particles(double dt) {
   const double w_dx = std::visit([&](const auto& k) { return k.W(config_.dx); }, kernel_);
   const double coef = config_.fluid.shifting * config_.h * v_ref_ * dt;
   const double cap = 0.05 * config_.dx;
+  const double inv_w_dx = 1.0 / w_dx;
   std::vector<Vec<D>> shift(n, Vec<D>::Zero());
   const auto& nl = neighbours_;
   const int* const order = neighbours_.order().data();  // the lists' storage order
+  volume_.resize(x_.size());
+  double* const vol = volume_.data();  // V_j = m_j / rho_j: no division per pair
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) vol[i] = m_[i] / rho_[i];
 #pragma omp parallel for schedule(static)
   for (int o = 0; o < n; ++o) {
     const int i = order[o];
@@ -869,8 +874,8 @@ void Scene<D>::shift_particles(double dt) {
     Vec<D> s = Vec<D>::Zero();
     for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
       const int j = nl.index[k];
-      const double q = nl.w[k] / w_dx;
-      s += (m_[j] / rho_[j]) * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
+      const double q = nl.w[k] * inv_w_dx;
+      s += vol[j] * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
     }
     Vec<D> dr = -coef * s;
     const double len = dr.norm();
