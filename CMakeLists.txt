@@ -26,7 +26,14 @@ if(SLURRY_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SLURRY_NATIVE)
-  add_compile_options(-march=native)
+  # No fused multiply-adds: GCC contracts a * b + c into one FMA by default
+  # once the target has them, in some loops and not others, so the
+  # vectorised kernel (W_F) stopped matching W and dWdr to the bit
+  # (test_neighbours). With contraction off a 2D Jeffery run's
+  # orientation.csv is byte-identical to the default build's (its angle
+  # error equal to 1e-13: Eigen's wider packets sum some reductions in
+  # another order), and bench_sph loses 3-8% of the FMA build's speed.
+  add_compile_options(-march=native -ffp-contract=off)
 endif()
 
 include(cmake/Dependencies.cmake)
