@@ -695,8 +695,22 @@ jeffery_smoothing() {
 # (default 2) at a time: ~1 h on 2 cores for 8, 6, 4 across.
 batchelor_fixed() {
   local d=0.32e-3 gap=${BATCHELOR_FIXED_GAP:-0.04e-3} contact=${BATCHELOR_FIXED_CONTACT:-0.02e-3}
-  local strain=${BATCHELOR_FIXED_STRAIN:-3} across dir solvent out
+  local strain=${BATCHELOR_FIXED_STRAIN:-3} every=${BATCHELOR_CHECKPOINT:-0} across dir solvent out
   declare -A eta h
+  # BATCHELOR_CHECKPOINT=N and RESUME=1 as for batchelor_sweep: a checkpoint
+  # every N steps in the run's out folder; with RESUME a run whose
+  # summary.json says ok is not run again and one with a checkpoint resumes.
+  fixed_run() {  # out [study parameters...]
+    local out=$1 resume=()
+    shift
+    if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] &&
+      python3 -c "import json, sys; sys.exit(json.load(open('$out/summary.json')).get('status') != 'ok')"; then
+      echo "batchelor_fixed: $out already done, not run again" >&2
+      return
+    fi
+    if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
+    "$build"/slurry run studies/batchelor.lua "$@" checkpoint_every="$every" --out "$out" --quiet "${resume[@]}"
+  }
   for across in ${BATCHELOR_FIXED_ACROSS:-8 6 4}; do
     dir=reports/data/batchelor/fixed_across$across
     solvent=reports/data/batchelor/long_across${across}_renormalised
@@ -707,8 +721,8 @@ batchelor_fixed() {
       cp "$solvent/stress_phi0.csv" "$solvent/summary_phi0.json" "$dir/"
     else
       out=out/report_batchelor/fixed_across$across/phi0
-      "$build"/slurry run studies/batchelor.lua phi=0 h="${h[$across]}" box=1.28e-3 strain=1.5 pressure_gradient=renormalised \
-        --threads "${BATCHELOR_FLUID_THREADS:-2}" --out "$out" --quiet
+      fixed_run "$out" phi=0 h="${h[$across]}" box=1.28e-3 strain=1.5 pressure_gradient=renormalised \
+        --threads "${BATCHELOR_FLUID_THREADS:-2}"
       cp "$out/stress.csv" "$dir/stress_phi0.csv"
       cp "$out/summary.json" "$dir/summary_phi0.json"
     fi
@@ -720,9 +734,9 @@ batchelor_fixed() {
       (
         dir=reports/data/batchelor/fixed_across$across
         out=out/report_batchelor/fixed_across$across/phi$phi
-        "$build"/slurry run studies/batchelor.lua phi="$phi" h="${h[$across]}" box=1.28e-3 \
+        fixed_run "$out" phi="$phi" h="${h[$across]}" box=1.28e-3 \
           strain="$strain" seed=1 min_gap="$gap" pressure_gradient=renormalised contact_range="$contact" \
-          contact_strength=10 eta_solvent="${eta[$across]}" --threads 1 --out "$out" --quiet
+          contact_strength=10 eta_solvent="${eta[$across]}" --threads 1
         cp "$out/stress.csv" "$dir/stress_phi$phi.csv"
         cp "$out/summary.json" "$dir/summary_phi$phi.json"
       ) &
