@@ -49,6 +49,17 @@ using detail::fmt;
 // section 1: the automatic c0 meets it with equality, a given c0 above it
 // draws a warning.
 constexpr double kViscousCompression = 1e-3;
+
+// x^k for 1 <= k, by squaring.
+inline double integer_power(double x, int k) {
+  double result = 1.0;
+  for (;;) {
+    if (k & 1) result *= x;
+    k >>= 1;
+    if (k == 0) return result;
+    x *= x;
+  }
+}
 }  // namespace
 
 template <int D>
@@ -398,9 +409,21 @@ void Scene<D>::equation_of_state() {
     for (int i = 0; i < n; ++i) p_[i] = c2 * (rho_[i] - f.density) + f.background_pressure;
   } else {
     const double B = f.density * c2 / f.tait_gamma;
+    const double inv_rho0 = 1.0 / f.density;
+    // An integer exponent (the usual 7) by repeated squaring: five products
+    // instead of std::pow, which was 5% of the 2D benchmark's time; within
+    // a few ulp of pow.
+    const int whole = static_cast<int>(f.tait_gamma);
+    if (whole == f.tait_gamma && whole >= 1 && whole <= 16) {
 #pragma omp parallel for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      p_[i] = B * (std::pow(rho_[i] / f.density, f.tait_gamma) - 1.0) + f.background_pressure;
+      for (int i = 0; i < n; ++i) {
+        p_[i] = B * (integer_power(rho_[i] * inv_rho0, whole) - 1.0) + f.background_pressure;
+      }
+    } else {
+#pragma omp parallel for schedule(static)
+      for (int i = 0; i < n; ++i) {
+        p_[i] = B * (std::pow(rho_[i] / f.density, f.tait_gamma) - 1.0) + f.background_pressure;
+      }
     }
   }
 }
@@ -410,7 +433,10 @@ template <int D>
 double Scene<D>::pressure_slope(double rho) const {
   const auto& f = config_.fluid;
   const double c2 = c0_ * c0_;
-  return f.eos == EquationOfState::linear ? c2 : c2 * std::pow(rho / f.density, f.tait_gamma - 1);
+  if (f.eos == EquationOfState::linear) return c2;
+  const int whole = static_cast<int>(f.tait_gamma);
+  if (whole == f.tait_gamma && whole >= 2 && whole <= 16) return c2 * integer_power(rho / f.density, whole - 1);
+  return c2 * std::pow(rho / f.density, f.tait_gamma - 1);
 }
 
 // T_i = eta (G + G^T - 2/d tr G I), G = A M^-1 with
