@@ -550,12 +550,20 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
   volume_.resize(x_.size());
   const double* const pr2 = pressure_rho2_.data();
   const double* const vol = volume_.data();
+  // Where nothing needs the pressure part apart (no virial, no kept a_p_),
+  // the renormalised pressure and the viscous stress enter as one matrix
+  // per particle, S - P: one matrix-vector product per pair less (the
+  // stabilised pass had three).
+  const bool fuse_p = renormalised_p && !Virial && !keep_pressure;
+  if (fuse_p) stress_less_p_.resize(x_.size());
+  const std::vector<Mat<D>>& stress = fuse_p ? stress_less_p_ : S_;
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
       pressure_rho2_[i] = pressure ? press[i] / (rho_[i] * rho_[i]) : 0.0;
       volume_[i] = m_[i] / rho_[i];
+      if (fuse_p) stress_less_p_[i] = S_[i] - P_[i];
     }
 #pragma omp for schedule(static) reduction(max : amax2)
     for (int o = 0; o < n; ++o) {
@@ -578,7 +586,9 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
         const Vec<D> gradW = nl.f[s] * d;
         Vec<D> fp = Vec<D>::Zero(), fv = Vec<D>::Zero();
         if constexpr (pressure) {
-          if (renormalised_p) {
+          if (fuse_p) {
+            // (in fv, through stress)
+          } else if (renormalised_p) {
             fp = -m_[j] * ((P_[i] + P_[j]) * gradW);
           } else {
             fp = -m_[j] * (pi + pr2[j]) * gradW;
@@ -593,7 +603,7 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
           const double qj = viscous_pressure_[j] / (rho_[j] * rho_[j]);
           fv = (m_[j] * ((D + 2) * eta2 / (rho_[i] * rho_[j]) * vij.dot(d) / (r2 + eps2) - (qi + qj))) * gradW;
         } else {
-          fv = m_[j] * (S_[i] + S_[j]) * gradW;
+          fv = m_[j] * ((stress[i] + stress[j]) * gradW);
           if constexpr (Model == ViscosityModel::stabilised) {
             const Vec<D> dv = vij - 0.5 * (G_[i] + G_[j]) * d;
             fv += (alpha * (D + 2) * eta2_i * vol[j] * dv.dot(d) / (r2 + eps2)) * gradW;
