@@ -362,6 +362,17 @@ double Scene<D>::viscous_limit(double rho0) const {
   return eta_eff > 0 ? 0.125 * h * h * rho0 / (eta_eff * viscous_stiffness_) : std::numeric_limits<double>::infinity();
 }
 
+// V_i = m_i / rho_i of every particle into volume_ (scratch): the pair loops
+// read V_j instead of dividing once per pair.
+template <int D>
+const double* Scene<D>::particle_volumes() {
+  const int n = static_cast<int>(x_.size());
+  volume_.resize(x_.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) volume_[i] = m_[i] / rho_[i];
+  return volume_.data();
+}
+
 template <int D>
 void Scene<D>::density_summation(double w0) {
   const int n = static_cast<int>(x_.size());
@@ -460,10 +471,7 @@ void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const s
   const bool renormalised_p = !minv && config_.fluid.pressure_gradient == PressureGradient::renormalised;
   if (renormalised_p) P_.resize(x_.size());
   const int* const order = neighbours_.order().data();  // the lists' storage order
-  volume_.resize(x_.size());
-  double* const vol = volume_.data();  // V_j = m_j / rho_j: no division per pair
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) vol[i] = m_[i] / rho_[i];
+  const double* const vol = particle_volumes();
 #pragma omp parallel for schedule(static)
   for (int o = 0; o < n; ++o) {
     const int i = order[o];
@@ -547,9 +555,8 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
   }
   const int* const order = neighbours_.order().data();  // the lists' storage order
   pressure_rho2_.resize(x_.size());
-  volume_.resize(x_.size());
   const double* const pr2 = pressure_rho2_.data();
-  const double* const vol = volume_.data();
+  const double* const vol = particle_volumes();
   // Where nothing needs the pressure part apart (no virial, no kept a_p_),
   // the renormalised pressure and the viscous stress enter as one matrix
   // per particle, S - P: one matrix-vector product per pair less (the
@@ -562,7 +569,6 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
       pressure_rho2_[i] = pressure ? press[i] / (rho_[i] * rho_[i]) : 0.0;
-      volume_[i] = m_[i] / rho_[i];
       if (fuse_p) stress_less_p_[i] = S_[i] - P_[i];
     }
 #pragma omp for schedule(static) reduction(max : amax2)
@@ -899,10 +905,7 @@ void Scene<D>::shift_particles(double dt) {
   std::vector<Vec<D>> shift(n, Vec<D>::Zero());
   const auto& nl = neighbours_;
   const int* const order = neighbours_.order().data();  // the lists' storage order
-  volume_.resize(x_.size());
-  double* const vol = volume_.data();  // V_j = m_j / rho_j: no division per pair
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) vol[i] = m_[i] / rho_[i];
+  const double* const vol = particle_volumes();
 #pragma omp parallel for schedule(static)
   for (int o = 0; o < n; ++o) {
     const int i = order[o];

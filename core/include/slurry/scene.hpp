@@ -588,6 +588,7 @@ class Scene {
   // that the pair loop divides once per pair (Morris's r^2 + eps^2), not
   // three times: the divider bounded that loop.
   std::vector<double> pressure_rho2_, volume_;
+  const double* particle_volumes();  // volume_ = m / rho, now
   std::vector<Mat<D>> stress_less_p_;  // forces(): S - P, the renormalised pressure folded in (scratch)
 
   void place_lattice();
