@@ -14,7 +14,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SLURRY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(SLURRY_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+option(SLURRY_NATIVE "Optimise for the build machine's CPU (-march=native -ffp-contract=off)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # No errno from the math functions and no floating-point traps (slurry reads
