@@ -673,11 +673,7 @@ jeffery_smoothing() {
     if [ "$seed" = 0 ]; then tag="${tag}_lattice"; else params+=(jitter=0.01 seed="$seed"); tag="${tag}_seed$seed"; fi
     out=out/report_jeffery_smoothing/$tag
     wait_for_slot "${JEFFERY_JOBS:-2}"
-    (
-      "$build"/slurry run studies/jeffery.lua "${params[@]}" --threads 1 --out "$out" --quiet
-      cp "$out/orientation.csv" "$dir/orientation_$tag.csv"
-      cp "$out/summary.json" "$dir/summary_$tag.json"
-    ) &
+    jeffery_run "$out" "$dir" "$tag" "${params[@]}" &
   done
   wait
 }

@@ -50,8 +50,12 @@ using detail::fmt;
 // draws a warning.
 constexpr double kViscousCompression = 1e-3;
 
-// x^k for 1 <= k, by squaring.
-inline double integer_power(double x, int k) {
+// x^g for the Tait equation: an integer exponent (the usual 7) by repeated
+// squaring, five products instead of std::pow, which was 5% of the 2D
+// benchmark's time; within a few ulp of pow.
+inline double tait_power(double x, double g) {
+  int k = static_cast<int>(g);
+  if (k != g || k < 0 || k > 16) return std::pow(x, g);
   double result = 1.0;
   for (;;) {
     if (k & 1) result *= x;
@@ -420,21 +424,9 @@ void Scene<D>::equation_of_state() {
     for (int i = 0; i < n; ++i) p_[i] = c2 * (rho_[i] - f.density) + f.background_pressure;
   } else {
     const double B = f.density * c2 / f.tait_gamma;
-    const double inv_rho0 = 1.0 / f.density;
-    // An integer exponent (the usual 7) by repeated squaring: five products
-    // instead of std::pow, which was 5% of the 2D benchmark's time; within
-    // a few ulp of pow.
-    const int whole = static_cast<int>(f.tait_gamma);
-    if (whole == f.tait_gamma && whole >= 1 && whole <= 16) {
 #pragma omp parallel for schedule(static)
-      for (int i = 0; i < n; ++i) {
-        p_[i] = B * (integer_power(rho_[i] * inv_rho0, whole) - 1.0) + f.background_pressure;
-      }
-    } else {
-#pragma omp parallel for schedule(static)
-      for (int i = 0; i < n; ++i) {
-        p_[i] = B * (std::pow(rho_[i] / f.density, f.tait_gamma) - 1.0) + f.background_pressure;
-      }
+    for (int i = 0; i < n; ++i) {
+      p_[i] = B * (tait_power(rho_[i] / f.density, f.tait_gamma) - 1.0) + f.background_pressure;
     }
   }
 }
@@ -444,10 +436,7 @@ template <int D>
 double Scene<D>::pressure_slope(double rho) const {
   const auto& f = config_.fluid;
   const double c2 = c0_ * c0_;
-  if (f.eos == EquationOfState::linear) return c2;
-  const int whole = static_cast<int>(f.tait_gamma);
-  if (whole == f.tait_gamma && whole >= 2 && whole <= 16) return c2 * integer_power(rho / f.density, whole - 1);
-  return c2 * std::pow(rho / f.density, f.tait_gamma - 1);
+  return f.eos == EquationOfState::linear ? c2 : c2 * tait_power(rho / f.density, f.tait_gamma - 1);
 }
 
 // T_i = eta (G + G^T - 2/d tr G I), G = A M^-1 with
@@ -554,27 +543,28 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
     if (classify) class_virial_.resize(x_.size());
   }
   const int* const order = neighbours_.order().data();  // the lists' storage order
-  pressure_rho2_.resize(x_.size());
-  const double* const pr2 = pressure_rho2_.data();
   const double* const vol = particle_volumes();
   // Where nothing needs the pressure part apart (no virial, no kept a_p_),
   // the renormalised pressure and the viscous stress enter as one matrix
   // per particle, S - P: one matrix-vector product per pair less (the
   // stabilised pass had three).
   const bool fuse_p = renormalised_p && !Virial && !keep_pressure;
+  const bool symmetric_p = pressure && !renormalised_p;  // p_i / rho_i^2 + p_j / rho_j^2
+  if (symmetric_p) pressure_rho2_.resize(x_.size());
+  const double* const pr2 = pressure_rho2_.data();
   if (fuse_p) stress_less_p_.resize(x_.size());
   const std::vector<Mat<D>>& stress = fuse_p ? stress_less_p_ : S_;
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
-      pressure_rho2_[i] = pressure ? press[i] / (rho_[i] * rho_[i]) : 0.0;
+      if (symmetric_p) pressure_rho2_[i] = press[i] / (rho_[i] * rho_[i]);
       if (fuse_p) stress_less_p_[i] = S_[i] - P_[i];
     }
 #pragma omp for schedule(static) reduction(max : amax2)
     for (int o = 0; o < n; ++o) {
       const int i = order[o];
-      const double pi = pr2[i];
+      const double pi = symmetric_p ? pr2[i] : 0.0;
       // Morris and the damping: m_j (eta_i + eta_j) / (rho_i rho_j) = eta2_i V_j
       const double eta2_i = eta2 / rho_[i];
       double qi = 0;
@@ -592,12 +582,10 @@ double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<V
         const Vec<D> gradW = nl.f[s] * d;
         Vec<D> fp = Vec<D>::Zero(), fv = Vec<D>::Zero();
         if constexpr (pressure) {
-          if (fuse_p) {
-            // (in fv, through stress)
-          } else if (renormalised_p) {
-            fp = -m_[j] * ((P_[i] + P_[j]) * gradW);
-          } else {
+          if (symmetric_p) {
             fp = -m_[j] * (pi + pr2[j]) * gradW;
+          } else if (!fuse_p) {  // fused: in fv, through stress
+            fp = -m_[j] * ((P_[i] + P_[j]) * gradW);
           }
         }
         const Vec<D> vij = u[i] - u[j] - image * jump_x;

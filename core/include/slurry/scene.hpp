@@ -584,11 +584,12 @@ class Scene {
   std::vector<Mat<D>> S_;                 // stress models: T M^-T / rho^2
   std::vector<Mat<D>> P_;                 // renormalised pressure gradient: p M^-T / rho^2 (scratch)
   std::vector<Mat<D>> G_;                 // stabilised model: velocity gradient
-  // forces(), per particle (scratch): p / rho^2 and the volume m / rho, so
-  // that the pair loop divides once per pair (Morris's r^2 + eps^2), not
-  // three times: the divider bounded that loop.
+  // Per particle, scratch, so that the pair loops divide once per pair at
+  // most (the divider bounded them): p / rho^2 (forces, the symmetric
+  // pressure gradient) and the volume m / rho (the stress, force and
+  // shifting passes: particle_volumes() fills it from the current densities).
   std::vector<double> pressure_rho2_, volume_;
-  const double* particle_volumes();  // volume_ = m / rho, now
+  const double* particle_volumes();
   std::vector<Mat<D>> stress_less_p_;  // forces(): S - P, the renormalised pressure folded in (scratch)
 
   void place_lattice();
