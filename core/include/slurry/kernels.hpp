@@ -9,6 +9,14 @@
 
 namespace slurry {
 
+// The kernels' W_F loops, compiled twice (core/src/kernels.cpp): for the
+// baseline x86-64 ISA and for AVX2 (4 doubles a vector, against SSE2's 2),
+// the one the CPU runs picked at load time. Both do the same IEEE
+// operations in the same order (no FMA: AVX2 alone does not enable it), so
+// the results are the same to the bit on any CPU.
+void cubic_spline_W_F(double sigma, double inv_h, double* w, double* f, int n);
+void wendland_c2_W_F(double sigma, double inv_h, double* w, double* f, int n);
+
 // Monaghan (1992) cubic spline, the paper's kernel.
 template <int D>
 struct CubicSpline {
@@ -42,15 +50,7 @@ struct CubicSpline {
   // vectorises (the branches of W and dWdr also mispredicted at random
   // distances); per pair the same operations as W(r) and dWdr(r) / r, so
   // the same values to the bit (beyond the support: W = 0 and F = -0).
-  void W_F(double* w, double* f, int n) const {
-    for (int k = 0; k < n; ++k) {
-      const double r = std::sqrt(w[k]), q = r * inv_h, t = std::max(2.0 - q, 0.0);
-      const double w_in = sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q), w_out = sigma * 0.25 * t * t * t;
-      const double f_in = sigma * inv_h * (-3.0 * q + 2.25 * q * q), f_out = -sigma * inv_h * 0.75 * t * t;
-      w[k] = q < 1.0 ? w_in : w_out;
-      f[k] = (q < 1.0 ? f_in : f_out) / r;
-    }
-  }
+  void W_F(double* w, double* f, int n) const { cubic_spline_W_F(sigma, inv_h, w, f, n); }
 };
 
 // Wendland (1995) C2, support 2h: W = a_d (1 - q/2)^4 (2q + 1); free of the
@@ -80,13 +80,7 @@ struct WendlandC2 {
   // W and F = (dW/dr) / r of n pairs from their squared distances (in w on
   // entry), vectorisable; the same values as W and dWdr / r to the bit
   // (beyond the support: W = 0, F = -0; see CubicSpline::W_F).
-  void W_F(double* w, double* f, int n) const {
-    for (int k = 0; k < n; ++k) {
-      const double r = std::sqrt(w[k]), q = r * inv_h, t = std::max(1.0 - 0.5 * q, 0.0), t2 = t * t;
-      w[k] = sigma * t2 * t2 * (2.0 * q + 1.0);
-      f[k] = -5.0 * sigma * inv_h * q * t * t * t / r;
-    }
-  }
+  void W_F(double* w, double* f, int n) const { wendland_c2_W_F(sigma, inv_h, w, f, n); }
 };
 
 }  // namespace slurry
