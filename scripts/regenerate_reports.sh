@@ -692,6 +692,10 @@ jeffery_smoothing() {
 batchelor_fixed() {
   local d=0.32e-3 gap=${BATCHELOR_FIXED_GAP:-0.04e-3} contact=${BATCHELOR_FIXED_CONTACT:-0.02e-3}
   local strain=${BATCHELOR_FIXED_STRAIN:-3} every=${BATCHELOR_CHECKPOINT:-0} across dir solvent out
+  # BATCHELOR_FIXED_SEED=N: another placement (the spheres' centres), in
+  # fixed_across<A>_seed<N>/, to tell the placement's part of the spread.
+  local seed=${BATCHELOR_FIXED_SEED:-1} suffix=""
+  [ "$seed" = 1 ] || suffix=_seed$seed
   declare -A eta h
   # BATCHELOR_CHECKPOINT=N and RESUME=1 as for batchelor_sweep: a checkpoint
   # every N steps in the run's out folder; with RESUME a run whose
@@ -708,7 +712,7 @@ batchelor_fixed() {
     "$build"/slurry run studies/batchelor.lua "$@" checkpoint_every="$every" --out "$out" --quiet "${resume[@]}"
   }
   for across in ${BATCHELOR_FIXED_ACROSS:-8 6 4}; do
-    dir=reports/data/batchelor/fixed_across$across
+    dir=reports/data/batchelor/fixed_across$across$suffix
     solvent=reports/data/batchelor/long_across${across}_renormalised
     [ "$across" = 4 ] && solvent=reports/data/batchelor/long_renormalised
     h[$across]=$(python3 -c "print($d / $across)")
@@ -728,10 +732,10 @@ batchelor_fixed() {
     for phi in ${BATCHELOR_FIXED_PHI:-0.075 0.06 0.045 0.03 0.015}; do
       wait_for_slot "${BATCHELOR_JOBS:-2}"
       (
-        dir=reports/data/batchelor/fixed_across$across
-        out=out/report_batchelor/fixed_across$across/phi$phi
+        dir=reports/data/batchelor/fixed_across$across$suffix
+        out=out/report_batchelor/fixed_across$across$suffix/phi$phi
         fixed_run "$out" phi="$phi" h="${h[$across]}" box=1.28e-3 \
-          strain="$strain" seed=1 min_gap="$gap" pressure_gradient=renormalised contact_range="$contact" \
+          strain="$strain" seed="$seed" min_gap="$gap" pressure_gradient=renormalised contact_range="$contact" \
           contact_strength=10 eta_solvent="${eta[$across]}" --threads 1
         cp "$out/stress.csv" "$dir/stress_phi$phi.csv"
         cp "$out/summary.json" "$dir/summary_phi$phi.json"
