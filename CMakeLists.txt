@@ -21,19 +21,23 @@ add_compile_options(-Wall -Wextra)
 # neither): std::sqrt is then one instruction and the selects of the pair
 # kernels' loops vectorise (kernels.hpp W_F). No value changes.
 add_compile_options(-fno-math-errno -fno-trapping-math)
+# No fused multiply-adds: GCC contracts a * b + c into one FMA by default
+# once the target has them, in some loops and not others, so the
+# vectorised kernel (W_F) stopped matching W and dWdr to the bit
+# (test_neighbours). The baseline x86-64 target has none; this keeps a
+# native build (SLURRY_NATIVE) and any ISA clone (isa.hpp) the same.
+add_compile_options(-ffp-contract=off)
 if(SLURRY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SLURRY_NATIVE)
-  # No fused multiply-adds: GCC contracts a * b + c into one FMA by default
-  # once the target has them, in some loops and not others, so the
-  # vectorised kernel (W_F) stopped matching W and dWdr to the bit
-  # (test_neighbours). With contraction off a 2D Jeffery run's
-  # orientation.csv is byte-identical to the default build's (its angle
-  # error equal to 1e-13: Eigen's wider packets sum some reductions in
-  # another order), and bench_sph loses 3-8% of the FMA build's speed.
-  add_compile_options(-march=native -ffp-contract=off)
+  # (-ffp-contract=off above.) A 2D Jeffery run's orientation.csv is
+  # byte-identical to the default build's (its angle error equal to 1e-13:
+  # Eigen's wider packets, chosen at compile time, sum some reductions in
+  # another order; the default build's ISA clones keep SSE2's packets), and
+  # bench_sph loses 3-8% of the FMA build's speed.
+  add_compile_options(-march=native)
 endif()
 
 include(cmake/Dependencies.cmake)

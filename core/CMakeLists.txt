@@ -11,6 +11,3 @@ add_library(slurry_core STATIC
   src/kernels.cpp)
 target_include_directories(slurry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slurry_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-# kernels.cpp's clones must compute what the scalar W and dWdr compute, to
-# the bit: no fused multiply-adds, whatever ISA a clone targets.
-set_source_files_properties(src/kernels.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

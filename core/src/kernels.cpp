@@ -5,20 +5,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slurry/isa.hpp"
 #include "slurry/kernels.hpp"
 
 namespace slurry {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__AVX2__)
-#define SLURRY_KERNEL_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define SLURRY_KERNEL_CLONES
-#endif
-
 // Per pair the same operations as CubicSpline::W(r) and dWdr(r) / r, so the
 // same values to the bit (beyond the support: W = 0 and F = -0); both pieces
 // computed, then selected, so that the loop vectorises.
-SLURRY_KERNEL_CLONES
+SLURRY_ISA_CLONES
 void cubic_spline_W_F(double sigma, double inv_h, double* w, double* f, int n) {
   for (int k = 0; k < n; ++k) {
     const double r = std::sqrt(w[k]), q = r * inv_h, t = std::max(2.0 - q, 0.0);
@@ -29,7 +24,7 @@ void cubic_spline_W_F(double sigma, double inv_h, double* w, double* f, int n) {
   }
 }
 
-SLURRY_KERNEL_CLONES
+SLURRY_ISA_CLONES
 void wendland_c2_W_F(double sigma, double inv_h, double* w, double* f, int n) {
   for (int k = 0; k < n; ++k) {
     const double r = std::sqrt(w[k]), q = r * inv_h, t = std::max(1.0 - 0.5 * q, 0.0), t2 = t * t;

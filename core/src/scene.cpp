@@ -1,5 +1,6 @@
 #include "format.hpp"
 #include "slurry/scene.hpp"
+#include "slurry/isa.hpp"
 
 #include <omp.h>
 
@@ -378,7 +379,7 @@ const double* Scene<D>::particle_volumes() {
 }
 
 template <int D>
-void Scene<D>::density_summation(double w0) {
+SLURRY_ISA_CLONES void Scene<D>::density_summation(double w0) {
   const int n = static_cast<int>(x_.size());
   const auto& nl = neighbours_;
   const int* const order = neighbours_.order().data();  // the lists' storage order
@@ -395,7 +396,7 @@ void Scene<D>::density_summation(double w0) {
 // rho_i div u_i = sum_j m_j (u_j - u_i) . grad_i W_ij. `jump`: the
 // Lees-Edwards velocity jump of the field (0 for a velocity increment).
 template <int D>
-void Scene<D>::viscous_divergence(const std::vector<Vec<D>>& u, double jump) {
+SLURRY_ISA_CLONES void Scene<D>::viscous_divergence(const std::vector<Vec<D>>& u, double jump) {
   const int n = static_cast<int>(x_.size());
   const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
   const Vec<D> jump_x = jump * Vec<D>::UnitX();  // (see forces: no partial write to u_ji)
@@ -446,7 +447,7 @@ double Scene<D>::pressure_slope(double rho) const {
 // with the renormalised kernel gradient the pair virial of the viscous forces
 // equals T (the lattice's M differs from I by ~2% at h = dx).
 template <int D>
-void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const std::vector<Mat<D>>* minv,
+SLURRY_ISA_CLONES void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const std::vector<Mat<D>>* minv,
                               double drho_dt) {
   const int n = static_cast<int>(x_.size());
   const double eta = config_.fluid.viscosity;
@@ -514,7 +515,7 @@ void Scene<D>::renormalisation(std::vector<Mat<D>>& minv) const {
 // Part::pressure or Part::viscous one of them. Returns max |out|.
 template <int D>
 template <ViscosityModel Model, bool Virial, ForcePart Part>
-double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out) {
+SLURRY_ISA_CLONES double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out) {
   static_assert(!Virial || Part == ForcePart::all);
   constexpr bool pressure = Part != ForcePart::viscous, viscous = Part != ForcePart::pressure;
   // ForcePart::implicit: the viscous forces plus the pressure forces of dp_
@@ -884,7 +885,7 @@ void Scene<D>::renumber_particles() {
 // Particle shifting (FluidConfig::shifting): shifts computed for all fluid
 // particles from the previous pair data, then applied; members are not moved.
 template <int D>
-void Scene<D>::shift_particles(double dt) {
+SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
   const int n = static_cast<int>(x_.size());
   const double w_dx = std::visit([&](const auto& k) { return k.W(config_.dx); }, kernel_);
   const double coef = config_.fluid.shifting * config_.h * v_ref_ * dt;

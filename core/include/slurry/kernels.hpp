@@ -9,11 +9,8 @@
 
 namespace slurry {
 
-// The kernels' W_F loops, compiled twice (core/src/kernels.cpp): for the
-// baseline x86-64 ISA and for AVX2 (4 doubles a vector, against SSE2's 2),
-// the one the CPU runs picked at load time. Both do the same IEEE
-// operations in the same order (no FMA: AVX2 alone does not enable it), so
-// the results are the same to the bit on any CPU.
+// The kernels' W_F loops, compiled once per ISA (core/src/kernels.cpp,
+// isa.hpp): the same values to the bit on any CPU.
 void cubic_spline_W_F(double sigma, double inv_h, double* w, double* f, int n);
 void wendland_c2_W_F(double sigma, double inv_h, double* w, double* f, int n);
 

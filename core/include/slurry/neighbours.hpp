@@ -16,6 +16,7 @@
 #include <omp.h>
 
 #include "cell.hpp"
+#include "isa.hpp"
 
 namespace slurry {
 
@@ -115,7 +116,7 @@ class NeighbourList {
   // The pair data of the candidates within the support at positions x
   // (any positions the candidates still cover).
   template <class Kernel>
-  void refresh(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel) {
+  SLURRY_ISA_CLONES void refresh(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel) {
     const int n = static_cast<int>(x.size());
     const double support = kernel.support(), support2 = support * support;
     const int* const cand = candidates.data();
@@ -170,7 +171,7 @@ class NeighbourList {
   // The cell search: Candidates, every j within `cutoff` into candidates
   // (index only); otherwise the pair data of those within the support.
   template <bool Candidates, class Kernel>
-  void search(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel, double cutoff) {
+  SLURRY_ISA_CLONES void search(const std::vector<Vec<D>>& x, const Cell<D>& cell, const Kernel& kernel, double cutoff) {
     const int n = static_cast<int>(x.size());
     for (int k = 0; k < D; ++k) {
       if (cell.L[k] < 2.0 * cutoff) {
