@@ -504,6 +504,37 @@ r['wall_time_s'], r['operator_applications_per_step'], r['phi_sim']))" >> "$dir/
     done
   done
 }
+# One studies/batchelor.lua run into OUT with the study's NAME=VALUE
+# parameters (and any --option after them), one thread. With RESUME set, a
+# run whose summary.json says ok and whose parameters equal these (numbers
+# to 1e-12; checkpoint_every aside) is not run again, and one with a
+# checkpoint in OUT resumes from it. BATCHELOR_CHECKPOINT=N: a checkpoint
+# every N steps.
+batchelor_run() {  # out name=value... [--option ...]
+  local out=$1 resume=()
+  shift
+  if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] && python3 - "$out/summary.json" "$@" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+p = s.get("parameters", {})
+def same(k, v):
+    if k not in p or k == "checkpoint_every":
+        return True
+    try:
+        return abs(float(p[k]) - float(v)) <= 1e-12 * abs(float(v))
+    except (TypeError, ValueError):
+        return str(p[k]) == v
+pairs = [a.split("=", 1) for a in sys.argv[2:] if "=" in a and not a.startswith("-")]
+sys.exit(0 if s.get("status") == "ok" and all(same(k, v) for k, v in pairs) else 1)
+PY
+  then
+    echo "batchelor: $out already done with these parameters, not run again" >&2
+    return
+  fi
+  if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
+  "$build"/slurry run studies/batchelor.lua "$@" checkpoint_every="${BATCHELOR_CHECKPOINT:-0}" --out "$out" --quiet \
+    "${resume[@]}"
+}
 # The suspension-viscosity report: studies/batchelor.lua over the paper's
 # volume fractions, at each resolution in BATCHELOR_ACROSS (sphere diameter /
 # dx), in a cell of BATCHELOR_BOX; phi = 0 first, its measured viscosity
@@ -522,29 +553,16 @@ r['wall_time_s'], r['operator_applications_per_step'], r['phi_sim']))" >> "$dir/
 # (the study's default otherwise).
 batchelor_sweep() {
   local across=$1 box=$2 seed=$3 dir=$4 root=$5
-  local d=0.32e-3 strain=${BATCHELOR_STRAIN:-3} shifting=()
-  if [ -n "${BATCHELOR_SWEEP_SHIFTING:-}" ]; then shifting=(shifting="$BATCHELOR_SWEEP_SHIFTING"); fi
-  local jobs=${BATCHELOR_JOBS:-2} every=${BATCHELOR_CHECKPOINT:-0} h
+  local d=0.32e-3 strain=${BATCHELOR_STRAIN:-3}
+  local jobs=${BATCHELOR_JOBS:-2} h
   h=$(python3 -c "print($d / $across)")
   mkdir -p "$dir"
   run_one() {  # phi [eta_solvent]
-    local out=$root/phi$1 resume=()
-    if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] && python3 -c "
-import json, sys
-s = json.load(open('$out/summary.json'))
-p = s.get('parameters', {})
-same = all(abs(float(p.get(k, 'nan')) - v) <= 1e-12 * abs(v) for k, v in
-           (('phi', $1), ('h', $h), ('box', $box), ('strain', $strain), ('seed', $seed)))
-same = same and float(p.get('shifting', 0.5)) == float('${BATCHELOR_SWEEP_SHIFTING:-0.5}')
-sys.exit(s.get('status') != 'ok' or not same)"; then
-      echo "batchelor: $out already done with these parameters, not run again" >&2
-    else
-      if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
-      # What the study's defaults were when these sets ran (placement gap dx, symmetric pressure gradient, no contacts).
-      "$build"/slurry run studies/batchelor.lua phi="$1" h="$h" box="$box" strain="$strain" seed="$seed" \
-        min_gap="$h" pressure_gradient=symmetric contact_range=0 \
-        eta_solvent="${2:-0}" checkpoint_every="$every" "${shifting[@]}" --threads 1 --out "$out" --quiet "${resume[@]}"
-    fi
+    local out=$root/phi$1
+    # What the study's defaults were when these sets ran (placement gap dx, symmetric pressure gradient, no contacts).
+    batchelor_run "$out" phi="$1" h="$h" box="$box" strain="$strain" seed="$seed" \
+      min_gap="$h" pressure_gradient=symmetric contact_range=0 shifting="${BATCHELOR_SWEEP_SHIFTING:-0.5}" \
+      eta_solvent="${2:-0}" --threads 1
     cp "$out/stress.csv" "$dir/stress_phi$1.csv"
     cp "$out/summary.json" "$dir/summary_phi$1.json"
   }
@@ -691,37 +709,26 @@ jeffery_smoothing() {
 # (default 2) at a time: ~1 h on 2 cores for 8, 6, 4 across.
 batchelor_fixed() {
   local d=0.32e-3 gap=${BATCHELOR_FIXED_GAP:-0.04e-3} contact=${BATCHELOR_FIXED_CONTACT:-0.02e-3}
-  local strain=${BATCHELOR_FIXED_STRAIN:-3} every=${BATCHELOR_CHECKPOINT:-0} across dir solvent out
+  local strain=${BATCHELOR_FIXED_STRAIN:-3} across dir solvent out
   # BATCHELOR_FIXED_SEED=N: another placement (the spheres' centres), in
   # fixed_across<A>_seed<N>/, to tell the placement's part of the spread.
   local seed=${BATCHELOR_FIXED_SEED:-1} suffix=""
   [ "$seed" = 1 ] || suffix=_seed$seed
   declare -A eta h
-  # BATCHELOR_CHECKPOINT=N and RESUME=1 as for batchelor_sweep: a checkpoint
-  # every N steps in the run's out folder; with RESUME a run whose
-  # summary.json says ok is not run again and one with a checkpoint resumes.
-  fixed_run() {  # out [study parameters...]
-    local out=$1 resume=()
-    shift
-    if [ -n "${RESUME:-}" ] && [ -f "$out/summary.json" ] &&
-      python3 -c "import json, sys; sys.exit(json.load(open('$out/summary.json')).get('status') != 'ok')"; then
-      echo "batchelor_fixed: $out already done, not run again" >&2
-      return
-    fi
-    if [ -n "${RESUME:-}" ] && [ -f "$out/checkpoint.slcp" ]; then resume=(--resume "$out/checkpoint.slcp"); fi
-    "$build"/slurry run studies/batchelor.lua "$@" checkpoint_every="$every" --out "$out" --quiet "${resume[@]}"
-  }
+  # BATCHELOR_CHECKPOINT=N and RESUME=1: batchelor_run.
   for across in ${BATCHELOR_FIXED_ACROSS:-8 6 4}; do
     dir=reports/data/batchelor/fixed_across$across$suffix
     solvent=reports/data/batchelor/long_across${across}_renormalised
     [ "$across" = 4 ] && solvent=reports/data/batchelor/long_renormalised
+    # The solvent has no spheres to place: another seed's set takes the first one's.
+    [ -n "$suffix" ] && [ ! -f "$solvent/summary_phi0.json" ] && solvent=reports/data/batchelor/fixed_across$across
     h[$across]=$(python3 -c "print($d / $across)")
     mkdir -p "$dir"
     if [ -f "$solvent/summary_phi0.json" ]; then
       cp "$solvent/stress_phi0.csv" "$solvent/summary_phi0.json" "$dir/"
     else
       out=out/report_batchelor/fixed_across$across/phi0
-      fixed_run "$out" phi=0 h="${h[$across]}" box=1.28e-3 strain=1.5 pressure_gradient=renormalised \
+      batchelor_run "$out" phi=0 h="${h[$across]}" box=1.28e-3 strain=1.5 pressure_gradient=renormalised \
         --threads "${BATCHELOR_FLUID_THREADS:-2}"
       cp "$out/stress.csv" "$dir/stress_phi0.csv"
       cp "$out/summary.json" "$dir/summary_phi0.json"
@@ -734,11 +741,35 @@ batchelor_fixed() {
       (
         dir=reports/data/batchelor/fixed_across$across$suffix
         out=out/report_batchelor/fixed_across$across$suffix/phi$phi
-        fixed_run "$out" phi="$phi" h="${h[$across]}" box=1.28e-3 \
+        batchelor_run "$out" phi="$phi" h="${h[$across]}" box=1.28e-3 \
           strain="$strain" seed="$seed" min_gap="$gap" pressure_gradient=renormalised contact_range="$contact" \
           contact_strength=10 eta_solvent="${eta[$across]}" --threads 1
         cp "$out/stress.csv" "$dir/stress_phi$phi.csv"
         cp "$out/summary.json" "$dir/summary_phi$phi.json"
+      ) &
+    done
+  done
+  wait
+}
+# The solvent disordered: the same cell without spheres (renormalised
+# pressure gradient, as batchelor_fixed) started from a lattice jittered by
+# BATCHELOR_JITTER (default 0.1 0.25) of dx at each d/dx in
+# BATCHELOR_JITTER_ACROSS (default 4 6 8), strain 3: how much the SPH fluid's
+# viscosity depends on its particles' arrangement, against the lattice solvent
+# that normalises every suspension run. Data in
+# reports/data/batchelor/solvent_jitter/; ~20 min on 2 cores.
+batchelor_solvent_jitter() {
+  local d=0.32e-3 dir=reports/data/batchelor/solvent_jitter across j out
+  mkdir -p "$dir"
+  for across in ${BATCHELOR_JITTER_ACROSS:-8 6 4}; do
+    for j in ${BATCHELOR_JITTER:-0.25 0.1}; do
+      wait_for_slot "${BATCHELOR_JOBS:-2}"
+      (
+        out=out/report_batchelor/solvent_jitter/across${across}_j$j
+        "$build"/slurry run studies/batchelor.lua phi=0 h="$(python3 -c "print($d / $across)")" box=1.28e-3 strain=3 \
+          pressure_gradient=renormalised jitter="$j" seed=1 --threads 1 --out "$out" --quiet
+        cp "$out/stress.csv" "$dir/stress_across${across}_j$j.csv"
+        cp "$out/summary.json" "$dir/summary_across${across}_j$j.json"
       ) &
     done
   done
@@ -975,6 +1006,7 @@ for r in "$@"; do
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
     batchelor_long) batchelor_long; report=batchelor ;;
     batchelor_fixed) batchelor_fixed; report=batchelor ;;
+    batchelor_solvent_jitter) batchelor_solvent_jitter; report=batchelor ;;
     batchelor_dilute) batchelor_dilute; report=batchelor ;;
     batchelor_stiffness) batchelor_stiffness; report=batchelor ;;
     batchelor_stabilisation) batchelor_stabilisation; report=batchelor ;;
