@@ -3064,6 +3064,330 @@ def _batchelor_windows(base, load):
     return lines, (["- Window by window: " + "; ".join(summary) + "."] if summary else []), head
 
 
+def _batchelor_result(base, load):
+    """The headline: batchelor_fixed's same-spheres sets, one per placement seed (fixed_across<A>/ is seed 1,
+    fixed_across<A>_seed<N>/ seed N), over the window before the shear closes the spheres up (the transient
+    to strain 1.5), each fraction extrapolated in dx; then what the later window adds, part by part; then the
+    solvent's viscosity against its particles' arrangement (solvent_jitter/). Returns the report's lines."""
+    import glob
+    sets = {}  # seed -> across -> [(sm, series)] sorted by phi
+    for path in glob.glob(os.path.join(base, "fixed_across*")):
+        m = re.match(r"fixed_across(\d+)(?:_seed(\d+))?$", os.path.basename(path))
+        if not m:
+            continue
+        runs = []
+        for f in glob.glob(os.path.join(path, "summary_phi*.json")):
+            sm, series = load(f)
+            if sm["results"]["phi_nominal"] > 0 and sm.get("status", "ok") == "ok":
+                runs.append((sm, series))
+        if len(runs) >= 3:
+            sets.setdefault(int(m.group(2) or 1), {})[int(m.group(1))] = sorted(
+                runs, key=lambda r: r[0]["results"]["phi_nominal"])
+    if not sets:
+        return []
+
+    def window(sm, series, lo, hi, col=None):
+        ref = sm["results"]["eta_solvent"] * sm["parameters"]["rate"]
+        v = [x for x in series if lo - 1e-9 <= float(x["strain"]) < hi - 1e-9]
+        if len(v) < 8:
+            return None
+        f = col or (lambda x: float(x["sigma_xy"]))
+        mean, err, _ = _block_average([f(x) / ref for x in v])
+        return mean, max(err, 1e-4)
+
+    p0 = next(iter(next(iter(sets.values())).values()))[0][0]["parameters"]
+    tr, d = p0["transient"], p0["d"]
+    first = (tr, 1.5)
+    lines = ["## Result: the same spheres at every resolution, extrapolated to dx -> 0", "",
+             "`scripts/regenerate_reports.sh batchelor_fixed` (seed 1; `BATCHELOR_FIXED_SEED=N` another placement;",
+             "`BATCHELOR_FIXED_ACROSS`, `BATCHELOR_FIXED_STRAIN`). Spheres of d = %.2f mm in the %.2f mm cell (%.1f d), "
+             "placed at random with a smallest surface gap of %.3g d fixed in metres, so that a seed's spheres have the "
+             "same centres at every resolution; pressure gradient renormalised; a contact repulsion from a gap of "
+             "%.3g d; eta_rel normalised by the lattice solvent at the same resolution. Averaged over strain %g-%g: "
+             "the random placement, the well-mixed structure Batchelor's law is for, before the shear has brought "
+             "pairs of spheres into contact (next section). Per fraction, (eta_rel - 1) / phi nominal on a weighted "
+             "line in dx/d through the resolutions (the one-sphere series below converges at first order) gives its "
+             "value at dx -> 0." % (d * 1e3, p0["box"] * 1e3, p0["box"] / d, p0["min_gap"] / d,
+                                    p0["contact_range"] / d, first[0], first[1]), "",
+             "| seed | phi nominal | spheres | eta_rel at d/dx = %s | eta_rel at dx -> 0 | Batchelor | difference |"
+             % ", ".join("%d" % a for a in sorted({a for s in sets.values() for a in s})),
+             "|---|---|---|---|---|---|---|"]
+    per_seed, fig_pts, cost = {}, {}, {}
+    for seed in sorted(sets):
+        by = sets[seed]
+        res = sorted(by)
+        if len(res) < 3:
+            continue
+        phis = sorted({round(sm["parameters"]["phi"], 6) for a in res for sm, _ in by[a]})
+        diffs, ks = [], []
+        for phi_req in phis:
+            rows = []
+            for a in res:
+                for sm, series in by[a]:
+                    if round(sm["parameters"]["phi"], 6) == phi_req:
+                        w = window(sm, series, *first)
+                        if w:
+                            rows.append((a, sm, w))
+            if len(rows) < 3:
+                continue
+            phi = rows[0][1]["results"]["phi_nominal"]
+            x = [1.0 / a for a, _, _ in rows]
+            c = [(w[0] - 1) / phi for _, _, w in rows]
+            wt = [1.0 / max(w[1] / phi, 1e-3) ** 2 for _, _, w in rows]
+            c0, _, sc, _ = _linear_fit(x, c, wt)
+            bt = rows[0][1]["results"]["eta_batchelor"]
+            eta0 = 1 + c0 * phi
+            diffs.append(eta0 / bt - 1)
+            fig_pts.setdefault(seed, []).append((phi, eta0, sc * phi))
+            cells = {a: w for a, _, w in rows}
+            lines.append("| %d | %.4f | %d | %s | %.4f +- %.4f | %.4f | %+.2f%% |" % (
+                seed, phi, rows[0][1]["results"]["bodies"],
+                ", ".join("%.4f" % cells[a][0] if a in cells else "-"
+                          for a in sorted({a for s in sets.values() for a in s})),
+                eta0, sc * phi, bt, 100 * (eta0 / bt - 1)))
+        for a in res:
+            pts = []
+            for sm, series in by[a]:
+                w = window(sm, series, *first)
+                if w:
+                    pts.append({"phi": sm["results"]["phi_nominal"], "eta_rel": w[0], "err": w[1]})
+            f = _intrinsic(pts, "phi") if len(pts) >= 3 else None
+            if f:
+                ks.append((a, f))
+            # Work-precision: a resolution's cost is its runs' wall time (the solvent's included).
+            # (A run to a longer strain counts up to the window's end.)
+            cost.setdefault(seed, {})[a] = (sum(sm["results"]["wall_time_s"] * min(1.0, first[1] / sm["parameters"]["strain"])
+                                                for sm, _ in by[a]),
+                                            sum(abs(p["eta_rel"] / (1 + 2.5 * p["phi"] + 6.2 * p["phi"] ** 2) - 1)
+                                                for p in pts) / max(1, len(pts)))
+        if len(ks) >= 3 and diffs:
+            per_seed[seed] = (ks, _k_limit(ks), diffs)
+    lines.append("")
+    if not per_seed:
+        return []
+    lines += ["The intrinsic viscosity k (eta_rel - 1 - 6.2 phi^2 = k phi, weighted, through the origin) at each "
+              "resolution and on a line in dx/d through them:", "",
+              "| seed | k at each d/dx | k at dx -> 0 | chi^2 | fractions at dx -> 0 from Batchelor |",
+              "|---|---|---|---|---|"]
+    for seed, (ks, (k0, sk, chi2), diffs) in sorted(per_seed.items()):
+        lines.append("| %d | %s | **%.2f +- %.2f** | %.1f | %+.2f .. %+.2f%% |" % (
+            seed, ", ".join("%.2f (%d)" % (f[0], a) for a, f in ks), k0, sk, chi2, 100 * min(diffs), 100 * max(diffs)))
+    lines.append("")
+    k_all = [v[1][0] for v in per_seed.values()]
+    worst = max((abs(x) for v in per_seed.values() for x in v[2]), default=0)
+    head = []
+    if len(k_all) >= 2:
+        mean = sum(k_all) / len(k_all)
+        sd = math.sqrt(sum((k - mean) ** 2 for k in k_all) / (len(k_all) - 1))
+        # Batchelor's law is an average over configurations: per fraction, the placements' mean at dx -> 0.
+        by_phi = {}
+        for seed in per_seed:
+            for phi, eta0, _ in fig_pts[seed]:
+                by_phi.setdefault(round(phi, 4), []).append(eta0)
+        ens = []
+        lines += ["Per fraction, the mean over the placements at dx -> 0 (+- its standard error from their spread):",
+                  "", "| phi nominal | placements | eta_rel at dx -> 0, each | mean | Batchelor | difference |",
+                  "|---|---|---|---|---|---|"]
+        for phi, v in sorted(by_phi.items()):
+            if len(v) < 2:
+                continue
+            m = sum(v) / len(v)
+            se = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
+            bt = 1 + 2.5 * phi + 6.2 * phi * phi
+            ens.append((phi, m, se, m / bt - 1))
+            lines.append("| %.4f | %d | %s | %.4f +- %.4f | %.4f | %+.2f%% |" % (
+                phi, len(v), ", ".join("%.4f" % x for x in v), m, se, bt, 100 * (m / bt - 1)))
+        lines.append("")
+        ens_worst = max(abs(e[3]) for e in ens) if ens else float("nan")
+        lines.append("Over the %d placements: k at dx -> 0 is **%.2f +- %.2f** (mean +- its standard error; the "
+                     "placements' standard deviation %.2f, against a fit error of %.2f .. %.2f each), the target "
+                     "2.5 +- 0.15; the placements' mean is within %.2f%% of Batchelor at every fraction (the target: "
+                     "1.5%%), one placement alone within %.2f%%. The spread between placements is the statistics "
+                     "that remain: each is one configuration of %s spheres, and one configuration's k is uncertain "
+                     "by about %.2f, more than its fit error says." % (
+                         len(k_all), mean, sd / math.sqrt(len(k_all)), sd,
+                         min(v[1][1] for v in per_seed.values()), max(v[1][1] for v in per_seed.values()),
+                         100 * ens_worst, 100 * worst,
+                         "/".join(sorted({"%d" % sm["results"]["bodies"] for s in sets.values()
+                                          for rs in s.values() for sm, _ in rs}, key=int)), sd))
+        lines.append("")
+        head.append("- **Result** (the same spheres at every resolution, %d placements, strain %g-%g, extrapolated to "
+                    "dx -> 0; section 'Result'): intrinsic viscosity **%.2f +- %.2f** (target 2.5 +- 0.15; the "
+                    "placements' spread %.2f: %s), the placements' mean within %.2f%% of Batchelor at every fraction "
+                    "(target 1.5%%; one placement alone within %.2f%%). At a finite resolution the viscosity is "
+                    "low: at %d across %s." % (
+                        len(k_all), first[0], first[1], mean, sd / math.sqrt(len(k_all)), sd,
+                        ", ".join("%.2f" % k for k in k_all), 100 * ens_worst, 100 * worst,
+                        max(a for v in per_seed.values() for a, _ in v[0]),
+                        "k = " + ", ".join("%.2f" % dict(v[0])[max(a for a, _ in v[0])][0]
+                                           for _, v in sorted(per_seed.items()) if max(a for a, _ in v[0]) ==
+                                           max(a for w in per_seed.values() for a, _ in w[0]))))
+    # Fig. 5 at dx -> 0, and error against run time.
+    p = plt()
+    fig, ax = p.subplots(1, 2, figsize=(11, 4.2))
+    grid = [i * 0.08 / 50 for i in range(51)]
+    ax[0].plot(grid, [1 + 2.5 * v + 6.2 * v * v for v in grid], "k--", label="Batchelor 1 + 2.5 phi + 6.2 phi^2")
+    ax[0].plot(grid, [1 + 2.5 * v for v in grid], "k:", label="Einstein 1 + 2.5 phi")
+    for seed, pts in sorted(fig_pts.items()):
+        ax[0].errorbar([q[0] for q in pts], [q[1] for q in pts], yerr=[q[2] for q in pts], fmt="o", ms=5, capsize=3,
+                       label="seed %d, dx -> 0" % seed)
+    finest = {seed: max(by) for seed, by in sets.items()}
+    for seed, by in sorted(sets.items()):
+        a = finest[seed]
+        pts = [(sm["results"]["phi_nominal"], window(sm, series, *first)) for sm, series in by[a]]
+        pts = [(phi, w) for phi, w in pts if w]
+        ax[0].errorbar([q[0] for q in pts], [q[1][0] for q in pts], yerr=[q[1][1] for q in pts], fmt="x", ms=5,
+                       alpha=0.6, label="seed %d, %d across" % (seed, a))
+    ax[0].set_xlabel("phi (nominal)")
+    ax[0].set_ylabel("eta / eta_s")
+    ax[0].set_title("strain %g-%g" % first)
+    ax[0].legend(fontsize=7)
+    ax[0].grid(alpha=0.3)
+    for seed, c in sorted(cost.items()):
+        pts = sorted(c.items())
+        ax[1].loglog([q[1][0] for q in pts], [q[1][1] for q in pts], "o-", label="seed %d, one resolution" % seed)
+        if seed in per_seed:
+            total = sum(q[1][0] for q in pts if q[0] in dict(per_seed[seed][0]))
+            ax[1].loglog([total], [max(1e-4, sum(abs(x) for x in per_seed[seed][2]) / len(per_seed[seed][2]))], "*",
+                         ms=11, label="seed %d, dx -> 0 (all its resolutions)" % seed)
+    ax[1].set_xlabel("wall time of the sweep to strain %g [s] (1 thread a run, shared machine)" % first[1])
+    ax[1].set_ylabel("mean |eta_rel / Batchelor - 1| over the fractions")
+    ax[1].set_title("error against run time")
+    ax[1].legend(fontsize=7)
+    ax[1].grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(FIG, "batchelor_result.png"), dpi=110)
+    p.close(fig)
+    lines += ["![Fig. 5 at dx -> 0, and error against run time](figures/batchelor_result.png)", ""]
+
+    # After strain 1.5: the parts of the rise (seed 1's strain-3 runs).
+    later = (1.5, 3.0)
+    rows = []
+    for seed, by in sorted(sets.items()):
+        for a in sorted(by):
+            for sm, series in by[a]:
+                if sm["parameters"]["strain"] < later[1] - 1e-9:
+                    continue
+                cols = {
+                    "total": None,
+                    "contacts": lambda x: float(x["contacts_xy"]),
+                    "stresslets": lambda x: float(x["bodies_xy"]),
+                    "fluid-body": lambda x: float(x["fluid_body_xy"]),
+                    "fluid-fluid": lambda x: (float(x["pressure_xy"]) + float(x["viscous_xy"]) - float(x["fluid_body_xy"])
+                                              - float(x["body_body_xy"]) - float(x["intra_body_xy"])),
+                }
+                e = {k: window(sm, series, *first, col=f) for k, f in cols.items()}
+                l = {k: window(sm, series, *later, col=f) for k, f in cols.items()}
+                if any(v is None for v in list(e.values()) + list(l.values())):
+                    continue
+                gaps = [float(x["min_gap"]) for x in series if later[0] <= float(x["strain"]) < later[1]
+                        and x.get("min_gap") not in (None, "", "nan", "-nan")]
+                rows.append((seed, a, sm["results"]["phi_nominal"], e, l, min(gaps) if gaps else None))
+    if rows:
+        lines += ["### After strain 1.5: what the rise is made of", "",
+                  "The same runs where they go on to strain 3 (seed %s): each part of eta_rel over strain %g-%g less "
+                  "its mean over %g-%g. The parts add up to the total (with the kinetic part, < 1e-4): the "
+                  "spheres' constraint stresslets, the contact repulsion's pair virial, and the pair virial "
+                  "(pressure + viscous) of the fluid-body and fluid-fluid pairs." % (
+                      ", ".join("%d" % s for s in sorted({r[0] for r in rows})), later[0], later[1], first[0],
+                      first[1]), "",
+                  "| seed | d/dx | phi nominal | total, %g-%g | change: total | contacts | stresslets | fluid-body | "
+                  "fluid-fluid | smallest gap / d, %g-%g |" % (first[0], first[1], later[0], later[1]),
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        for seed, a, phi, e, l, g in rows:
+            ch = {k: l[k][0] - e[k][0] for k in e}
+            lines.append("| %d | %d | %.4f | %.4f | %+.4f | %+.4f | %+.4f | %+.4f | %+.4f | %s |" % (
+                seed, a, phi, e["total"][0], ch["total"], ch["contacts"], ch["stresslets"], ch["fluid-body"],
+                ch["fluid-fluid"], "%+.3f" % g if g is not None else "-"))
+        lines.append("")
+        touching = [r for r in rows if r[5] is not None and r[5] < p0["contact_range"] / d]
+        apart = [r for r in rows if r[5] is not None and r[5] >= p0["contact_range"] / d]
+        if touching:
+            rise = [r[4]["total"][0] - r[3]["total"][0] for r in touching]
+            con = [r[4]["contacts"][0] - r[3]["contacts"][0] for r in touching]
+            ff = [r[4]["fluid-fluid"][0] - r[3]["fluid-fluid"][0] for r in touching]
+            txt = ("In the %d runs where spheres come within the contact range (%.3g d) the total rises by %+.4f .. "
+                   "%+.4f and the contacts' part by %+.4f .. %+.4f: the contacts' part is more than the whole rise "
+                   "(%d%% .. %d%% of it: the stresslets and the fluid-body pairs give up some of what the contacts "
+                   "take over), the fluid-fluid part moving by %+.4f .. %+.4f." % (
+                       len(touching), p0["contact_range"] / d, min(rise), max(rise), min(con), max(con),
+                       round(100 * min(c / r for c, r in zip(con, rise) if r > 0)),
+                       round(100 * max(c / r for c, r in zip(con, rise) if r > 0)), min(ff), max(ff)))
+            if apart:
+                ar = [r[4]["total"][0] - r[3]["total"][0] for r in apart]
+                af = [r[4]["fluid-fluid"][0] - r[3]["fluid-fluid"][0] for r in apart]
+                txt += (" Where they stay apart (%d runs, phi %.3f) the total moves by %+.4f .. %+.4f, the fluid-fluid "
+                        "part by %+.4f .. %+.4f." % (len(apart), apart[0][2], min(ar), max(ar), min(af), max(af)))
+            txt += (" Without Brownian motion the shear carries pairs into contact and the contact force, a model of "
+                    "what keeps two spheres apart below the resolved lubrication gap (~h), then carries stress; "
+                    "Batchelor's 6.2 phi^2 is for the Brownian equilibrium structure, in which that does not build "
+                    "up, so the comparison with his law is the window before it (above).")
+            lines += [txt, ""]
+            head.append("- After strain 1.5 the viscosity rises (table 'After strain 1.5'): by %+.4f .. %+.4f where "
+                        "spheres come within the contact range, of which the contact repulsion's stress is %+.4f .. "
+                        "%+.4f; the shear has changed the structure from the random one Batchelor's law is for." % (
+                            min(rise), max(rise), min(con), max(con)))
+    # The solvent's viscosity against its arrangement.
+    jd = os.path.join(base, "solvent_jitter")
+    jit = []
+    for f in glob.glob(os.path.join(jd, "summary_across*_j*.json")):
+        m = re.match(r"summary_across(\d+)_j(.+)\.json$", os.path.basename(f))
+        sm, series = load(f)
+        eta = sm["parameters"]["viscosity"]
+        w = [window({"results": {"eta_solvent": eta}, "parameters": sm["parameters"]}, series, lo, hi)
+             for lo, hi in (first, later)]
+        lattice = None
+        for a_dir in ("fixed_across%s" % m.group(1),):
+            lp = os.path.join(base, a_dir, "summary_phi0.json")
+            if os.path.exists(lp):
+                lattice = load(lp)[0]["results"]["eta_eff"] / eta
+        jit.append((int(m.group(1)), float(m.group(2)), w, lattice))
+    if jit:
+        jit.sort()
+        lines += ["### The solvent's viscosity against its particles' arrangement", "",
+                  "`scripts/regenerate_reports.sh batchelor_solvent_jitter`: the cell without spheres, started from "
+                  "the lattice jittered by a fraction of dx (seeded), strain 3, against the lattice solvent that "
+                  "normalises every run above (eta_eff / eta, nominal eta = %g Pa s):" % jit[0][2][0] if False else
+                  "`scripts/regenerate_reports.sh batchelor_solvent_jitter`: the cell without spheres, started from "
+                  "the lattice jittered by a fraction of dx (seeded), strain 3, against the lattice solvent that "
+                  "normalises every run above (eta_eff / nominal eta):", "",
+                  "| d/dx | jitter / dx | lattice solvent | strain %g-%g | strain %g-%g | excess over the lattice, %g-%g |"
+                  % (first[0], first[1], later[0], later[1], later[0], later[1]),
+                  "|---|---|---|---|---|---|"]
+        for a, j, w, lat in jit:
+            lines.append("| %d | %g | %s | %s | %s | %s |" % (
+                a, j, "%.4f" % lat if lat else "-", "%.4f +- %.4f" % w[0] if w[0] else "-",
+                "%.4f +- %.4f" % w[1] if w[1] else "-",
+                "%+.2f%%" % (100 * (w[1][0] / lat - 1)) if (lat and w[1]) else "-"))
+        exc = [(a, j, 100 * (w[1][0] / lat - 1)) for a, j, w, lat in jit if lat and w[1]]
+        if exc:
+            jmin = min(j for _, j, _ in exc)
+            early_jmin = max(abs(100 * (w[0][0] / lat - 1)) for a, j, w, lat in jit if j == jmin and lat and w[0])
+            # At each jitter, the excess at the coarsest and the finest resolution.
+            trend = []
+            for j in sorted({j for _, j, _ in exc}):
+                e = sorted((a, x) for a, jj, x in exc if jj == j)
+                if len(e) >= 2:
+                    trend.append("%+.2f%% at %d across to %+.2f%% at %d at jitter %g" % (e[0][1], e[0][0], e[-1][1],
+                                                                                      e[-1][0], j))
+            lines += ["", "A disordered SPH fluid is more viscous than the lattice by %.2f .. %.2f%% (jitter %s of dx, "
+                      "%s across), and more so the finer the resolution (%s): the order of the fluid-fluid drift of "
+                      "a suspension whose spheres never touch (above), so that drift is the fluid's arrangement, "
+                      "which the spheres disorder, not suspension physics, and the extrapolation in dx does not "
+                      "remove it. Over strain %g-%g the least jittered solvent (%g of dx) is still within %.2f%% of "
+                      "the lattice one: the disorder takes strain to build up, one more reason the result above is "
+                      "taken over that window." % (
+                          min(e for *_, e in exc), max(e for *_, e in exc),
+                          "/".join(sorted({"%g" % j for _, j, _ in exc})),
+                          "/".join(sorted({"%d" % a for a, _, _ in exc}, key=int)), "; ".join(trend),
+                          first[0], first[1], jmin, early_jmin)]
+            head.append("- The SPH solvent started from a jittered lattice is %.2f .. %.2f%% more viscous than the "
+                        "lattice one (section 'The solvent's viscosity against its particles' arrangement')." % (
+                            min(e for *_, e in exc), max(e for *_, e in exc)))
+        lines.append("")
+    return lines, head
+
+
 def _count_word(n):
     return {1: "one", 2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}.get(n, str(n))
 
@@ -3663,7 +3987,10 @@ def batchelor():
     summary += k_summary
     summary.append("")
     at = lines.index("## The dilute limit: one sphere, resolution series") if "## The dilute limit: one sphere, resolution series" in lines else len(lines)
-    lines[at:at] = summary
+    result_lines, result_head = _batchelor_result(base, load) or ([], [])
+    if result_head:
+        summary[2:2] = result_head + ["- The sets below, in the order the method was built up:"]
+    lines[at:at] = summary + result_lines
     with open(os.path.join(ROOT, "reports", "batchelor.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -4,9 +4,11 @@
 -- placement gap d/8). Measured: eta_rel 1.0906, i.e. (eta_rel - 1) /
 -- phi_effective = 1.55 (1.57 with the symmetric form and a gap of dx). The
 -- committed report (reports/batchelor.md) puts the dilute coefficient at 4
--- across at 1.65 (it converges at first order in dx to ~2.5), and Batchelor's
--- pair term adds at most 6.2 phi = 0.36 at this fraction; [1.3, 2.1] is that
--- band with 0.3 of room for the short average. A lost constraint term gives
+-- across at 1.65 (it converges at first order in dx to ~2.5), the intrinsic
+-- viscosity of its four same-spheres placements at 4 across at 1.53-1.79
+-- (section 'Result'), and Batchelor's pair term adds at most 6.2 phi = 0.36
+-- at this fraction; [1.3, 2.1] is that band with 0.3 of room for the short
+-- average. A lost constraint term gives
 -- ~0.3, a sign error below 0.
 local here = debug.getinfo(1, "S").source:match("^@(.*[/\\])") or ""
 local reader = dofile(here .. "summary_reader.lua")
