@@ -3064,7 +3064,7 @@ def _batchelor_windows(base, load):
     return lines, (["- Window by window: " + "; ".join(summary) + "."] if summary else []), head
 
 
-def _batchelor_result(base, load):
+def _batchelor_result(base, load, cell_out=None):
     """The headline: batchelor_fixed's same-spheres sets, one per placement seed (fixed_across<A>/ is seed 1,
     fixed_across<A>_seed<N>/ seed N), over the window before the shear closes the spheres up (the transient
     to strain 1.5), each fraction extrapolated in dx; then what the later window adds, part by part; then the
@@ -3210,6 +3210,14 @@ def _batchelor_result(base, load):
                          100 * ens_worst, 100 * worst,
                          "/".join(sorted({"%d" % sm["results"]["bodies"] for s in sets.values()
                                           for rs in s.values() for sm, _ in rs}, key=int)), sd))
+        if cell_out and "cell_shift" in cell_out:
+            lines[-1] += (" The cell: from %.3g to %.3g mm k moved by %+.2f +- %.2f at %g across (section 'Cell size and "
+                          "placement at 4 across'), %s. So what remains is resolution (taken out by the extrapolation) "
+                          "and the placements' statistics." % (
+                              cell_out["cells"][0] * 1e3, cell_out["cells"][1] * 1e3, cell_out["cell_shift"],
+                              cell_out["cell_err"], cell_out["across"],
+                              "beyond its uncertainty" if abs(cell_out["cell_shift"]) > 2 * cell_out["cell_err"]
+                              else "within its uncertainty"))
         lines.append("")
         head.append("- **Result** (the same spheres at every resolution, %d placements, strain %g-%g, extrapolated to "
                     "dx -> 0; section 'Result'): intrinsic viscosity **%.2f +- %.2f** (target 2.5 +- 0.15; the "
@@ -3987,7 +3995,7 @@ def batchelor():
     summary += k_summary
     summary.append("")
     at = lines.index("## The dilute limit: one sphere, resolution series") if "## The dilute limit: one sphere, resolution series" in lines else len(lines)
-    result_lines, result_head = _batchelor_result(base, load) or ([], [])
+    result_lines, result_head = _batchelor_result(base, load, cell_out) or ([], [])
     if result_head:
         summary[2:2] = result_head + ["- The sets below, in the order the method was built up:"]
     lines[at:at] = summary + result_lines
