@@ -792,6 +792,7 @@ def jeffery():
     lines += _jeffery_imex_box()
     lines += _jeffery_imex_box_imposed()
     lines += _jeffery_imex_box_jitter()
+    lines += _jeffery_imex_mach()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -1746,6 +1747,55 @@ def _jeffery_imex_box_jitter():
                       a0, sa, b0, sb, chi2, len(pts) - 2,
                       "met" if abs(a0) + sa < 0.5 else ("met by the value, not beyond its error" if abs(a0) < 0.5
                                                          else "missed")), ""]
+    return lines
+
+
+def _jeffery_imex_mach():
+    """The jittered box sweep's 5 mm cell at the 10 mm cell's Mach number (reports/data/jeffery/imex_mach/: c0
+    lowered, the images and the wall speed the 5 mm cell's), against both cells' ensembles."""
+    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_mach"))]
+    if not runs:
+        return []
+    cells = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_jitter")):
+        cells.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper")):
+        pr = sm["parameters"]
+        if (pr.get("jitter", 0) > 0 and pr.get("implicit_tolerance") == 1e-8 and pr.get("implicit_acoustic_factor") == 30
+                and pr.get("implicit_advective_speed", "imposed") == "imposed"):
+            cells.setdefault(float(pr["box"]), []).append(sm)
+    groups = [("%g mm, automatic c0" % (L * 1e3), v) for L, v in sorted(cells.items())]
+    groups.insert(1, ("%g mm, c0 = %g m/s" % (runs[0]["parameters"]["box"] * 1e3, runs[0]["parameters"]["sound_speed"]),
+                      runs))
+    lines = ["", "### The 5 mm cell at the 10 mm cell's Mach number", "",
+             "The jittered box sweep's Mach number grows with the cell (c0 is kept, the wall speed grows). The 5 mm "
+             "cell with c0 lowered so that its Mach number is the 10 mm cell's, the images unchanged "
+             "(`scripts/regenerate_reports.sh jeffery_imex_mach`; the stiffness K = rho0 c0^2 / (eta rate) falls "
+             "with c0^2). Mean +- standard deviation over the jittered starts:", "",
+             "| cell | starts | Mach | K | dt [s] | period error | half-period error | max angle error [deg] | "
+             "fitted aspect |", "|---|---|---|---|---|---|---|---|---|"]
+    for name, v in groups:
+        pe = _spread([100 * sm["results"]["period_error"] for sm in v])[:2]
+        hp = _spread([100 * sm["results"]["t180_error"] for sm in v])[:2]
+        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in v])[:2]
+        fa = _spread([sm["results"]["fitted_aspect"] for sm in v])[:2]
+        r = v[0]["results"]
+        lines.append("| %s | %d | %.3f | %.0f | %.3g | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.4f +- %.4f |" % (
+            name, len(v), r["Mach"], r.get("stiffness_K", float("nan")), r["dt"], pe[0], pe[1], hp[0], hp[1], ma[0],
+            ma[1], fa[0], fa[1]))
+    lines.append("")
+    base = groups[0][1]
+    big = min(((abs(v[0]["results"]["Mach"] - runs[0]["results"]["Mach"]), L, v) for L, v in sorted(cells.items())
+               if L > runs[0]["parameters"]["box"] + 1e-12), default=None, key=lambda t: t[0])
+    if base and big:
+        m = lambda v: sum(100 * sm["results"]["period_error"] for sm in v) / len(v)
+        d_mach, d_cell = m(runs) - m(base), m(big[2]) - m(base)
+        lines += ["The lower c0 moves the 5 mm cell's mean period by %+.2f points; the %g mm cell, at the same Mach "
+                  "number, differs from the 5 mm cell by %+.2f. %s" % (
+                      d_mach, big[1] * 1e3, d_cell,
+                      "Opposite signs: the Mach number (with the stiffness that comes with it) does not explain the "
+                      "larger cells' shorter period." if d_mach * d_cell < 0 else
+                      "The same sign: the Mach number may be part of what the cell changes."), ""]
     return lines
 
 

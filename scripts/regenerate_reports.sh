@@ -361,6 +361,23 @@ jeffery_imex_box_jitter() {
   done
   wait
 }
+# The 5 mm cell of the jittered box sweep at the Mach number of the 10 mm
+# cell: c0 halved (JEFFERY_MACH_C0, default 0.975 m/s against the automatic
+# 1.95), the wall speed unchanged, so that Mach goes from 0.04 to 0.08 and
+# K = rho0 c0^2 / (eta rate) from 1000 to 250 while the images stay the 5 mm
+# cell's. Seeds JEFFERY_MACH_SEEDS (default 1 2 3), data in
+# reports/data/jeffery/imex_mach/; ~5 min a run on one core.
+jeffery_imex_mach() {
+  local dir=reports/data/jeffery/imex_mach c0=${JEFFERY_MACH_C0:-0.975} seed
+  mkdir -p "$dir"
+  for seed in ${JEFFERY_MACH_SEEDS:-1 2 3}; do
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    jeffery_run "out/report_jeffery_imex_mach/c$c0/seed$seed" "$dir" "c${c0}_seed$seed" h=0.05e-3 box=5e-3 \
+      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 jitter=0.01 \
+      seed="$seed" sound_speed="$c0" &
+  done
+  wait
+}
 # The joint fit of rate and aspect (slurry.reference.fit_orbit) over every
 # committed Jeffery run: reports/data/jeffery/orbit_fits.csv (seconds).
 jeffery_orbit_fits() {
@@ -1001,6 +1018,7 @@ for r in "$@"; do
     jeffery_imex_dt) jeffery_imex_dt; report=jeffery ;;
     jeffery_imex_box_imposed) jeffery_imex_box_imposed; report=jeffery ;;
     jeffery_imex_box_jitter) jeffery_imex_box_jitter; report=jeffery ;;
+    jeffery_imex_mach) jeffery_imex_mach; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
