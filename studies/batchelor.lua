@@ -20,7 +20,12 @@ local d       = param("d", 0.32e-3, "sphere diameter [m]", { above = 0 })
 local L       = param("box", 2.5e-3, "cell edge [m]", { above = 0 })
 local rate    = param("rate", 5.0, "shear rate [1/s]", { above = 0 })
 local eta     = param("viscosity", 4.0, "solvent viscosity [Pa s]", { above = 0 })
-local strain  = param("strain", 4.0, "total strain (rate t)", { min = 0 })
+-- The default strain ends the average before the shear has brought spheres
+-- into contact: the random structure Batchelor's law is for. Later the
+-- contact repulsion's stress builds up (reports/batchelor.md, 'Result' and
+-- 'After strain 1.5'), which a longer run averages in.
+local strain  = param("strain", 1.5, "total strain (rate t); the default 1.5 averages the random placement before "
+                      .. "pairs close up (reports/batchelor.md)", { min = 0 })
 local transient = param("transient", 0.5, "strain skipped before averaging", { min = 0 })
 local seed    = param("seed", 1, "placement seed")
 local Re      = param("Re", 0.1, "particle Reynolds number rate (d/2)^2 rho / eta (sets the density; 0: no scaling, "
