@@ -1697,20 +1697,29 @@ def _jeffery_imex_box_imposed():
     return lines
 
 
-def _jeffery_imex_box_jitter():
-    """The imposed-limit box sweep from jittered starts (reports/data/jeffery/imex_box_jitter/, the 5 mm cell
-    imex_paper's factor-30 jittered runs at the default tolerance): ensembles per cell and the period's
-    extrapolation to an infinite cell with the ensembles' standard errors."""
+def _jeffery_box_jitter_cells():
+    """The jittered imposed-limit box sweep's runs by cell edge: imex_box_jitter/, and for the 5 mm cell
+    imex_paper's factor-30 jittered runs at the default tolerance ({} without the sweep's own runs)."""
     cells = {}
     for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_jitter")):
         cells.setdefault(float(sm["parameters"]["box"]), []).append(sm)
     if not cells:
-        return []
+        return {}
     for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper")):
         pr = sm["parameters"]
         if (pr.get("jitter", 0) > 0 and pr.get("implicit_tolerance") == 1e-8 and pr.get("implicit_acoustic_factor") == 30
                 and pr.get("implicit_advective_speed", "imposed") == "imposed"):
             cells.setdefault(float(pr["box"]), []).append(sm)
+    return cells
+
+
+def _jeffery_imex_box_jitter():
+    """The imposed-limit box sweep from jittered starts (reports/data/jeffery/imex_box_jitter/, the 5 mm cell
+    imex_paper's factor-30 jittered runs at the default tolerance): ensembles per cell and the period's
+    extrapolation to an infinite cell with the ensembles' standard errors."""
+    cells = _jeffery_box_jitter_cells()
+    if not cells:
+        return []
     a = float(next(iter(cells.values()))[0]["parameters"]["a"])
 
     lines = ["", "### The imposed-limit cells from jittered starts", "",
@@ -1756,14 +1765,7 @@ def _jeffery_imex_mach():
     runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_mach"))]
     if not runs:
         return []
-    cells = {}
-    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_jitter")):
-        cells.setdefault(float(sm["parameters"]["box"]), []).append(sm)
-    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper")):
-        pr = sm["parameters"]
-        if (pr.get("jitter", 0) > 0 and pr.get("implicit_tolerance") == 1e-8 and pr.get("implicit_acoustic_factor") == 30
-                and pr.get("implicit_advective_speed", "imposed") == "imposed"):
-            cells.setdefault(float(pr["box"]), []).append(sm)
+    cells = _jeffery_box_jitter_cells()
     groups = [("%g mm, automatic c0" % (L * 1e3), v) for L, v in sorted(cells.items())]
     groups.insert(1, ("%g mm, c0 = %g m/s" % (runs[0]["parameters"]["box"] * 1e3, runs[0]["parameters"]["sound_speed"]),
                       runs))
