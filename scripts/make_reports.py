@@ -2868,6 +2868,16 @@ def _short_set(label):
     return "same spheres" if label.startswith("same spheres") else label.split(" 0")[0]
 
 
+def _dx_limit(points, phi):
+    """One fraction's eta_rel at dx -> 0 from [(d/dx, eta_rel, err)]: (eta_rel - 1) / phi on a weighted line in
+    dx/d (the one-sphere series converges at first order). Returns (eta_rel, its error)."""
+    x = [1.0 / a for a, _, _ in points]
+    c = [(e - 1) / phi for _, e, _ in points]
+    w = [1.0 / max(err / phi, 1e-3) ** 2 for _, _, err in points]
+    c0, _, sc, _ = _linear_fit(x, c, w)
+    return 1 + c0 * phi, sc * phi
+
+
 def _batchelor_windows(base, load):
     """The renormalised long sets (long[_across<A>]_renormalised[_contact<range>]/) and the strain-3 sweeps
     (across<A>/) fitted window by window
@@ -2976,11 +2986,8 @@ def _batchelor_windows(base, load):
             continue
         rows.sort()
         phi = rows[0][1]["phi"]
-        x = [1.0 / across for across, _, _ in rows]
-        c = [(pt["eta_rel"] - 1) / pt["phi"] for _, pt, _ in rows]
-        w = [1.0 / max(pt["err"] / pt["phi"], 1e-3) ** 2 for _, pt, _ in rows]
-        c0, _, sc, _ = _linear_fit(x, c, w)
-        eta0, bt = 1 + c0 * phi, rows[0][2]
+        eta0, e0 = _dx_limit([(across, pt["eta_rel"], pt["err"]) for across, pt, _ in rows], phi)
+        c0, sc, bt = (eta0 - 1) / phi, e0 / phi, rows[0][2]
         spans.setdefault((contact, win), []).append(eta0 / bt - 1)
         table.append("| %s | %g-%g | %.4f | %s | %.2f +- %.2f | %.2f | %.4f +- %.4f | %.4f | %+.2f%% |" % (
             contact, win[0], win[1], phi,
@@ -3019,11 +3026,8 @@ def _batchelor_windows(base, load):
                 for _, r in rows:
                     if len(r) < 3:
                         continue
-                    x = [1.0 / a for a, _, _ in r]
-                    c = [(pt["eta_rel"] - 1) / pt["phi"] for _, pt, _ in r]
-                    w = [1.0 / max(pt["err"] / pt["phi"], 1e-3) ** 2 for _, pt, _ in r]
-                    c0, _, sc, _ = _linear_fit(x, c, w)
-                    ext.append((r[0][1]["phi"], 1 + c0 * r[0][1]["phi"], sc * r[0][1]["phi"]))
+                    ext.append((r[0][1]["phi"],) + _dx_limit([(a, pt["eta_rel"], pt["err"]) for a, pt, _ in r],
+                                                             r[0][1]["phi"]))
                 if ext:
                     ax.errorbar([q[0] for q in ext], [q[1] for q in ext], yerr=[q[2] for q in ext], fmt=mark, ms=7,
                                 color={"o": "k", "s": "tab:red", "^": "tab:blue"}[mark], capsize=3,
@@ -3183,20 +3187,16 @@ def _batchelor_result(base, load, cell_out=None):
             if len(rows) < 3:
                 continue
             phi = rows[0][1]["results"]["phi_nominal"]
-            x = [1.0 / a for a, _, _ in rows]
-            c = [(w[0] - 1) / phi for _, _, w in rows]
-            wt = [1.0 / max(w[1] / phi, 1e-3) ** 2 for _, _, w in rows]
-            c0, _, sc, _ = _linear_fit(x, c, wt)
+            eta0, e0 = _dx_limit([(a, w[0], w[1]) for a, _, w in rows], phi)
             bt = rows[0][1]["results"]["eta_batchelor"]
-            eta0 = 1 + c0 * phi
             diffs.append(eta0 / bt - 1)
-            fig_pts.setdefault(seed, []).append((phi, eta0, sc * phi))
+            fig_pts.setdefault(seed, []).append((phi, eta0, e0))
             cells = {a: w for a, _, w in rows}
             lines.append("| %d | %.4f | %d | %s | %.4f +- %.4f | %.4f | %+.2f%% |" % (
                 seed, phi, rows[0][1]["results"]["bodies"],
                 ", ".join("%.4f" % cells[a][0] if a in cells else "-"
                           for a in sorted({a for s in sets.values() for a in s})),
-                eta0, sc * phi, bt, 100 * (eta0 / bt - 1)))
+                eta0, e0, bt, 100 * (eta0 / bt - 1)))
         for a in res:
             pts = []
             for sm, series in by[a]:
