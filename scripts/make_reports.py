@@ -793,6 +793,7 @@ def jeffery():
     lines += _jeffery_imex_box_imposed()
     lines += _jeffery_imex_box_jitter()
     lines += _jeffery_imex_mach()
+    lines += _jeffery_imex_box_peculiar_jitter()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -1759,6 +1760,61 @@ def _jeffery_imex_box_jitter():
     return lines
 
 
+def _jeffery_ensemble_table(groups):
+    """[(name, [summary])]: a table of each ensemble of jittered starts, mean +- standard deviation."""
+    lines = ["| cell | starts | Mach | K | dt [s] | period error | half-period error | max angle error [deg] | "
+             "fitted aspect |", "|---|---|---|---|---|---|---|---|---|"]
+    for name, v in groups:
+        pe = _spread([100 * sm["results"]["period_error"] for sm in v])[:2]
+        hp = _spread([100 * sm["results"]["t180_error"] for sm in v])[:2]
+        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in v])[:2]
+        fa = _spread([sm["results"]["fitted_aspect"] for sm in v])[:2]
+        r = v[0]["results"]
+        lines.append("| %s | %d | %.3f | %.0f | %.3g | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.4f +- %.4f |" % (
+            name, len(v), r["Mach"], r.get("stiffness_K", float("nan")), r["dt"], pe[0], pe[1], hp[0], hp[1], ma[0],
+            ma[1], fa[0], fa[1]))
+    return lines + [""]
+
+
+def _jeffery_imex_box_peculiar_jitter():
+    """The box sweep's 5 and 10 mm cells from jittered starts with the peculiar advective limit (the same dt in
+    both; reports/data/jeffery/imex_box_peculiar_jitter/), beside the imposed-limit ensembles."""
+    pec = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_peculiar_jitter")):
+        pec.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    pec = {L: v for L, v in pec.items() if len(v) >= 2}
+    if len(pec) < 2:
+        return []
+    imp = _jeffery_box_jitter_cells()
+    groups = []
+    for L in sorted(pec):
+        if L in imp:
+            groups.append(("%g mm, imposed limit" % (L * 1e3), imp[L]))
+        groups.append(("%g mm, peculiar limit" % (L * 1e3), pec[L]))
+    m = lambda v: sum(100 * sm["results"]["period_error"] for sm in v) / len(v)
+    lo, hi = min(pec), max(pec)
+    d_pec = m(pec[hi]) - m(pec[lo])
+    d_imp = m(imp[hi]) - m(imp[lo]) if lo in imp and hi in imp else float("nan")
+    dt = lambda v: sum(sm["results"]["dt"] for sm in v) / len(v)
+    # The wall's displacement per step in smoothing lengths: (rate L / 2) dt / h.
+    wall = lambda v: (v[0]["parameters"]["rate"] * v[0]["parameters"]["box"] / 2 * dt(v) / v[0]["parameters"]["h"])
+    return ["", "### The same cells at the same step", "",
+            "The imposed advective limit shortens dt in the larger cells. The %g and %g mm cells from jittered starts "
+            "with the peculiar limit, so that the acoustic factor sets the same dt in both "
+            "(`scripts/regenerate_reports.sh jeffery_imex_box_peculiar_jitter`), beside the imposed-limit "
+            "ensembles above:" % (lo * 1e3, hi * 1e3), ""] + _jeffery_ensemble_table(groups) + [
+            "At the same step (%.3g s in both) the %g mm cell's mean period differs from the %g mm cell's by %+.2f "
+            "points, against %+.2f with the imposed limit's steps. %s The wall moves %.2f h a step in the %g mm cell "
+            "and %.2f h in the %g mm one at the peculiar limit's step, %.2f h in both at the imposed limit's." % (
+                dt(pec[hi]), hi * 1e3, lo * 1e3, d_pec, d_imp,
+                "So the imposed limit's shorter steps are not what makes the larger cell turn faster: at a common "
+                "step it turns faster still, and the larger cell is the more sensitive to the step."
+                if abs(d_pec) > abs(d_imp) and d_pec * d_imp > 0 else
+                "The difference shrinks at a common step: the imposed limit's shorter steps are part of what the "
+                "cell changed.",
+                wall(pec[lo]), lo * 1e3, wall(pec[hi]), hi * 1e3, wall(imp[hi]) if hi in imp else float("nan")), ""]
+
+
 def _jeffery_imex_mach():
     """The jittered box sweep's 5 mm cell at the 10 mm cell's Mach number (reports/data/jeffery/imex_mach/: c0
     lowered, the images and the wall speed the 5 mm cell's), against both cells' ensembles."""
@@ -1774,18 +1830,7 @@ def _jeffery_imex_mach():
              "cell with c0 lowered so that its Mach number is the 10 mm cell's, the images unchanged "
              "(`scripts/regenerate_reports.sh jeffery_imex_mach`; the stiffness K = rho0 c0^2 / (eta rate) falls "
              "with c0^2). Mean +- standard deviation over the jittered starts:", "",
-             "| cell | starts | Mach | K | dt [s] | period error | half-period error | max angle error [deg] | "
-             "fitted aspect |", "|---|---|---|---|---|---|---|---|---|"]
-    for name, v in groups:
-        pe = _spread([100 * sm["results"]["period_error"] for sm in v])[:2]
-        hp = _spread([100 * sm["results"]["t180_error"] for sm in v])[:2]
-        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in v])[:2]
-        fa = _spread([sm["results"]["fitted_aspect"] for sm in v])[:2]
-        r = v[0]["results"]
-        lines.append("| %s | %d | %.3f | %.0f | %.3g | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.4f +- %.4f |" % (
-            name, len(v), r["Mach"], r.get("stiffness_K", float("nan")), r["dt"], pe[0], pe[1], hp[0], hp[1], ma[0],
-            ma[1], fa[0], fa[1]))
-    lines.append("")
+             ] + _jeffery_ensemble_table(groups)
     base = groups[0][1]
     big = min(((abs(v[0]["results"]["Mach"] - runs[0]["results"]["Mach"]), L, v) for L, v in sorted(cells.items())
                if L > runs[0]["parameters"]["box"] + 1e-12), default=None, key=lambda t: t[0])

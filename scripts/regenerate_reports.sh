@@ -361,6 +361,24 @@ jeffery_imex_box_jitter() {
   done
   wait
 }
+# The box sweep's 5 and 10 mm cells from jittered starts with the peculiar
+# advective limit, so that the acoustic factor sets the same dt in both cells
+# (the imposed limit shortens it in the larger cell): does the larger cell's
+# faster turn follow the step? JEFFERY_PECULIAR_JITTER lists cell:seed
+# (default 5 and 10 mm, seeds 1-3); data in
+# reports/data/jeffery/imex_box_peculiar_jitter/; ~4 and ~8 min a run.
+jeffery_imex_box_peculiar_jitter() {
+  local dir=reports/data/jeffery/imex_box_peculiar_jitter spec L seed
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_PECULIAR_JITTER:-10e-3:1 10e-3:2 10e-3:3 5e-3:1 5e-3:2 5e-3:3}; do
+    IFS=: read -r L seed <<< "$spec"
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    jeffery_run "out/report_jeffery_imex_box_peculiar_jitter/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 \
+      box="$L" integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=1 jitter=0.01 \
+      seed="$seed" &
+  done
+  wait
+}
 # The 5 mm cell of the jittered box sweep at the Mach number of the 10 mm
 # cell: c0 halved (JEFFERY_MACH_C0, default 0.975 m/s against the automatic
 # 1.95), the wall speed unchanged, so that Mach goes from 0.04 to 0.08 and
@@ -1019,6 +1037,7 @@ for r in "$@"; do
     jeffery_imex_box_imposed) jeffery_imex_box_imposed; report=jeffery ;;
     jeffery_imex_box_jitter) jeffery_imex_box_jitter; report=jeffery ;;
     jeffery_imex_mach) jeffery_imex_mach; report=jeffery ;;
+    jeffery_imex_box_peculiar_jitter) jeffery_imex_box_peculiar_jitter; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
