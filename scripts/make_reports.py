@@ -3452,9 +3452,6 @@ def _batchelor_result(base, load, cell_out=None):
         lines += ["### The solvent's viscosity against its particles' arrangement", "",
                   "`scripts/regenerate_reports.sh batchelor_solvent_jitter`: the cell without spheres, started from "
                   "the lattice jittered by a fraction of dx (seeded), strain 3, against the lattice solvent that "
-                  "normalises every run above (eta_eff / eta, nominal eta = %g Pa s):" % jit[0][2][0] if False else
-                  "`scripts/regenerate_reports.sh batchelor_solvent_jitter`: the cell without spheres, started from "
-                  "the lattice jittered by a fraction of dx (seeded), strain 3, against the lattice solvent that "
                   "normalises every run above (eta_eff / nominal eta):", "",
                   "| d/dx | jitter / dx | lattice solvent | strain %g-%g | strain %g-%g | excess over the lattice, %g-%g |"
                   % (first[0], first[1], later[0], later[1], later[0], later[1]),

@@ -351,13 +351,20 @@ jeffery_imex_box_imposed() {
 # reports/data/jeffery/imex_box_jitter/. ~10 min (7.5 mm) and ~20 min (10 mm)
 # a run on one core; JEFFERY_JOBS (default 2) at a time, longest first.
 jeffery_imex_box_jitter() {
-  local dir=reports/data/jeffery/imex_box_jitter spec L seed
+  jeffery_jittered_cells imex_box_jitter imposed "${JEFFERY_BOX_JITTER:-10e-3:1 10e-3:2 10e-3:3 7.5e-3:1 7.5e-3:2 7.5e-3:3}"
+}
+# Jittered starts (1% of dx) of the h = 0.05 mm imex cells (factor 30) with
+# one advective limit: runs into out/report_jeffery_<name>/, data into
+# reports/data/jeffery/<name>/; specs are cell:seed, JEFFERY_JOBS at a time.
+jeffery_jittered_cells() {  # name advective_speed "cell:seed ..."
+  local name=$1 limit=$2 dir=reports/data/jeffery/$1 spec L seed
   mkdir -p "$dir"
-  for spec in ${JEFFERY_BOX_JITTER:-10e-3:1 10e-3:2 10e-3:3 7.5e-3:1 7.5e-3:2 7.5e-3:3}; do
+  for spec in $3; do
     IFS=: read -r L seed <<< "$spec"
     wait_for_slot "${JEFFERY_JOBS:-2}"
-    jeffery_run "out/report_jeffery_imex_box_jitter/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 box="$L" \
-      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 jitter=0.01 seed="$seed" &
+    jeffery_run "out/report_jeffery_$name/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 box="$L" \
+      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed="$limit" periods=1 jitter=0.01 \
+      seed="$seed" &
   done
   wait
 }
@@ -368,16 +375,7 @@ jeffery_imex_box_jitter() {
 # (default 5 and 10 mm, seeds 1-3); data in
 # reports/data/jeffery/imex_box_peculiar_jitter/; ~4 and ~8 min a run.
 jeffery_imex_box_peculiar_jitter() {
-  local dir=reports/data/jeffery/imex_box_peculiar_jitter spec L seed
-  mkdir -p "$dir"
-  for spec in ${JEFFERY_PECULIAR_JITTER:-10e-3:1 10e-3:2 10e-3:3 5e-3:1 5e-3:2 5e-3:3}; do
-    IFS=: read -r L seed <<< "$spec"
-    wait_for_slot "${JEFFERY_JOBS:-2}"
-    jeffery_run "out/report_jeffery_imex_box_peculiar_jitter/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 \
-      box="$L" integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=1 jitter=0.01 \
-      seed="$seed" &
-  done
-  wait
+  jeffery_jittered_cells imex_box_peculiar_jitter peculiar "${JEFFERY_PECULIAR_JITTER:-10e-3:1 10e-3:2 10e-3:3 5e-3:1 5e-3:2 5e-3:3}"
 }
 # The 5 mm cell of the jittered box sweep at the Mach number of the 10 mm
 # cell: c0 halved (JEFFERY_MACH_C0, default 0.975 m/s against the automatic
