@@ -14,6 +14,7 @@
 //   bench_sph --repeat 5           best of 5 runs per figure (default 3)
 //   bench_sph --skin 0             the neighbour list's skin, a fraction of the support (default
 //                                  SceneConfig's; 0: a list with pair data rebuilt every step)
+//   bench_sph --full-lists         full pair lists for Morris too (SceneConfig::half_lists = false)
 //   bench_sph --lammps 4.23,1.20   LAMMPS's 1-rank figures (M particle-steps/s, 2D and 3D) measured on
 //                                  this machine (../shared/peers/lammps/run_all.sh), for a same-machine
 //                                  ratio; the default is the peer README's figures, from another machine
@@ -42,6 +43,8 @@ struct Result {
   long builds = 0;  // neighbour list builds in the timed steps
 };
 
+bool full_lists = false;  // --full-lists
+
 template <int D>
 Result run_case(int n, int steps, int threads, ViscosityModel model, double skin) {
   omp_set_num_threads(threads);
@@ -59,6 +62,7 @@ Result run_case(int n, int steps, int threads, ViscosityModel model, double skin
   c.fluid.viscosity_model = model;
   c.fluid.shifting = 0.0;  // the peer runs without particle shifting
   if (skin >= 0) c.neighbour_skin = skin;
+  c.half_lists = !full_lists;
   c.start = SceneConfig<D>::Start::function;
   c.initial_velocity = [&](const Vec<D>& x) {
     Vec<D> v = Vec<D>::Zero();
@@ -137,6 +141,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       lammps_here = true;
+    } else if (!std::strcmp(argv[i], "--full-lists")) {
+      full_lists = true;
     } else if (!std::strcmp(argv[i], "--skin") && i + 1 < argc) {
       skin = std::atof(argv[++i]);
       if (!(skin >= 0)) {
@@ -152,7 +158,7 @@ int main(int argc, char** argv) {
               : m == "central" ? ViscosityModel::central
                                : ViscosityModel::morris;
     } else {
-      std::fprintf(stderr, "usage: bench_sph [--large] [--only 2|3] [--steps-scale S] [--repeat N] [--skin S] [--lammps X2D,X3D] [--model morris|stabilised|stress_tensor|central]\n");
+      std::fprintf(stderr, "usage: bench_sph [--large] [--only 2|3] [--steps-scale S] [--repeat N] [--skin S] [--full-lists] [--lammps X2D,X3D] [--model morris|stabilised|stress_tensor|central]\n");
       return 2;
     }
   }
@@ -160,7 +166,8 @@ int main(int argc, char** argv) {
               to_string(model), lammps2, lammps3,
               lammps_here ? "measured on this machine (--lammps)"
                           : "from ../shared/peers/lammps (another machine of the class: --lammps X,Y for this one's)");
-  std::printf("neighbour skin: %g of the support\n", skin >= 0 ? skin : SceneConfig<2>{}.neighbour_skin);
+  std::printf("neighbour skin: %g of the support; %s pair lists\n", skin >= 0 ? skin : SceneConfig<2>{}.neighbour_skin,
+              full_lists ? "full" : "half (where the model allows)");
   std::printf("dim N         nbrs  Mps/s(1t) Mps/s(2t) per-core  speedup  KE/KE0    analytic  vs LAMMPS/core  builds/steps\n");
   auto steps = [&](int n) { return std::max(1, static_cast<int>(n * scale)); };
   if (only != 3) report<2>(100, steps(500), model, lammps2, repeat, skin);

@@ -380,6 +380,10 @@ const double* Scene<D>::particle_volumes() {
 
 template <int D>
 SLURRY_ISA_CLONES void Scene<D>::density_summation(double w0) {
+  if (neighbours_.half) {
+    density_summation_half(w0);
+    return;
+  }
   const int n = static_cast<int>(x_.size());
   const auto& nl = neighbours_;
   const int* const order = neighbours_.order().data();  // the lists' storage order
@@ -392,11 +396,49 @@ SLURRY_ISA_CLONES void Scene<D>::density_summation(double w0) {
   }
 }
 
+// rho_i = m_i W(0) + sum_j m_j W_ij over a half list: each pair's W once,
+// into both particles, the even chunks and then the odd ones
+// (NeighbourList::chunks: a fixed order of the sums for any thread count).
+template <int D>
+SLURRY_ISA_CLONES void Scene<D>::density_summation_half(double w0) {
+  const int n = static_cast<int>(x_.size());
+  const auto& nl = neighbours_;
+  const int* const order = nl.order().data();
+  const int* const chunk = nl.chunks().data();
+  const int chunks = static_cast<int>(nl.chunks().size()) - 1;
+  const int* const index = nl.index.data();
+  const double* const w = nl.w.data();
+  const double* const m = m_.data();
+  double* const rho = rho_.data();
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) rho[i] = m[i] * w0;
+    for (int phase = 0; phase < 2; ++phase) {
+#pragma omp for schedule(dynamic, 1)
+      for (int c = phase; c < chunks; c += 2) {
+        for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
+          const int i = order[o];
+          const double mi = m[i];
+          double rho_i = 0;
+          for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+            const int j = index[s];
+            rho_i += m[j] * w[s];
+            rho[j] += mi * w[s];
+          }
+          rho[i] += rho_i;
+        }
+      }
+    }
+  }
+}
+
 // Central model: the viscous pressure (1 + 2/d) eta div u, with
 // rho_i div u_i = sum_j m_j (u_j - u_i) . grad_i W_ij. `jump`: the
 // Lees-Edwards velocity jump of the field (0 for a velocity increment).
 template <int D>
 SLURRY_ISA_CLONES void Scene<D>::viscous_divergence(const std::vector<Vec<D>>& u, double jump) {
+  require_full_lists("the velocity divergence");
   const int n = static_cast<int>(x_.size());
   const double bulk = (1.0 + 2.0 / D) * config_.fluid.viscosity;
   const Vec<D> jump_x = jump * Vec<D>::UnitX();  // (see forces: no partial write to u_ji)
@@ -449,6 +491,7 @@ double Scene<D>::pressure_slope(double rho) const {
 template <int D>
 SLURRY_ISA_CLONES void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, double jump, const std::vector<Mat<D>>* minv,
                               double drho_dt) {
+  require_full_lists("the viscous stress");
   const int n = static_cast<int>(x_.size());
   const double eta = config_.fluid.viscosity;
   const Vec<D> jump_x = jump * Vec<D>::UnitX();  // (see forces: no partial write to u_ji)
@@ -493,6 +536,7 @@ SLURRY_ISA_CLONES void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, do
 // imex: the renormalisation matrices M_i^-1 of viscous_stress at the current positions.
 template <int D>
 void Scene<D>::renormalisation(std::vector<Mat<D>>& minv) const {
+  require_full_lists("the renormalisation");
   const int n = static_cast<int>(x_.size());
   minv.resize(x_.size());
   const int* const order = neighbours_.order().data();  // the lists' storage order
@@ -517,6 +561,10 @@ template <int D>
 template <ViscosityModel Model, bool Virial, ForcePart Part>
 SLURRY_ISA_CLONES double Scene<D>::forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out) {
   static_assert(!Virial || Part == ForcePart::all);
+  if constexpr (Model == ViscosityModel::morris && Part == ForcePart::all) {
+    if (neighbours_.half) return morris_forces_half<Virial>(u, jump, out);
+  }
+  require_full_lists("the pair forces");
   constexpr bool pressure = Part != ForcePart::viscous, viscous = Part != ForcePart::pressure;
   // ForcePart::implicit: the viscous forces plus the pressure forces of dp_
   // (the pressure change of the imex solve), in one pass.
@@ -650,8 +698,109 @@ SLURRY_ISA_CLONES double Scene<D>::forces(const std::vector<Vec<D>>& u, double j
   return std::sqrt(amax2);
 }
 
+// eq. (1) with Morris's viscous term over a half list (half_lists_apply):
+// pair (i, j) adds m_j X to a_i and -m_i X to a_j, with
+// X = -(p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij
+//     + (eta_i + eta_j) / (rho_i rho_j) F r^2 / (r^2 + eps^2) v_ij,
+// the full pass's terms (forces), each pair's computed once.
+template <int D>
+template <bool Virial>
+SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out) {
+  const int n = static_cast<int>(x_.size());
+  const auto& nl = neighbours_;
+  const int* const order = nl.order().data();
+  const int* const chunk = nl.chunks().data();
+  const int chunks = static_cast<int>(nl.chunks().size()) - 1;
+  const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
+  const double eps2 = 0.01 * config_.h * config_.h;
+  const Vec<D> jump_x = jump * Vec<D>::UnitX();  // (see forces)
+  pressure_rho2_.resize(x_.size());
+  inverse_rho_.resize(x_.size());
+  if constexpr (Virial) {
+    particle_virial_.resize(x_.size());
+    pressure_virial_.resize(x_.size());
+  }
+  double* const pr2 = pressure_rho2_.data();
+  double* const inv_rho = inverse_rho_.data();
+  const double* const m = m_.data();
+  const Vec<D>* const up = u.data();
+  Vec<D>* const a = out.data();
+  double amax2 = 0;
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      inv_rho[i] = 1.0 / rho_[i];
+      pr2[i] = p_[i] * inv_rho[i] * inv_rho[i];
+      a[i] = Vec<D>::Zero();
+    }
+    for (int phase = 0; phase < 2; ++phase) {
+#pragma omp for schedule(dynamic, 1)
+      for (int c = phase; c < chunks; c += 2) {
+        for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
+          const int i = order[o];
+          const double mi = m[i], pi = pr2[i], eta2_i = eta2 * inv_rho[i];
+          const Vec<D> ui = up[i];
+          Vec<D> ai = Vec<D>::Zero();
+          [[maybe_unused]] Mat<D> local_vi = Mat<D>::Zero(), local_pi = Mat<D>::Zero();
+          for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+            const int j = nl.index[s];
+            const Vec<D>& d = nl.d[s];
+            const double r2 = d.squaredNorm();
+            const double f = nl.f[s];
+            const Vec<D> vij = ui - up[j] - nl.image[s] * jump_x;
+            const Vec<D> xp = (-(pi + pr2[j]) * f) * d;
+            const Vec<D> xv = (eta2_i * inv_rho[j] * f * r2 / (r2 + eps2)) * vij;
+            const Vec<D> x = xp + xv;
+            ai += m[j] * x;
+            a[j] -= mi * x;
+            if constexpr (Virial) {
+              // The pair's virial, -f_ij (x) r_ij once (the full pass's two halves).
+              local_pi.noalias() += (mi * m[j]) * xp * d.transpose();
+              local_vi.noalias() += (mi * m[j]) * xv * d.transpose();
+            }
+          }
+          a[i] += ai;
+          if constexpr (Virial) {
+            particle_virial_[i] = local_vi;
+            pressure_virial_[i] = local_pi;
+          }
+        }
+      }
+    }
+#pragma omp for schedule(static) reduction(max : amax2)
+    for (int i = 0; i < n; ++i) amax2 = std::max(amax2, a[i].squaredNorm());
+  }
+  if constexpr (Virial) {
+    Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
+    for (int i = 0; i < n; ++i) {
+      vir_p += pressure_virial_[i];
+      vir_v += particle_virial_[i];
+    }
+    virial_.pressure = -vir_p / cell_.volume();
+    virial_.viscous = -vir_v / cell_.volume();
+  }
+  return std::sqrt(amax2);
+}
+
+// Where every pass the scene runs takes half lists (SceneConfig::half_lists).
+template <int D>
+bool Scene<D>::half_lists_apply() const {
+  return config_.half_lists && config_.fluid.viscosity_model == ViscosityModel::morris && bodies_.empty() &&
+         config_.integrator == Integrator::explicit_kdk;
+}
+
+template <int D>
+void Scene<D>::require_full_lists(const char* pass) const {
+  if (neighbours_.half) {
+    throw std::logic_error(std::string(pass) + " needs full neighbour lists, but the scene built half lists "
+                           "(Scene::half_lists_apply)");
+  }
+}
+
 template <int D>
 void Scene<D>::build_neighbours() {
+  neighbours_.half = half_lists_apply();
   std::visit([&](const auto& kernel) { neighbours_.build(x_, cell_, kernel, skin_); }, kernel_);
   ++list_builds_;
   // imex: the corrector moves the particles after the list is built; with a
@@ -678,7 +827,7 @@ void Scene<D>::build_neighbours() {
 template <int D>
 void Scene<D>::update_neighbours() {
   const int n = static_cast<int>(x_.size());
-  if (skin_ == 0 || static_cast<int>(xi_.size()) != n) {
+  if (skin_ == 0 || static_cast<int>(xi_.size()) != n || neighbours_.half != half_lists_apply()) {
     build_neighbours();
     return;
   }
@@ -780,6 +929,7 @@ void Scene<D>::evaluate_pressure() {
 
 template <int D>
 void Scene<D>::pressure_correction(const std::vector<Vec<D>>& w, double dt, std::vector<Vec<D>>& out) {
+  require_full_lists("the pressure correction");
   // The density change of density summation when the particles move by dt w:
   // d rho_i = dt sum_j m_j (w_i - w_j) . grad_i W_ij, and d p_i = (dp/drho)_i d rho_i.
   const int n = static_cast<int>(x_.size());
@@ -895,20 +1045,53 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
   const auto& nl = neighbours_;
   const int* const order = neighbours_.order().data();  // the lists' storage order
   const double* const vol = particle_volumes();
-#pragma omp parallel for schedule(static)
-  for (int o = 0; o < n; ++o) {
-    const int i = order[o];
-    if (!body_of_.empty() && body_of_[i] >= 0) continue;
-    Vec<D> s = Vec<D>::Zero();
-    for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
-      const int j = nl.index[k];
-      const double q = nl.w[k] * inv_w_dx;
-      s += vol[j] * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
-    }
+  auto shift_of = [&](const Vec<D>& s) {
     Vec<D> dr = -coef * s;
     const double len = dr.norm();
     if (len > cap) dr *= cap / len;
-    shift[i] = dr;
+    return dr;
+  };
+  if (nl.half) {
+    // Each pair's term once, into both (d_ji = -d_ij), the even chunks and
+    // then the odd ones (NeighbourList::chunks); a half list has no bodies.
+    const int* const chunk = nl.chunks().data();
+    const int chunks = static_cast<int>(nl.chunks().size()) - 1;
+    Vec<D>* const sum = shift.data();
+#pragma omp parallel
+    {
+      for (int phase = 0; phase < 2; ++phase) {
+#pragma omp for schedule(dynamic, 1)
+        for (int c = phase; c < chunks; c += 2) {
+          for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
+            const int i = order[o];
+            Vec<D> s = Vec<D>::Zero();
+            for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
+              const int j = nl.index[k];
+              const double q = nl.w[k] * inv_w_dx;
+              const Vec<D> g = ((1.0 + 0.2 * q * q * q * q) * nl.f[k]) * nl.d[k];
+              s += vol[j] * g;
+              sum[j] -= vol[i] * g;
+            }
+            sum[i] += s;
+          }
+        }
+      }
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) sum[i] = shift_of(sum[i]);
+    }
+  } else {
+#pragma omp parallel for schedule(static)
+    for (int o = 0; o < n; ++o) {
+      const int i = order[o];
+      if (!body_of_.empty() && body_of_[i] >= 0) continue;
+      Vec<D> s = Vec<D>::Zero();
+      for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
+        const int j = nl.index[k];
+        const double q = nl.w[k] * inv_w_dx;
+        s += vol[j] * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
+      }
+      shift[i] = shift_of(s);
+    }
   }
   const bool grad = !G_.empty();
 #pragma omp parallel for schedule(static)
@@ -1214,7 +1397,8 @@ double Scene<D>::reynolds() const {
 
 template <int D>
 double Scene<D>::mean_neighbours() const {
-  return x_.empty() ? 0.0 : static_cast<double>(neighbours_.pairs()) / static_cast<double>(x_.size());
+  const double listed = static_cast<double>(neighbours_.pairs()) * (neighbours_.half ? 2.0 : 1.0);
+  return x_.empty() ? 0.0 : listed / static_cast<double>(x_.size());
 }
 
 template <int D>

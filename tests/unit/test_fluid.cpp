@@ -6,6 +6,8 @@
 #define BOOST_TEST_MODULE fluid
 #include <boost/test/unit_test.hpp>
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -270,3 +272,65 @@ BOOST_AUTO_TEST_CASE(renormalised_pressure_keeps_a_disordering_cell_viscous) {
   BOOST_TEST_MESSAGE("jittered cell without shifting, renormalised pressure: eta/eta0 over strain 19..20 " << eta / kEta);
   BOOST_TEST(std::fabs(eta / kEta - 1) < 0.06);
 }
+
+namespace {
+// Positions in the order the particles were built (the numbering changes).
+template <int D>
+std::vector<Vec<D>> positions_as_built(const Scene<D>& s) {
+  std::vector<Vec<D>> x(s.size());
+  for (size_t i = 0; i < s.size(); ++i) x[s.particle_ids()[i]] = s.positions()[i];
+  return x;
+}
+
+// Half pair lists (SceneConfig::half_lists) against full ones, on a jittered
+// Lees-Edwards cell with Morris viscosity and shifting (the passes that take
+// half lists): they differ in the order of the pair sums only, so the
+// positions after `steps` steps agree to round-off amplified by the steps
+// (bound 1e-9 dx; measured below 1e-13 dx) and so does the stress. And the
+// half lists' two-phase passes sum in one order for any thread count: one
+// and two threads give the same bits (the cells are cut into 8 and 4
+// chunks, so the two threads run chunks side by side).
+template <int D>
+void half_lists_match_full(int n, int steps) {
+  auto c = shear_config<D>(n, ViscosityModel::morris);
+  c.jitter = 0.05;
+  c.h = 1.3 * c.dx;
+  Scene<D> half(c);
+  c.half_lists = false;
+  Scene<D> full(c);
+  const double dt = 0.9 * full.limits().chosen();
+  c.half_lists = true;
+  Scene<D> half_two(c);
+  const int threads = omp_get_max_threads();
+  for (int k = 0; k < steps; ++k) {
+    omp_set_num_threads(1);
+    full.step(dt);
+    half.step(dt);
+    omp_set_num_threads(2);
+    half_two.step(dt);
+  }
+  omp_set_num_threads(threads);
+  BOOST_TEST(full.mean_neighbours() == half.mean_neighbours());
+  const auto xf = positions_as_built(full), xh = positions_as_built(half), x2 = positions_as_built(half_two);
+  double diff = 0;
+  size_t differing_bits = 0;
+  for (size_t i = 0; i < xf.size(); ++i) {
+    Vec<D> d = xh[i] - xf[i];
+    for (int k = 0; k < D; ++k) d[k] -= c.box[k] * std::round(d[k] / c.box[k]);  // across the cell
+    diff = std::max(diff, d.norm());
+    differing_bits += xh[i] != x2[i];
+  }
+  BOOST_TEST_MESSAGE(D << "D half lists against full: positions differ by up to " << diff / c.dx << " dx after "
+                       << steps << " steps");
+  BOOST_TEST(diff / c.dx < 1e-9);
+  BOOST_TEST(differing_bits == 0u, differing_bits << " particles differ between one and two threads");
+  const double sxy = full.stress().total()(0, 1);
+  BOOST_TEST(std::fabs(half.stress().total()(0, 1) - sxy) < 1e-9 * std::fabs(sxy));
+  BOOST_TEST(std::fabs(half.stress().pressure(1, 1) - full.stress().pressure(1, 1)) <
+             1e-9 * std::fabs(full.stress().pressure(1, 1)) + 1e-12 * std::fabs(sxy));
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(half_lists_match_full_lists_2d) { half_lists_match_full<2>(24, 60); }
+
+BOOST_AUTO_TEST_CASE(half_lists_match_full_lists_3d) { half_lists_match_full<3>(14, 30); }

@@ -92,6 +92,36 @@ void compare_with_brute_force(double offset_fraction, double shear_rate, Vec<D> 
     const auto listed = listed_pairs(nl, kernel);
     BOOST_TEST((listed == brute), "subdivision " << sub);
     BOOST_TEST(nl.pairs() == brute.size());
+    BOOST_TEST(nl.chunks().empty());
+    // The half list: each pair once, for one of the two, and within the
+    // chunks the two-phase passes rely on (NeighbourList::chunks).
+    NeighbourList<D> half;
+    half.subdivision = sub;
+    half.half = true;
+    half.build(x, cell, kernel);
+    const auto owned = listed_pairs(half, kernel);
+    BOOST_TEST(2 * half.pairs() == brute.size(), "subdivision " << sub);
+    std::set<std::tuple<int, int, int>> both;  // each owned pair in both directions
+    for (const auto& [i, j, image] : owned) {
+      both.insert({i, j, image});
+      both.insert({j, i, -image});
+    }
+    BOOST_TEST((both == brute), "subdivision " << sub);
+    const auto& chunk = half.chunks();
+    const int chunks = static_cast<int>(chunk.size()) - 1;
+    BOOST_TEST((chunks >= 2 && chunks % 2 == 0), chunks << " chunks");
+    BOOST_TEST(chunk.front() == 0);
+    BOOST_TEST(chunk.back() == n);
+    std::vector<int> chunk_of(static_cast<size_t>(n));
+    for (int c = 0; c < chunks; ++c) {
+      for (int o = chunk[c]; o < chunk[c + 1]; ++o) chunk_of[half.order()[o]] = c;
+    }
+    int outside = 0;
+    for (const auto& [i, j, image] : owned) {
+      const int ci = chunk_of[i], cj = chunk_of[j];
+      outside += !(cj == ci || cj == (ci + 1) % chunks);
+    }
+    BOOST_TEST(outside == 0, outside << " owned pairs reach beyond the next chunk (subdivision " << sub << ")");
   }
 }
 

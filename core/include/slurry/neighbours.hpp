@@ -2,7 +2,9 @@
 // Lees-Edwards images. Produces a full neighbour list (each pair appears for
 // both particles; each particle's list is one contiguous range of the pair
 // arrays), so every pass writes only to particle i: no atomics, and sums in a
-// fixed order whatever the thread count.
+// fixed order whatever the thread count. Or, with `half`, each pair once, in
+// the list of its owner (see `half`), for passes that write both particles
+// of a pair, chunk by chunk in two phases (chunks()).
 #pragma once
 
 #include <algorithm>
@@ -46,6 +48,25 @@ class NeighbourList {
   std::vector<int> candidates, candidates_end;
 
   size_t pairs() const { return pairs_; }
+
+  // Half lists: the pair (i, j) is listed once, for its owner: the particle
+  // whose layer (along the last axis) the other's image lies above, or, in
+  // the same layer, the one stored first (order()). Both tests are
+  // antisymmetric in i and j, whatever the images, so each pair has exactly
+  // one owner, and the search skips the stencil rows below a particle (half
+  // its candidates). A pass that adds pair (i, j) to both particles writes
+  // only within its owner's layer and the `reach` layers above: see chunks().
+  // Set before build(); a pass reading the list must know which it is.
+  bool half = false;
+
+  // Half lists: the storage order (order()) cut at layer boundaries into an
+  // even number of chunks, each at least `reach` layers thick (reach: the
+  // stencil's extent along the last axis), chunk c being slots
+  // chunks()[c] .. chunks()[c + 1]. The pairs owned in chunk c touch only
+  // chunks c and c + 1 (cyclically), so the even chunks can run in parallel,
+  // then the odd ones, and every particle receives its pair terms in the
+  // same order for any thread count. Empty for a full list.
+  const std::vector<int>& chunks() const { return chunks_; }
 
   // The particles in the order their lists are stored (cell by cell): a pass
   // over the pairs that visits particles in this order reads the pair arrays
@@ -276,8 +297,10 @@ class NeighbourList {
             const Vec<D> xi = xs[si];
             list_begin[i] = static_cast<int>(std::min(at, end));
             for (const StencilEntry& e : region.stencil) {
+              if (half && e.up < 0) continue;  // the pairs below are owned there
               const Vec<D> xi_shifted = xi - e.shift;  // x_i - (x_j + shift) = xi_shifted - x_j
-              const int lo = cstart[e.cell], hi = cstart[e.cell_end];
+              const int lo = (half && e.up == 0) ? std::max(cstart[e.cell], si + 1) : cstart[e.cell];
+              const int hi = cstart[e.cell_end];
               for (int s = lo; s < hi; ++s) {
                 const Vec<D> dij = xi_shifted - xs[s];
                 const double r2 = dij.squaredNorm();
@@ -306,6 +329,18 @@ class NeighbourList {
       if (!overflow) break;
       for (Region& r : region_) r.capacity = r.used + r.used / 8 + 1024;
     }
+    chunks_.clear();
+    if (half) {
+      // As many chunks of at least `reach` layers as fit, an even number
+      // (>= 2: each edge is at least two cutoffs, so layers >= 2 reach),
+      // their layers shared out as evenly as the count allows.
+      const int layers = nc_[D - 1], reach = static_cast<int>(std::ceil(cutoff / cs_[D - 1] - 1e-9));
+      int k = std::max(2, layers / reach);
+      if (k % 2) --k;
+      int per_layer = 1;
+      for (int a = 0; a + 1 < D; ++a) per_layer *= nc_[a];
+      for (int c = 0; c <= k; ++c) chunks_.push_back(cell_start_[static_cast<size_t>(layers * c / k) * per_layer]);
+    }
   }
 
   // A run of neighbour cells along x, cell .. cell_end - 1, of a stencil:
@@ -314,6 +349,7 @@ class NeighbourList {
   struct StencilEntry {
     int cell, cell_end;
     signed char image;
+    int up;  // the row's offset along the last axis (its sign sets a half list's owner)
     Vec<D> shift;
   };
 
@@ -323,6 +359,7 @@ class NeighbourList {
   struct StencilRow {
     int base, lo, hi;
     signed char image;
+    int up;  // dz in 3D, dy in 2D
     Vec<D> shift;
   };
 
@@ -355,6 +392,7 @@ class NeighbourList {
         row.lo = static_cast<int>(std::floor((-shift_x - rx) / cs_[0] + 1e-9));
         row.hi = static_cast<int>(std::ceil((cs_[0] - shift_x + rx) / cs_[0] - 1e-9)) - 1;
         row.base = nc_[0] * cy;
+        row.up = D == 3 ? dz : dy;
         row.shift = Vec<D>::Zero();
         row.shift[0] = shift_x;
         row.shift[1] = ky * cell.L[1];
@@ -387,6 +425,7 @@ class NeighbourList {
         e.cell = row.base + wx;
         e.cell_end = e.cell + run;
         e.image = row.image;
+        e.up = row.up;
         e.shift = row.shift;
         e.shift[0] += kx * cell.L[0];
         out.push_back(e);
@@ -398,7 +437,7 @@ class NeighbourList {
  private:
   std::array<int, D> nc_{};
   std::array<double, D> cs_{};
-  std::vector<int> cell_of_, cell_start_, sorted_;
+  std::vector<int> cell_of_, cell_start_, sorted_, chunks_;
   std::vector<Vec<D>> xs_;
   // One thread's part of the pair arrays.
   struct Region {

@@ -263,6 +263,14 @@ struct SceneConfig {
   // the cell is too small for it (each edge must exceed twice the support
   // plus the skin). Changes the order of the pair sums only (round-off).
   double neighbour_skin = 0.05;
+  // Half pair lists (NeighbourList::half: each pair computed once, its terms
+  // added to both particles) where every pass the scene runs can take them:
+  // the explicit step with Morris viscosity (and so the symmetric pressure
+  // gradient) and no bodies. The density, force and shifting passes then
+  // do half the pair work and the list holds half the pair data (bench_sph:
+  // README, Performance). Changes the order of the pair sums only
+  // (round-off); false: the full lists everywhere.
+  bool half_lists = true;
   // Contact repulsion between disks / spheres (off at contact_range = 0):
   // with s = |X_A - X_B| - (R_A + R_B) the surface gap (Lees-Edwards minimum
   // image), a central force F = contact_force (1 - s / contact_range) pushes
@@ -588,7 +596,7 @@ class Scene {
   // most (the divider bounded them): p / rho^2 (forces, the symmetric
   // pressure gradient) and the volume m / rho (the stress, force and
   // shifting passes: particle_volumes() fills it from the current densities).
-  std::vector<double> pressure_rho2_, volume_;
+  std::vector<double> pressure_rho2_, volume_, inverse_rho_;
   const double* particle_volumes();
   std::vector<Mat<D>> stress_less_p_;  // forces(): S - P, the renormalised pressure folded in (scratch)
 
@@ -607,6 +615,9 @@ class Scene {
   }
   void evaluate(bool virial);
   void density_summation(double w0);
+  void density_summation_half(double w0);
+  bool half_lists_apply() const;
+  void require_full_lists(const char* pass) const;
   void viscous_divergence(const std::vector<Vec<D>>& u, double jump);
   void equation_of_state();
   double pressure_slope(double rho) const;
@@ -617,6 +628,8 @@ class Scene {
                                      std::vector<Vec<D>>& out);
   template <ViscosityModel M, bool Virial, ForcePart Part>
   double forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
+  template <bool Virial>
+  double morris_forces_half(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
   void check_state(double dt) const;
   std::string worst_particle() const;
   // One list of the state for both directions of a checkpoint (checkpoint.cpp).
