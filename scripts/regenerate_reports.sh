@@ -356,15 +356,16 @@ jeffery_imex_box_jitter() {
 # Jittered starts (1% of dx) of the h = 0.05 mm imex cells (factor 30) with
 # one advective limit: runs into out/report_jeffery_<name>/, data into
 # reports/data/jeffery/<name>/; specs are cell:seed, JEFFERY_JOBS at a time.
-jeffery_jittered_cells() {  # name advective_speed "cell:seed ..."
-  local name=$1 limit=$2 dir=reports/data/jeffery/$1 spec L seed
+jeffery_jittered_cells() {  # name advective_speed "cell:seed ..." [params...]
+  local name=$1 limit=$2 dir=reports/data/jeffery/$1 specs=$3 spec L seed
+  shift 3
   mkdir -p "$dir"
-  for spec in $3; do
+  for spec in $specs; do
     IFS=: read -r L seed <<< "$spec"
     wait_for_slot "${JEFFERY_JOBS:-2}"
     jeffery_run "out/report_jeffery_$name/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 box="$L" \
       integrator=imex implicit_acoustic_factor=30 implicit_advective_speed="$limit" periods=1 jitter=0.01 \
-      seed="$seed" &
+      seed="$seed" "$@" &
   done
   wait
 }
@@ -376,6 +377,16 @@ jeffery_jittered_cells() {  # name advective_speed "cell:seed ..."
 # reports/data/jeffery/imex_box_peculiar_jitter/; ~4 and ~8 min a run.
 jeffery_imex_box_peculiar_jitter() {
   jeffery_jittered_cells imex_box_peculiar_jitter peculiar "${JEFFERY_PECULIAR_JITTER:-10e-3:1 10e-3:2 10e-3:3 5e-3:1 5e-3:2 5e-3:3}"
+}
+# The imposed-limit jittered cells (imex_box_jitter, and imex_paper's 5 mm
+# factor-30 starts) again at half the step: dt_safety 0.45 for 0.9, the same
+# seeds, so each pair of runs differs only in dt. Does the larger cells'
+# faster turn go away as dt -> 0? JEFFERY_HALF_DT lists cell:seed; data in
+# reports/data/jeffery/imex_box_half_dt/; ~30 min (10 mm), ~15 min (7.5 mm),
+# ~5 min (5 mm) a run on one core.
+jeffery_imex_box_half_dt() {
+  jeffery_jittered_cells imex_box_half_dt imposed \
+    "${JEFFERY_HALF_DT:-10e-3:1 10e-3:2 10e-3:3 7.5e-3:1 7.5e-3:2 7.5e-3:3 5e-3:1 5e-3:2 5e-3:3}" dt_safety=0.45
 }
 # The 5 mm cell of the jittered box sweep at the Mach number of the 10 mm
 # cell: c0 halved (JEFFERY_MACH_C0, default 0.975 m/s against the automatic
@@ -1036,6 +1047,7 @@ for r in "$@"; do
     jeffery_imex_box_jitter) jeffery_imex_box_jitter; report=jeffery ;;
     jeffery_imex_mach) jeffery_imex_mach; report=jeffery ;;
     jeffery_imex_box_peculiar_jitter) jeffery_imex_box_peculiar_jitter; report=jeffery ;;
+    jeffery_imex_box_half_dt) jeffery_imex_box_half_dt; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;

@@ -406,6 +406,8 @@ SLURRY_ISA_CLONES void Scene<D>::density_summation_half(double w0) {
   const int* const order = nl.order().data();
   const int* const chunk = nl.chunks().data();
   const int chunks = static_cast<int>(nl.chunks().size()) - 1;
+  const int* const begin = nl.list_begin.data();
+  const int* const end = nl.list_end.data();
   const int* const index = nl.index.data();
   const double* const w = nl.w.data();
   const double* const m = m_.data();
@@ -421,7 +423,7 @@ SLURRY_ISA_CLONES void Scene<D>::density_summation_half(double w0) {
           const int i = order[o];
           const double mi = m[i];
           double rho_i = 0;
-          for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
+          for (int s = begin[i]; s < end[i]; ++s) {
             const int j = index[s];
             rho_i += m[j] * w[s];
             rho[j] += mi * w[s];
@@ -725,6 +727,14 @@ SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>&
   const double* const m = m_.data();
   const Vec<D>* const up = u.data();
   Vec<D>* const a = out.data();
+  // (Raw pointers: the writes to a_j could otherwise alias the list's
+  // vectors and force their reloads on every pair.)
+  const int* const begin = nl.list_begin.data();
+  const int* const end = nl.list_end.data();
+  const int* const index = nl.index.data();
+  const signed char* const image = nl.image.data();
+  const Vec<D>* const dp = nl.d.data();
+  const double* const fp = nl.f.data();
   double amax2 = 0;
 #pragma omp parallel
   {
@@ -743,12 +753,12 @@ SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>&
           const Vec<D> ui = up[i];
           Vec<D> ai = Vec<D>::Zero();
           [[maybe_unused]] Mat<D> local_vi = Mat<D>::Zero(), local_pi = Mat<D>::Zero();
-          for (int s = nl.list_begin[i]; s < nl.list_end[i]; ++s) {
-            const int j = nl.index[s];
-            const Vec<D>& d = nl.d[s];
+          for (int s = begin[i]; s < end[i]; ++s) {
+            const int j = index[s];
+            const Vec<D> d = dp[s];
             const double r2 = d.squaredNorm();
-            const double f = nl.f[s];
-            const Vec<D> vij = ui - up[j] - nl.image[s] * jump_x;
+            const double f = fp[s];
+            const Vec<D> vij = ui - up[j] - image[s] * jump_x;
             const Vec<D> xp = (-(pi + pr2[j]) * f) * d;
             const Vec<D> xv = (eta2_i * inv_rho[j] * f * r2 / (r2 + eps2)) * vij;
             const Vec<D> x = xp + xv;
