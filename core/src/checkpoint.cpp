@@ -307,6 +307,7 @@ void Scene<D>::load_state(StateReader& r) {
   Cell<D> listed_cell = cell_;
   if (skin_ > 0) listed_cell.set_time(t_listed_);
   const auto& positions = x_listed_.size() == x_.size() ? x_listed_ : x_;
+  neighbours_.half = half_lists_apply();  // as build_neighbours would (the saved scene's kind of list)
   std::visit(
       [&](const auto& kernel) {
         neighbours_.build(positions, listed_cell, kernel, skin_);

@@ -1064,6 +1064,7 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
   if (nl.half) {
     // Each pair's term once, into both (d_ji = -d_ij), the even chunks and
     // then the odd ones (NeighbourList::chunks); a half list has no bodies.
+    if (!body_of_.empty()) throw std::logic_error("particle shifting: half neighbour lists in a scene with bodies");
     const int* const chunk = nl.chunks().data();
     const int chunks = static_cast<int>(nl.chunks().size()) - 1;
     Vec<D>* const sum = shift.data();

@@ -30,8 +30,9 @@ SceneConfig<D> sheared_cell(double dx) {
 }
 
 template <int D>
-Scene<D> with_body(const SceneConfig<D>& c) {
+Scene<D> with_body(const SceneConfig<D>& c, bool body = true) {
   Scene<D> s(c);
+  if (!body) return s;
   const Vec<D> centre = Vec<D>::Constant(6 * c.dx);
   Vec<D> axes = Vec<D>::Constant(3.2 * c.dx);
   axes[0] = 5.2 * c.dx;
@@ -50,26 +51,31 @@ void expect_identical(const Scene<D>& a, const Scene<D>& b) {
            a.accelerations()[i] == b.accelerations()[i] && a.densities()[i] == b.densities()[i];
   }
   BOOST_TEST(same);
+  BOOST_TEST(a.body_count() == b.body_count());
+  if (a.body_count() == 0) return;
   BOOST_TEST(a.body(0).centre() == b.body(0).centre());
   BOOST_TEST(a.body(0).quaternion().coeffs() == b.body(0).quaternion().coeffs());
   BOOST_TEST(a.body(0).angular_momentum() == b.body(0).angular_momentum());
 }
 
 template <int D>
-void round_trip(double dx, int before, int after, Integrator integrator = Integrator::explicit_kdk) {
+void round_trip(double dx, int before, int after, Integrator integrator = Integrator::explicit_kdk,
+                ViscosityModel model = ViscosityModel::stabilised, bool body = true) {
   auto c = sheared_cell<D>(dx);
   c.integrator = integrator;
+  c.fluid.viscosity_model = model;
   // Renumberings before and after the checkpoint (the particles' order and
   // ids are state too); h = 1.5 dx puts several particles in a search cell,
   // so the cell order is not the lattice's and a renumbering moves particles.
   c.h = 1.5 * dx;
   c.renumber_every = 3;
-  Scene<D> a = with_body<D>(c);
+  Scene<D> a = with_body<D>(c, body);
   const double dt = 0.5 * c.dt_safety * a.limits().chosen();
   for (int k = 0; k < before; ++k) a.step(dt);
+  BOOST_TEST(a.half_lists() == (model == ViscosityModel::morris && !body));
   StateWriter w;
   a.save_state(w);
-  Scene<D> b = with_body<D>(c);  // as a resumed script builds it
+  Scene<D> b = with_body<D>(c, body);  // as a resumed script builds it
   StateReader r(w.bytes(), "test");
   b.load_state(r);
   BOOST_TEST(r.done());
@@ -80,6 +86,7 @@ void round_trip(double dx, int before, int after, Integrator integrator = Integr
     b.step(dtb);
   }
   expect_identical<D>(a, b);
+  BOOST_TEST(b.half_lists() == a.half_lists());
   BOOST_TEST_MESSAGE(D << "D checkpoint of " << a.size() << " particles: " << w.bytes().size() << " bytes");
 }
 
@@ -95,6 +102,12 @@ std::string message_of(const std::function<void()>& f) {
 
 BOOST_AUTO_TEST_CASE(resume_is_bit_identical_2d) { round_trip<2>(1e-4, 30, 30); }
 BOOST_AUTO_TEST_CASE(resume_is_bit_identical_3d) { round_trip<3>(1e-4, 6, 6); }
+// Morris without bodies: the half pair lists (SceneConfig::half_lists), which
+// the restored scene must rebuild as half lists, with shifting on.
+BOOST_AUTO_TEST_CASE(resume_is_bit_identical_half_lists) {
+  round_trip<2>(1e-4, 30, 30, Integrator::explicit_kdk, ViscosityModel::morris, false);
+  round_trip<3>(1e-4, 6, 6, Integrator::explicit_kdk, ViscosityModel::morris, false);
+}
 // The IMEX step's own state (pressure accelerations, the bodies' pressure
 // forces, which seed the next solve's guess) is in the checkpoint too.
 BOOST_AUTO_TEST_CASE(resume_is_bit_identical_imex) {

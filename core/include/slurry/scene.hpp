@@ -480,6 +480,8 @@ class Scene {
   size_t add_body(const Shape<D>& shape, std::optional<double> density = std::nullopt,
                   std::vector<std::string>* warnings = nullptr);
   size_t body_count() const { return bodies_.size(); }
+  // Whether the last neighbour search built half pair lists (SceneConfig::half_lists).
+  bool half_lists() const { return neighbours_.half; }
   // Bodies' state; call prepare_bodies() after adding bodies to get their
   // initial forces before the first step (step() does it itself).
   const RigidBody<D>& body(size_t b) const { return bodies_.at(b).rigid; }
