@@ -794,6 +794,9 @@ def jeffery():
     lines += _jeffery_imex_box_jitter()
     lines += _jeffery_imex_mach()
     lines += _jeffery_imex_box_peculiar_jitter()
+    lines += _jeffery_imex_box_half_dt()
+    lines += _jeffery_shifting_cells()
+    lines += _jeffery_imex_box_shift_scaled()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -1813,6 +1816,196 @@ def _jeffery_imex_box_peculiar_jitter():
                 "The difference shrinks at a common step: the imposed limit's shorter steps are part of what the "
                 "cell changed.",
                 wall(pec[lo]), lo * 1e3, wall(pec[hi]), hi * 1e3, wall(imp[hi]) if hi in imp else float("nan")), ""]
+
+
+def _jeffery_imex_box_half_dt():
+    """The imposed-limit jittered cells again at half the step (reports/data/jeffery/imex_box_half_dt/:
+    dt_safety 0.45 for 0.9, the same seeds), each run paired with its seed's run at the full step
+    (_jeffery_box_jitter_cells), the period extrapolated to dt -> 0 seed by seed and then to an infinite cell."""
+    half = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_half_dt")):
+        half.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    if not half:
+        return []
+    full = _jeffery_box_jitter_cells()
+    a = float(next(iter(half.values()))[0]["parameters"]["a"])
+    pe = lambda sm: 100 * sm["results"]["period_error"]
+    lines = ["", "### The imposed-limit cells at half the step", "",
+             "The jittered cells above again with dt_safety 0.45 for 0.9, so half the imposed limit's step, from "
+             "the same starts (`scripts/regenerate_reports.sh jeffery_imex_box_half_dt`). Each pair of runs differs "
+             "only in dt; if the orbit followed its start smoothly, the change between them would be the step's "
+             "effect with the starts' scatter taken out, and each start's period at dt -> 0 would be "
+             "2 e(dt/2) - e(dt) for an error first order in dt, (4 e(dt/2) - e(dt)) / 3 for second order. Mean "
+             "+- standard deviation over the starts (one start: no deviation):", "",
+             "| cell [mm] | starts | dt [s] | period error at dt | at dt/2 | change (dt/2 - dt) | at dt -> 0, "
+             "first order | second order | max angle error at dt/2 [deg] | wall time at dt/2 [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    pts1, pts2, summary = [], [], []
+    for L in sorted(half):
+        by_seed = {int(sm["parameters"]["seed"]): sm for sm in full.get(L, [])}
+        pairs = [(by_seed[int(h["parameters"]["seed"])], h) for h in half[L] if int(h["parameters"]["seed"]) in by_seed]
+        if not pairs:
+            continue
+        e_full = [pe(f) for f, _ in pairs]
+        e_half = [pe(h) for _, h in pairs]
+        change = [b - c for c, b in zip(e_full, e_half)]
+        e1 = [2 * b - c for c, b in zip(e_full, e_half)]
+        e2 = [(4 * b - c) / 3 for c, b in zip(e_full, e_half)]
+        fmt = lambda v, pct: ("%+.2f +- %.2f" % _spread(v)[:2] if len(v) > 1 else "%+.2f" % v[0]) + ("%" if pct else "")
+        ma = fmt([h["results"]["max_angle_error_deg"] for _, h in pairs], False).lstrip("+")
+        lines.append("| %g | %d | %.3g, %.3g | %s | %s | %.0f |" % (
+            L * 1e3, len(pairs), pairs[0][0]["results"]["dt"], pairs[0][1]["results"]["dt"],
+            " | ".join(fmt(v, True) for v in (e_full, e_half, change, e1, e2)), ma,
+            sum(h["results"]["wall_time_s"] for _, h in pairs) / len(pairs)))
+        if len(pairs) >= 2:
+            se = lambda v: _spread(v)[1] / math.sqrt(len(v))
+            summary.append((L, len(pairs), sum(e_full) / len(e_full), se(e_full), sum(e_half) / len(e_half),
+                            se(e_half), _spread(change)[1], _spread(e_full)[1]))
+        if len(pairs) >= 2:
+            for pts, v in ((pts1, e1), (pts2, e2)):
+                m, sd = _spread(v)[:2]
+                pts.append(((a / L) ** 2, m, sd / math.sqrt(len(v))))
+    lines.append("")
+    for L, k, mf, sf, mh, sh, sd_change, sd_full in summary:
+        lines += ["In the %g mm cell the same %d starts give %+.2f +- %.2f%% at dt and %+.2f +- %.2f%% at dt/2 (standard "
+                  "errors): halving the step %s. The pairs' changes scatter by %.2f points (standard deviation), "
+                  "%s the starts' own scatter at dt (%.2f): a change of the step perturbs the orbit as much as a change "
+                  "of the start does (as the solve's tolerance does in the 5 mm cell: the same starts at 1e-10 and 1e-8 differ by up to 0.5 points, 'imex at the paper's set-up'), so the pairing "
+                  "takes nothing out and the per-start extrapolations to dt -> 0 only add the two runs' noise." % (
+                      L * 1e3, k, mf, sf, mh, sh,
+                      "leaves the larger cell's faster turn where it was" if abs(mh - mf) < 2 * math.hypot(sf, sh) and mh < 0
+                      else "moves the period by %+.2f points" % (mh - mf),
+                      sd_change, "about" if 0.5 < sd_change / max(sd_full, 1e-9) < 1.5 else "against", sd_full), ""]
+    for name, pts in (("first", pts1), ("second", pts2)):
+        if len(pts) >= 3:
+            a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts],
+                                         [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+            chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
+            sa *= max(1.0, math.sqrt(chi2 / (len(pts) - 2)))
+            lines += ["Taking the step's error as %s order, the periods at dt -> 0 against (a/L)^2, weighted by the "
+                      "standard errors over the starts: %+.2f +- %.2f%% in an infinite cell, slope %+.1f +- %.1f%% "
+                      "per unit (a/L)^2 (chi^2 %.1f, %d dof; the error scaled by sqrt(chi^2/dof) where that exceeds "
+                      "1). Against the issue's target (under 0.5%%): %s." % (
+                          name, a0, sa, b0, sb, chi2, len(pts) - 2,
+                          "met" if abs(a0) + sa < 0.5 else ("met by the value, not beyond its error" if abs(a0) < 0.5
+                                                             else "missed")), ""]
+    return lines
+
+
+def _jeffery_shifting_cells():
+    """The h = 0.1 mm half-period runs in the 5, 7.5 and 10 mm cells at A = 0.5 and at A scaled by 5 mm / L
+    (reports/data/jeffery/shifting_cells/): does the cell's effect on the orbit follow A v_ref?"""
+    groups = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "shifting_cells")):
+        pr = sm["parameters"]
+        groups.setdefault((float(pr["box"]), float(pr["shifting"])), []).append(sm)
+    groups = {k: v for k, v in groups.items() if len(v) >= 2}
+    if len(groups) < 2:
+        return []
+    by_a = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "shifting")):
+        if sm["results"].get("t180_error") is not None:  # (A = 0 never reaches 180 degrees)
+            by_a.setdefault(float(sm["parameters"]["shifting"]), []).append(100 * sm["results"]["t180_error"])
+    seen = ""
+    if 0.5 in by_a and 1.0 in by_a:
+        seen = (" (at h = 0.1 mm in the 5 mm cell the half period went from %+.2f%% at A = 0.5, %d runs, to %+.2f%% "
+                "at A = 1, %d)" % (sum(by_a[0.5]) / len(by_a[0.5]), len(by_a[0.5]), sum(by_a[1.0]) / len(by_a[1.0]),
+                                   len(by_a[1.0])))
+    lines = ["", "### Is the cell's effect the shifting's?", "",
+             "Particle shifting moves a particle by A h v_ref dt |grad C| a step (capped at 0.05 dx), with v_ref the "
+             "cell's reference speed: in a Lees-Edwards cell the wall speed |rate| L / 2. So the same A shifts twice "
+             "as hard, per unit strain, in a cell twice as wide, and the shifting runs above found the orbit "
+             "sensitive to A%s. A "
+             "screen at h = 0.1 mm (half a period, imex factor 30, peculiar limit, jittered starts; "
+             "`scripts/regenerate_reports.sh jeffery_shifting_cells`): each cell at A = 0.5 and, in the larger "
+             "cells, at A = 0.5 x 5 mm / L, which keeps A v_ref the 5 mm cell's. Mean +- standard deviation over "
+             "the starts:" % seen, "",
+             "| cell [mm] | A | A v_ref [mm/s] | starts | half-period error | t90 error | max angle error [deg] | "
+             "wall time [s] |", "|---|---|---|---|---|---|---|---|"]
+    m = {}
+    for (L, A), v in sorted(groups.items()):
+        hp = _spread([100 * sm["results"]["t180_error"] for sm in v])
+        q = _spread([100 * sm["results"]["t90_error"] for sm in v])
+        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in v])
+        rate = float(v[0]["parameters"]["rate"])
+        m[(L, A)] = (hp[0], hp[1] / math.sqrt(len(v)))
+        lines.append("| %g | %.3g | %.1f | %d | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.0f |" % (
+            L * 1e3, A, A * abs(rate) * L / 2 * 1e3, len(v), hp[0], hp[1], q[0], q[1], ma[0], ma[1],
+            sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+    lines.append("")
+    base = [k for k in m if abs(k[1] - 0.5) < 1e-9]
+    small = min(base, default=None)
+    if small:
+        for (L, A) in sorted(k for k in base if k[0] > small[0] + 1e-12):
+            scaled = [k for k in m if abs(k[0] - L) < 1e-12 and abs(k[1] - 0.5 * small[0] / L) < 1e-6]
+            if not scaled:
+                continue
+            d_same, d_scaled = m[(L, A)][0] - m[small][0], m[scaled[0]][0] - m[small][0]
+            e_same = math.hypot(m[(L, A)][1], m[small][1])
+            e_scaled = math.hypot(m[scaled[0]][1], m[small][1])
+            lines.append("- %g mm against %g mm: %+.2f +- %.2f points at the same A, %+.2f +- %.2f with A v_ref held "
+                         "(standard errors)." % (L * 1e3, small[0] * 1e3, d_same, e_same, d_scaled, e_scaled))
+            sd = lambda k: _spread([100 * sm["results"]["t180_error"] for sm in groups[k]])[1]
+            lines.append("- The starts scatter the %g mm cell's half period by %.2f (A = %.3g) and %.2f points "
+                         "(A = %.3g), the %g mm cell's by %.2f: the larger cell's orbit is the more sensitive to its "
+                         "start whatever A." % (L * 1e3, sd((L, A)), A, sd(scaled[0]), scaled[0][1], small[0] * 1e3,
+                                                 sd(small))
+                         if min(sd((L, A)), sd(scaled[0])) > 1.5 * sd(small) else
+                         "- The starts scatter the %g mm cell's half period by %.2f and %.2f points (A = %.3g, %.3g), "
+                         "the %g mm cell's by %.2f." % (L * 1e3, sd((L, A)), sd(scaled[0]), A, scaled[0][1],
+                                                       small[0] * 1e3, sd(small)))
+        lines.append("")
+    return lines
+
+
+def _jeffery_imex_box_shift_scaled():
+    """The h = 0.05 mm imposed-limit jittered cells with A scaled by 5 mm / L
+    (reports/data/jeffery/imex_box_shift_scaled/; the 5 mm cell: imex_paper's at A = 0.5), extrapolated to an
+    infinite cell as the sweep with A = 0.5 was."""
+    scaled = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_shift_scaled")):
+        scaled.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    if not scaled:
+        return []
+    same = _jeffery_box_jitter_cells()
+    cells = dict(scaled)
+    small = min(same) if same else None
+    if small is not None and small not in cells:
+        cells[small] = same[small]
+    a = float(next(iter(cells.values()))[0]["parameters"]["a"])
+    lines = ["", "### The h = 0.05 mm cells with A v_ref held", "",
+             "The imposed-limit jittered cells again with the shifting strength A scaled by 5 mm / L, so that A "
+             "v_ref, the shifting's speed, is the 5 mm cell's at A = 0.5 in every cell "
+             "(`scripts/regenerate_reports.sh jeffery_imex_box_shift_scaled`; the 5 mm cell is the A = 0.5 "
+             "ensemble above). Mean +- standard deviation over the starts, beside the same cells at A = 0.5:", "",
+             "| cell [mm] | (a/L)^2 | A | starts | period error | half-period error | max angle error [deg] | "
+             "fitted aspect | at A = 0.5: period error | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
+    pts = []
+    for L, v in sorted(cells.items()):
+        pe = _spread([100 * sm["results"]["period_error"] for sm in v])[:2]
+        hp = _spread([100 * sm["results"]["t180_error"] for sm in v])[:2]
+        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in v])[:2]
+        fa = _spread([sm["results"]["fitted_aspect"] for sm in v])[:2]
+        ref = _spread([100 * sm["results"]["period_error"] for sm in same[L]])[:2] if L in same and L != small else None
+        lines.append("| %g | %.4f | %.3g | %d | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.4f +- %.4f | %s | %.0f |" % (
+            L * 1e3, (a / L) ** 2, float(v[0]["parameters"]["shifting"]), len(v), pe[0], pe[1], hp[0], hp[1], ma[0],
+            ma[1], fa[0], fa[1], "%+.2f +- %.2f%%" % ref if ref else "(the same runs)",
+            sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+        if len(v) >= 2:
+            pts.append(((a / L) ** 2, pe[0], pe[1] / math.sqrt(len(v))))
+    lines.append("")
+    if len(pts) >= 3:
+        a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+        chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
+        sa *= max(1.0, math.sqrt(chi2 / (len(pts) - 2)))
+        lines += ["With A v_ref held, the mean period error against (a/L)^2, weighted by the ensembles' standard "
+                  "errors: %+.2f +- %.2f%% in an infinite cell, slope %+.1f +- %.1f%% per unit (a/L)^2 (chi^2 %.1f, "
+                  "%d dof; the error scaled by sqrt(chi^2/dof) where that exceeds 1). Against the issue's target "
+                  "(under 0.5%% once the box effect is extrapolated away): %s." % (
+                      a0, sa, b0, sb, chi2, len(pts) - 2,
+                      "met" if abs(a0) + sa < 0.5 else ("met by the value, not beyond its error" if abs(a0) < 0.5
+                                                         else "missed")), ""]
+    return lines
 
 
 def _jeffery_imex_mach():

@@ -355,17 +355,20 @@ jeffery_imex_box_jitter() {
 }
 # Jittered starts (1% of dx) of the h = 0.05 mm imex cells (factor 30) with
 # one advective limit: runs into out/report_jeffery_<name>/, data into
-# reports/data/jeffery/<name>/; specs are cell:seed, JEFFERY_JOBS at a time.
-jeffery_jittered_cells() {  # name advective_speed "cell:seed ..." [params...]
-  local name=$1 limit=$2 dir=reports/data/jeffery/$1 specs=$3 spec L seed
+# reports/data/jeffery/<name>/; specs are cell:seed, or cell:seed:k=v,k=v
+# with parameters of that run alone; JEFFERY_JOBS at a time.
+jeffery_jittered_cells() {  # name advective_speed "cell:seed[:k=v,...] ..." [params...]
+  local name=$1 limit=$2 dir=reports/data/jeffery/$1 specs=$3 spec L seed extra
   shift 3
   mkdir -p "$dir"
   for spec in $specs; do
-    IFS=: read -r L seed <<< "$spec"
+    extra=
+    IFS=: read -r L seed extra <<< "$spec"
     wait_for_slot "${JEFFERY_JOBS:-2}"
+    # shellcheck disable=SC2086
     jeffery_run "out/report_jeffery_$name/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 box="$L" \
       integrator=imex implicit_acoustic_factor=30 implicit_advective_speed="$limit" periods=1 jitter=0.01 \
-      seed="$seed" "$@" &
+      seed="$seed" "$@" ${extra//,/ } &
   done
   wait
 }
@@ -387,6 +390,41 @@ jeffery_imex_box_peculiar_jitter() {
 jeffery_imex_box_half_dt() {
   jeffery_jittered_cells imex_box_half_dt imposed \
     "${JEFFERY_HALF_DT:-10e-3:1 10e-3:2 10e-3:3 7.5e-3:1 7.5e-3:2 7.5e-3:3 5e-3:1 5e-3:2 5e-3:3}" dt_safety=0.45
+}
+# Particle shifting moves a particle by A h v_ref dt |grad C| a step, v_ref
+# the cell's reference speed: in a Lees-Edwards cell the wall speed
+# |rate| L / 2, so the same A shifts twice as hard in a cell twice as wide.
+# The imposed-limit jittered cells with A scaled by 5 mm / L (A v_ref the
+# 5 mm cell's at A = 0.5): is the larger cells' faster turn the shifting's?
+# JEFFERY_SHIFT_SCALED lists cell:seed:shifting=A; data in
+# reports/data/jeffery/imex_box_shift_scaled/; ~15 min (10 mm) and ~7 min
+# (7.5 mm) a run on one core. The 5 mm cell is imex_paper's (A = 0.5).
+jeffery_imex_box_shift_scaled() {
+  jeffery_jittered_cells imex_box_shift_scaled imposed "${JEFFERY_SHIFT_SCALED:-10e-3:1:shifting=0.25 \
+10e-3:2:shifting=0.25 10e-3:3:shifting=0.25 7.5e-3:1:shifting=0.3333333333 7.5e-3:2:shifting=0.3333333333 \
+7.5e-3:3:shifting=0.3333333333}"
+}
+# The same question at h = 0.1 mm (a screen: ~2 min a run): jeffery_shifting's
+# half-period runs (jittered) in the 5 and 10 mm cells at A = 0.5 and, in
+# the 10 mm cell, at A = 0.25. (Not 7.5 mm: 75 spacings put the cell centre
+# between lattice sites, so the lattice cuts another ellipse, 90 members
+# against 84.) JEFFERY_SHIFTING_CELLS lists cell:A:seed (default seeds 1-4);
+# data in reports/data/jeffery/shifting_cells/.
+jeffery_shifting_cells() {
+  local dir=reports/data/jeffery/shifting_cells spec L A
+  mkdir -p "$dir"
+  local default="" seed
+  for seed in 1 2 3 4; do
+    default+=" 10e-3:0.5:$seed 10e-3:0.25:$seed 5e-3:0.5:$seed"
+  done
+  for spec in ${JEFFERY_SHIFTING_CELLS:-$default}; do
+    IFS=: read -r L A seed <<< "$spec"
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    jeffery_run "out/report_jeffery_shifting_cells/L${L}_A${A}_s$seed" "$dir" "L${L}_A${A}_s$seed" dim=2 h=0.1e-3 \
+      box="$L" integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=peculiar periods=0.55 \
+      shifting="$A" jitter=0.01 seed="$seed" &
+  done
+  wait
 }
 # The 5 mm cell of the jittered box sweep at the Mach number of the 10 mm
 # cell: c0 halved (JEFFERY_MACH_C0, default 0.975 m/s against the automatic
@@ -1048,6 +1086,8 @@ for r in "$@"; do
     jeffery_imex_mach) jeffery_imex_mach; report=jeffery ;;
     jeffery_imex_box_peculiar_jitter) jeffery_imex_box_peculiar_jitter; report=jeffery ;;
     jeffery_imex_box_half_dt) jeffery_imex_box_half_dt; report=jeffery ;;
+    jeffery_imex_box_shift_scaled) jeffery_imex_box_shift_scaled; report=jeffery ;;
+    jeffery_shifting_cells) jeffery_shifting_cells; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
