@@ -1980,20 +1980,38 @@ def _jeffery_imex_box_shift_scaled():
              "ensemble above). Mean +- standard deviation over the starts, beside the same cells at A = 0.5:", "",
              "| cell [mm] | (a/L)^2 | A | starts | period error | half-period error | max angle error [deg] | "
              "fitted aspect | at A = 0.5: period error | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
-    pts = []
+    pts, paired = [], []
+    fmt = lambda v, f, unit: (("%s +- %s" % (f, f.replace("%+", "%"))) % _spread(v)[:2] if len(v) > 1
+                              else f % v[0]) + unit
     for L, v in sorted(cells.items()):
-        pe = _spread([100 * sm["results"]["period_error"] for sm in v])[:2]
-        hp = _spread([100 * sm["results"]["t180_error"] for sm in v])[:2]
-        ma = _spread([sm["results"]["max_angle_error_deg"] for sm in v])[:2]
-        fa = _spread([sm["results"]["fitted_aspect"] for sm in v])[:2]
-        ref = _spread([100 * sm["results"]["period_error"] for sm in same[L]])[:2] if L in same and L != small else None
-        lines.append("| %g | %.4f | %.3g | %d | %+.2f +- %.2f%% | %+.2f +- %.2f%% | %.2f +- %.2f | %.4f +- %.4f | %s | %.0f |" % (
-            L * 1e3, (a / L) ** 2, float(v[0]["parameters"]["shifting"]), len(v), pe[0], pe[1], hp[0], hp[1], ma[0],
-            ma[1], fa[0], fa[1], "%+.2f +- %.2f%%" % ref if ref else "(the same runs)",
+        pe = [100 * sm["results"]["period_error"] for sm in v]
+        ref = ([100 * sm["results"]["period_error"] for sm in same[L]] if L in same and L != small else None)
+        lines.append("| %g | %.4f | %.3g | %d | %s | %s | %s | %s | %s | %.0f |" % (
+            L * 1e3, (a / L) ** 2, float(v[0]["parameters"]["shifting"]), len(v), fmt(pe, "%+.2f", "%"),
+            fmt([100 * sm["results"]["t180_error"] for sm in v], "%+.2f", "%"),
+            fmt([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f", ""),
+            fmt([sm["results"]["fitted_aspect"] for sm in v], "%.4f", ""),
+            fmt(ref, "%+.2f", "%") + " (%d)" % len(ref) if ref else "(the same runs)",
             sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
         if len(v) >= 2:
-            pts.append(((a / L) ** 2, pe[0], pe[1] / math.sqrt(len(v))))
+            pts.append(((a / L) ** 2, sum(pe) / len(pe), _spread(pe)[1] / math.sqrt(len(v))))
+        if ref:
+            by_seed = {int(sm["parameters"]["seed"]): 100 * sm["results"]["period_error"] for sm in same[L]}
+            paired += ["%g mm seed %d: %+.2f%% at A = %.3g against %+.2f%% at A = 0.5" % (
+                L * 1e3, int(sm["parameters"]["seed"]), 100 * sm["results"]["period_error"],
+                float(sm["parameters"]["shifting"]), by_seed[int(sm["parameters"]["seed"])])
+                for sm in sorted(v, key=lambda sm: int(sm["parameters"]["seed"])) if int(sm["parameters"]["seed"]) in by_seed]
     lines.append("")
+    if paired:
+        lines += ["Start by start: " + "; ".join(paired) + ".", ""]
+    if len(pts) == 2:
+        (x1, y1, s1), (x2, y2, s2) = sorted(pts)
+        w = x1 / (x2 - x1)  # y(0) = y1 - (y2 - y1) w
+        y0, s0 = y1 - (y2 - y1) * w, math.hypot((1 + w) * s1, w * s2)
+        lines += ["With A v_ref held, the line through the two cells' means gives %+.2f +- %.2f%% in an infinite "
+                  "cell (standard errors propagated; against the issue's target, under 0.5%%: %s)." % (
+                      y0, s0, "met" if abs(y0) + s0 < 0.5 else ("met by the value, not beyond its error"
+                                                                 if abs(y0) < 0.5 else "missed")), ""]
     if len(pts) >= 3:
         a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
         chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
