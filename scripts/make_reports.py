@@ -1717,6 +1717,29 @@ def _jeffery_box_jitter_cells():
     return cells
 
 
+def _cell_extrapolation(pts, lead):
+    """A sentence on the period error extrapolated to an infinite cell from pts = [((a/L)^2, mean, standard
+    error)]: a weighted line through three or more (its error scaled by sqrt(chi^2/dof) where that exceeds 1),
+    the line through two; against the issue's target (under 0.5%)."""
+    if len(pts) < 2:
+        return []
+    verdict = lambda y, e: "met" if abs(y) + e < 0.5 else ("met by the value, not beyond its error" if abs(y) < 0.5
+                                                           else "missed")
+    target = "Against the issue's target (under 0.5%% once the box effect is extrapolated away): %s."
+    if len(pts) == 2:
+        (x1, y1, s1), (x2, y2, s2) = sorted(pts)
+        w = x1 / (x2 - x1)  # y(0) = y1 - (y2 - y1) w
+        y0, s0 = y1 - (y2 - y1) * w, math.hypot((1 + w) * s1, w * s2)
+        return ["%s, the line through the two cells: %+.2f +- %.2f%% in an infinite cell (the errors propagated). %s" % (
+            lead, y0, s0, target % verdict(y0, s0)), ""]
+    a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+    chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
+    sa *= max(1.0, math.sqrt(chi2 / (len(pts) - 2)))
+    return ["%s: %+.2f +- %.2f%% in an infinite cell, slope %+.1f +- %.1f%% per unit (a/L)^2 (chi^2 %.1f, %d dof; the "
+            "error scaled by sqrt(chi^2/dof) where that exceeds 1). %s" % (
+                lead, a0, sa, b0, sb, chi2, len(pts) - 2, target % verdict(a0, sa)), ""]
+
+
 def _jeffery_imex_box_jitter():
     """The imposed-limit box sweep from jittered starts (reports/data/jeffery/imex_box_jitter/, the 5 mm cell
     imex_paper's factor-30 jittered runs at the default tolerance): ensembles per cell and the period's
@@ -1749,17 +1772,7 @@ def _jeffery_imex_box_jitter():
         if len(v) >= 2:
             pts.append(((a / L) ** 2, pe[0], pe[1] / math.sqrt(len(v))))
     lines.append("")
-    if len(pts) >= 3:
-        a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
-        chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
-        sa *= max(1.0, math.sqrt(chi2 / (len(pts) - 2)))
-        lines += ["Mean period error against (a/L)^2, weighted by the ensembles' standard errors: %+.2f +- %.2f%% in an "
-                  "infinite cell, slope %+.1f +- %.1f%% per unit (a/L)^2 (chi^2 %.1f, %d dof; the error scaled by "
-                  "sqrt(chi^2/dof) where that exceeds 1). Against the issue's target (under 0.5%% once the box effect is "
-                  "extrapolated away): %s." % (
-                      a0, sa, b0, sb, chi2, len(pts) - 2,
-                      "met" if abs(a0) + sa < 0.5 else ("met by the value, not beyond its error" if abs(a0) < 0.5
-                                                         else "missed")), ""]
+    lines += _cell_extrapolation(pts, "Mean period error against (a/L)^2, weighted by the ensembles' standard errors")
     return lines
 
 
@@ -1878,17 +1891,8 @@ def _jeffery_imex_box_half_dt():
                       sd_change, "about" if 0.5 < sd_change / max(sd_full, 1e-9) < 1.5 else "against", sd_full), ""]
     for name, pts in (("first", pts1), ("second", pts2)):
         if len(pts) >= 3:
-            a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts],
-                                         [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
-            chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
-            sa *= max(1.0, math.sqrt(chi2 / (len(pts) - 2)))
-            lines += ["Taking the step's error as %s order, the periods at dt -> 0 against (a/L)^2, weighted by the "
-                      "standard errors over the starts: %+.2f +- %.2f%% in an infinite cell, slope %+.1f +- %.1f%% "
-                      "per unit (a/L)^2 (chi^2 %.1f, %d dof; the error scaled by sqrt(chi^2/dof) where that exceeds "
-                      "1). Against the issue's target (under 0.5%%): %s." % (
-                          name, a0, sa, b0, sb, chi2, len(pts) - 2,
-                          "met" if abs(a0) + sa < 0.5 else ("met by the value, not beyond its error" if abs(a0) < 0.5
-                                                             else "missed")), ""]
+            lines += _cell_extrapolation(pts, "Taking the step's error as %s order, the periods at dt -> 0 against "
+                                              "(a/L)^2, weighted by the standard errors over the starts" % name)
     return lines
 
 
@@ -2004,25 +2008,8 @@ def _jeffery_imex_box_shift_scaled():
     lines.append("")
     if paired:
         lines += ["Start by start: " + "; ".join(paired) + ".", ""]
-    if len(pts) == 2:
-        (x1, y1, s1), (x2, y2, s2) = sorted(pts)
-        w = x1 / (x2 - x1)  # y(0) = y1 - (y2 - y1) w
-        y0, s0 = y1 - (y2 - y1) * w, math.hypot((1 + w) * s1, w * s2)
-        lines += ["With A v_ref held, the line through the two cells' means gives %+.2f +- %.2f%% in an infinite "
-                  "cell (standard errors propagated; against the issue's target, under 0.5%%: %s)." % (
-                      y0, s0, "met" if abs(y0) + s0 < 0.5 else ("met by the value, not beyond its error"
-                                                                 if abs(y0) < 0.5 else "missed")), ""]
-    if len(pts) >= 3:
-        a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
-        chi2 = sum((p[1] - a0 - b0 * p[0]) ** 2 / max(p[2], 1e-3) ** 2 for p in pts)
-        sa *= max(1.0, math.sqrt(chi2 / (len(pts) - 2)))
-        lines += ["With A v_ref held, the mean period error against (a/L)^2, weighted by the ensembles' standard "
-                  "errors: %+.2f +- %.2f%% in an infinite cell, slope %+.1f +- %.1f%% per unit (a/L)^2 (chi^2 %.1f, "
-                  "%d dof; the error scaled by sqrt(chi^2/dof) where that exceeds 1). Against the issue's target "
-                  "(under 0.5%% once the box effect is extrapolated away): %s." % (
-                      a0, sa, b0, sb, chi2, len(pts) - 2,
-                      "met" if abs(a0) + sa < 0.5 else ("met by the value, not beyond its error" if abs(a0) < 0.5
-                                                         else "missed")), ""]
+    lines += _cell_extrapolation(pts, "With A v_ref held, the mean period error against (a/L)^2, weighted by the "
+                                      "ensembles' standard errors")
     return lines
 
 

@@ -679,14 +679,7 @@ SLURRY_ISA_CLONES double Scene<D>::forces(const std::vector<Vec<D>>& u, double j
     }
   }
   if constexpr (Virial) {
-    // sigma = -(1/V) sum_pairs f_ij (x) r_ij (the pair virial)
-    Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
-    for (int i = 0; i < n; ++i) {
-      vir_p += pressure_virial_[i];
-      vir_v += particle_virial_[i];
-    }
-    virial_.pressure = -vir_p / cell_.volume();
-    virial_.viscous = -vir_v / cell_.volume();
+    sum_pair_virials();
     if (classify) {
       std::array<Mat<D>, 3> vir_c{Mat<D>::Zero(), Mat<D>::Zero(), Mat<D>::Zero()};
       for (int i = 0; i < n; ++i) {
@@ -781,16 +774,21 @@ SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>&
 #pragma omp for schedule(static) reduction(max : amax2)
     for (int i = 0; i < n; ++i) amax2 = std::max(amax2, a[i].squaredNorm());
   }
-  if constexpr (Virial) {
-    Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
-    for (int i = 0; i < n; ++i) {
-      vir_p += pressure_virial_[i];
-      vir_v += particle_virial_[i];
-    }
-    virial_.pressure = -vir_p / cell_.volume();
-    virial_.viscous = -vir_v / cell_.volume();
-  }
+  if constexpr (Virial) sum_pair_virials();
   return std::sqrt(amax2);
+}
+
+// sigma = -(1/V) sum_pairs f_ij (x) r_ij (the pair virial), from the force
+// pass's per-particle parts, summed in particle order (thread-count free).
+template <int D>
+void Scene<D>::sum_pair_virials() {
+  Mat<D> vir_p = Mat<D>::Zero(), vir_v = Mat<D>::Zero();
+  for (size_t i = 0; i < x_.size(); ++i) {
+    vir_p += pressure_virial_[i];
+    vir_v += particle_virial_[i];
+  }
+  virial_.pressure = -vir_p / cell_.volume();
+  virial_.viscous = -vir_v / cell_.volume();
 }
 
 // Where every pass the scene runs takes half lists (SceneConfig::half_lists).

@@ -632,6 +632,7 @@ class Scene {
   double forces(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
   template <bool Virial>
   double morris_forces_half(const std::vector<Vec<D>>& u, double jump, std::vector<Vec<D>>& out);
+  void sum_pair_virials();
   void check_state(double dt) const;
   std::string worst_particle() const;
   // One list of the state for both directions of a checkpoint (checkpoint.cpp).
