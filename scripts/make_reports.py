@@ -1984,7 +1984,7 @@ def _jeffery_imex_box_shift_scaled():
              "ensemble above). Mean +- standard deviation over the starts, beside the same cells at A = 0.5:", "",
              "| cell [mm] | (a/L)^2 | A | starts | period error | half-period error | max angle error [deg] | "
              "fitted aspect | at A = 0.5: period error | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
-    pts, paired = [], []
+    pts, paired, change = [], [], []
     fmt = lambda v, f, unit: (("%s +- %s" % (f, f.replace("%+", "%"))) % _spread(v)[:2] if len(v) > 1
                               else f % v[0]) + unit
     for L, v in sorted(cells.items()):
@@ -2001,6 +2001,12 @@ def _jeffery_imex_box_shift_scaled():
             pts.append(((a / L) ** 2, sum(pe) / len(pe), _spread(pe)[1] / math.sqrt(len(v))))
         if ref:
             by_seed = {int(sm["parameters"]["seed"]): 100 * sm["results"]["period_error"] for sm in same[L]}
+            moves = [100 * sm["results"]["period_error"] - by_seed[int(sm["parameters"]["seed"])] for sm in v
+                     if int(sm["parameters"]["seed"]) in by_seed]
+            if len(moves) >= 2:
+                change.append((L, float(v[0]["parameters"]["shifting"]), sum(moves) / len(moves),
+                               _spread(moves)[1] / math.sqrt(len(moves)), len(moves),
+                               sum(pe) / len(pe) - (sum(ref) / len(ref))))
             paired += ["%g mm seed %d: %+.2f%% at A = %.3g against %+.2f%% at A = 0.5" % (
                 L * 1e3, int(sm["parameters"]["seed"]), 100 * sm["results"]["period_error"],
                 float(sm["parameters"]["shifting"]), by_seed[int(sm["parameters"]["seed"])])
@@ -2008,6 +2014,23 @@ def _jeffery_imex_box_shift_scaled():
     lines.append("")
     if paired:
         lines += ["Start by start: " + "; ".join(paired) + ".", ""]
+    base = [sum(100 * sm["results"]["period_error"] for sm in cells[small]) / len(cells[small])] if small in cells else []
+    for L, A, mv, se, k, _ in change:
+        scaled_mean = sum(100 * sm["results"]["period_error"] for sm in scaled[L]) / len(scaled[L])
+        same_mean = sum(100 * sm["results"]["period_error"] for sm in same[L]) / len(same[L])
+        lines += ["In the %g mm cell A = %.3g instead of 0.5 moves the same %d starts by %+.2f +- %.2f points (mean and "
+                  "standard error of the pairs)%s%s" % (
+                      L * 1e3, A, k, mv, se,
+                      ": the orbit depends on the shifting's strength at the size of the cell effect the sweep is to "
+                      "measure, so a sweep at one A mixes the cell with the shifting" if abs(mv) > 2 * se else
+                      ", not resolved from the starts' scatter",
+                      (". With A v_ref held the %g mm cell turns %s than the %g mm cell (%+.2f%% against %+.2f%%; at "
+                       "A = 0.5 it turns %s, %+.2f%%)%s" % (
+                           L * 1e3, "slower" if scaled_mean > base[0] else "faster", small * 1e3, scaled_mean, base[0],
+                           "slower" if same_mean > base[0] else "faster", same_mean,
+                           ": the sign of the cell's effect depends on which of the two the sweep holds."
+                           if (scaled_mean - base[0]) * (same_mean - base[0]) < 0 else ".")
+                       if base else ".")), ""]
     lines += _cell_extrapolation(pts, "With A v_ref held, the mean period error against (a/L)^2, weighted by the "
                                       "ensembles' standard errors")
     return lines
