@@ -405,7 +405,6 @@ SLURRY_ISA_CLONES void Scene<D>::density_summation_half(double w0) {
   const auto& nl = neighbours_;
   const int* const order = nl.order().data();
   const int* const chunk = nl.chunks().data();
-  const int chunks = static_cast<int>(nl.chunks().size()) - 1;
   const int* const begin = nl.list_begin.data();
   const int* const end = nl.list_end.data();
   const int* const index = nl.index.data();
@@ -416,9 +415,9 @@ SLURRY_ISA_CLONES void Scene<D>::density_summation_half(double w0) {
   {
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) rho[i] = m[i] * w0;
+    const auto [c_lo, c_hi] = nl.thread_chunks();
     for (int phase = 0; phase < 2; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-      for (int c = phase; c < chunks; c += 2) {
+      for (int c = c_lo + ((c_lo & 1) != phase); c < c_hi; c += 2) {
         for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
           const int i = order[o];
           const double mi = m[i];
@@ -431,6 +430,7 @@ SLURRY_ISA_CLONES void Scene<D>::density_summation_half(double w0) {
           rho[i] += rho_i;
         }
       }
+#pragma omp barrier
     }
   }
 }
@@ -705,7 +705,6 @@ SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>&
   const auto& nl = neighbours_;
   const int* const order = nl.order().data();
   const int* const chunk = nl.chunks().data();
-  const int chunks = static_cast<int>(nl.chunks().size()) - 1;
   const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
   const double eps2 = 0.01 * config_.h * config_.h;
   const Vec<D> jump_x = jump * Vec<D>::UnitX();  // (see forces)
@@ -737,9 +736,9 @@ SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>&
       pr2[i] = p_[i] * inv_rho[i] * inv_rho[i];
       a[i] = Vec<D>::Zero();
     }
+    const auto [c_lo, c_hi] = nl.thread_chunks();
     for (int phase = 0; phase < 2; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-      for (int c = phase; c < chunks; c += 2) {
+      for (int c = c_lo + ((c_lo & 1) != phase); c < c_hi; c += 2) {
         for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
           const int i = order[o];
           const double mi = m[i], pi = pr2[i], eta2_i = eta2 * inv_rho[i];
@@ -770,6 +769,7 @@ SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>&
           }
         }
       }
+#pragma omp barrier
     }
 #pragma omp for schedule(static) reduction(max : amax2)
     for (int i = 0; i < n; ++i) amax2 = std::max(amax2, a[i].squaredNorm());
@@ -1064,13 +1064,12 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
     // then the odd ones (NeighbourList::chunks); a half list has no bodies.
     if (!body_of_.empty()) throw std::logic_error("particle shifting: half neighbour lists in a scene with bodies");
     const int* const chunk = nl.chunks().data();
-    const int chunks = static_cast<int>(nl.chunks().size()) - 1;
     Vec<D>* const sum = shift.data();
 #pragma omp parallel
     {
+      const auto [c_lo, c_hi] = nl.thread_chunks();
       for (int phase = 0; phase < 2; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-        for (int c = phase; c < chunks; c += 2) {
+        for (int c = c_lo + ((c_lo & 1) != phase); c < c_hi; c += 2) {
           for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
             const int i = order[o];
             Vec<D> s = Vec<D>::Zero();
@@ -1084,6 +1083,7 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
             sum[i] += s;
           }
         }
+#pragma omp barrier
       }
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) sum[i] = shift_of(sum[i]);

@@ -13,6 +13,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <omp.h>
@@ -67,6 +68,18 @@ class NeighbourList {
   // then the odd ones, and every particle receives its pair terms in the
   // same order for any thread count. Empty for a full list.
   const std::vector<int>& chunks() const { return chunks_; }
+
+  // Inside a parallel region: this thread's share of the chunks, [lo, hi),
+  // a contiguous run, so that a thread finds the pair data the refresh (a
+  // static schedule over the storage order) wrote in its own cache. (Chunks
+  // dealt round-robin made the two-thread 2D case no faster than one thread
+  // on this machine: every chunk's pair data had been written by the other
+  // core.) A pass runs the chunks of one parity in its share, then, after a
+  // barrier, the other parity.
+  std::pair<int, int> thread_chunks() const {
+    const int k = static_cast<int>(chunks_.size()) - 1, nt = omp_get_num_threads(), t = omp_get_thread_num();
+    return {k * t / nt, k * (t + 1) / nt};
+  }
 
   // The particles in the order their lists are stored (cell by cell): a pass
   // over the pairs that visits particles in this order reads the pair arrays
