@@ -797,6 +797,7 @@ def jeffery():
     lines += _jeffery_imex_box_half_dt()
     lines += _jeffery_shifting_cells()
     lines += _jeffery_imex_box_shift_scaled()
+    lines += _jeffery_imex_shifting()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -2033,6 +2034,51 @@ def _jeffery_imex_box_shift_scaled():
                        if base else ".")), ""]
     lines += _cell_extrapolation(pts, "With A v_ref held, the mean period error against (a/L)^2, weighted by the "
                                       "ensembles' standard errors")
+    return lines
+
+
+def _jeffery_imex_shifting():
+    """The h = 0.05 mm imposed-limit 5 mm cell from jittered starts at other shifting strengths
+    (reports/data/jeffery/imex_shifting_A<A>/), beside imex_paper's A = 0.5 starts: the orbit against A."""
+    import glob
+    groups = {}
+    for d in sorted(glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*"))):
+        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
+            groups.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    if not groups:
+        return []
+    base = _jeffery_box_jitter_cells()
+    small = min(base) if base else None
+    if small is not None:
+        groups.setdefault(0.5, base[small])
+    by_seed = {A: {int(sm["parameters"]["seed"]): 100 * sm["results"]["period_error"] for sm in v}
+               for A, v in groups.items()}
+    lines = ["", "### The 5 mm cell at h = 0.05 mm against the shifting strength", "",
+             "The 5 mm cell of the jittered imposed-limit sweep (imex factor 30, h = 0.05 mm) at other shifting "
+             "strengths A, from the same starts (`scripts/regenerate_reports.sh jeffery_imex_shifting`; A = 0.5 is "
+             "the sweep's own ensemble). Mean +- standard deviation over the starts:", "",
+             "| A | starts | period error | half-period error | max angle error [deg] | fitted aspect | "
+             "change from A = 0.5, same starts | wall time [s] |", "|---|---|---|---|---|---|---|---|"]
+    fmt = lambda v, f: ("%s +- %s" % (f, f.replace("%+", "%"))) % _spread(v)[:2] if len(v) > 1 else f % v[0]
+    for A, v in sorted(groups.items()):
+        moves = [by_seed[A][k] - by_seed[0.5][k] for k in by_seed[A] if 0.5 in by_seed and k in by_seed[0.5]]
+        lines.append("| %.3g | %d | %s%% | %s%% | %s | %s | %s | %.0f |" % (
+            A, len(v), fmt([100 * sm["results"]["period_error"] for sm in v], "%+.2f"),
+            fmt([100 * sm["results"]["t180_error"] for sm in v], "%+.2f"),
+            fmt([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"),
+            fmt([sm["results"]["fitted_aspect"] for sm in v], "%.4f"),
+            ("%+.2f +- %.2f (%d)" % (sum(moves) / len(moves), _spread(moves)[1] / math.sqrt(len(moves)), len(moves))
+             if len(moves) >= 2 else "-") if A != 0.5 else "-",
+            sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+    lines.append("")
+    pts = [(A, sum(100 * sm["results"]["period_error"] for sm in v) / len(v),
+            _spread([100 * sm["results"]["period_error"] for sm in v])[1] / math.sqrt(len(v)))
+           for A, v in sorted(groups.items()) if len(v) >= 2]
+    if len(pts) >= 3:
+        a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+        lines += ["A line through the ensembles' means (weighted by their standard errors): %+.2f +- %.2f points per "
+                  "unit A, %+.2f +- %.2f%% at A -> 0 (an extrapolation past the unshifted cell's disorder, which "
+                  "at h = 0.1 mm ruins the orbit: 'The ellipse against the particle shifting')." % (b0, sb, a0, sa), ""]
     return lines
 
 

@@ -404,6 +404,16 @@ jeffery_imex_box_shift_scaled() {
 10e-3:2:shifting=0.25 10e-3:3:shifting=0.25 7.5e-3:1:shifting=0.3333333333 7.5e-3:2:shifting=0.3333333333 \
 7.5e-3:3:shifting=0.3333333333}"
 }
+# The orbit against the shifting strength at h = 0.05 mm in the 5 mm cell:
+# imex_paper's jittered factor-30 starts (A = 0.5) again at A =
+# JEFFERY_IMEX_SHIFTING (default 0.25 and 1), seeds 1-3, data in
+# reports/data/jeffery/imex_shifting_A<A>/; ~5 min a run on one core.
+jeffery_imex_shifting() {
+  local A
+  for A in ${JEFFERY_IMEX_SHIFTING:-0.25 1}; do
+    jeffery_jittered_cells "imex_shifting_A$A" imposed "${JEFFERY_IMEX_SHIFTING_SEEDS:-5e-3:1 5e-3:2 5e-3:3}" shifting="$A"
+  done
+}
 # The same question at h = 0.1 mm (a screen: ~2 min a run): jeffery_shifting's
 # half-period runs (jittered) in the 5 and 10 mm cells at A = 0.5 and, in
 # the 10 mm cell, at A = 0.25. (Not 7.5 mm: 75 spacings put the cell centre
@@ -1088,6 +1098,7 @@ for r in "$@"; do
     jeffery_imex_box_half_dt) jeffery_imex_box_half_dt; report=jeffery ;;
     jeffery_imex_box_shift_scaled) jeffery_imex_box_shift_scaled; report=jeffery ;;
     jeffery_shifting_cells) jeffery_shifting_cells; report=jeffery ;;
+    jeffery_imex_shifting) jeffery_imex_shifting; report=jeffery ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
