@@ -4360,8 +4360,52 @@ def batchelor():
     if result_head:
         summary[2:2] = result_head + ["- The sets below, in the order the method was built up:"]
     lines[at:at] = summary + result_lines
+    lines += _batchelor_shifting(base, load)
     with open(os.path.join(ROOT, "reports", "batchelor.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+
+
+def _batchelor_shifting(base, load):
+    """Seed 1's spheres at phi 0.075 and the solvent at 4 and 6 across, at shifting strengths A, strain 1.5
+    (reports/data/batchelor/shifting/): eta_rel over strain 0.5-1.5 against A."""
+    import glob
+    runs = {}
+    for path in glob.glob(os.path.join(base, "shifting", "summary_across*_A*_phi*.json")):
+        sm, _ = load(path)
+        pr = sm["parameters"]
+        runs[(round(0.32e-3 / float(pr["h"])), float(pr["shifting"]), float(pr["phi"]))] = sm
+    cells = sorted({(a, A) for a, A, phi in runs if phi > 0 and (a, A, 0.0) in runs})
+    if not cells:
+        return []
+    lines = ["", "## The viscosity against the particle shifting", "",
+             "The Jeffery orbit's period moves by -3.4 points per unit of the shifting strength A (reports/jeffery.md). "
+             "The same test here: seed 1's spheres of the same-spheres set at phi 0.075 and the solvent, at 4 and 6 "
+             "across, strain 1.5, at A = 0.25, 0.5 and 1 (`scripts/regenerate_reports.sh batchelor_shifting`); "
+             "eta_rel = the mean total stress over strain 0.5-1.5 / that of the solvent at the same A (the solvent "
+             "is a perfect lattice, which shifting does not move).", "",
+             "| across | A | eta_rel | against Batchelor at the placement's phi | (eta_rel - 1) / phi | wall time [s] |",
+             "|---|---|---|---|---|---|"]
+    by_across = {}
+    for a, A in cells:
+        sm, s0 = runs[(a, A, 0.075)], runs[(a, A, 0.0)]
+        phi = sm["results"]["phi_nominal"]
+        rel = sm["results"]["eta_eff"] / s0["results"]["eta_eff"]
+        b = 1 + 2.5 * phi + 6.2 * phi * phi
+        by_across.setdefault(a, []).append((A, rel, phi))
+        lines.append("| %d | %.3g | %.4f | %+.2f%% | %.3f | %.0f |" % (a, A, rel, 100 * (rel / b - 1), (rel - 1) / phi,
+                                                                       sm["wall_time_s"]))
+    lines.append("")
+    for a, v in sorted(by_across.items()):
+        if len(v) >= 2:
+            (A0, r0, phi), (A1, r1, _) = v[0], v[-1]
+            lines.append("- %d across: from A = %.3g to %.3g, (eta_rel - 1) / phi moves by %+.3f (%+.1f%% of its value "
+                         "at A = %.3g)." % (a, A0, A1, (r1 - r0) / phi, 100 * (r1 - r0) / (r0 - 1), A0))
+    lines += ["", "Milder than the orbit's (the increment moves by less than a fifth over this range of A, the "
+              "orbit's period by 2.8 points), but it does not vanish, and it falls only slowly with the resolution "
+              "here: the resolved k carries an uncertainty from the choice of A that the extrapolation in dx does "
+              "not remove." if all(abs(v[-1][1] - v[0][1]) / (v[0][1] - 1) < 0.2 for v in by_across.values() if len(v) >= 2)
+              else "Not mild: the choice of A moves the result by a fifth of the increment or more.", ""]
+    return lines
 
 
 def flow_field():

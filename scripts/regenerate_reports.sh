@@ -799,6 +799,31 @@ jeffery_smoothing() {
 # strain-1.5 run otherwise: no spheres, so nothing to place). The fractions
 # of all resolutions go through one queue, longest first, BATCHELOR_JOBS
 # (default 2) at a time: ~1 h on 2 cores for 8, 6, 4 across.
+# The suspension viscosity against the shifting strength A (the Jeffery
+# orbit moves by -3.4 points per unit A): seed 1's spheres at phi 0.075 and
+# the solvent, at 4 and 6 across (BATCHELOR_SHIFTING_ACROSS), A in
+# BATCHELOR_SHIFTING_A (default 0.25 0.5 1), strain 1.5; data in
+# reports/data/batchelor/shifting/; ~15 s (4 across) and ~2.5 min (6 across) a run.
+batchelor_shifting() {
+  local d=0.32e-3 dir=reports/data/batchelor/shifting across A phi tag
+  mkdir -p "$dir"
+  for across in ${BATCHELOR_SHIFTING_ACROSS:-6 4}; do
+    for A in ${BATCHELOR_SHIFTING_A:-0.25 0.5 1}; do
+      for phi in 0.075 0; do
+        tag=across${across}_A${A}_phi$phi
+        wait_for_slot "${BATCHELOR_JOBS:-2}"
+        (
+          "$build"/slurry run studies/batchelor.lua phi="$phi" h="$(python3 -c "print($d / $across)")" box=1.28e-3 \
+            strain=1.5 seed=1 min_gap=0.04e-3 pressure_gradient=renormalised contact_range=0.02e-3 \
+            contact_strength=10 shifting="$A" --threads 1 --out "out/report_batchelor_shifting/$tag" --quiet
+          cp "out/report_batchelor_shifting/$tag/stress.csv" "$dir/stress_$tag.csv"
+          cp "out/report_batchelor_shifting/$tag/summary.json" "$dir/summary_$tag.json"
+        ) &
+      done
+    done
+  done
+  wait
+}
 batchelor_fixed() {
   local d=0.32e-3 gap=${BATCHELOR_FIXED_GAP:-0.04e-3} contact=${BATCHELOR_FIXED_CONTACT:-0.02e-3}
   local strain=${BATCHELOR_FIXED_STRAIN:-3} across dir solvent out
@@ -1099,6 +1124,7 @@ for r in "$@"; do
     jeffery_imex_box_shift_scaled) jeffery_imex_box_shift_scaled; report=jeffery ;;
     jeffery_shifting_cells) jeffery_shifting_cells; report=jeffery ;;
     jeffery_imex_shifting) jeffery_imex_shifting; report=jeffery ;;
+    batchelor_shifting) batchelor_shifting; report=batchelor ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
     batchelor_shifted) batchelor_shifted; report=batchelor ;;
