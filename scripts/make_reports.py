@@ -4400,8 +4400,16 @@ def _batchelor_shifting(base, load):
             (A0, r0, phi), (A1, r1, _) = v[0], v[-1]
             lines.append("- %d across: from A = %.3g to %.3g, (eta_rel - 1) / phi moves by %+.3f (%+.1f%% of its value "
                          "at A = %.3g)." % (a, A0, A1, (r1 - r0) / phi, 100 * (r1 - r0) / (r0 - 1), A0))
-    lines += ["", "Milder than the orbit's (the increment moves by less than a fifth over this range of A, the "
-              "orbit's period by 2.8 points), but it does not vanish, and it falls only slowly with the resolution "
+    orbit = {}
+    for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*")):
+        v = [sm["results"]["period_error"] for _, sm, _ in _summary_runs(os.path.relpath(d, DATA))]
+        if v:
+            orbit[float(os.path.basename(d)[len("imex_shifting_A"):])] = 100 * sum(v) / len(v)
+    span = ("the orbit's period by %.1f points from A = %.3g to %.3g" % (
+        abs(orbit[max(orbit)] - orbit[min(orbit)]), min(orbit), max(orbit)) if len(orbit) >= 2 else
+        "the orbit's period by points")
+    lines += ["", ("Milder than the orbit's (the increment moves by less than a fifth over this range of A, %s), "
+                   % span) + "but it does not vanish, and it falls only slowly with the resolution "
               "here: the resolved k carries an uncertainty from the choice of A that the extrapolation in dx does "
               "not remove." if all(abs(v[-1][1] - v[0][1]) / (v[0][1] - 1) < 0.2 for v in by_across.values() if len(v) >= 2)
               else "Not mild: the choice of A moves the result by a fifth of the increment or more.", ""]
