@@ -1702,12 +1702,23 @@ def _jeffery_imex_box_imposed():
     return lines
 
 
+def _runs_by_cell(subdir):
+    """{cell edge [m]: [summary]} of the Jeffery runs in reports/data/<subdir>/."""
+    cells = {}
+    for _, sm, _ in _summary_runs(subdir):
+        cells.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    return cells
+
+
+def _mean_sd(v, f):
+    """'mean +- sd' of v in format f (its sign flag dropped for the sd), or the one value alone."""
+    return ("%s +- %s" % (f, f.replace("%+", "%"))) % _spread(v)[:2] if len(v) > 1 else f % v[0]
+
+
 def _jeffery_box_jitter_cells():
     """The jittered imposed-limit box sweep's runs by cell edge: imex_box_jitter/, and for the 5 mm cell
     imex_paper's factor-30 jittered runs at the default tolerance ({} without the sweep's own runs)."""
-    cells = {}
-    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_jitter")):
-        cells.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    cells = _runs_by_cell(os.path.join("jeffery", "imex_box_jitter"))
     if not cells:
         return {}
     for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_paper")):
@@ -1796,9 +1807,7 @@ def _jeffery_ensemble_table(groups):
 def _jeffery_imex_box_peculiar_jitter():
     """The box sweep's 5 and 10 mm cells from jittered starts with the peculiar advective limit (the same dt in
     both; reports/data/jeffery/imex_box_peculiar_jitter/), beside the imposed-limit ensembles."""
-    pec = {}
-    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_peculiar_jitter")):
-        pec.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    pec = _runs_by_cell(os.path.join("jeffery", "imex_box_peculiar_jitter"))
     pec = {L: v for L, v in pec.items() if len(v) >= 2}
     if len(pec) < 2:
         return []
@@ -1836,9 +1845,7 @@ def _jeffery_imex_box_half_dt():
     """The imposed-limit jittered cells again at half the step (reports/data/jeffery/imex_box_half_dt/:
     dt_safety 0.45 for 0.9, the same seeds), each run paired with its seed's run at the full step
     (_jeffery_box_jitter_cells), the period extrapolated to dt -> 0 seed by seed and then to an infinite cell."""
-    half = {}
-    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_half_dt")):
-        half.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    half = _runs_by_cell(os.path.join("jeffery", "imex_box_half_dt"))
     if not half:
         return []
     full = _jeffery_box_jitter_cells()
@@ -1865,11 +1872,10 @@ def _jeffery_imex_box_half_dt():
         change = [b - c for c, b in zip(e_full, e_half)]
         e1 = [2 * b - c for c, b in zip(e_full, e_half)]
         e2 = [(4 * b - c) / 3 for c, b in zip(e_full, e_half)]
-        fmt = lambda v, pct: ("%+.2f +- %.2f" % _spread(v)[:2] if len(v) > 1 else "%+.2f" % v[0]) + ("%" if pct else "")
-        ma = fmt([h["results"]["max_angle_error_deg"] for _, h in pairs], False).lstrip("+")
+        ma = _mean_sd([h["results"]["max_angle_error_deg"] for _, h in pairs], "%.2f")
         lines.append("| %g | %d | %.3g, %.3g | %s | %s | %.0f |" % (
             L * 1e3, len(pairs), pairs[0][0]["results"]["dt"], pairs[0][1]["results"]["dt"],
-            " | ".join(fmt(v, True) for v in (e_full, e_half, change, e1, e2)), ma,
+            " | ".join(_mean_sd(v, "%+.2f") + "%" for v in (e_full, e_half, change, e1, e2)), ma,
             sum(h["results"]["wall_time_s"] for _, h in pairs) / len(pairs)))
         if len(pairs) >= 2:
             se = lambda v: _spread(v)[1] / math.sqrt(len(v))
@@ -1967,9 +1973,7 @@ def _jeffery_imex_box_shift_scaled():
     """The h = 0.05 mm imposed-limit jittered cells with A scaled by 5 mm / L
     (reports/data/jeffery/imex_box_shift_scaled/; the 5 mm cell: imex_paper's at A = 0.5), extrapolated to an
     infinite cell as the sweep with A = 0.5 was."""
-    scaled = {}
-    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_box_shift_scaled")):
-        scaled.setdefault(float(sm["parameters"]["box"]), []).append(sm)
+    scaled = _runs_by_cell(os.path.join("jeffery", "imex_box_shift_scaled"))
     if not scaled:
         return []
     same = _jeffery_box_jitter_cells()
@@ -1986,8 +1990,7 @@ def _jeffery_imex_box_shift_scaled():
              "| cell [mm] | (a/L)^2 | A | starts | period error | half-period error | max angle error [deg] | "
              "fitted aspect | at A = 0.5: period error | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
     pts, paired, change = [], [], []
-    fmt = lambda v, f, unit: (("%s +- %s" % (f, f.replace("%+", "%"))) % _spread(v)[:2] if len(v) > 1
-                              else f % v[0]) + unit
+    fmt = lambda v, f, unit: _mean_sd(v, f) + unit
     for L, v in sorted(cells.items()):
         pe = [100 * sm["results"]["period_error"] for sm in v]
         ref = ([100 * sm["results"]["period_error"] for sm in same[L]] if L in same and L != small else None)
@@ -2059,7 +2062,7 @@ def _jeffery_imex_shifting():
              "the sweep's own ensemble). Mean +- standard deviation over the starts:", "",
              "| A | starts | period error | half-period error | max angle error [deg] | fitted aspect | "
              "change from A = 0.5, same starts | wall time [s] |", "|---|---|---|---|---|---|---|---|"]
-    fmt = lambda v, f: ("%s +- %s" % (f, f.replace("%+", "%"))) % _spread(v)[:2] if len(v) > 1 else f % v[0]
+    fmt = _mean_sd
     for A, v in sorted(groups.items()):
         moves = [by_seed[A][k] - by_seed[0.5][k] for k in by_seed[A] if 0.5 in by_seed and k in by_seed[0.5]]
         lines.append("| %.3g | %d | %s%% | %s%% | %s | %s | %s | %.0f |" % (

@@ -417,7 +417,7 @@ SLURRY_ISA_CLONES void Scene<D>::density_summation_half(double w0) {
     for (int i = 0; i < n; ++i) rho[i] = m[i] * w0;
     const auto [c_lo, c_hi] = nl.thread_chunks();
     for (int phase = 0; phase < 2; ++phase) {
-      for (int c = c_lo + ((c_lo & 1) != phase); c < c_hi; c += 2) {
+      for (int c = NeighbourList<D>::first_of_phase(c_lo, phase); c < c_hi; c += 2) {
         for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
           const int i = order[o];
           const double mi = m[i];
@@ -738,7 +738,7 @@ SLURRY_ISA_CLONES double Scene<D>::morris_forces_half(const std::vector<Vec<D>>&
     }
     const auto [c_lo, c_hi] = nl.thread_chunks();
     for (int phase = 0; phase < 2; ++phase) {
-      for (int c = c_lo + ((c_lo & 1) != phase); c < c_hi; c += 2) {
+      for (int c = NeighbourList<D>::first_of_phase(c_lo, phase); c < c_hi; c += 2) {
         for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
           const int i = order[o];
           const double mi = m[i], pi = pr2[i], eta2_i = eta2 * inv_rho[i];
@@ -1069,7 +1069,7 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
     {
       const auto [c_lo, c_hi] = nl.thread_chunks();
       for (int phase = 0; phase < 2; ++phase) {
-        for (int c = c_lo + ((c_lo & 1) != phase); c < c_hi; c += 2) {
+        for (int c = NeighbourList<D>::first_of_phase(c_lo, phase); c < c_hi; c += 2) {
           for (int o = chunk[c]; o < chunk[c + 1]; ++o) {
             const int i = order[o];
             Vec<D> s = Vec<D>::Zero();

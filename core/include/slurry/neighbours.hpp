@@ -80,6 +80,8 @@ class NeighbourList {
     const int k = static_cast<int>(chunks_.size()) - 1, nt = omp_get_num_threads(), t = omp_get_thread_num();
     return {k * t / nt, k * (t + 1) / nt};
   }
+  // The first chunk of parity `phase` (0: even, 1: odd) at or after chunk lo.
+  static int first_of_phase(int lo, int phase) { return lo + ((lo & 1) != phase); }
 
   // The particles in the order their lists are stored (cell by cell): a pass
   // over the pairs that visits particles in this order reads the pair arrays
