@@ -87,6 +87,9 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.fluid.tait_gamma = opt_number(L, f, fluid, "tait_gamma");
   lua_pop(L, 1);
   c.fluid.shifting = opt_number(L, t, opt, "shifting");
+  c.fluid.shifting_near_bodies = opt_choice(L, t, opt, "shifting_near_bodies") == "tangential"
+                                     ? FluidConfig::NearBodies::tangential
+                                     : FluidConfig::NearBodies::full;
   c.shear_rate = opt_number(L, t, opt, "shear_rate");
   c.dt_safety = opt_number(L, t, opt, "dt_safety");
   c.jitter = opt_number(L, t, opt, "jitter");

@@ -24,7 +24,12 @@ local model    = param("viscosity_model", "stabilised", "viscous operator",
 local samples  = param("samples", 400, "orientation samples per period")
 local stabilisation = param("stabilisation", 1.0,
   "stabilised model: strength of the damping of the part of v_ij the velocity gradient does not explain", { min = 0, max = 10 })
-local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off); per unit strain it moves a "
+  .. "particle by A L / 2h smoothing lengths (times |h grad C|), so hold A L / h when comparing cells or resolutions",
+  { min = 0 })
+local shifting_near_bodies = param("shifting_near_bodies", "full",
+  "the shift of fluid particles next to the body: full, or tangential (no component towards or away from it)",
+  { choices = { "full", "tangential" } })
 local pressure_gradient = param("pressure_gradient", "symmetric",
   "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit only; docs/options.md)",
   { choices = { "symmetric", "renormalised" } })
@@ -64,7 +69,7 @@ end
 local sim = slurry.scene{
   dim = dim, box = dim == 3 and { L, L, Lz } or { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
-  shear_rate = rate, shifting = shifting, integrator = integrator, dt_safety = dt_safety,
+  shear_rate = rate, shifting = shifting, shifting_near_bodies = shifting_near_bodies, integrator = integrator, dt_safety = dt_safety,
   pressure_gradient = pressure_gradient, stabilisation = model == "stabilised" and stabilisation or nil,
   jitter = jitter, seed = seed,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
@@ -133,7 +138,11 @@ local results = {
   max_angle_error_deg = max_err, rms_angle_error_deg = math.sqrt(sum2 / math.max(n, 1)),
   particles = sim:particle_count(), body_particles = body:particle_count(),
   steps = stats.steps, wall_time_s = stats.wall_time_s, Re = Re, Re_cell = stats.Re, Mach = stats.Mach,
-  density = rho, aspect = r, c = dim == 3 and c3 or nil, shifting = shifting, rho_min = stats.rho_min, rho_max = stats.rho_max,
+  density = rho, aspect = r, c = dim == 3 and c3 or nil, shifting = shifting,
+  -- The shifting per unit strain in smoothing lengths, S = A v_ref / (rate h)
+  -- with v_ref = rate L / 2: what sets the orbit's shifting error at one cell
+  -- (reports/jeffery.md, 'The orbit against the shifting per unit strain').
+  shifting_per_strain = shifting * L / (2 * h), rho_min = stats.rho_min, rho_max = stats.rho_max,
   integrator = integrator, dt = stats.dt_max, operator_applications_per_step = stats.operator_applications_per_step,
   sound_speed = info.sound_speed, stiffness_K = stiffness_K,
 }

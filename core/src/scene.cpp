@@ -1089,16 +1089,21 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
       for (int i = 0; i < n; ++i) sum[i] = shift_of(sum[i]);
     }
   } else {
+    const bool bodies = !body_of_.empty();
+    const bool tangential = bodies && config_.fluid.shifting_near_bodies == FluidConfig::NearBodies::tangential;
 #pragma omp parallel for schedule(static)
     for (int o = 0; o < n; ++o) {
       const int i = order[o];
-      if (!body_of_.empty() && body_of_[i] >= 0) continue;
-      Vec<D> s = Vec<D>::Zero();
+      if (bodies && body_of_[i] >= 0) continue;
+      Vec<D> s = Vec<D>::Zero(), normal = Vec<D>::Zero();
       for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
         const int j = nl.index[k];
         const double q = nl.w[k] * inv_w_dx;
         s += vol[j] * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
+        if (tangential && body_of_[j] >= 0) normal += vol[j] * nl.f[k] * nl.d[k];
       }
+      const double nn = normal.squaredNorm();
+      if (nn > 0) s -= (s.dot(normal) / nn) * normal;  // FluidConfig::shifting_near_bodies
       shift[i] = shift_of(s);
     }
   }

@@ -8,9 +8,11 @@
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "shear_cells.hpp"
+#include "slurry/kernels.hpp"
 #include "slurry/scene.hpp"
 
 using namespace slurry;
@@ -242,6 +244,84 @@ BOOST_AUTO_TEST_CASE(shifting_leaves_a_sheared_lattice_alone) {
   }
   BOOST_TEST_MESSAGE("shifting on the sheared lattice: max position difference " << err / 1e-4 << " dx");
   BOOST_TEST(err < 1e-12 * 1e-4);
+}
+
+BOOST_AUTO_TEST_CASE(tangential_shifting_moves_no_fluid_towards_a_body) {
+  // FluidConfig::shifting_near_bodies = tangential: a fluid particle within a
+  // member's support shifts only across the body's surface normal
+  // n_i = sum_{j in body} V_j grad_i W_ij. After one step the A > 0 scene
+  // differs from the A = 0 one by the shift alone (the drift and the pair data
+  // it reads are the same), so the test reads the shifts off the positions
+  // and n from the start's positions and densities. Jittered 5% of dx around
+  // a disk 10 across. Measured: normal part of the shift 2.1e-10 of its length
+  // (tangential; the test's n is summed in another order from the start's
+  // state, the pass's from the list's pair data), up to 0.999998 of it (full),
+  // 54 particles; away from the body both modes shift the same, bit for bit.
+  using NearBodies = FluidConfig::NearBodies;
+  auto run = [](double A, NearBodies mode) {
+    auto c = disk_cell(10, 2.0, 1.0);
+    c.jitter = 0.05;
+    c.seed = 3;
+    c.fluid.shifting = A;
+    c.fluid.shifting_near_bodies = mode;
+    auto s = std::make_unique<Scene<2>>(c);
+    s->add_body(make_ellipsoid<2>(0.5 * s->cell().L, Vec<2>::Constant(kD), Vec<2>(0, 1)));
+    s->set_body_velocity(0, Vec<2>::Zero(), 0.0);
+    return s;
+  };
+  auto ref = run(0.0, NearBodies::full);
+  const std::vector<Vec<2>> x0 = ref->positions();
+  const std::vector<double> rho0 = ref->densities(), m = ref->masses();
+  const std::vector<int> body_of = ref->body_of();
+  const double dt = 0.9 * ref->limits().chosen();
+  ref->step(dt);
+  const Cell<2>& cell = ref->cell();
+  const CubicSpline<2> kernel(disk_cell(10, 2.0, 1.0).h);
+  std::vector<Vec<2>> shift[2];
+  int k = 0;
+  for (NearBodies mode : {NearBodies::tangential, NearBodies::full}) {
+    auto s = run(1.0, mode);
+    s->step(dt);
+    for (size_t i = 0; i < x0.size(); ++i) {
+      int img;
+      shift[k].push_back(cell.displacement(s->positions()[i], ref->positions()[i], img));
+    }
+    ++k;
+  }
+  double worst_tangential = 0, worst_full = 0, away = 0;
+  int near = 0;
+  Cell<2> start = cell;
+  start.set_time(0);
+  for (size_t i = 0; i < x0.size(); ++i) {
+    if (body_of[i] >= 0) continue;
+    Vec<2> n = Vec<2>::Zero();
+    bool touches = false;
+    for (size_t j = 0; j < x0.size(); ++j) {
+      if (body_of[j] < 0) continue;
+      int img;
+      const Vec<2> d = start.displacement(x0[i], x0[j], img);
+      const double r = d.norm();
+      if (r >= kernel.support() || r == 0) continue;
+      touches = true;
+      n += (m[j] / rho0[j]) * kernel.dWdr(r) / r * d;
+    }
+    if (!touches) {
+      away = std::max(away, (shift[0][i] - shift[1][i]).norm());
+      continue;
+    }
+    ++near;
+    const Vec<2> nh = n.normalized();
+    if (shift[0][i].norm() > 0) worst_tangential = std::max(worst_tangential, std::fabs(shift[0][i].dot(nh)) / shift[0][i].norm());
+    if (shift[1][i].norm() > 0) worst_full = std::max(worst_full, std::fabs(shift[1][i].dot(nh)) / shift[1][i].norm());
+  }
+  BOOST_TEST_MESSAGE("tangential shifting: " << near << " fluid particles next to the body; normal part of the shift "
+                                             << worst_tangential << " (tangential), " << worst_full
+                                             << " (full) of its length; away from it the modes differ by " << away / 1e-4
+                                             << " dx");
+  BOOST_TEST(near > 20);
+  BOOST_TEST(worst_tangential < 1e-9);
+  BOOST_TEST(worst_full > 0.5);
+  BOOST_TEST(away == 0.0);
 }
 
 BOOST_AUTO_TEST_CASE(body_moves_with_a_uniform_flow) {

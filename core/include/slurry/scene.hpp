@@ -186,6 +186,12 @@ struct FluidConfig {
   // re-orders (eta -0.31% after 20 strain units) and the disk keeps 0.97 of its spin
   // (tests/unit/test_fluid.cpp, test_bodies.cpp, docs/bodies.md).
   double shifting = 0.5;
+  // Which part of the shift a fluid particle within a body member's support
+  // takes: full; or tangential, its component along the local body surface
+  // normal n = sum_{j in bodies} V_j grad_i W_ij removed (as Lind et al. 2012
+  // do at a free surface), so the shifting moves the fluid along the body but
+  // not towards or away from it. Elsewhere the shift is the same.
+  enum class NearBodies { full, tangential } shifting_near_bodies = NearBodies::full;
 };
 
 template <int D>
