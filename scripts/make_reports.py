@@ -798,6 +798,9 @@ def jeffery():
     lines += _jeffery_shifting_cells()
     lines += _jeffery_imex_box_shift_scaled()
     lines += _jeffery_imex_shifting()
+    lines += _jeffery_imex_fine()
+    lines += _jeffery_imex_tangential()
+    lines += _jeffery_shifting_strain()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -2076,13 +2079,279 @@ def _jeffery_imex_shifting():
     lines.append("")
     pts = [(A, sum(100 * sm["results"]["period_error"] for sm in v) / len(v),
             _spread([100 * sm["results"]["period_error"] for sm in v])[1] / math.sqrt(len(v)))
-           for A, v in sorted(groups.items()) if len(v) >= 2]
+           for A, v in sorted(groups.items()) if len(v) >= 2 and A > 0]
     if len(pts) >= 3:
         a0, b0, sa, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
-        lines += ["A line through the ensembles' means (weighted by their standard errors): %+.2f +- %.2f points per "
-                  "unit A, %+.2f +- %.2f%% at A -> 0 (an extrapolation past the unshifted cell's disorder, which "
-                  "at h = 0.1 mm ruins the orbit: 'The ellipse against the particle shifting')." % (b0, sb, a0, sa), ""]
+        lines += ["A line through the shifted ensembles' means (A > 0, weighted by their standard errors): %+.2f +- "
+                  "%.2f points per unit A, %+.2f +- %.2f%% at A -> 0." % (b0, sb, a0, sa)]
+        if 0.0 in groups:
+            v = [100 * sm["results"]["period_error"] for sm in groups[0.0]]
+            m = sum(v) / len(v)
+            lines += ["", "Without shifting (A = 0, %d starts) the period error is %s%%, max angle error %s deg, "
+                      "fitted aspect %s: %s" % (
+                          len(v), _mean_sd(v, "%+.2f"),
+                          _mean_sd([sm["results"]["max_angle_error_deg"] for sm in groups[0.0]], "%.1f"),
+                          _mean_sd([sm["results"]["fitted_aspect"] for sm in groups[0.0]], "%.3f"),
+                          "the orbit is not linear in A near 0, and the line's A -> 0 value is not what the unshifted "
+                          "cell gives. As at h = 0.1 mm ('The ellipse against the particle shifting'), without "
+                          "shifting the body turns far too slowly, so at this resolution the shifting cannot simply "
+                          "be turned off, and A = 0 is no reference to measure the shifting's error from."
+                          if abs(m - a0) > 3 * max(sa, _spread(v)[1] / math.sqrt(len(v)))
+                          else "within the line's A -> 0 value.")]
+        lines.append("")
     return lines
+
+
+def _jeffery_imex_tangential():
+    """The jittered 5 mm cell at h = 0.05 mm with shifting_near_bodies = tangential
+    (reports/data/jeffery/imex_tangential_A<A>/) beside the full shifting's ensembles at the same A and starts."""
+    import glob
+    tang = {}
+    for d in glob.glob(os.path.join(DATA, "jeffery", "imex_tangential_A*")):
+        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
+            tang.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    if not tang:
+        return []
+    full = {}
+    for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*")):
+        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
+            full.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    base = _jeffery_box_jitter_cells()
+    if base:
+        full.setdefault(0.5, base[min(base)])
+    pe = lambda v: [100 * sm["results"]["period_error"] for sm in v]
+    seed = lambda sm: int(sm["parameters"]["seed"])
+    lines = ["", "### The shifting along the body only", "",
+             "Is the orbit's dependence on A the shifting towards and away from the body? The jittered 5 mm cell "
+             "(h = 0.05 mm, imex factor 30, imposed limit, one period) with `shifting_near_bodies=tangential`: a "
+             "fluid particle within a member's support keeps only the part of its shift across the body's surface "
+             "normal n = sum over members of V_j grad W_ij (`scripts/regenerate_reports.sh jeffery_imex_tangential`), "
+             "beside the full shifting from the same starts. Mean +- standard deviation over the starts:", "",
+             "| A | shifting near the body | starts | period error | half-period error | max angle error [deg] | "
+             "fitted aspect | tangential - full, same starts | wall time [s] |", "|---|---|---|---|---|---|---|---|---|"]
+    for A in sorted(set(tang) | {A for A in full if A > 0 and A in tang}):
+        for mode, v in (("full", full.get(A, [])), ("tangential", tang[A])):
+            if not v:
+                continue
+            by = {seed(sm): 100 * sm["results"]["period_error"] for sm in full.get(A, [])}
+            moves = [100 * sm["results"]["period_error"] - by[seed(sm)] for sm in v if seed(sm) in by]
+            lines.append("| %.3g | %s | %d | %s%% | %s%% | %s | %s | %s | %.0f |" % (
+                A, mode, len(v), _mean_sd(pe(v), "%+.2f"),
+                _mean_sd([100 * sm["results"]["t180_error"] for sm in v], "%+.2f"),
+                _mean_sd([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"),
+                _mean_sd([sm["results"]["fitted_aspect"] for sm in v], "%.4f"),
+                (_mean_sd(moves, "%+.2f") + " (%d)" % len(moves)) if mode == "tangential" and moves else "-",
+                sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+    lines.append("")
+
+    def slope(groups):
+        pts = [(A, _spread(pe(v))[0], _spread(pe(v))[1] / math.sqrt(len(v))) for A, v in sorted(groups.items())
+               if len(v) >= 2 and A > 0]
+        if len(pts) < 2:
+            return None
+        if len(pts) == 2:
+            (A0, m0, s0), (A1, m1, s1) = pts
+            return (m1 - m0) / (A1 - A0), math.hypot(s0, s1) / (A1 - A0), [p[0] for p in pts]
+        _, b, _, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+        return b, sb, [p[0] for p in pts]
+    st = slope(tang)
+    sf = slope({A: v for A, v in full.items() if st and A in st[2]}) if st else None
+    mean_sd = lambda g: sum(_spread(pe(v))[1] for v in g) / len(g)
+    sd_t = mean_sd([v for v in tang.values() if len(v) > 1]) if any(len(v) > 1 for v in tang.values()) else 0
+    sd_f = mean_sd([full[A] for A in tang if len(full.get(A, [])) > 1]) if any(
+        len(full.get(A, [])) > 1 for A in tang) else 0
+    if st and sf:
+        lines.append("The period's slope in A over A = %s: %+.2f +- %.2f points per unit A with the full shifting, "
+                     "%+.2f +- %.2f with the tangential one near the body: %s" % (
+                         ", ".join("%.3g" % A for A in st[2]), sf[0], sf[1], st[0], st[1],
+                         "the normal part of the shift next to the body carries most of the orbit's dependence on A."
+                         if abs(st[0]) < 0.5 * abs(sf[0]) and abs(sf[0] - st[0]) > 2 * math.hypot(sf[1], st[1]) else
+                         ("the two slopes agree within their errors, and the tangential one is resolved from zero, "
+                          "so the dependence on A is not mainly the shifting towards and away from the body"
+                          if abs(st[0]) > 2 * st[1] else
+                          "the two slopes agree within their errors, but the tangential one is not resolved from "
+                          "zero either, so these starts do not tell how much of the dependence on A is the "
+                          "shifting towards and away from the body") + "%s." % (
+                             " (and without that part the starts scatter more: %.2f points against %.2f, the "
+                             "ensembles' standard deviations averaged)" % (sd_t, sd_f) if sd_t > 1.5 * sd_f else "")
+                         if abs(sf[0] - st[0]) < 2 * math.hypot(sf[1], st[1]) else
+                         "the tangential shifting changes the slope, but not by half."))
+        lines.append("")
+    return lines
+
+
+def _jeffery_shifting_strain():
+    """Every jittered one-period imex run with the imposed limit and full shifting at h <= 0.05 mm (the box
+    sweep's cells, the A v_ref-held cells, the 5 mm cell at other A and at h = 0.025 mm) by (h, cell, A), against
+    the shifting's strength per unit strain S = A L / 2h and the cell's (a/L)^2: one weighted fit of all."""
+    import glob
+    import numpy as np
+    sets = ["imex_box_jitter", "imex_box_shift_scaled", "imex_fine"] + [
+        os.path.basename(d) for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*"))]
+    groups = {}
+    for name in sets:
+        for _, sm, _ in _summary_runs(os.path.join("jeffery", name)):
+            pr = sm["parameters"]
+            if pr.get("shifting_near_bodies", "full") != "full" or not pr["shifting"] > 0:
+                continue
+            groups.setdefault((pr["h"], pr["box"], pr["shifting"]), []).append(sm)
+    for L, v in _jeffery_box_jitter_cells().items():  # the 5 mm cell's A = 0.5 starts (imex_paper)
+        for sm in v:
+            pr = sm["parameters"]
+            if pr["box"] == 5e-3 and (pr["h"], pr["box"], pr["shifting"]) not in groups:
+                groups.setdefault((pr["h"], pr["box"], pr["shifting"]), [])
+            if pr["box"] == 5e-3:
+                key = (pr["h"], pr["box"], pr["shifting"])
+                if sm not in groups[key]:
+                    groups[key].append(sm)
+    groups = {k: v for k, v in groups.items() if v}
+    fine = [k for k in groups if k[0] < 0.05e-3 - 1e-12]
+    if len(groups) < 5 or not fine:
+        return []
+    pe = lambda v: [100 * sm["results"]["period_error"] for sm in v]
+    # The starts' scatter pooled over the ensembles of two or more: every ensemble's standard error is that
+    # over sqrt(starts), so that the one-start ensembles are weighted too.
+    dof_in = sum(len(v) - 1 for v in groups.values() if len(v) > 1)
+    pooled = math.sqrt(sum(_spread(pe(v))[1] ** 2 * (len(v) - 1) for v in groups.values() if len(v) > 1) / dof_in)
+    a = None
+    rows, X, Y, W = [], [], [], []
+    S0 = 25.0
+    for (h, L, A), v in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2])):
+        a = v[0]["parameters"]["a"]
+        S = A * L / (2 * h)
+        m = sum(pe(v)) / len(v)
+        se = pooled / math.sqrt(len(v))
+        rows.append((h, L, A, S, len(v), m, se, (a / L) ** 2))
+        X.append([1.0, math.log2(S / S0), (a / L) ** 2, h / 0.05e-3 - 1])
+        Y.append(m)
+        W.append(1 / se ** 2)
+    X, Y, W = np.array(X), np.array(Y), np.array(W)
+
+    def fit(cols):
+        x = X[:, cols]
+        cov = np.linalg.inv(x.T @ (W[:, None] * x))
+        b = cov @ x.T @ (W * Y)
+        r = Y - x @ b
+        return b, np.sqrt(np.diag(cov)), float(r @ (W * r)), len(Y) - len(cols)
+    b, e, chi2, dof = fit([0, 1, 2])
+    lines = ["", "### The orbit against the shifting per unit strain", "",
+             "The shifting moves a particle by A h v_ref dt |grad C| a step, v_ref = |rate| L / 2, i.e. by S = A L / 2h "
+             "smoothing lengths per unit strain and unit |h grad C|: S grows with the cell and falls with h at one A "
+             "(the study's default A = 0.5 is S = 25 in the 5 mm cell at h = 0.05 mm, 50 at 10 mm or at h = 0.025 "
+             "mm). Every ensemble of jittered one-period runs above with the imposed limit and the full shifting, "
+             "by (h, cell, A); the standard errors from the starts' scatter pooled over the ensembles (%.2f points, "
+             "%d degrees of freedom) over sqrt(starts):" % (pooled, dof_in), "",
+             "| h [mm] | cell [mm] | A | S = A L / 2h | (a/L)^2 | starts | period error | the fit below |",
+             "|---|---|---|---|---|---|---|---|"]
+    for (h, L, A, S, n, m, se, x2), xr in zip(rows, X):
+        lines.append("| %g | %g | %.3g | %.1f | %.4f | %d | %+.2f +- %.2f%% | %+.2f%% |" % (
+            h * 1e3, L * 1e3, A, S, x2, n, m, se, float(xr[[0, 1, 2]] @ b)))
+    lines += ["", "A weighted fit of all %d ensembles, period error = e0 + b log2(S / %g) + c (a/L)^2: e0 = %+.2f +- "
+              "%.2f%%, b = %+.2f +- %.2f points per doubling of S, c = %+.1f +- %.1f points per unit (a/L)^2 "
+              "(chi^2 %.1f for %d degrees of freedom)." % (len(Y), S0, b[0], e[0], b[1], e[1], b[2], e[2], chi2, dof)]
+    if len({r[0] for r in rows}) > 1 and dof > 1:
+        b4, e4, chi4, dof4 = fit([0, 1, 2, 3])
+        lines.append("With a resolution term d (h / 0.05 mm - 1) besides, halving h at one S and one cell moves "
+                     "the period by -d/2 = %+.2f +- %.2f points (chi^2 %.1f for %d): %s" % (
+                         -b4[3] / 2, e4[3] / 2, chi4, dof4,
+                         "not resolved: at one S the two resolutions give the same period to within twice that "
+                         "error. So the orbit does not converge in h at fixed S over this range, and at fixed A "
+                         "(S doubles as h halves) it moves by b."
+                         if abs(b4[3]) < 2 * e4[3] else "the resolution has an effect of its own beside S."))
+    if chi2 / max(dof, 1) < 3:
+        x5 = (a / 5e-3) ** 2
+        lines.append("")
+        lines.append("So at h <= 0.05 mm the orbit's period is set by the shifting per unit strain and the cell: "
+                     "the images of the 5 mm cell shorten it by %.2f +- %.2f points (c (a/L)^2), and each doubling of "
+                     "S by %.2f. The box-free period error (the cell's term taken away) is e0 = %+.2f +- %.2f%% at "
+                     "S = %g, the study's default in the 5 mm cell at h = 0.05 mm: against the issue's target (under "
+                     "0.5%% once the box effect is extrapolated away) %s. It crosses zero near S = %.0f and is under "
+                     "0.5%% for S between about %.0f and %.0f; nothing but the orbit itself picks S in that band (the "
+                     "orbit's max angle error in the 5 mm cell is smallest at S = 25, where its images' error is "
+                     "offset), so choosing S there would be fitting the result to the target. Without shifting (S = "
+                     "0) the orbit is ruined ('The 5 mm cell at h = 0.05 mm against the shifting strength')." % (
+                         -b[2] * x5, e[2] * x5, -b[1], b[0], e[0], S0,
+                         "met" if abs(b[0]) + e[0] < 0.5 else "missed", S0 * 2 ** (-b[0] / b[1]),
+                         S0 * 2 ** ((0.5 - b[0]) / b[1]), S0 * 2 ** ((-0.5 - b[0]) / b[1])))
+    return lines + [""]
+
+
+def _jeffery_imex_fine():
+    """The 5 mm cell's jittered imposed-limit orbit at h = 0.025 mm (reports/data/jeffery/imex_fine/) at A = 0.5
+    and 1, beside the same settings at h = 0.05 mm: does the orbit's sensitivity to the shifting fall with h?"""
+    import glob
+    fine = {}
+    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_fine")):
+        fine.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    if not fine:
+        return []
+    coarse = {}
+    for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*")):
+        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
+            coarse.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    base = _jeffery_box_jitter_cells()
+    if base:
+        coarse.setdefault(0.5, base[min(base)])
+    pe = lambda v: [100 * sm["results"]["period_error"] for sm in v]
+    lines = ["", "### The 5 mm cell against the shifting strength at h = 0.025 mm", "",
+             "The jittered 5 mm cell of the two sections above (imex factor 30, imposed advective limit, one period) "
+             "at half the smoothing length, h = dx = 0.025 mm (200 spacings across, 36 across the minor axis; "
+             "`scripts/regenerate_reports.sh jeffery_imex_fine`), at A = %s (at one A the shifting per unit strain "
+             "A L / 2h doubles as h halves; see the next sections). Mean +- standard deviation over the starts:" % (
+                 ", ".join("%.3g" % A for A in sorted(fine))), "",
+             "| h [mm] | A | A L / 2h | starts | in the body | period error | half-period error | max angle error [deg] | "
+             "fitted aspect | dt [s] | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    # A L / 2h = A v_ref / (rate h): the shifting's speed per unit strain in smoothing lengths, which at one A
+    # doubles when h halves (v_ref is the wall speed, rate L / 2).
+    strength = lambda sm: sm["parameters"]["shifting"] * sm["parameters"]["box"] / (2 * sm["parameters"]["h"])
+    rows = [(0.05, A, v) for A, v in sorted(coarse.items()) if A > 0] + [(0.025, A, v) for A, v in sorted(fine.items())]
+    for h, A, v in rows:
+        lines.append("| %g | %.3g | %.1f | %d | %d | %s%% | %s%% | %s | %s | %.3g | %.0f |" % (
+            h, A, strength(v[0]), len(v), v[0]["results"]["body_particles"], _mean_sd(pe(v), "%+.2f"),
+            _mean_sd([100 * sm["results"]["t180_error"] for sm in v], "%+.2f"),
+            _mean_sd([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"),
+            _mean_sd([sm["results"]["fitted_aspect"] for sm in v], "%.4f"), v[0]["results"]["dt"],
+            sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+    lines.append("")
+
+    def slope(groups):
+        """Least squares slope of the mean period error against A (points per unit A) +- its standard error,
+        from the ensembles' means and standard errors; None without two ensembles of two starts."""
+        pts = [(A, _spread(pe(v))[0], _spread(pe(v))[1] / math.sqrt(len(v))) for A, v in sorted(groups.items())
+               if len(v) >= 2 and A > 0]
+        if len(pts) < 2:
+            return None
+        (A0, m0, s0), (A1, m1, s1) = pts[0], pts[-1]
+        if len(pts) == 2:
+            return (m1 - m0) / (A1 - A0), math.hypot(s0, s1) / (A1 - A0)
+        _, b, _, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+        return b, sb
+    common = {A: v for A, v in coarse.items() if A in fine}
+    s_c, s_f = slope(common), slope(fine)
+    if s_c and s_f:
+        lines.append("The period's slope in A over A = %s: %+.2f +- %.2f points per unit A at h = 0.05 mm, %+.2f +- "
+                     "%.2f at h = 0.025 mm (from the ensembles' means and standard errors)." % (
+                         ", ".join("%.3g" % A for A in sorted(fine)), s_c[0], s_c[1], s_f[0], s_f[1]))
+        if s_f[0] * s_c[0] > 0 and abs(s_f[0]) > 2 * s_f[1]:
+            p = math.log(s_c[0] / s_f[0]) / math.log(2)
+            lines.append("Halving h scales the sensitivity by %.2f, an order of %.2f in h: %s" % (
+                s_f[0] / s_c[0], p, "the shifting's effect on the orbit falls with the resolution, so the choice of "
+                "A is a resolution error that a finer h shrinks" if p > 0.5 else "the shifting's effect on the orbit "
+                "does not fall with the resolution: at fixed A it is not a discretisation error that a finer h "
+                "removes"))
+        else:
+            lines.append("At h = 0.025 mm the slope is not resolved from zero (within twice its standard error).")
+    for A in sorted(fine):
+        if A in coarse:
+            mf, mc = _spread(pe(fine[A]))[0], _spread(pe(coarse[A]))[0]
+            lines.append("At A = %.3g the mean period error goes from %+.2f%% (h = 0.05 mm) to %+.2f%% (h = 0.025 "
+                         "mm)." % (A, mc, mf))
+    for A in sorted(fine):
+        if 2 * A in coarse:  # the same shifting speed per unit strain in smoothing lengths
+            mf, mc = _spread(pe(fine[A]))[0], _spread(pe(coarse[2 * A]))[0]
+            lines.append("At the same A L / 2h (%.1f: A = %.3g at h = 0.05 mm, %.3g at h = 0.025 mm) it goes from "
+                         "%+.2f%% to %+.2f%%." % (strength(fine[A][0]), 2 * A, A, mc, mf))
+    return lines + [""]
 
 
 def _jeffery_imex_mach():
@@ -4406,8 +4675,9 @@ def _batchelor_shifting(base, load):
     orbit = {}
     for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*")):
         v = [sm["results"]["period_error"] for _, sm, _ in _summary_runs(os.path.relpath(d, DATA))]
-        if v:
-            orbit[float(os.path.basename(d)[len("imex_shifting_A"):])] = 100 * sum(v) / len(v)
+        A = float(os.path.basename(d)[len("imex_shifting_A"):])
+        if v and min(k[1] for k in cells) <= A <= max(k[1] for k in cells):  # the range of A run here
+            orbit[A] = 100 * sum(v) / len(v)
     span = ("the orbit's period by %.1f points from A = %.3g to %.3g" % (
         abs(orbit[max(orbit)] - orbit[min(orbit)]), min(orbit), max(orbit)) if len(orbit) >= 2 else
         "the orbit's period by points")

@@ -414,6 +414,37 @@ jeffery_imex_shifting() {
     jeffery_jittered_cells "imex_shifting_A$A" imposed "${JEFFERY_IMEX_SHIFTING_SEEDS:-5e-3:1 5e-3:2 5e-3:3}" shifting="$A"
   done
 }
+# Is the orbit's sensitivity to A the shifting across the body's surface?
+# The jittered 5 mm cell of jeffery_imex_shifting with
+# shifting_near_bodies=tangential (no shift towards or away from the body
+# within a member's support) at A = JEFFERY_IMEX_TANGENTIAL (default 0.25,
+# 0.5, 1), seeds 1 and 2; data in reports/data/jeffery/imex_tangential_A<A>/;
+# ~4 min a run on one core.
+jeffery_imex_tangential() {
+  local A
+  for A in ${JEFFERY_IMEX_TANGENTIAL:-0.5 1 0.25}; do
+    jeffery_jittered_cells "imex_tangential_A$A" imposed "${JEFFERY_IMEX_TANGENTIAL_SEEDS:-5e-3:1 5e-3:2}" \
+      shifting="$A" shifting_near_bodies=tangential
+  done
+}
+# Does the orbit's sensitivity to A fall with the resolution? The same
+# 5 mm cell and jittered starts at h = 0.025 mm (200 spacings across, 40k
+# particles; ~25-30 min a run on one core). At one A the shifting per unit
+# strain, S = A L / 2h, doubles as h halves, so A = 0.125 and 0.25 here are
+# h = 0.05 mm's S at A = 0.25 and 0.5. JEFFERY_IMEX_FINE lists A:seed;
+# data in reports/data/jeffery/imex_fine/.
+jeffery_imex_fine() {
+  local dir=reports/data/jeffery/imex_fine spec A seed
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_IMEX_FINE:-0.125:1 0.125:2 0.25:1 0.25:2 0.5:1 0.5:2 1:1}; do
+    IFS=: read -r A seed <<< "$spec"
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    jeffery_run "out/report_jeffery_imex_fine/A${A}_seed$seed" "$dir" "A${A}_seed$seed" h=0.025e-3 box=5e-3 \
+      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 jitter=0.01 \
+      seed="$seed" shifting="$A" &
+  done
+  wait
+}
 # The same question at h = 0.1 mm (a screen: ~2 min a run): jeffery_shifting's
 # half-period runs (jittered) in the 5 and 10 mm cells at A = 0.5 and, in
 # the 10 mm cell, at A = 0.25. (Not 7.5 mm: 75 spacings put the cell centre
@@ -1124,6 +1155,8 @@ for r in "$@"; do
     jeffery_imex_box_shift_scaled) jeffery_imex_box_shift_scaled; report=jeffery ;;
     jeffery_shifting_cells) jeffery_shifting_cells; report=jeffery ;;
     jeffery_imex_shifting) jeffery_imex_shifting; report=jeffery ;;
+    jeffery_imex_fine) jeffery_imex_fine; report=jeffery ;;
+    jeffery_imex_tangential) jeffery_imex_tangential; report=jeffery ;;
     batchelor_shifting) batchelor_shifting; report=batchelor ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
