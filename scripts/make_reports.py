@@ -2043,20 +2043,33 @@ def _jeffery_imex_box_shift_scaled():
     return lines
 
 
+def _runs_by_shifting(*patterns):
+    """The Jeffery run sets in reports/data/jeffery/<pattern> (glob patterns), by shifting strength A."""
+    import glob
+    groups = {}
+    for pattern in patterns:
+        for d in sorted(glob.glob(os.path.join(DATA, "jeffery", pattern))):
+            for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
+                groups.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    return groups
+
+
+def _jeffery_5mm_by_shifting():
+    """The jittered imposed-limit 5 mm cell at h = 0.05 mm by A: imex_shifting_A<A>/, and at A = 0.5 the box
+    sweep's own ensemble."""
+    groups = _runs_by_shifting("imex_shifting_A*")
+    base = _jeffery_box_jitter_cells()
+    if base:
+        groups.setdefault(0.5, base[min(base)])
+    return groups
+
+
 def _jeffery_imex_shifting():
     """The h = 0.05 mm imposed-limit 5 mm cell from jittered starts at other shifting strengths
     (reports/data/jeffery/imex_shifting_A<A>/), beside imex_paper's A = 0.5 starts: the orbit against A."""
-    import glob
-    groups = {}
-    for d in sorted(glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*"))):
-        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
-            groups.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
-    if not groups:
+    if not _runs_by_shifting("imex_shifting_A*"):
         return []
-    base = _jeffery_box_jitter_cells()
-    small = min(base) if base else None
-    if small is not None:
-        groups.setdefault(0.5, base[small])
+    groups = _jeffery_5mm_by_shifting()
     by_seed = {A: {int(sm["parameters"]["seed"]): 100 * sm["results"]["period_error"] for sm in v}
                for A, v in groups.items()}
     lines = ["", "### The 5 mm cell at h = 0.05 mm against the shifting strength", "",
@@ -2105,20 +2118,10 @@ def _jeffery_imex_shifting():
 def _jeffery_imex_tangential():
     """The jittered 5 mm cell at h = 0.05 mm with shifting_near_bodies = tangential
     (reports/data/jeffery/imex_tangential_A<A>/) beside the full shifting's ensembles at the same A and starts."""
-    import glob
-    tang = {}
-    for d in glob.glob(os.path.join(DATA, "jeffery", "imex_tangential_A*")):
-        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
-            tang.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    tang = _runs_by_shifting("imex_tangential_A*")
     if not tang:
         return []
-    full = {}
-    for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*")):
-        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
-            full.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
-    base = _jeffery_box_jitter_cells()
-    if base:
-        full.setdefault(0.5, base[min(base)])
+    full = _jeffery_5mm_by_shifting()
     pe = lambda v: [100 * sm["results"]["period_error"] for sm in v]
     seed = lambda sm: int(sm["parameters"]["seed"])
     lines = ["", "### The shifting along the body only", "",
@@ -2187,7 +2190,8 @@ def _jeffery_shifting_strain():
     import glob
     import numpy as np
     sets = ["imex_box_jitter", "imex_box_shift_scaled", "imex_fine"] + [
-        os.path.basename(d) for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*"))]
+        os.path.basename(d) for pattern in ("imex_shifting_A*", "imex_box_A*")
+        for d in glob.glob(os.path.join(DATA, "jeffery", pattern))]
     groups = {}
     for name in sets:
         for _, sm, _ in _summary_runs(os.path.join("jeffery", name)):
@@ -2195,16 +2199,11 @@ def _jeffery_shifting_strain():
             if pr.get("shifting_near_bodies", "full") != "full" or not pr["shifting"] > 0:
                 continue
             groups.setdefault((pr["h"], pr["box"], pr["shifting"]), []).append(sm)
-    for L, v in _jeffery_box_jitter_cells().items():  # the 5 mm cell's A = 0.5 starts (imex_paper)
-        for sm in v:
-            pr = sm["parameters"]
-            if pr["box"] == 5e-3 and (pr["h"], pr["box"], pr["shifting"]) not in groups:
-                groups.setdefault((pr["h"], pr["box"], pr["shifting"]), [])
-            if pr["box"] == 5e-3:
-                key = (pr["h"], pr["box"], pr["shifting"])
-                if sm not in groups[key]:
-                    groups[key].append(sm)
-    groups = {k: v for k, v in groups.items() if v}
+    for sm in _jeffery_box_jitter_cells().get(5e-3, []):  # the 5 mm cell's A = 0.5 starts (imex_paper)
+        pr = sm["parameters"]
+        key = (pr["h"], pr["box"], pr["shifting"])
+        if sm not in groups.setdefault(key, []):
+            groups[key].append(sm)
     fine = [k for k in groups if k[0] < 0.05e-3 - 1e-12]
     if len(groups) < 5 or not fine:
         return []
@@ -2258,6 +2257,11 @@ def _jeffery_shifting_strain():
                          "error. So the orbit does not converge in h at fixed S over this range, and at fixed A "
                          "(S doubles as h halves) it moves by b."
                          if abs(b4[3]) < 2 * e4[3] else "the resolution has an effect of its own beside S."))
+    # The smallest mean max angle error among the 5 mm cell's ensembles at h = 0.05 mm, and its S.
+    ang = sorted((sum(sm["results"]["max_angle_error_deg"] for sm in v) / len(v), A * L / (2 * h))
+                 for (h, L, A), v in groups.items() if L == 5e-3 and abs(h - 0.05e-3) < 1e-12)
+    best_angle = ("the smallest max angle error in the 5 mm cell at h = 0.05 mm, %.2f deg, is at S = %.1f, where "
+                  "the cell's images offset the shifting's error" % ang[0]) if ang else "no other measure either"
     if chi2 / max(dof, 1) < 3:
         x5 = (a / 5e-3) ** 2
         lines.append("")
@@ -2266,32 +2270,22 @@ def _jeffery_shifting_strain():
                      "S by %.2f. The box-free period error (the cell's term taken away) is e0 = %+.2f +- %.2f%% at "
                      "S = %g, the study's default in the 5 mm cell at h = 0.05 mm: against the issue's target (under "
                      "0.5%% once the box effect is extrapolated away) %s. It crosses zero near S = %.0f and is under "
-                     "0.5%% for S between about %.0f and %.0f; nothing but the orbit itself picks S in that band (the "
-                     "orbit's max angle error in the 5 mm cell is smallest at S = 25, where its images' error is "
-                     "offset), so choosing S there would be fitting the result to the target. Without shifting (S = "
-                     "0) the orbit is ruined ('The 5 mm cell at h = 0.05 mm against the shifting strength')." % (
+                     "0.5%% for S between about %.0f and %.0f; nothing but the orbit itself picks S in that band (%s), "
+                     "so choosing S there would be fitting the result to the target. Without shifting (S = 0) the "
+                     "orbit is ruined ('The 5 mm cell at h = 0.05 mm against the shifting strength')." % (
                          -b[2] * x5, e[2] * x5, -b[1], b[0], e[0], S0,
                          "met" if abs(b[0]) + e[0] < 0.5 else "missed", S0 * 2 ** (-b[0] / b[1]),
-                         S0 * 2 ** ((0.5 - b[0]) / b[1]), S0 * 2 ** ((-0.5 - b[0]) / b[1])))
+                         S0 * 2 ** ((0.5 - b[0]) / b[1]), S0 * 2 ** ((-0.5 - b[0]) / b[1]), best_angle))
     return lines + [""]
 
 
 def _jeffery_imex_fine():
-    """The 5 mm cell's jittered imposed-limit orbit at h = 0.025 mm (reports/data/jeffery/imex_fine/) at A = 0.5
-    and 1, beside the same settings at h = 0.05 mm: does the orbit's sensitivity to the shifting fall with h?"""
-    import glob
-    fine = {}
-    for _, sm, _ in _summary_runs(os.path.join("jeffery", "imex_fine")):
-        fine.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
+    """The 5 mm cell's jittered imposed-limit orbit at h = 0.025 mm (reports/data/jeffery/imex_fine/) at several A,
+    beside the same settings at h = 0.05 mm: does the orbit's sensitivity to the shifting fall with h?"""
+    fine = _runs_by_shifting("imex_fine")
     if not fine:
         return []
-    coarse = {}
-    for d in glob.glob(os.path.join(DATA, "jeffery", "imex_shifting_A*")):
-        for _, sm, _ in _summary_runs(os.path.relpath(d, DATA)):
-            coarse.setdefault(float(sm["parameters"]["shifting"]), []).append(sm)
-    base = _jeffery_box_jitter_cells()
-    if base:
-        coarse.setdefault(0.5, base[min(base)])
+    coarse = _jeffery_5mm_by_shifting()
     pe = lambda v: [100 * sm["results"]["period_error"] for sm in v]
     lines = ["", "### The 5 mm cell against the shifting strength at h = 0.025 mm", "",
              "The jittered 5 mm cell of the two sections above (imex factor 30, imposed advective limit, one period) "
@@ -2314,43 +2308,24 @@ def _jeffery_imex_fine():
             sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
     lines.append("")
 
-    def slope(groups):
-        """Least squares slope of the mean period error against A (points per unit A) +- its standard error,
-        from the ensembles' means and standard errors; None without two ensembles of two starts."""
-        pts = [(A, _spread(pe(v))[0], _spread(pe(v))[1] / math.sqrt(len(v))) for A, v in sorted(groups.items())
-               if len(v) >= 2 and A > 0]
-        if len(pts) < 2:
-            return None
-        (A0, m0, s0), (A1, m1, s1) = pts[0], pts[-1]
-        if len(pts) == 2:
-            return (m1 - m0) / (A1 - A0), math.hypot(s0, s1) / (A1 - A0)
-        _, b, _, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
-        return b, sb
-    common = {A: v for A, v in coarse.items() if A in fine}
-    s_c, s_f = slope(common), slope(fine)
-    if s_c and s_f:
-        lines.append("The period's slope in A over A = %s: %+.2f +- %.2f points per unit A at h = 0.05 mm, %+.2f +- "
-                     "%.2f at h = 0.025 mm (from the ensembles' means and standard errors)." % (
-                         ", ".join("%.3g" % A for A in sorted(fine)), s_c[0], s_c[1], s_f[0], s_f[1]))
-        if s_f[0] * s_c[0] > 0 and abs(s_f[0]) > 2 * s_f[1]:
-            p = math.log(s_c[0] / s_f[0]) / math.log(2)
-            lines.append("Halving h scales the sensitivity by %.2f, an order of %.2f in h: %s" % (
-                s_f[0] / s_c[0], p, "the shifting's effect on the orbit falls with the resolution, so the choice of "
-                "A is a resolution error that a finer h shrinks" if p > 0.5 else "the shifting's effect on the orbit "
-                "does not fall with the resolution: at fixed A it is not a discretisation error that a finer h "
-                "removes"))
-        else:
-            lines.append("At h = 0.025 mm the slope is not resolved from zero (within twice its standard error).")
     for A in sorted(fine):
         if A in coarse:
             mf, mc = _spread(pe(fine[A]))[0], _spread(pe(coarse[A]))[0]
             lines.append("At A = %.3g the mean period error goes from %+.2f%% (h = 0.05 mm) to %+.2f%% (h = 0.025 "
                          "mm)." % (A, mc, mf))
+    same_s = []
     for A in sorted(fine):
         if 2 * A in coarse:  # the same shifting speed per unit strain in smoothing lengths
             mf, mc = _spread(pe(fine[A]))[0], _spread(pe(coarse[2 * A]))[0]
+            same_s.append(mf - mc)
             lines.append("At the same A L / 2h (%.1f: A = %.3g at h = 0.05 mm, %.3g at h = 0.025 mm) it goes from "
                          "%+.2f%% to %+.2f%%." % (strength(fine[A][0]), 2 * A, A, mc, mf))
+    same_a = [_spread(pe(fine[A]))[0] - _spread(pe(coarse[A]))[0] for A in fine if A in coarse]
+    if same_s and same_a:
+        lines += ["", "Halving h moves the mean period by %+.2f .. %+.2f points at the same A and by %+.2f .. %+.2f "
+                  "at the same A L / 2h: the orbit follows the shifting per unit strain, not the resolution (the "
+                  "fit over all cells in 'The orbit against the shifting per unit strain' below)." % (
+                      min(same_a), max(same_a), min(same_s), max(same_s))]
     return lines + [""]
 
 

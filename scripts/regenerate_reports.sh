@@ -414,16 +414,27 @@ jeffery_imex_shifting() {
     jeffery_jittered_cells "imex_shifting_A$A" imposed "${JEFFERY_IMEX_SHIFTING_SEEDS:-5e-3:1 5e-3:2 5e-3:3}" shifting="$A"
   done
 }
+# The larger cells at other shifting strengths: the 10 mm cell of the
+# jittered imposed-limit sweep at A = JEFFERY_BOX_SHIFTING (default 0.125,
+# i.e. S = A L / 2h = 12.5 as the 5 mm cell's at A = 0.25), seeds
+# JEFFERY_BOX_SHIFTING_SEEDS (default 1 2); data in
+# reports/data/jeffery/imex_box_A<A>/; ~20 min a run on one core.
+jeffery_imex_box_shifting() {
+  local A
+  for A in ${JEFFERY_BOX_SHIFTING:-0.125}; do
+    jeffery_jittered_cells "imex_box_A$A" imposed "${JEFFERY_BOX_SHIFTING_SEEDS:-10e-3:1 10e-3:2}" shifting="$A"
+  done
+}
 # Is the orbit's sensitivity to A the shifting across the body's surface?
 # The jittered 5 mm cell of jeffery_imex_shifting with
 # shifting_near_bodies=tangential (no shift towards or away from the body
 # within a member's support) at A = JEFFERY_IMEX_TANGENTIAL (default 0.25,
-# 0.5, 1), seeds 1 and 2; data in reports/data/jeffery/imex_tangential_A<A>/;
+# 0.5, 1), seeds 1-3; data in reports/data/jeffery/imex_tangential_A<A>/;
 # ~4 min a run on one core.
 jeffery_imex_tangential() {
   local A
   for A in ${JEFFERY_IMEX_TANGENTIAL:-0.5 1 0.25}; do
-    jeffery_jittered_cells "imex_tangential_A$A" imposed "${JEFFERY_IMEX_TANGENTIAL_SEEDS:-5e-3:1 5e-3:2}" \
+    jeffery_jittered_cells "imex_tangential_A$A" imposed "${JEFFERY_IMEX_TANGENTIAL_SEEDS:-5e-3:1 5e-3:2 5e-3:3}" \
       shifting="$A" shifting_near_bodies=tangential
   done
 }
@@ -1157,6 +1168,7 @@ for r in "$@"; do
     jeffery_imex_shifting) jeffery_imex_shifting; report=jeffery ;;
     jeffery_imex_fine) jeffery_imex_fine; report=jeffery ;;
     jeffery_imex_tangential) jeffery_imex_tangential; report=jeffery ;;
+    jeffery_imex_box_shifting) jeffery_imex_box_shifting; report=jeffery ;;
     batchelor_shifting) batchelor_shifting; report=batchelor ;;
     batchelor) batchelor ;;
     batchelor_cells) batchelor_cells; report=batchelor ;;
