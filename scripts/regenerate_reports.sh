@@ -401,8 +401,8 @@ jeffery_imex_box_half_dt() {
 # (7.5 mm) a run on one core. The 5 mm cell is imex_paper's (A = 0.5).
 jeffery_imex_box_shift_scaled() {
   jeffery_jittered_cells imex_box_shift_scaled imposed "${JEFFERY_SHIFT_SCALED:-10e-3:1:shifting=0.25 \
-10e-3:2:shifting=0.25 10e-3:3:shifting=0.25 7.5e-3:1:shifting=0.3333333333 7.5e-3:2:shifting=0.3333333333 \
-7.5e-3:3:shifting=0.3333333333}"
+10e-3:2:shifting=0.25 10e-3:3:shifting=0.25 10e-3:4:shifting=0.25 7.5e-3:1:shifting=0.3333333333 \
+7.5e-3:2:shifting=0.3333333333}"
 }
 # The orbit against the shifting strength at h = 0.05 mm in the 5 mm cell:
 # imex_paper's jittered factor-30 starts (A = 0.5) again at A =
