@@ -357,6 +357,14 @@ jeffery_imex_box_jitter() {
 # one advective limit: runs into out/report_jeffery_<name>/, data into
 # reports/data/jeffery/<name>/; specs are cell:seed, or cell:seed:k=v,k=v
 # with parameters of that run alone; JEFFERY_JOBS at a time.
+# One jittered one-period imex run (factor 30, the given advective limit), the
+# set-up of the jittered cell sweeps below.
+jeffery_jittered_period() {  # out dir tag advective_speed seed [params...]
+  local out=$1 dir=$2 tag=$3 limit=$4 seed=$5
+  shift 5
+  jeffery_run "$out" "$dir" "$tag" "$@" integrator=imex implicit_acoustic_factor=30 \
+    implicit_advective_speed="$limit" periods=1 jitter=0.01 seed="$seed"
+}
 jeffery_jittered_cells() {  # name advective_speed "cell:seed[:k=v,...] ..." [params...]
   local name=$1 limit=$2 dir=reports/data/jeffery/$1 specs=$3 spec L seed extra
   shift 3
@@ -366,9 +374,8 @@ jeffery_jittered_cells() {  # name advective_speed "cell:seed[:k=v,...] ..." [pa
     IFS=: read -r L seed extra <<< "$spec"
     wait_for_slot "${JEFFERY_JOBS:-2}"
     # shellcheck disable=SC2086
-    jeffery_run "out/report_jeffery_$name/L${L}_seed$seed" "$dir" "L${L}_seed$seed" h=0.05e-3 box="$L" \
-      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed="$limit" periods=1 jitter=0.01 \
-      seed="$seed" "$@" ${extra//,/ } &
+    jeffery_jittered_period "out/report_jeffery_$name/L${L}_seed$seed" "$dir" "L${L}_seed$seed" "$limit" "$seed" \
+      h=0.05e-3 box="$L" "$@" ${extra//,/ } &
   done
   wait
 }
@@ -450,9 +457,8 @@ jeffery_imex_fine() {
   for spec in ${JEFFERY_IMEX_FINE:-0.125:1 0.125:2 0.25:1 0.25:2 0.5:1 0.5:2 1:1}; do
     IFS=: read -r A seed <<< "$spec"
     wait_for_slot "${JEFFERY_JOBS:-2}"
-    jeffery_run "out/report_jeffery_imex_fine/A${A}_seed$seed" "$dir" "A${A}_seed$seed" h=0.025e-3 box=5e-3 \
-      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 jitter=0.01 \
-      seed="$seed" shifting="$A" &
+    jeffery_jittered_period "out/report_jeffery_imex_fine/A${A}_seed$seed" "$dir" "A${A}_seed$seed" imposed "$seed" \
+      h=0.025e-3 box=5e-3 shifting="$A" &
   done
   wait
 }
@@ -489,9 +495,8 @@ jeffery_imex_mach() {
   mkdir -p "$dir"
   for seed in ${JEFFERY_MACH_SEEDS:-1 2 3}; do
     wait_for_slot "${JEFFERY_JOBS:-2}"
-    jeffery_run "out/report_jeffery_imex_mach/c$c0/seed$seed" "$dir" "c${c0}_seed$seed" h=0.05e-3 box=5e-3 \
-      integrator=imex implicit_acoustic_factor=30 implicit_advective_speed=imposed periods=1 jitter=0.01 \
-      seed="$seed" sound_speed="$c0" &
+    jeffery_jittered_period "out/report_jeffery_imex_mach/c$c0/seed$seed" "$dir" "c${c0}_seed$seed" imposed "$seed" \
+      h=0.05e-3 box=5e-3 sound_speed="$c0" &
   done
   wait
 }
