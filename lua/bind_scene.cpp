@@ -87,9 +87,13 @@ SceneConfig<D> read_config(lua_State* L, int t) {
   c.fluid.tait_gamma = opt_number(L, f, fluid, "tait_gamma");
   lua_pop(L, 1);
   c.fluid.shifting = opt_number(L, t, opt, "shifting");
-  c.fluid.shifting_near_bodies = opt_choice(L, t, opt, "shifting_near_bodies") == "tangential"
-                                     ? FluidConfig::NearBodies::tangential
-                                     : FluidConfig::NearBodies::full;
+  const std::string near = opt_choice(L, t, opt, "shifting_near_bodies");
+  c.fluid.shifting_near_bodies = near == "tangential" ? FluidConfig::NearBodies::tangential
+                                 : near == "none"     ? FluidConfig::NearBodies::none
+                                                      : FluidConfig::NearBodies::full;
+  c.fluid.shifting_away_from_bodies = opt_choice(L, t, opt, "shifting_away_from_bodies") == "none"
+                                          ? FluidConfig::AwayFromBodies::none
+                                          : FluidConfig::AwayFromBodies::full;
   c.shear_rate = opt_number(L, t, opt, "shear_rate");
   c.dt_safety = opt_number(L, t, opt, "dt_safety");
   c.jitter = opt_number(L, t, opt, "jitter");
@@ -704,6 +708,7 @@ int scene_info(lua_State* L) {
                     {"neighbours", s.mean_neighbours()},
                     {"min_pair_distance", s.min_pair_distance()},
                     {"velocity_noise", s.velocity_noise()},
+                    {"fluid_disorder", s.fluid_disorder()},
                     {"viscosity", c.fluid.viscosity},
                     {"density", c.fluid.density},
                     {"shear_rate", c.shear_rate}});

@@ -132,9 +132,12 @@ const OptionTable& scene_options() {
           number("jitter", "dx", "0", 0.0, 0, 0.5, "random displacement of the lattice particles, fraction of dx"),
           integer("seed", "1", 1, -inf, inf, "random seed of the jitter"),
           number("shifting", "", "0.5", 0.5, 0, 10, "fluid particle shifting strength A (Lind et al. 2012); 0: off"),
-          choice("shifting_near_bodies", "full", {"full", "tangential"},
-                 "the shift of a fluid particle within a body member's support: full, or tangential (its component "
-                 "along the body's surface normal, sum over members of V_j grad W, removed; docs/bodies.md)"),
+          choice("shifting_near_bodies", "full", {"full", "tangential", "none"},
+                 "the shift of a fluid particle within a body member's support: full, tangential (its component "
+                 "along the body's surface normal, sum over members of V_j grad W, removed; docs/bodies.md), or none"),
+          choice("shifting_away_from_bodies", "full", {"full", "none"},
+                 "the shift of the other fluid particles (all of them in a scene without bodies): full, or none "
+                 "(with bodies: only the fluid next to them shifts; docs/bodies.md)"),
           choice("integrator", "explicit", {"explicit", "imex"},
                  "time integrator: explicit kick-drift-kick, or imex (explicit pressure, implicit viscosity: dt free "
                  "of the viscous limit; docs/integrators.md)"),

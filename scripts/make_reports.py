@@ -801,6 +801,9 @@ def jeffery():
     lines += _jeffery_imex_fine()
     lines += _jeffery_imex_tangential()
     lines += _jeffery_shifting_strain()
+    lines += _jeffery_shifting_regions()
+    lines += _jeffery_disorder()
+    lines += _spin_disorder()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -2115,6 +2118,258 @@ def _jeffery_imex_shifting():
     return lines
 
 
+def _period_errors(runs):
+    """The Jeffery runs' period errors in %."""
+    return [100 * sm["results"]["period_error"] for sm in runs]
+
+
+def _seed(sm):
+    return int(sm["parameters"]["seed"])
+
+
+def _period_slope_in_A(groups):
+    """The period error's slope in A (points per unit A) through the means of the ensembles of >= 2 starts at
+    A > 0, weighted by their standard errors: (slope, its error, the A used), or None with fewer than two."""
+    pe = _period_errors
+    pts = [(A, _spread(pe(v))[0], _spread(pe(v))[1] / math.sqrt(len(v))) for A, v in sorted(groups.items())
+           if len(v) >= 2 and A > 0]
+    if len(pts) < 2:
+        return None
+    if len(pts) == 2:
+        (A0, m0, s0), (A1, m1, s1) = pts
+        return (m1 - m0) / (A1 - A0), math.hypot(s0, s1) / (A1 - A0), [p[0] for p in pts]
+    _, b, _, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
+    return b, sb, [p[0] for p in pts]
+
+
+def _jeffery_shifting_regions():
+    """The jittered 5 mm cell at h = 0.05 mm with the shifting only away from the body
+    (shifting_near_bodies = none; reports/data/jeffery/imex_near_none_A<A>/) and only next to it
+    (shifting_away_from_bodies = none; imex_away_none_A<A>/), beside the full shifting and A = 0."""
+    near_none = _runs_by_shifting("imex_near_none_A*")
+    away_none = _runs_by_shifting("imex_away_none_A*")
+    if not near_none and not away_none:
+        return []
+    full = _jeffery_5mm_by_shifting()
+    pe, seed = _period_errors, _seed
+    lines = ["", "### Where the shifting acts on the orbit: next to the body or away from it", "",
+             "The jittered 5 mm cell (h = 0.05 mm, imex factor 30, imposed limit, one period) with the shifting "
+             "split at a member's support: `shifting_near_bodies=none` shifts only the fluid with no body member "
+             "within its support, `shifting_away_from_bodies=none` only the fluid with one (a layer about 2h "
+             "thick; `scripts/regenerate_reports.sh jeffery_imex_shifting_regions`), beside the full shifting "
+             "and A = 0 from the same starts. The fitted rate is the two-parameter orbit fit's (rate and aspect "
+             "together; '-' where the run predates it). Mean +- standard deviation over the starts:", "",
+             "| A | fluid shifted | starts | period error | half-period error | max angle error [deg] | "
+             "fitted aspect | fitted rate [1/s] | change from the full shifting, same starts | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    modes = (("everywhere", full), ("away from the body only", near_none), ("next to the body only", away_none))
+    for A in sorted(set(near_none) | set(away_none) | ({0.0} & set(full))):
+        for mode, groups in modes:
+            v = groups.get(A, [])
+            if not v or (A == 0 and mode != "everywhere"):
+                continue
+            by = {seed(sm): 100 * sm["results"]["period_error"] for sm in full.get(A, [])}
+            moves = [100 * sm["results"]["period_error"] - by[seed(sm)] for sm in v if seed(sm) in by]
+            rates = [sm["results"]["orbit_fit_rate"] for sm in v if "orbit_fit_rate" in sm["results"]]
+            lines.append("| %.3g | %s | %d | %s%% | %s%% | %s | %s | %s | %s | %.0f |" % (
+                A, "none (A = 0)" if A == 0 else mode, len(v), _mean_sd(pe(v), "%+.2f"),
+                _mean_sd([100 * sm["results"]["t180_error"] for sm in v], "%+.2f"),
+                _mean_sd([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"),
+                _mean_sd([sm["results"]["fitted_aspect"] for sm in v], "%.4f"),
+                _mean_sd(rates, "%.2f") if len(rates) == len(v) else "-",
+                (_mean_sd(moves, "%+.2f") + " (%d)" % len(moves)) if groups is not full and moves else "-",
+                sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+    lines.append("")
+    sn = _period_slope_in_A(near_none)
+    sf = _period_slope_in_A({A: v for A, v in full.items() if sn and A in sn[2]}) if sn else None
+    if sn and sf:
+        agree = abs(sf[0] - sn[0]) < 2 * math.hypot(sf[1], sn[1])
+        lines.append("The period's slope in A over A = %s: %+.2f +- %.2f points per unit A with the full shifting, "
+                     "%+.2f +- %.2f with the fluid next to the body unshifted: %s" % (
+                         ", ".join("%.3g" % A for A in sn[2]), sf[0], sf[1], sn[0], sn[1],
+                         ("the slopes agree within their errors and the second is resolved from zero, so the orbit's "
+                          "dependence on A comes from the shifting of the fluid away from the body."
+                          if abs(sn[0]) > 2 * sn[1] else
+                          "the slopes agree within their errors, but the second is not resolved from zero.")
+                         if agree else "the fluid next to the body carries a resolved part of the dependence on A."))
+        lines.append("")
+    if away_none and 0.0 in full:
+        v0 = pe(full[0.0])
+        m0, s0 = sum(v0) / len(v0), _spread(v0)[1] / math.sqrt(len(v0))
+        for A, v in sorted(away_none.items()):
+            va = pe(v)
+            ma = sum(va) / len(va)
+            sa = _spread(va)[1] / math.sqrt(len(va)) if len(va) > 1 else float("nan")
+            ref = full.get(A)
+            mf = sum(pe(ref)) / len(ref) if ref else float("nan")
+            lines.append("Shifting only the fluid next to the body (A = %.3g, %d starts): %+.2f%% against %+.2f%% "
+                         "without any shifting and %+.2f%% with it everywhere: %s" % (
+                             A, len(va), ma, m0, mf,
+                             "the orbit is as ruined as without shifting, so the disorder that slows the body is "
+                             "in the fluid away from it, beyond the members' support, and it is the shifting there "
+                             "that sets the orbit." if len(va) > 1 and abs(ma - m0) < 3 * math.hypot(sa, s0)
+                             and abs(ma - m0) < 0.25 * abs(m0 - mf) else
+                             "the layer next to the body carries part of the orbit's error."))
+        lines.append("")
+    return lines
+
+
+def _jeffery_disorder():
+    """Jittered one-period runs that report the fluid's disorder, RMS h |grad C| over the second half
+    (reports/data/jeffery/disorder/): against S = A L / 2h, the cell and h."""
+    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "disorder"))
+            if "fluid_disorder" in sm["results"]]
+    if not runs:
+        return []
+    key = lambda sm: (sm["results"]["shifting_per_strain"], float(sm["parameters"]["box"]), -float(sm["parameters"]["h"]))
+    runs.sort(key=key)
+    lines = ["", "### The fluid's disorder against the shifting per unit strain", "",
+             "Each run reports the fluid's disorder, the RMS over the fluid particles of h |sum_j V_j grad W_ij| "
+             "(h grad C, what the shifting acts on; zero on any lattice with inversion symmetry), averaged over "
+             "the run's second half (`fluid_disorder`; jittered starts, imex factor 30, imposed limit, one period; "
+             "`scripts/regenerate_reports.sh jeffery_disorder`):", "",
+             "| h [mm] | cell [mm] | A | S = A L / 2h | fluid disorder | period error | half-period error | "
+             "max angle error [deg] | fitted rate [1/s] | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for sm in runs:
+        r, p = sm["results"], sm["parameters"]
+        lines.append("| %.3g | %.3g | %.3g | %.3g | %.4f | %+.2f%% | %+.2f%% | %.2f | %s | %.0f |" % (
+            1e3 * float(p["h"]), 1e3 * float(p["box"]), float(p["shifting"]), r["shifting_per_strain"],
+            r["fluid_disorder"], 100 * r["period_error"], 100 * r["t180_error"], r["max_angle_error_deg"],
+            "%.2f" % r["orbit_fit_rate"] if "orbit_fit_rate" in r else "-", r["wall_time_s"]))
+    lines.append("")
+    at = lambda S: [sm for sm in runs if abs(sm["results"]["shifting_per_strain"] - S) < 1e-9]
+    base = [sm for sm in runs if float(sm["parameters"]["box"]) == 5e-3 and float(sm["parameters"]["h"]) == 5e-5
+            and sm["results"]["shifting_per_strain"] > 0]
+    same = at(25.0)
+    if len(base) >= 2 and len(same) >= 2:
+        d = lambda sm: sm["results"]["fluid_disorder"]
+        lo, hi = min(base, key=key), max(base, key=key)
+        spread = (max(map(d, same)) - min(map(d, same))) / (sum(map(d, same)) / len(same))
+        change = d(lo) / d(hi)
+        lines.append("In the 5 mm cell at h = 0.05 mm the disorder falls from %.4f at S = %.3g to %.4f at S = %.3g "
+                     "(a factor %.2f) while the period error goes from %+.2f%% to %+.2f%%. At S = 25 the %d runs "
+                     "(%s) have disorders within %.0f%% of their mean: %s" % (
+                         d(lo), lo["results"]["shifting_per_strain"], d(hi), hi["results"]["shifting_per_strain"],
+                         change, 100 * lo["results"]["period_error"], 100 * hi["results"]["period_error"],
+                         len(same), ", ".join("h = %.3g mm in the %.3g mm cell" % (
+                             1e3 * float(sm["parameters"]["h"]), 1e3 * float(sm["parameters"]["box"])) for sm in same),
+                         100 * spread,
+                         "like the orbit, the fluid's disorder is set by S and not by h or the cell, so the orbit "
+                         "follows the state the shifting keeps the fluid in." if spread < 0.25 * abs(change - 1) else
+                         "the disorder at one S differs with h or the cell by a good part of what S changes, so S "
+                         "alone does not set it."))
+        lines.append("")
+    return lines
+
+
+def _spin_disorder():
+    """studies/spin.lua's runs (reports/data/jeffery/spin/): the torque-free disk's and sphere's late spin
+    against the fluid's disorder, by resolution, shifting strength and where the shifting acts."""
+    import glob
+    import numpy as np
+    runs = []
+    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_*.json"))):
+        with open(path) as f:
+            sm = json.load(f)
+        if sm["results"].get("spin_late") is not None:
+            runs.append(sm)
+    if not runs:
+        return []
+    mode = lambda p: ("next to the body only" if p.get("shifting_away_from_bodies") == "none" else
+                      "away from the body only" if p.get("shifting_near_bodies") == "none" else
+                      "tangential next to the body" if p.get("shifting_near_bodies") == "tangential" else "everywhere")
+    def scheme(p):
+        vm = p.get("viscosity_model", "stabilised")
+        out = vm + (" %g" % float(p.get("stabilisation", 1)) if vm == "stabilised" else "")
+        return out + (", renormalised p" if p.get("pressure_gradient") == "renormalised" else "")
+    groups = {}
+    for sm in runs:
+        p = sm["parameters"]
+        k = (int(p["dim"]), int(p["n"]), float(p["shifting"]), mode(p) if float(p["shifting"]) > 0 else "none",
+             float(p["strain"]), scheme(p))
+        groups.setdefault(k, []).append(sm["results"])
+    default = "stabilised 1"
+    lines = ["", "## The disk's spin against the fluid's disorder", "",
+             "A torque-free disk (2D) or sphere (3D) in a Lees-Edwards cell of 4 diameters, Re_p = 1, h = dx, "
+             "started with the spin -rate/2 from lattices jittered by 1% of dx (`studies/spin.lua`, "
+             "`scripts/regenerate_reports.sh spin_disorder`). The issue's target is -rate/2 within 1% at 10 or more "
+             "particles across. Early: the mean of omega_z / (-rate/2) over strain 0.3-1.2; late: over the second "
+             "half of the run; oscillation: the standard deviation of the late signal (fluid rows passing the body), "
+             "averaged over the starts; disorder: the fluid's RMS h |grad C| over the second half. Mean +- standard "
+             "deviation over the starts:", "",
+             "| body | across | A | fluid shifted | operators | strain | starts | spin, early | spin, late | "
+             "oscillation | disorder, late | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for k in sorted(groups, key=lambda k: (k[0], k[1], k[3] not in ("everywhere", "none") or k[5] != default,
+                                           k[2], k[3], k[5])):
+        v = groups[k]
+        lines.append("| %s | %d | %.3g | %s | %s | %.3g | %d | %s | %s | %.3f | %s | %.0f |" % (
+            "disk" if k[0] == 2 else "sphere", k[1], k[2], k[3], k[5].replace("stabilised 1", "stabilised"), k[4], len(v),
+            _mean_sd([r["spin_early"] for r in v], "%.4f"), _mean_sd([r["spin_late"] for r in v], "%.4f"),
+            sum(r["spin_late_sd"] for r in v) / len(v), _mean_sd([r["fluid_disorder_late"] for r in v], "%.4f"),
+            sum(r["wall_time_s"] for r in v) / len(v)))
+    lines.append("")
+    # The late deficit 1 - spin against the disorder: the disk runs with the default operators and the
+    # shifting everywhere (or none).
+    fitted = {k: v for k, v in groups.items() if k[0] == 2 and k[3] in ("everywhere", "none") and k[5] == default}
+    pts = [(k[1], r["fluid_disorder_late"], 1 - r["spin_late"]) for k, v in fitted.items() for r in v
+           if r["spin_late"] < 1]
+    A_lo, A_hi = min(k[2] for k in fitted), max(k[2] for k in fitted)
+    ns = sorted({p[0] for p in pts})
+    if len(pts) >= 4 and len(ns) >= 1:
+        x = np.log([p[1] for p in pts])
+        y = np.log([p[2] for p in pts])
+        X = np.column_stack([np.ones_like(x), x] + [[1.0 if p[0] == n else 0.0 for p in pts] for n in ns[1:]])
+        coef, res, _, _ = np.linalg.lstsq(X, y, rcond=None)
+        dof = len(pts) - X.shape[1]
+        s2 = float(res[0]) / dof if dof > 0 and len(res) else float("nan")
+        cov = s2 * np.linalg.inv(X.T @ X)
+        se = np.sqrt(np.diag(cov))
+        p_exp, sp = coef[1], se[1]
+        k0 = math.exp(coef[0])
+        lines.append("One fit of all %d disk starts with the default operators and the shifting everywhere or off "
+                     "(A = %.3g to %.3g, %s across): 1 - spin = k D^p with D the late disorder%s: p = %.2f +- %.2f, "
+                     "k = %.3g at %d across%s; the residual scatter is %.0f%% of the deficit." % (
+                         len(pts), A_lo, A_hi, " and ".join("%d" % n for n in ns),
+                         ", and a factor per resolution" if len(ns) > 1 else "", p_exp, sp, k0, ns[0],
+                         "".join(", a factor %.2f +- %.2f at %d across" % (math.exp(coef[2 + j]), math.exp(coef[2 + j]) * se[2 + j], n)
+                                 for j, n in enumerate(ns[1:])),
+                         100 * (math.exp(math.sqrt(s2)) - 1)))
+        lines.append("")
+        same = [abs(coef[2 + j]) < 2 * se[2 + j] for j in range(len(ns) - 1)]
+        if len(ns) > 1:
+            lines.append("%s" % (
+                "At one disorder the deficit is the same at both resolutions within the fit's errors: the spin is "
+                "set by how disordered the fluid is, not by how many particles cross the disk, and refining at a "
+                "fixed shifting does not remove it." if all(same) else
+                "At one disorder the deficit differs between the resolutions, so the disorder alone does not set it."))
+            lines.append("")
+        need = (0.01 / k0) ** (1 / p_exp) if p_exp > 0 else float("nan")
+        best = max(((k, sum(r["spin_late"] for r in v) / len(v)) for k, v in groups.items() if k[0] == 2),
+                   key=lambda kv: kv[1])
+        lines.append("Against the target: the best disk ensemble spins at %.4f of -rate/2 late (%d across, A = %.3g, "
+                     "%s, shifted %s), %s. By the fit a deficit under 1%% needs a disorder below about %.4f, against "
+                     "%.4f in the least disordered run here." % (
+                         best[1], best[0][1], best[0][2], best[0][5], best[0][3],
+                         "within the 1%" if abs(best[1] - 1) < 0.01 else "the 1% target is missed",
+                         need, min(r["fluid_disorder_late"] for k, v in groups.items() if k[0] == 2 for r in v)))
+        lines.append("")
+        fig, ax = plt().subplots(figsize=(6, 4.2))
+        for j, n in enumerate(ns):
+            g = [p for p in pts if p[0] == n]
+            ax.loglog([p[1] for p in g], [p[2] for p in g], "os"[j % 2], color="C%d" % j, label="disk %d across" % n)
+        xs = np.linspace(min(p[1] for p in pts) * 0.9, max(p[1] for p in pts) * 1.1, 20)
+        ax.loglog(xs, k0 * xs ** p_exp, "k--", lw=1, label="fit, %d across: %.3g D^%.2f" % (ns[0], k0, p_exp))
+        ax.axhline(0.01, color="r", lw=0.8, label="target: 1%")
+        ax.set_xlabel("fluid disorder D, RMS h |grad C| (late)")
+        ax.set_ylabel("spin deficit 1 - omega / (-rate/2) (late)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(FIG, "spin_disorder.png"), dpi=110)
+        lines += ["![the late spin deficit against the fluid's disorder](figures/spin_disorder.png)", ""]
+    return lines
+
+
 def _jeffery_imex_tangential():
     """The jittered 5 mm cell at h = 0.05 mm with shifting_near_bodies = tangential
     (reports/data/jeffery/imex_tangential_A<A>/) beside the full shifting's ensembles at the same A and starts."""
@@ -2122,8 +2377,7 @@ def _jeffery_imex_tangential():
     if not tang:
         return []
     full = _jeffery_5mm_by_shifting()
-    pe = lambda v: [100 * sm["results"]["period_error"] for sm in v]
-    seed = lambda sm: int(sm["parameters"]["seed"])
+    pe, seed = _period_errors, _seed
     lines = ["", "### The shifting along the body only", "",
              "Is the orbit's dependence on A the shifting towards and away from the body? The jittered 5 mm cell "
              "(h = 0.05 mm, imex factor 30, imposed limit, one period) with `shifting_near_bodies=tangential`: a "
@@ -2146,19 +2400,8 @@ def _jeffery_imex_tangential():
                 (_mean_sd(moves, "%+.2f") + " (%d)" % len(moves)) if mode == "tangential" and moves else "-",
                 sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
     lines.append("")
-
-    def slope(groups):
-        pts = [(A, _spread(pe(v))[0], _spread(pe(v))[1] / math.sqrt(len(v))) for A, v in sorted(groups.items())
-               if len(v) >= 2 and A > 0]
-        if len(pts) < 2:
-            return None
-        if len(pts) == 2:
-            (A0, m0, s0), (A1, m1, s1) = pts
-            return (m1 - m0) / (A1 - A0), math.hypot(s0, s1) / (A1 - A0), [p[0] for p in pts]
-        _, b, _, sb = _linear_fit([p[0] for p in pts], [p[1] for p in pts], [1.0 / max(p[2], 1e-3) ** 2 for p in pts])
-        return b, sb, [p[0] for p in pts]
-    st = slope(tang)
-    sf = slope({A: v for A, v in full.items() if st and A in st[2]}) if st else None
+    st = _period_slope_in_A(tang)
+    sf = _period_slope_in_A({A: v for A, v in full.items() if st and A in st[2]}) if st else None
     mean_sd = lambda g: sum(_spread(pe(v))[1] for v in g) / len(g)
     sd_t = mean_sd([v for v in tang.values() if len(v) > 1]) if any(len(v) > 1 for v in tang.values()) else 0
     sd_f = mean_sd([full[A] for A in tang if len(full.get(A, [])) > 1]) if any(

@@ -439,11 +439,49 @@ jeffery_imex_box_shifting() {
 # 0.5, 1), seeds 1-3; data in reports/data/jeffery/imex_tangential_A<A>/;
 # ~4 min a run on one core.
 jeffery_imex_tangential() {
-  local A
-  for A in ${JEFFERY_IMEX_TANGENTIAL:-0.5 1 0.25}; do
-    jeffery_jittered_cells "imex_tangential_A$A" imposed "${JEFFERY_IMEX_TANGENTIAL_SEEDS:-5e-3:1 5e-3:2 5e-3:3}" \
-      shifting="$A" shifting_near_bodies=tangential
+  jeffery_cells_by_A imex_tangential "${JEFFERY_IMEX_TANGENTIAL:-0.5 1 0.25}" \
+    "${JEFFERY_IMEX_TANGENTIAL_SEEDS:-5e-3:1 5e-3:2 5e-3:3}" shifting_near_bodies=tangential
+}
+# jeffery_jittered_cells (imposed limit) once per A, into <name>_A<A>/.
+jeffery_cells_by_A() {  # name "A ..." "cell:seed ..." [params...]
+  local name=$1 As=$2 specs=$3 A
+  shift 3
+  for A in $As; do
+    jeffery_jittered_cells "${name}_A$A" imposed "$specs" shifting="$A" "$@"
   done
+}
+# Where does the orbit's sensitivity to A come from: the fluid next to the
+# body, or the fluid away from it? The jittered 5 mm cell of
+# jeffery_imex_shifting with shifting_near_bodies=none (only fluid with no
+# member within its support shifts) at A = JEFFERY_IMEX_NEAR_NONE (default
+# 0.25, 0.5, 1; seeds 1-3), and with shifting_away_from_bodies=none (only the
+# fluid next to the body shifts) at A = JEFFERY_IMEX_AWAY_NONE (default 0.5;
+# seeds 1-2); data in reports/data/jeffery/imex_near_none_A<A>/ and
+# imex_away_none_A<A>/; ~3 min a run on one core.
+jeffery_imex_shifting_regions() {
+  jeffery_cells_by_A imex_near_none "${JEFFERY_IMEX_NEAR_NONE:-0.5 1 0.25}" \
+    "${JEFFERY_IMEX_NEAR_NONE_SEEDS:-5e-3:1 5e-3:2 5e-3:3}" shifting_near_bodies=none
+  jeffery_cells_by_A imex_away_none "${JEFFERY_IMEX_AWAY_NONE:-0.5}" \
+    "${JEFFERY_IMEX_AWAY_NONE_SEEDS:-5e-3:1 5e-3:2}" shifting_away_from_bodies=none
+}
+# Is the orbit set by how disordered the fluid is? Jittered one-period runs
+# (imex factor 30, imposed limit) that report the fluid's disorder, RMS of
+# h |grad C| over the run's second half (summary fluid_disorder), at several
+# S = A L / 2h: in the 5 mm cell at h = 0.05 mm with A = 0, 0.25, 0.5, 1, and
+# at S = 25 in the 10 mm cell (A = 0.25) and at h = 0.025 mm (A = 0.25).
+# JEFFERY_DISORDER lists h:cell:A:seed; data in
+# reports/data/jeffery/disorder/; ~3 min (5 mm), ~17 min (10 mm) and ~30 min
+# (h = 0.025 mm) a run on one core.
+jeffery_disorder() {
+  local dir=reports/data/jeffery/disorder spec h L A seed tag
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_DISORDER:-0.025e-3:5e-3:0.25:1 0.05e-3:10e-3:0.25:1 0.05e-3:5e-3:0:1 0.05e-3:5e-3:0.25:1 0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:1:1}; do
+    IFS=: read -r h L A seed <<< "$spec"
+    tag=h${h}_L${L}_A${A}_seed$seed
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    jeffery_jittered_period "out/report_jeffery_disorder/$tag" "$dir" "$tag" imposed "$seed" h="$h" box="$L" shifting="$A" &
+  done
+  wait
 }
 # Does the orbit's sensitivity to A fall with the resolution? The same
 # 5 mm cell and jittered starts at h = 0.025 mm (200 spacings across, 40k
@@ -998,6 +1036,48 @@ batchelor_stabilisation() {
       pressure_gradient=renormalised stabilisation="$st" dt_safety="${dts:-0.9}"
   done
 }
+# The torque-free disk's (and sphere's) spin against the fluid's disorder:
+# studies/spin.lua, cell 4 d, Re_p = 1, strain 10 (late mean over 5-10),
+# jittered starts (1% of dx). SPIN_RUNS lists dim:n:A:seed[:k=v,...]
+# (default: the disk 10 and 20 across at A = 0, 0.5, 1, 2, 4, seeds 1-3; at
+# 10 across and A = 0.5 the fluid next to the body only and away from it
+# only, the stress_tensor and central operators, the stabilised one's
+# damping at 0.25 and 2, and the renormalised pressure gradient; the sphere
+# 8 across at A = 0.5 and 2 to strain 4); data in
+# reports/data/jeffery/spin/; ~10 s (10 across), ~80 s (20 across), ~3 min
+# (sphere) a run on one core.
+spin_disorder() {
+  local dir=reports/data/jeffery/spin spec dimn n A seed extra tag runs=
+  mkdir -p "$dir"
+  for n in 10 20; do
+    for A in 0 0.5 1 2 4; do
+      for seed in 1 2 3; do runs="$runs 2:$n:$A:$seed"; done
+    done
+  done
+  for seed in 1 2 3; do
+    runs="$runs 2:10:0.5:$seed:shifting_near_bodies=none 2:10:0.5:$seed:shifting_away_from_bodies=none"
+    runs="$runs 2:10:0.5:$seed:viscosity_model=stress_tensor 2:10:0.5:$seed:viscosity_model=central"
+    runs="$runs 2:10:0.5:$seed:stabilisation=0.25 2:10:0.5:$seed:stabilisation=2"
+    runs="$runs 2:10:0.5:$seed:pressure_gradient=renormalised"
+  done
+  runs="$runs 3:8:0.5:1:strain=4 3:8:2:1:strain=4"
+  for spec in ${SPIN_RUNS:-$runs}; do
+    extra=
+    IFS=: read -r dimn n A seed extra <<< "$spec"
+    tag=${dimn}d_n${n}_A${A}_seed$seed${extra:+_${extra//[=,]/_}}
+    [[ ",$extra" == *,strain=* ]] || extra=${extra:+$extra,}strain=10
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    (
+      out=out/report_spin/$tag
+      # shellcheck disable=SC2086
+      "$build"/slurry run studies/spin.lua dim="$dimn" n="$n" shifting="$A" seed="$seed" jitter=0.01 \
+        ${extra//,/ } --threads 1 --out "$out" --quiet
+      cp "$out/spin.csv" "$dir/spin_$tag.csv"
+      cp "$out/summary.json" "$dir/summary_$tag.json"
+    ) &
+  done
+  wait
+}
 # The paper's Fig. 3: studies/flow_field.lua samples the velocity and shear
 # rate around the Jeffery ellipse at phi = 45 and 180 deg (h = 0.2 mm, ~15 s);
 # the grid (FLOW_FIELD_N, default 64) and 7 digits keep the CSV small.
@@ -1173,6 +1253,9 @@ for r in "$@"; do
     jeffery_imex_shifting) jeffery_imex_shifting; report=jeffery ;;
     jeffery_imex_fine) jeffery_imex_fine; report=jeffery ;;
     jeffery_imex_tangential) jeffery_imex_tangential; report=jeffery ;;
+    jeffery_imex_shifting_regions) jeffery_imex_shifting_regions; report=jeffery ;;
+    jeffery_disorder) jeffery_disorder; report=jeffery ;;
+    spin_disorder) spin_disorder; report=jeffery ;;
     jeffery_imex_box_shifting) jeffery_imex_box_shifting; report=jeffery ;;
     batchelor_shifting) batchelor_shifting; report=batchelor ;;
     batchelor) batchelor ;;

@@ -28,8 +28,11 @@ local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: 
   .. "particle by A L / 2h smoothing lengths (times |h grad C|), so hold A L / h when comparing cells or resolutions",
   { min = 0 })
 local shifting_near_bodies = param("shifting_near_bodies", "full",
-  "the shift of fluid particles next to the body: full, or tangential (no component towards or away from it)",
-  { choices = { "full", "tangential" } })
+  "the shift of fluid particles next to the body: full, tangential (no component towards or away from it) or none",
+  { choices = { "full", "tangential", "none" } })
+local shifting_away = param("shifting_away_from_bodies", "full",
+  "the shift of the fluid away from the body (no member within a particle's support): full or none",
+  { choices = { "full", "none" } })
 local pressure_gradient = param("pressure_gradient", "symmetric",
   "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit only; docs/options.md)",
   { choices = { "symmetric", "renormalised" } })
@@ -69,7 +72,8 @@ end
 local sim = slurry.scene{
   dim = dim, box = dim == 3 and { L, L, Lz } or { L, L }, dx = dx, h = h, kernel = kernel, viscosity_model = model,
   fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil },
-  shear_rate = rate, shifting = shifting, shifting_near_bodies = shifting_near_bodies, integrator = integrator, dt_safety = dt_safety,
+  shear_rate = rate, shifting = shifting, shifting_near_bodies = shifting_near_bodies,
+  shifting_away_from_bodies = shifting_away, integrator = integrator, dt_safety = dt_safety,
   pressure_gradient = pressure_gradient, stabilisation = model == "stabilised" and stabilisation or nil,
   jitter = jitter, seed = seed,
   implicit_tolerance = integrator == "imex" and implicit_tolerance or nil,
@@ -104,6 +108,9 @@ local csv = slurry.csv("orientation.csv", { "t", "phi_sim", "phi_ref" })
 local ts, phis = {}, {}
 local max_err, sum2, n = 0, 0, 0
 local t_end = periods * T_ref * 1.02  -- a little past the period, to see 360 degrees
+-- The fluid's disorder, RMS of h |grad C| (what the shifting acts on), over
+-- the run's second half: reports/jeffery.md, 'Where the shifting acts'.
+local disorder_sum, disorder_n = 0, 0
 local stats = sim:run{ t_end = t_end, sample_every = T_ref / samples,
                        checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
                        on_sample = function(s)
@@ -114,6 +121,9 @@ local stats = sim:run{ t_end = t_end, sample_every = T_ref / samples,
   local e = math.abs(phi - ref)
   max_err = math.max(max_err, e)
   sum2, n = sum2 + e * e, n + 1
+  if t >= t_end / 2 then
+    disorder_sum, disorder_n = disorder_sum + s:info().fluid_disorder, disorder_n + 1
+  end
 end }
 csv:close()
 
@@ -145,6 +155,7 @@ local results = {
   shifting_per_strain = shifting * L / (2 * h), rho_min = stats.rho_min, rho_max = stats.rho_max,
   integrator = integrator, dt = stats.dt_max, operator_applications_per_step = stats.operator_applications_per_step,
   sound_speed = info.sound_speed, stiffness_K = stiffness_K,
+  fluid_disorder = disorder_n > 0 and disorder_sum / disorder_n or nil,
 }
 if reference and reference.fit_shear_rate and #ts > 3 then
   local ok, fit = pcall(reference.fit_shear_rate, ts, phis, r)

@@ -1044,6 +1044,10 @@ void Scene<D>::renumber_particles() {
 // particles from the previous pair data, then applied; members are not moved.
 template <int D>
 SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
+  const bool bodies = !body_of_.empty();
+  const auto near_mode = config_.fluid.shifting_near_bodies;
+  const bool away_none = config_.fluid.shifting_away_from_bodies == FluidConfig::AwayFromBodies::none;
+  if (away_none && (!bodies || near_mode == FluidConfig::NearBodies::none)) return;  // nothing shifts
   const int n = static_cast<int>(x_.size());
   const double w_dx = std::visit([&](const auto& k) { return k.W(config_.dx); }, kernel_);
   const double coef = config_.fluid.shifting * config_.h * v_ref_ * dt;
@@ -1062,7 +1066,7 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
   if (nl.half) {
     // Each pair's term once, into both (d_ji = -d_ij), the even chunks and
     // then the odd ones (NeighbourList::chunks); a half list has no bodies.
-    if (!body_of_.empty()) throw std::logic_error("particle shifting: half neighbour lists in a scene with bodies");
+    if (bodies) throw std::logic_error("particle shifting: half neighbour lists in a scene with bodies");
     const int* const chunk = nl.chunks().data();
     Vec<D>* const sum = shift.data();
 #pragma omp parallel
@@ -1089,21 +1093,29 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
       for (int i = 0; i < n; ++i) sum[i] = shift_of(sum[i]);
     }
   } else {
-    const bool bodies = !body_of_.empty();
-    const bool tangential = bodies && config_.fluid.shifting_near_bodies == FluidConfig::NearBodies::tangential;
+    // Whether a member lies within i's support matters only with a
+    // non-default shifting_near_bodies or shifting_away_from_bodies.
+    const bool tangential = bodies && near_mode == FluidConfig::NearBodies::tangential;
+    const bool near_none = near_mode == FluidConfig::NearBodies::none;
+    const bool classify = bodies && (tangential || near_none || away_none);
 #pragma omp parallel for schedule(static)
     for (int o = 0; o < n; ++o) {
       const int i = order[o];
       if (bodies && body_of_[i] >= 0) continue;
       Vec<D> s = Vec<D>::Zero(), normal = Vec<D>::Zero();
+      bool near = false;
       for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
         const int j = nl.index[k];
         const double q = nl.w[k] * inv_w_dx;
         s += vol[j] * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
-        if (tangential && body_of_[j] >= 0) normal += vol[j] * nl.f[k] * nl.d[k];
+        if (classify && body_of_[j] >= 0 && nl.w[k] > 0) {  // within the support, not only the skin
+          near = true;
+          normal += vol[j] * nl.f[k] * nl.d[k];
+        }
       }
+      if (near ? near_none : away_none) continue;  // FluidConfig::shifting_near/away_from_bodies: no shift
       const double nn = normal.squaredNorm();
-      if (nn > 0) s -= (s.dot(normal) / nn) * normal;  // FluidConfig::shifting_near_bodies
+      if (tangential && nn > 0) s -= (s.dot(normal) / nn) * normal;  // FluidConfig::shifting_near_bodies
       shift[i] = shift_of(s);
     }
   }
@@ -1437,6 +1449,29 @@ double Scene<D>::velocity_noise() const {
     sum += u.squaredNorm();
   }
   return std::sqrt(sum / static_cast<double>(std::max<size_t>(1, x_.size())));
+}
+
+template <int D>
+double Scene<D>::fluid_disorder() const {
+  const int n = static_cast<int>(x_.size());
+  const auto& nl = neighbours_;
+  std::vector<Vec<D>> grad(x_.size(), Vec<D>::Zero());
+  for (int i = 0; i < n; ++i) {
+    const double vol_i = m_[i] / rho_[i];
+    for (int k = nl.list_begin[i]; k < nl.list_end[i]; ++k) {
+      const int j = nl.index[k];
+      grad[i] += (m_[j] / rho_[j] * nl.f[k]) * nl.d[k];
+      if (nl.half) grad[j] -= (vol_i * nl.f[k]) * nl.d[k];  // d_ji = -d_ij
+    }
+  }
+  double sum = 0;
+  int fluid = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!body_of_.empty() && body_of_[i] >= 0) continue;
+    sum += grad[i].squaredNorm();
+    ++fluid;
+  }
+  return config_.h * std::sqrt(sum / std::max(1, fluid));
 }
 
 template class Scene<2>;

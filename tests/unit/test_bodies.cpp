@@ -7,9 +7,12 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "shear_cells.hpp"
 #include "slurry/kernels.hpp"
@@ -246,73 +249,91 @@ BOOST_AUTO_TEST_CASE(shifting_leaves_a_sheared_lattice_alone) {
   BOOST_TEST(err < 1e-12 * 1e-4);
 }
 
+// One step of a jittered cell (5% of dx) around a disk 10 across, at rest:
+// the shift of every particle in each of the given shifting modes (A = 1),
+// read off the difference from the A = 0 step (the drift and the pair data it
+// reads are the same, so the difference is the shift alone), and for each
+// fluid particle whether a member lies within its support and the surface
+// normal n_i = sum_{j in body} V_j grad_i W_ij, both from the start's state.
+struct ShiftModes {
+  using Near = FluidConfig::NearBodies;
+  using Away = FluidConfig::AwayFromBodies;
+  std::vector<std::vector<Vec<2>>> shift;  // per mode, per particle
+  std::vector<int> body_of;
+  std::vector<char> near;
+  std::vector<Vec<2>> normal;
+  explicit ShiftModes(const std::vector<std::pair<Near, Away>>& modes) {
+    auto run = [](double A, Near near_mode, Away away_mode) {
+      auto c = disk_cell(10, 2.0, 1.0);
+      c.jitter = 0.05;
+      c.seed = 3;
+      c.fluid.shifting = A;
+      c.fluid.shifting_near_bodies = near_mode;
+      c.fluid.shifting_away_from_bodies = away_mode;
+      auto s = std::make_unique<Scene<2>>(c);
+      s->add_body(make_ellipsoid<2>(0.5 * s->cell().L, Vec<2>::Constant(kD), Vec<2>(0, 1)));
+      s->set_body_velocity(0, Vec<2>::Zero(), 0.0);
+      return s;
+    };
+    auto ref = run(0.0, Near::full, Away::full);
+    const std::vector<Vec<2>> x0 = ref->positions();
+    const std::vector<double> rho0 = ref->densities(), m = ref->masses();
+    body_of = ref->body_of();
+    const double dt = 0.9 * ref->limits().chosen();
+    ref->step(dt);
+    const Cell<2>& cell = ref->cell();
+    for (const auto& [near_mode, away_mode] : modes) {
+      auto s = run(1.0, near_mode, away_mode);
+      s->step(dt);
+      auto& d = shift.emplace_back();
+      for (size_t i = 0; i < x0.size(); ++i) {
+        int img;
+        d.push_back(cell.displacement(s->positions()[i], ref->positions()[i], img));
+      }
+    }
+    const CubicSpline<2> kernel(disk_cell(10, 2.0, 1.0).h);
+    Cell<2> start = cell;
+    start.set_time(0);
+    near.assign(x0.size(), 0);
+    normal.assign(x0.size(), Vec<2>::Zero());
+    for (size_t i = 0; i < x0.size(); ++i) {
+      if (body_of[i] >= 0) continue;
+      for (size_t j = 0; j < x0.size(); ++j) {
+        if (body_of[j] < 0) continue;
+        int img;
+        const Vec<2> d = start.displacement(x0[i], x0[j], img);
+        const double r = d.norm();
+        if (r >= kernel.support() || r == 0) continue;
+        near[i] = 1;
+        normal[i] += (m[j] / rho0[j]) * kernel.dWdr(r) / r * d;
+      }
+    }
+  }
+};
+
 BOOST_AUTO_TEST_CASE(tangential_shifting_moves_no_fluid_towards_a_body) {
   // FluidConfig::shifting_near_bodies = tangential: a fluid particle within a
-  // member's support shifts only across the body's surface normal
-  // n_i = sum_{j in body} V_j grad_i W_ij. After one step the A > 0 scene
-  // differs from the A = 0 one by the shift alone (the drift and the pair data
-  // it reads are the same), so the test reads the shifts off the positions
-  // and n from the start's positions and densities. Jittered 5% of dx around
-  // a disk 10 across. Measured: normal part of the shift 2.1e-10 of its length
-  // (tangential; the test's n is summed in another order from the start's
-  // state, the pass's from the list's pair data), up to 0.999998 of it (full),
-  // 54 particles; away from the body both modes shift the same, bit for bit.
-  using NearBodies = FluidConfig::NearBodies;
-  auto run = [](double A, NearBodies mode) {
-    auto c = disk_cell(10, 2.0, 1.0);
-    c.jitter = 0.05;
-    c.seed = 3;
-    c.fluid.shifting = A;
-    c.fluid.shifting_near_bodies = mode;
-    auto s = std::make_unique<Scene<2>>(c);
-    s->add_body(make_ellipsoid<2>(0.5 * s->cell().L, Vec<2>::Constant(kD), Vec<2>(0, 1)));
-    s->set_body_velocity(0, Vec<2>::Zero(), 0.0);
-    return s;
-  };
-  auto ref = run(0.0, NearBodies::full);
-  const std::vector<Vec<2>> x0 = ref->positions();
-  const std::vector<double> rho0 = ref->densities(), m = ref->masses();
-  const std::vector<int> body_of = ref->body_of();
-  const double dt = 0.9 * ref->limits().chosen();
-  ref->step(dt);
-  const Cell<2>& cell = ref->cell();
-  const CubicSpline<2> kernel(disk_cell(10, 2.0, 1.0).h);
-  std::vector<Vec<2>> shift[2];
-  int k = 0;
-  for (NearBodies mode : {NearBodies::tangential, NearBodies::full}) {
-    auto s = run(1.0, mode);
-    s->step(dt);
-    for (size_t i = 0; i < x0.size(); ++i) {
-      int img;
-      shift[k].push_back(cell.displacement(s->positions()[i], ref->positions()[i], img));
-    }
-    ++k;
-  }
+  // member's support shifts only across the body's surface normal. Measured:
+  // normal part of the shift 2.1e-10 of its length (tangential; the test's n
+  // is summed in another order from the start's state, the pass's from the
+  // list's pair data), up to 0.999998 of it (full), 54 particles; away from
+  // the body both modes shift the same, bit for bit.
+  using Near = ShiftModes::Near;
+  using Away = ShiftModes::Away;
+  const ShiftModes r({{Near::tangential, Away::full}, {Near::full, Away::full}});
   double worst_tangential = 0, worst_full = 0, away = 0;
   int near = 0;
-  Cell<2> start = cell;
-  start.set_time(0);
-  for (size_t i = 0; i < x0.size(); ++i) {
-    if (body_of[i] >= 0) continue;
-    Vec<2> n = Vec<2>::Zero();
-    bool touches = false;
-    for (size_t j = 0; j < x0.size(); ++j) {
-      if (body_of[j] < 0) continue;
-      int img;
-      const Vec<2> d = start.displacement(x0[i], x0[j], img);
-      const double r = d.norm();
-      if (r >= kernel.support() || r == 0) continue;
-      touches = true;
-      n += (m[j] / rho0[j]) * kernel.dWdr(r) / r * d;
-    }
-    if (!touches) {
-      away = std::max(away, (shift[0][i] - shift[1][i]).norm());
+  for (size_t i = 0; i < r.body_of.size(); ++i) {
+    if (r.body_of[i] >= 0) continue;
+    if (!r.near[i]) {
+      away = std::max(away, (r.shift[0][i] - r.shift[1][i]).norm());
       continue;
     }
     ++near;
-    const Vec<2> nh = n.normalized();
-    if (shift[0][i].norm() > 0) worst_tangential = std::max(worst_tangential, std::fabs(shift[0][i].dot(nh)) / shift[0][i].norm());
-    if (shift[1][i].norm() > 0) worst_full = std::max(worst_full, std::fabs(shift[1][i].dot(nh)) / shift[1][i].norm());
+    const Vec<2> nh = r.normal[i].normalized();
+    const Vec<2>&tangential = r.shift[0][i], &full = r.shift[1][i];
+    if (tangential.norm() > 0) worst_tangential = std::max(worst_tangential, std::fabs(tangential.dot(nh)) / tangential.norm());
+    if (full.norm() > 0) worst_full = std::max(worst_full, std::fabs(full.dot(nh)) / full.norm());
   }
   BOOST_TEST_MESSAGE("tangential shifting: " << near << " fluid particles next to the body; normal part of the shift "
                                              << worst_tangential << " (tangential), " << worst_full
@@ -322,6 +343,41 @@ BOOST_AUTO_TEST_CASE(tangential_shifting_moves_no_fluid_towards_a_body) {
   BOOST_TEST(worst_tangential < 1e-9);
   BOOST_TEST(worst_full > 0.5);
   BOOST_TEST(away == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(shifting_regions_split_the_fluid_at_a_members_support) {
+  // shifting_near_bodies = none shifts only the fluid with no member within
+  // its support, shifting_away_from_bodies = none only the fluid with one;
+  // where a region shifts, it shifts bit for bit as with the full shift.
+  // Both none: nothing moves, and members never shift. Measured: 54 fluid
+  // particles next to the body, 266 away, the full shift up to 0.005 dx.
+  using Near = ShiftModes::Near;
+  using Away = ShiftModes::Away;
+  const ShiftModes r({{Near::full, Away::full}, {Near::none, Away::full}, {Near::full, Away::none}, {Near::none, Away::none}});
+  int near = 0, away = 0;
+  double largest = 0, off = 0, differs = 0;
+  for (size_t i = 0; i < r.body_of.size(); ++i) {
+    if (r.body_of[i] >= 0) {
+      for (const auto& s : r.shift) off = std::max(off, s[i].norm());
+      continue;
+    }
+    (r.near[i] ? near : away) += 1;
+    const Vec<2>& full = r.shift[0][i];
+    const Vec<2>& kept = r.near[i] ? r.shift[2][i] : r.shift[1][i];     // the region that shifts
+    const Vec<2>& dropped = r.near[i] ? r.shift[1][i] : r.shift[2][i];  // the region that does not
+    largest = std::max(largest, full.norm());
+    differs = std::max(differs, (kept - full).norm());
+    off = std::max({off, dropped.norm(), r.shift[3][i].norm()});
+  }
+  BOOST_TEST_MESSAGE("shifting regions: " << near << " fluid particles next to the body, " << away
+                                          << " away; largest full shift " << largest / 1e-4 << " dx; a shifting region"
+                                          << " differs from the full shift by " << differs / 1e-4
+                                          << " dx, a region without shift moves " << off / 1e-4 << " dx");
+  BOOST_TEST(near > 20);
+  BOOST_TEST(away > 100);
+  BOOST_TEST(largest > 1e-3 * 1e-4);
+  BOOST_TEST(differs == 0.0);
+  BOOST_TEST(off == 0.0);
 }
 
 BOOST_AUTO_TEST_CASE(body_moves_with_a_uniform_flow) {

@@ -181,9 +181,13 @@ BOOST_AUTO_TEST_CASE(jittered_lees_edwards_cell_stays_quiet) {
   // headroom: noise (after the first strain unit) below 0.5% of the wall speed
   // (measured 0.14%), no pair closer than 0.9 dx (measured 0.905 at the start,
   // 1.0 after), eta over the last strain unit within 1% (measured -0.31%).
+  // Scene::fluid_disorder (RMS h |grad C|): 2e-15 on the perfect lattice,
+  // 0.060 jittered, 0.011 after strain 20 (bound: a third of the start).
   auto c = shear_config<2>(20, ViscosityModel::stabilised);
+  const double ordered = Scene<2>(c).fluid_disorder();
   c.jitter = 0.05;
   Scene<2> s(c);
+  const double jittered = s.fluid_disorder();
   double worst_noise = 0, closest = 1;
   const double T = 1.0 / kRate;
   s.run(19 * T, std::nullopt, T, [&] {
@@ -193,6 +197,11 @@ BOOST_AUTO_TEST_CASE(jittered_lees_edwards_cell_stays_quiet) {
   const double eta = mean_viscosity(s, 20);
   BOOST_TEST_MESSAGE("jittered LE cell: worst noise " << worst_noise << " of the wall speed, closest pair "
                                                       << closest << " dx, eta/eta0 over strain 19..20 " << eta / kEta);
+  BOOST_TEST_MESSAGE("fluid_disorder: perfect lattice " << ordered << ", jittered " << jittered << ", after strain 20 "
+                                                         << s.fluid_disorder());
+  BOOST_TEST(ordered < 1e-12);
+  BOOST_TEST(jittered > 0.01);
+  BOOST_TEST(s.fluid_disorder() < jittered / 3);
   BOOST_TEST(worst_noise < 0.005);
   BOOST_TEST(closest > 0.9);
   BOOST_TEST(std::fabs(eta / kEta - 1) < 0.01);
@@ -201,16 +210,19 @@ BOOST_AUTO_TEST_CASE(jittered_lees_edwards_cell_stays_quiet) {
 BOOST_AUTO_TEST_CASE(shifting_off_reproduces_the_disorder) {
   // The same cell without shifting, 10 strain units: the noise exceeds 1% of
   // the wall speed (measured 3.4% at strain 10), which is why
-  // shifting is on by default. Guards against the test above passing for a
+  // shifting is on by default, and fluid_disorder grows (0.060 to 0.090). Guards against the test above passing for a
   // reason other than the shifting.
   auto c = shear_config<2>(20, ViscosityModel::stabilised);
   c.jitter = 0.05;
   c.fluid.shifting = 0.0;
   Scene<2> s(c);
   const double T = 1.0 / kRate;
+  const double jittered = s.fluid_disorder();
   s.run(10 * T, std::nullopt, 0, nullptr);
-  BOOST_TEST_MESSAGE("without shifting: noise " << s.velocity_noise() / s.reference_speed());
+  BOOST_TEST_MESSAGE("without shifting: noise " << s.velocity_noise() / s.reference_speed() << ", fluid_disorder "
+                                                << jittered << " at the start, " << s.fluid_disorder() << " at strain 10");
   BOOST_TEST(s.velocity_noise() / s.reference_speed() > 0.01);
+  BOOST_TEST(s.fluid_disorder() > jittered);
 }
 
 BOOST_AUTO_TEST_CASE(renormalised_pressure_gradient) {
@@ -324,6 +336,7 @@ void half_lists_match_full(int n, int steps) {
                        << steps << " steps");
   BOOST_TEST(diff / c.dx < 1e-9);
   BOOST_TEST(differing_bits == 0u, differing_bits << " particles differ between one and two threads");
+  BOOST_TEST(std::fabs(half.fluid_disorder() - full.fluid_disorder()) < 1e-9 * full.fluid_disorder());
   const double sxy = full.stress().total()(0, 1);
   BOOST_TEST(std::fabs(half.stress().total()(0, 1) - sxy) < 1e-9 * std::fabs(sxy));
   BOOST_TEST(std::fabs(half.stress().pressure(1, 1) - full.stress().pressure(1, 1)) <

@@ -190,8 +190,14 @@ struct FluidConfig {
   // takes: full; or tangential, its component along the local body surface
   // normal n = sum_{j in bodies} V_j grad_i W_ij removed (as Lind et al. 2012
   // do at a free surface), so the shifting moves the fluid along the body but
-  // not towards or away from it. Elsewhere the shift is the same.
-  enum class NearBodies { full, tangential } shifting_near_bodies = NearBodies::full;
+  // not towards or away from it; or none (no shift). Elsewhere the shift is
+  // the same.
+  enum class NearBodies { full, tangential, none } shifting_near_bodies = NearBodies::full;
+  // The shift of the other fluid particles (no member within the support; in
+  // a scene without bodies, all of them): full, or none. none with bodies
+  // shifts only the fluid next to them: the Jeffery orbit's dependence on A
+  // is found there or away from the bodies (reports/jeffery.md).
+  enum class AwayFromBodies { full, none } shifting_away_from_bodies = AwayFromBodies::full;
 };
 
 template <int D>
@@ -452,6 +458,11 @@ class Scene {
   double min_pair_distance() const;
   // RMS of the particle velocity relative to the imposed shear [m/s].
   double velocity_noise() const;
+  // RMS over the fluid particles of h |sum_j V_j grad_i W_ij| (h grad C, the
+  // gradient the shifting acts on) from the last evaluation's pair data: zero
+  // on any lattice with inversion symmetry (a sheared perfect lattice too),
+  // so it measures the fluid's disorder.
+  double fluid_disorder() const;
   double particle_mass() const { return m_.empty() ? 0.0 : m_[0]; }
   const SceneConfig<D>& config() const { return config_; }
   const Cell<D>& cell() const { return cell_; }

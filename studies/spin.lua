@@ -1,0 +1,79 @@
+-- Spin of a torque-free disk (2D) or sphere (3D) in a Lees-Edwards shear
+-- cell (issue 5's target: -rate/2 within 1% at 10+ particles across). The
+-- imposed u = rate (y - Ly/2) e_x has vorticity -rate, so the body spins at
+-- omega_z = -rate/2 in Stokes flow; the study reports omega_z / (-rate/2)
+-- against strain beside the fluid's disorder, RMS of h |grad C| (what the
+-- particle shifting acts on; Scene::fluid_disorder), because the late spin
+-- deficit follows the disorder (reports/jeffery.md, 'The disk's spin').
+-- Writes spin.csv (strain, spin_ratio, fluid_disorder) and the early (strain
+-- 0.3 .. 1.2) and late (second half) means as results.
+local dim      = param("dim", 2, "dimension (2: disk; 3: sphere)", { choices = { 2, 3 } })
+local n        = param("n", 10, "particles across the body's diameter (dx = d / n, h = dx)", { min = 2 })
+local d        = param("d", 1e-3, "body diameter [m]", { above = 0 })
+local cell     = param("box", 4.0, "cell edge in diameters (rounded to whole spacings)", { above = 1 })
+local rate     = param("rate", 10.0, "shear rate [1/s]", { above = 0 })
+local rho      = param("density", 1000.0, "fluid and body density [kg/m^3]", { above = 0 })
+local Re_p     = param("Re", 1.0, "particle Reynolds number rate (d/2)^2 rho / eta (sets the viscosity)", { above = 0 })
+local strain   = param("strain", 6.0, "simulated strain, rate t", { above = 0 })
+local samples  = param("samples", 50, "samples per unit strain", { min = 1 })
+local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
+local shifting_near_bodies = param("shifting_near_bodies", "full",
+  "the shift of fluid particles next to the body: full, tangential or none", { choices = { "full", "tangential", "none" } })
+local shifting_away = param("shifting_away_from_bodies", "full",
+  "the shift of the fluid away from the body (no member within a particle's support): full or none",
+  { choices = { "full", "none" } })
+local model    = param("viscosity_model", "stabilised", "viscous operator",
+                       { choices = { "stabilised", "stress_tensor", "central" } })
+local stabilisation = param("stabilisation", 1.0,
+  "stabilised model: strength of the damping of the part of v_ij the velocity gradient does not explain", { min = 0, max = 10 })
+local pressure_gradient = param("pressure_gradient", "symmetric", "pressure term of eq. (1): symmetric or renormalised",
+                                { choices = { "symmetric", "renormalised" } })
+local jitter   = param("jitter", 0.0, "random displacement of the initial lattice, fraction of dx", { min = 0, max = 0.3 })
+local seed     = param("seed", 1, "seed of the jitter", { min = 0 })
+
+local dx = d / n
+local L = math.max(math.floor(cell * n + 0.5), n + 2) * dx
+local eta = rate * (d / 2)^2 * rho / Re_p
+local sim = slurry.scene{
+  dim = dim, box = dim == 3 and { L, L, L } or { L, L }, dx = dx, h = dx,
+  fluid = { viscosity = eta, density = rho }, shear_rate = rate, shifting = shifting, viscosity_model = model,
+  stabilisation = model == "stabilised" and stabilisation or nil, pressure_gradient = pressure_gradient,
+  shifting_near_bodies = shifting_near_bodies, shifting_away_from_bodies = shifting_away,
+  jitter = jitter, seed = seed,
+}
+-- The body starts with the rigid motion closest to the imposed shear (spin -rate/2).
+local centre = dim == 3 and { L / 2, L / 2, L / 2 } or { L / 2, L / 2 }
+local body = sim:add_body(dim == 3 and slurry.shape.sphere{ d = d, center = centre }
+                          or slurry.shape.disk{ d = d, center = centre })
+local function spin_z()
+  local w = body:angular_velocity()
+  return (dim == 3 and w.z or w) / (-rate / 2)
+end
+
+local csv = slurry.csv("spin.csv", { "strain", "spin_ratio", "fluid_disorder" })
+local early, late, late2, dis = { 0, 0 }, { 0, 0 }, 0, { 0, 0 }
+local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples), on_sample = function(s)
+  local g, w, D = s:time() * rate, spin_z(), s:info().fluid_disorder
+  csv:row(g, w, D)
+  if g >= 0.3 and g <= 1.2 then early[1], early[2] = early[1] + w, early[2] + 1 end
+  if g >= strain / 2 then
+    late[1], late[2], late2 = late[1] + w, late[2] + 1, late2 + w * w
+    dis[1], dis[2] = dis[1] + D, dis[2] + 1
+  end
+end }
+csv:close()
+
+local mean = function(acc) return acc[2] > 0 and acc[1] / acc[2] or nil end
+local late_mean = mean(late)
+local results = {
+  spin_early = mean(early), spin_late = late_mean,
+  spin_late_sd = late_mean and math.sqrt(math.max(late2 / late[2] - late_mean^2, 0)) or nil,
+  fluid_disorder_late = mean(dis),
+  particles = sim:particle_count(), body_particles = body:particle_count(), dx = dx, box = L, viscosity = eta,
+  steps = stats.steps, wall_time_s = stats.wall_time_s, Mach = stats.Mach, shifting = shifting,
+}
+slurry.result(results)
+slurry.log(string.format("spin: %dD, %d across, A = %g: omega / (-rate/2) %.4f early (strain 0.3-1.2), %.4f +- %.4f late "
+                         .. "(strain %g-%g), fluid disorder %.4f; %d steps in %.1f s",
+                         dim, n, shifting, results.spin_early or 0 / 0, late_mean or 0 / 0, results.spin_late_sd or 0 / 0,
+                         strain / 2, strain, results.fluid_disorder_late or 0 / 0, stats.steps, stats.wall_time_s))
