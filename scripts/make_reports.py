@@ -2237,27 +2237,41 @@ def _jeffery_disorder():
             r["fluid_disorder"], 100 * r["period_error"], 100 * r["t180_error"], r["max_angle_error_deg"],
             "%.2f" % r["orbit_fit_rate"] if "orbit_fit_rate" in r else "-", r["wall_time_s"]))
     lines.append("")
-    at = lambda S: [sm for sm in runs if abs(sm["results"]["shifting_per_strain"] - S) < 1e-9]
-    base = [sm for sm in runs if float(sm["parameters"]["box"]) == 5e-3 and float(sm["parameters"]["h"]) == 5e-5
-            and sm["results"]["shifting_per_strain"] > 0]
-    same = at(25.0)
-    if len(base) >= 2 and len(same) >= 2:
-        d = lambda sm: sm["results"]["fluid_disorder"]
-        lo, hi = min(base, key=key), max(base, key=key)
-        spread = (max(map(d, same)) - min(map(d, same))) / (sum(map(d, same)) / len(same))
-        change = d(lo) / d(hi)
-        lines.append("In the 5 mm cell at h = 0.05 mm the disorder falls from %.4f at S = %.3g to %.4f at S = %.3g "
-                     "(a factor %.2f) while the period error goes from %+.2f%% to %+.2f%%. At S = 25 the %d runs "
-                     "(%s) have disorders within %.0f%% of their mean: %s" % (
-                         d(lo), lo["results"]["shifting_per_strain"], d(hi), hi["results"]["shifting_per_strain"],
-                         change, 100 * lo["results"]["period_error"], 100 * hi["results"]["period_error"],
-                         len(same), ", ".join("h = %.3g mm in the %.3g mm cell" % (
-                             1e3 * float(sm["parameters"]["h"]), 1e3 * float(sm["parameters"]["box"])) for sm in same),
-                         100 * spread,
-                         "like the orbit, the fluid's disorder is set by S and not by h or the cell, so the orbit "
-                         "follows the state the shifting keeps the fluid in." if spread < 0.25 * abs(change - 1) else
-                         "the disorder at one S differs with h or the cell by a good part of what S changes, so S "
-                         "alone does not set it."))
+    d = lambda sm: sm["results"]["fluid_disorder"]
+    pe = lambda sm: 100 * sm["results"]["period_error"]
+    cell = lambda sm: float(sm["parameters"]["box"])
+    hh = lambda sm: float(sm["parameters"]["h"])
+    # One cell at one S and two resolutions.
+    for sm in runs:
+        twins = [o for o in runs if o is not sm and cell(o) == cell(sm) and hh(o) < hh(sm)
+                 and abs(o["results"]["shifting_per_strain"] - sm["results"]["shifting_per_strain"]) < 1e-9]
+        for o in twins:
+            lines.append("At S = %.3g in the %.3g mm cell, h = %.3g and %.3g mm give disorders %.4f and %.4f (%.0f%% "
+                         "apart) and period errors %+.2f%% and %+.2f%%: %s" % (
+                             sm["results"]["shifting_per_strain"], 1e3 * cell(sm), 1e3 * hh(sm), 1e3 * hh(o), d(sm),
+                             d(o), 100 * abs(d(o) / d(sm) - 1), pe(sm), pe(o),
+                             "at one cell and one S the fluid is as disordered at both resolutions, as its orbit "
+                             "is as long, so refining at a fixed S leaves the state the shifting keeps the fluid "
+                             "in." if abs(d(o) / d(sm) - 1) < 0.1 else "the disorder changes with h at one S."))
+            lines.append("")
+    # The cells at one S: the RMS runs over the whole fluid, so a larger cell holds more fluid far from the body.
+    for sm in runs:
+        wider = [o for o in runs if cell(o) > cell(sm) and hh(o) == hh(sm)
+                 and abs(o["results"]["shifting_per_strain"] - sm["results"]["shifting_per_strain"]) < 1e-9]
+        for o in wider:
+            lines.append("The %.3g mm cell at the same S and h: %.4f, %.0f%% below the %.3g mm cell's; the RMS is "
+                         "over the whole fluid, and the wider cell holds %.1f times the fluid around one body, so a "
+                         "lower value there need not mean a more ordered fluid near the body." % (
+                             1e3 * cell(o), d(o), 100 * (1 - d(o) / d(sm)), 1e3 * cell(sm), (cell(o) / cell(sm)) ** 2))
+            lines.append("")
+    base = sorted([sm for sm in runs if cell(sm) == 5e-3 and hh(sm) == 5e-5], key=key)
+    if len(base) >= 3:
+        lines.append("In the 5 mm cell at h = 0.05 mm, from one S to the next: %s." % "; ".join(
+            "S = %.3g to %.3g, disorder %.4f to %.4f (%+.0f%%), period %+.2f to %+.2f%% (%+.0f points per unit "
+            "disorder)" % (a["results"]["shifting_per_strain"], b["results"]["shifting_per_strain"], d(a), d(b),
+                           100 * (d(b) / d(a) - 1), pe(a), pe(b), (pe(b) - pe(a)) / (d(b) - d(a)))
+            for a, b in zip(base, base[1:])) + ". One start per row: the ensembles above scatter their periods "
+            "by a few tenths of a point, so each of these sensitivities is uncertain by a good part of itself.")
         lines.append("")
     return lines
 
@@ -2314,6 +2328,7 @@ def _spin_disorder():
     pts = [(k[1], r["fluid_disorder_late"], 1 - r["spin_late"]) for k, v in fitted.items() for r in v
            if r["spin_late"] < 1]
     A_lo, A_hi = min(k[2] for k in fitted), max(k[2] for k in fitted)
+    left_out = sum(1 for v in fitted.values() for r in v if r["spin_late"] >= 1)
     ns = sorted({p[0] for p in pts})
     if len(pts) >= 4 and len(ns) >= 1:
         x = np.log([p[1] for p in pts])
@@ -2328,12 +2343,14 @@ def _spin_disorder():
         k0 = math.exp(coef[0])
         lines.append("One fit of all %d disk starts with the default operators and the shifting everywhere or off "
                      "(A = %.3g to %.3g, %s across): 1 - spin = k D^p with D the late disorder%s: p = %.2f +- %.2f, "
-                     "k = %.3g at %d across%s; the residual scatter is %.0f%% of the deficit." % (
+                     "k = %.3g at %d across%s; the residual scatter is %.0f%% of the deficit%s." % (
                          len(pts), A_lo, A_hi, " and ".join("%d" % n for n in ns),
                          ", and a factor per resolution" if len(ns) > 1 else "", p_exp, sp, k0, ns[0],
                          "".join(", a factor %.2f +- %.2f at %d across" % (math.exp(coef[2 + j]), math.exp(coef[2 + j]) * se[2 + j], n)
                                  for j, n in enumerate(ns[1:])),
-                         100 * (math.exp(math.sqrt(s2)) - 1)))
+                         100 * (math.exp(math.sqrt(s2)) - 1),
+                         " (%d start%s spinning at or above -rate/2 late left out of the log fit)" % (
+                             left_out, "" if left_out == 1 else "s") if left_out else ""))
         lines.append("")
         same = [abs(coef[2 + j]) < 2 * se[2 + j] for j in range(len(ns) - 1)]
         if len(ns) > 1:
@@ -2342,6 +2359,35 @@ def _spin_disorder():
                 "set by how disordered the fluid is, not by how many particles cross the disk, and refining at a "
                 "fixed shifting does not remove it." if all(same) else
                 "At one disorder the deficit differs between the resolutions, so the disorder alone does not set it."))
+            lines.append("")
+        variants = sorted(((k, v) for k, v in groups.items() if k[0] == 2 and k[3] == "everywhere"
+                           and k[5] != default), key=lambda kv: -sum(r["spin_late"] for r in kv[1]) / len(kv[1]))
+        if variants:
+            late = lambda v: sum(r["spin_late"] for r in v) / len(v)
+            dis = lambda v: sum(r["fluid_disorder_late"] for r in v) / len(v)
+            ref = groups.get(variants[0][0][:5] + (default,))
+            lines.append("Other operators at %s: %s. %s" % (
+                ", ".join(sorted({"%d across, A = %.3g" % (k[1], k[2]) for k, _ in variants})),
+                "; ".join("%s %.4f late at disorder %.4f (deficit / disorder %.2f)" % (
+                    k[5].replace("stabilised 1", "stabilised"), late(v), dis(v), (1 - late(v)) / dis(v))
+                    for k, v in variants) +
+                ("; the default stabilised 1 %.4f at %.4f (%.2f)" % (late(ref), dis(ref), (1 - late(ref)) / dis(ref))
+                 if ref else ""),
+                "None brings the late spin within 1%%; the deficit per unit disorder is the operators' own (%.2f to "
+                "%.2f), so the law above is the default's, not a property of the disorder alone." % (
+                    min((1 - late(v)) / dis(v) for _, v in variants), max((1 - late(v)) / dis(v) for _, v in variants))
+                if all(abs(late(v) - 1) >= 0.01 for _, v in variants) else "Some reach the 1% target."))
+            lines.append("")
+        split = [(k, v) for k, v in groups.items() if k[0] == 2 and k[5] == default
+                 and k[3] in ("away from the body only", "next to the body only")]
+        if split:
+            late = lambda v: sum(r["spin_late"] for r in v) / len(v)
+            dis = lambda v: sum(r["fluid_disorder_late"] for r in v) / len(v)
+            lines.append("The shifting split at a member's support (%s): %s; by the fit's law at these disorders "
+                         "%s." % (
+                             ", ".join(sorted({"%d across, A = %.3g" % (k[1], k[2]) for k, _ in split})),
+                             "; ".join("%s %.4f late at disorder %.4f" % (k[3], late(v), dis(v)) for k, v in split),
+                             "; ".join("%.4f" % (1 - k0 * dis(v) ** p_exp) for _, v in split)))
             lines.append("")
         need = (0.01 / k0) ** (1 / p_exp) if p_exp > 0 else float("nan")
         best = max(((k, sum(r["spin_late"] for r in v) / len(v)) for k, v in groups.items() if k[0] == 2),
