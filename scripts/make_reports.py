@@ -2214,6 +2214,14 @@ def _jeffery_shifting_regions():
     return lines
 
 
+def _operators(p):
+    """A run's viscous operator (with the stabilised one's damping strength) and pressure term, from its
+    parameters: 'stabilised 1' is the default."""
+    vm = p.get("viscosity_model", "stabilised")
+    out = vm + (" %g" % float(p.get("stabilisation", 1)) if vm == "stabilised" else "")
+    return out + (", renormalised p" if p.get("pressure_gradient") == "renormalised" else "")
+
+
 def _jeffery_disorder():
     """Jittered one-period runs that report the fluid's disorder, RMS h |grad C| over the second half
     (reports/data/jeffery/disorder/): against S = A L / 2h, the cell and h."""
@@ -2221,19 +2229,23 @@ def _jeffery_disorder():
             if "fluid_disorder" in sm["results"]]
     if not runs:
         return []
-    key = lambda sm: (sm["results"]["shifting_per_strain"], float(sm["parameters"]["box"]), -float(sm["parameters"]["h"]))
+    key = lambda sm: (sm["results"]["shifting_per_strain"], float(sm["parameters"]["box"]), -float(sm["parameters"]["h"]),
+                      _operators(sm["parameters"]) != "stabilised 1", _operators(sm["parameters"]))
     runs.sort(key=key)
+    variants = [sm for sm in runs if _operators(sm["parameters"]) != "stabilised 1"]
+    everything, runs = runs, [sm for sm in runs if _operators(sm["parameters"]) == "stabilised 1"]
     lines = ["", "### The fluid's disorder against the shifting per unit strain", "",
              "Each run reports the fluid's disorder, the RMS over the fluid particles of h |sum_j V_j grad W_ij| "
              "(h grad C, what the shifting acts on; zero on any lattice with inversion symmetry), averaged over "
              "the run's second half (`fluid_disorder`; jittered starts, imex factor 30, imposed limit, one period; "
              "`scripts/regenerate_reports.sh jeffery_disorder`):", "",
-             "| h [mm] | cell [mm] | A | S = A L / 2h | fluid disorder | period error | half-period error | "
-             "max angle error [deg] | fitted rate [1/s] | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for sm in runs:
+             "| h [mm] | cell [mm] | operators | A | S = A L / 2h | fluid disorder | period error | half-period error | "
+             "max angle error [deg] | fitted rate [1/s] | wall time [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for sm in everything:
         r, p = sm["results"], sm["parameters"]
-        lines.append("| %.3g | %.3g | %.3g | %.3g | %.4f | %+.2f%% | %+.2f%% | %.2f | %s | %.0f |" % (
-            1e3 * float(p["h"]), 1e3 * float(p["box"]), float(p["shifting"]), r["shifting_per_strain"],
+        lines.append("| %.3g | %.3g | %s | %.3g | %.3g | %.4f | %+.2f%% | %+.2f%% | %.2f | %s | %.0f |" % (
+            1e3 * float(p["h"]), 1e3 * float(p["box"]), _operators(p).replace("stabilised 1", "stabilised"),
+            float(p["shifting"]), r["shifting_per_strain"],
             r["fluid_disorder"], 100 * r["period_error"], 100 * r["t180_error"], r["max_angle_error_deg"],
             "%.2f" % r["orbit_fit_rate"] if "orbit_fit_rate" in r else "-", r["wall_time_s"]))
     lines.append("")
@@ -2266,12 +2278,38 @@ def _jeffery_disorder():
             lines.append("")
     base = sorted([sm for sm in runs if cell(sm) == 5e-3 and hh(sm) == 5e-5], key=key)
     if len(base) >= 3:
-        lines.append("In the 5 mm cell at h = 0.05 mm, from one S to the next: %s." % "; ".join(
+        lines.append("In the 5 mm cell at h = 0.05 mm, from one S to the next: %s" % "; ".join(
             "S = %.3g to %.3g, disorder %.4f to %.4f (%+.0f%%), period %+.2f to %+.2f%% (%+.0f points per unit "
             "disorder)" % (a["results"]["shifting_per_strain"], b["results"]["shifting_per_strain"], d(a), d(b),
                            100 * (d(b) / d(a) - 1), pe(a), pe(b), (pe(b) - pe(a)) / (d(b) - d(a)))
-            for a, b in zip(base, base[1:])) + ". One start per row: the ensembles above scatter their periods "
+            for a, b in zip(base, base[1:])) + "; one start per row: the ensembles above scatter their periods "
             "by a few tenths of a point, so each of these sensitivities is uncertain by a good part of itself.")
+        lines.append("")
+    same_start = lambda a, b: all(a["parameters"][q] == b["parameters"][q] for q in ("h", "box", "shifting", "seed"))
+    for v in variants:
+        ref = [sm for sm in runs if same_start(sm, v)]
+        if not ref:
+            continue
+        ref = ref[0]
+        S = v["results"]["shifting_per_strain"]
+        around = [(a, b) for a, b in zip(base, base[1:]) if a["results"]["shifting_per_strain"] <= S <=
+                  b["results"]["shifting_per_strain"] and a["results"]["shifting_per_strain"] > 0]
+        slopes = [(pe(b) - pe(a)) / (d(b) - d(a)) for a, b in around]
+        if not slopes:
+            continue
+        slope = sum(slopes) / len(slopes)
+        predicted, measured = slope * (d(v) - d(ref)), pe(v) - pe(ref)
+        follows = predicted * measured > 0 and 0.5 < measured / predicted < 2
+        lines.append("%s at S = %.3g (same start): disorder %.4f against %.4f, period %+.2f%% against %+.2f%%; "
+                     "the default's sensitivity near this S (%+.0f points per unit disorder) predicts %+.2f points, "
+                     "measured %+.2f: %s" % (
+                         _operators(v["parameters"]).replace("stabilised", "The stabilised operator's damping at")
+                         if _operators(v["parameters"]).startswith("stabilised") else
+                         "The " + _operators(v["parameters"]) + " operator", S, d(v), d(ref), pe(v), pe(ref), slope,
+                         predicted, measured,
+                         "the orbit moves with the disorder as it does when S changes." if follows else
+                         "the orbit does not move with the disorder as it does when S changes, so the disorder "
+                         "measured here is not what sets the orbit by itself."))
         lines.append("")
     return lines
 
@@ -2292,10 +2330,7 @@ def _spin_disorder():
     mode = lambda p: ("next to the body only" if p.get("shifting_away_from_bodies") == "none" else
                       "away from the body only" if p.get("shifting_near_bodies") == "none" else
                       "tangential next to the body" if p.get("shifting_near_bodies") == "tangential" else "everywhere")
-    def scheme(p):
-        vm = p.get("viscosity_model", "stabilised")
-        out = vm + (" %g" % float(p.get("stabilisation", 1)) if vm == "stabilised" else "")
-        return out + (", renormalised p" if p.get("pressure_gradient") == "renormalised" else "")
+    scheme = _operators
     groups = {}
     for sm in runs:
         p = sm["parameters"]
