@@ -2180,6 +2180,23 @@ def _jeffery_shifting_regions():
                 (_mean_sd(moves, "%+.2f") + " (%d)" % len(moves)) if groups is not full and moves else "-",
                 sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
     lines.append("")
+    # Same seed, same build? Chaotic starts diverge with the last bit, so a pairing across builds is an
+    # ensemble comparison: check the full shifting's starts against a rerun of one of them with this build.
+    rerun = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "disorder"))
+             if _operators(sm["parameters"]) == "stabilised 1" and float(sm["parameters"]["box"]) == 5e-3
+             and float(sm["parameters"]["h"]) == 5e-5]
+    for A, v in sorted(full.items()):
+        if A not in near_none and A not in away_none:
+            continue
+        for o in rerun:
+            twin = [sm for sm in v if float(o["parameters"]["shifting"]) == A and seed(sm) == seed(o)]
+            if twin and twin[0]["results"]["period_error"] != o["results"]["period_error"]:
+                lines.append("At A = %.3g the full shifting's starts are from an older build (%s): seed %d gave %+.2f%% "
+                             "there and %+.2f%% rerun with this session's (reports/data/jeffery/disorder/), so at "
+                             "this A the same-start column compares ensembles, not one trajectory with another." % (
+                                 A, twin[0].get("revision", "?"), seed(o), 100 * twin[0]["results"]["period_error"],
+                                 100 * o["results"]["period_error"]))
+                lines.append("")
     sn = _period_slope_in_A(near_none)
     sf = _period_slope_in_A({A: v for A, v in full.items() if sn and A in sn[2]}) if sn else None
     if sn and sf:
