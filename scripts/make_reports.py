@@ -2270,63 +2270,81 @@ def _jeffery_disorder():
     pe = lambda sm: 100 * sm["results"]["period_error"]
     cell = lambda sm: float(sm["parameters"]["box"])
     hh = lambda sm: float(sm["parameters"]["h"])
-    # One cell at one S and two resolutions.
+    S_of = lambda sm: sm["results"]["shifting_per_strain"]
+    same_seed = lambda a, b: a["parameters"]["seed"] == b["parameters"]["seed"]
+    # One cell at one S and two resolutions, from the same seed.
     for sm in runs:
-        twins = [o for o in runs if o is not sm and cell(o) == cell(sm) and hh(o) < hh(sm)
-                 and abs(o["results"]["shifting_per_strain"] - sm["results"]["shifting_per_strain"]) < 1e-9]
+        twins = [o for o in runs if o is not sm and cell(o) == cell(sm) and hh(o) < hh(sm) and same_seed(o, sm)
+                 and abs(S_of(o) - S_of(sm)) < 1e-9]
         for o in twins:
             lines.append("At S = %.3g in the %.3g mm cell, h = %.3g and %.3g mm give disorders %.4f and %.4f (%.0f%% "
-                         "apart) and period errors %+.2f%% and %+.2f%%: %s" % (
-                             sm["results"]["shifting_per_strain"], 1e3 * cell(sm), 1e3 * hh(sm), 1e3 * hh(o), d(sm),
-                             d(o), 100 * abs(d(o) / d(sm) - 1), pe(sm), pe(o),
+                         "apart) and period errors %+.2f%% and %+.2f%% (seed %d): %s" % (
+                             S_of(sm), 1e3 * cell(sm), 1e3 * hh(sm), 1e3 * hh(o), d(sm),
+                             d(o), 100 * abs(d(o) / d(sm) - 1), pe(sm), pe(o), _seed(sm),
                              "at one cell and one S the fluid is as disordered at both resolutions, as its orbit "
                              "is as long, so refining at a fixed S leaves the state the shifting keeps the fluid "
                              "in." if abs(d(o) / d(sm) - 1) < 0.1 else "the disorder changes with h at one S."))
             lines.append("")
     # The cells at one S: the RMS runs over the whole fluid, so a larger cell holds more fluid far from the body.
     for sm in runs:
-        wider = [o for o in runs if cell(o) > cell(sm) and hh(o) == hh(sm)
-                 and abs(o["results"]["shifting_per_strain"] - sm["results"]["shifting_per_strain"]) < 1e-9]
+        wider = [o for o in runs if cell(o) > cell(sm) and hh(o) == hh(sm) and same_seed(o, sm)
+                 and abs(S_of(o) - S_of(sm)) < 1e-9]
         for o in wider:
             lines.append("The %.3g mm cell at the same S and h: %.4f, %.0f%% below the %.3g mm cell's; the RMS is "
                          "over the whole fluid, and the wider cell holds %.1f times the fluid around one body, so a "
                          "lower value there need not mean a more ordered fluid near the body." % (
                              1e3 * cell(o), d(o), 100 * (1 - d(o) / d(sm)), 1e3 * cell(sm), (cell(o) / cell(sm)) ** 2))
             lines.append("")
-    base = sorted([sm for sm in runs if cell(sm) == 5e-3 and hh(sm) == 5e-5], key=key)
+    # The 5 mm cell at h = 0.05 mm: the starts' means at each S.
+    by_S = {}
+    for sm in runs:
+        if cell(sm) == 5e-3 and hh(sm) == 5e-5:
+            by_S.setdefault(S_of(sm), []).append(sm)
+    base = [(S, sum(map(d, v)) / len(v), sum(map(pe, v)) / len(v), len(v)) for S, v in sorted(by_S.items())]
     if len(base) >= 3:
-        lines.append("In the 5 mm cell at h = 0.05 mm, from one S to the next: %s" % "; ".join(
-            "S = %.3g to %.3g, disorder %.4f to %.4f (%+.0f%%), period %+.2f to %+.2f%% (%+.0f points per unit "
-            "disorder)" % (a["results"]["shifting_per_strain"], b["results"]["shifting_per_strain"], d(a), d(b),
-                           100 * (d(b) / d(a) - 1), pe(a), pe(b), (pe(b) - pe(a)) / (d(b) - d(a)))
-            for a, b in zip(base, base[1:])) + "; one start per row: the ensembles above scatter their periods "
-            "by a few tenths of a point, so each of these sensitivities is uncertain by a good part of itself.")
+        lines.append("In the 5 mm cell at h = 0.05 mm, from one S to the next (means over the starts): %s; with %d "
+                     "to %d starts per S, and the ensembles above scattering their periods by a few tenths of a "
+                     "point, each of these sensitivities is uncertain by a good part of itself." % ("; ".join(
+                         "S = %.3g to %.3g, disorder %.4f to %.4f (%+.0f%%), period %+.2f to %+.2f%% (%+.0f points "
+                         "per unit disorder)" % (a[0], b[0], a[1], b[1], 100 * (b[1] / a[1] - 1), a[2], b[2],
+                                                 (b[2] - a[2]) / (b[1] - a[1]))
+                         for a, b in zip(base, base[1:])), min(b[3] for b in base), max(b[3] for b in base)))
         lines.append("")
+    # The starts' scatter at one setting, pooled over the 5 mm cell's full-shifting ensembles, sets how well a
+    # same-start difference is known.
+    ens = [v for v in _jeffery_5mm_by_shifting().values() if len(v) > 1]
+    pooled = math.sqrt(sum(_spread(_period_errors(v))[1] ** 2 * (len(v) - 1) for v in ens) /
+                       sum(len(v) - 1 for v in ens)) if ens else float("nan")
     same_start = lambda a, b: all(a["parameters"][q] == b["parameters"][q] for q in ("h", "box", "shifting", "seed"))
+    by_operator = {}
     for v in variants:
         ref = [sm for sm in runs if same_start(sm, v)]
-        if not ref:
-            continue
-        ref = ref[0]
-        S = v["results"]["shifting_per_strain"]
-        around = [(a, b) for a, b in zip(base, base[1:]) if a["results"]["shifting_per_strain"] <= S <=
-                  b["results"]["shifting_per_strain"] and a["results"]["shifting_per_strain"] > 0]
-        slopes = [(pe(b) - pe(a)) / (d(b) - d(a)) for a, b in around]
+        if ref:
+            by_operator.setdefault((_operators(v["parameters"]), S_of(v)), []).append((v, ref[0]))
+    for (op, S), pairs in sorted(by_operator.items()):
+        slopes = [(b[2] - a[2]) / (b[1] - a[1]) for a, b in zip(base, base[1:]) if 0 < a[0] <= S <= b[0]]
         if not slopes:
             continue
         slope = sum(slopes) / len(slopes)
-        predicted, measured = slope * (d(v) - d(ref)), pe(v) - pe(ref)
-        follows = predicted * measured > 0 and 0.5 < measured / predicted < 2
-        lines.append("%s at S = %.3g (same start): disorder %.4f against %.4f, period %+.2f%% against %+.2f%%; "
-                     "the default's sensitivity near this S (%+.0f points per unit disorder) predicts %+.2f points, "
-                     "measured %+.2f: %s" % (
-                         _operators(v["parameters"]).replace("stabilised", "The stabilised operator's damping at")
-                         if _operators(v["parameters"]).startswith("stabilised") else
-                         "The " + _operators(v["parameters"]) + " operator", S, d(v), d(ref), pe(v), pe(ref), slope,
-                         predicted, measured,
-                         "the orbit moves with the disorder as it does when S changes." if follows else
-                         "the orbit does not move with the disorder as it does when S changes, so the disorder "
-                         "measured here is not what sets the orbit by itself."))
+        dd = [d(v) - d(r) for v, r in pairs]
+        dp = [pe(v) - pe(r) for v, r in pairs]
+        predicted, measured = slope * sum(dd) / len(dd), sum(dp) / len(dp)
+        err = pooled * math.sqrt(2.0 / len(dp))  # two independent trajectories per pair
+        lines.append("%s at S = %.3g against the default from the same %s: disorder %s, period %s points; the "
+                     "default's sensitivity near this S (%+.0f points per unit disorder) predicts %+.2f points, "
+                     "and a same-start difference is uncertain by about %.2f (the starts' scatter, %.2f points, "
+                     "pooled over the full-shifting ensembles): %s" % (
+                         op.replace("stabilised", "The stabilised operator's damping at") if op.startswith("stabilised")
+                         else "The " + op + " operator (whose shift has no G dr velocity correction: only the "
+                         "stabilised model keeps G)", S,
+                         "start" if len(pairs) == 1 else "%d starts" % len(pairs),
+                         " ".join("%.4f" % d(v) for v, _ in pairs) + " against " + " ".join("%.4f" % d(r) for _, r in pairs),
+                         _mean_sd(dp, "%+.2f"), slope, predicted, err, pooled,
+                         "the change in disorder is too small for these starts to tell." if abs(predicted) < 2 * err
+                         else "the orbit moves with the disorder as it does when S changes."
+                         if abs(measured - predicted) < err else "the orbit does not move with the disorder as it does when S changes, so the disorder "
+                         "measured here is not what sets the orbit by itself." if abs(measured - predicted) > 3 * err
+                         else "not resolved either way."))
         lines.append("")
     return lines
 
@@ -2426,7 +2444,8 @@ def _spin_disorder():
                 ("; the default stabilised 1 %.4f at %.4f (%.2f)" % (late(ref), dis(ref), (1 - late(ref)) / dis(ref))
                  if ref else ""),
                 "None brings the late spin within 1%%; the deficit per unit disorder is the operators' own (%.2f to "
-                "%.2f), so the law above is the default's, not a property of the disorder alone." % (
+                "%.2f), so the law above is the default's, not a property of the disorder alone (stress_tensor and "
+                "central also shift without the G dr velocity correction, which only the stabilised model keeps)." % (
                     min((1 - late(v)) / dis(v) for _, v in variants), max((1 - late(v)) / dis(v) for _, v in variants))
                 if all(abs(late(v) - 1) >= 0.01 for _, v in variants) else "Some reach the 1% target."))
             lines.append("")

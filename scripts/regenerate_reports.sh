@@ -470,15 +470,16 @@ jeffery_imex_shifting_regions() {
 # S = A L / 2h: in the 5 mm cell at h = 0.05 mm with A = 0, 0.25, 0.5, 1, and
 # at S = 25 in the 10 mm cell (A = 0.25) and at h = 0.025 mm (A = 0.25);
 # and at S = 25 with the stress_tensor operator and the stabilised one's
-# damping at 0.25, which disorder the fluid more at one A (studies/spin.lua):
-# does the orbit follow the disorder or S? JEFFERY_DISORDER lists
+# damping at 0.25, which disorder the fluid more at one A (studies/spin.lua;
+# stress_tensor and the default at A = 0.5 from seeds 1-3): does the orbit
+# follow the disorder or S? JEFFERY_DISORDER lists
 # h:cell:A:seed[:k=v,...]; data in
 # reports/data/jeffery/disorder/; ~3 min (5 mm), ~17 min (10 mm) and ~30 min
 # (h = 0.025 mm) a run on one core.
 jeffery_disorder() {
   local dir=reports/data/jeffery/disorder spec h L A seed extra tag
   mkdir -p "$dir"
-  for spec in ${JEFFERY_DISORDER:-0.025e-3:5e-3:0.25:1 0.05e-3:10e-3:0.25:1 0.05e-3:5e-3:0:1 0.05e-3:5e-3:0.25:1 0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:1:1 0.05e-3:5e-3:0.5:1:viscosity_model=stress_tensor 0.05e-3:5e-3:0.5:1:stabilisation=0.25}; do
+  for spec in ${JEFFERY_DISORDER:-0.025e-3:5e-3:0.25:1 0.05e-3:10e-3:0.25:1 0.05e-3:5e-3:0:1 0.05e-3:5e-3:0.25:1 0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:1:1 0.05e-3:5e-3:0.5:1:viscosity_model=stress_tensor 0.05e-3:5e-3:0.5:1:stabilisation=0.25 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2:viscosity_model=stress_tensor 0.05e-3:5e-3:0.5:3:viscosity_model=stress_tensor}; do
     extra=
     IFS=: read -r h L A seed extra <<< "$spec"
     tag=h${h}_L${L}_A${A}_seed$seed${extra:+_${extra//[=,]/_}}
