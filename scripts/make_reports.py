@@ -2093,6 +2093,7 @@ def _jeffery_imex_shifting():
              if len(moves) >= 2 else "-") if A != 0.5 else "-",
             sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
     lines.append("")
+    lines += _older_build_caveat(groups, {0.5})
     pts = [(A, sum(100 * sm["results"]["period_error"] for sm in v) / len(v),
             _spread([100 * sm["results"]["period_error"] for sm in v])[1] / math.sqrt(len(v)))
            for A, v in sorted(groups.items()) if len(v) >= 2 and A > 0]
@@ -2142,6 +2143,35 @@ def _period_slope_in_A(groups):
     return b, sb, [p[0] for p in pts]
 
 
+def _older_build_caveat(full, As):
+    """Lines saying, for each A in As, where the 5 mm cell's full-shifting starts (full, by A) come from a build
+    whose seed gives another trajectory than this session's rerun of it (reports/data/jeffery/disorder/):
+    chaotic starts diverge with the last bit, so a same-start pairing across builds compares ensembles."""
+    lines = []
+    rerun = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "disorder"))
+             if _operators(sm["parameters"]) == "stabilised 1" and float(sm["parameters"]["box"]) == 5e-3
+             and float(sm["parameters"]["h"]) == 5e-5]
+    for A, v in sorted(full.items()):
+        if A not in As:
+            continue
+        differ = []
+        for o in sorted(rerun, key=_seed):
+            twin = [sm for sm in v if float(o["parameters"]["shifting"]) == A and _seed(sm) == _seed(o)]
+            if twin and twin[0]["results"]["period_error"] != o["results"]["period_error"]:
+                differ.append((o, twin[0]))
+        if differ:
+            o, old = differ[0]
+            lines.append("At A = %.3g the full shifting's starts are from an older build (%s): of the %d seeds rerun with "
+                         "this session's (reports/data/jeffery/disorder/) %d give another period, seed %d %+.2f%% "
+                         "there and %+.2f%% now, so at this A the same-start column compares ensembles, not one "
+                         "trajectory with another." % (
+                             A, old.get("revision", "?"), sum(1 for r in rerun if float(r["parameters"]["shifting"]) == A
+                                                              and any(_seed(sm) == _seed(r) for sm in v)),
+                             len(differ), _seed(o), 100 * old["results"]["period_error"], 100 * o["results"]["period_error"]))
+            lines.append("")
+    return lines
+
+
 def _jeffery_shifting_regions():
     """The jittered 5 mm cell at h = 0.05 mm with the shifting only away from the body
     (shifting_near_bodies = none; reports/data/jeffery/imex_near_none_A<A>/) and only next to it
@@ -2180,23 +2210,7 @@ def _jeffery_shifting_regions():
                 (_mean_sd(moves, "%+.2f") + " (%d)" % len(moves)) if groups is not full and moves else "-",
                 sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
     lines.append("")
-    # Same seed, same build? Chaotic starts diverge with the last bit, so a pairing across builds is an
-    # ensemble comparison: check the full shifting's starts against a rerun of one of them with this build.
-    rerun = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "disorder"))
-             if _operators(sm["parameters"]) == "stabilised 1" and float(sm["parameters"]["box"]) == 5e-3
-             and float(sm["parameters"]["h"]) == 5e-5]
-    for A, v in sorted(full.items()):
-        if A not in near_none and A not in away_none:
-            continue
-        for o in rerun:
-            twin = [sm for sm in v if float(o["parameters"]["shifting"]) == A and seed(sm) == seed(o)]
-            if twin and twin[0]["results"]["period_error"] != o["results"]["period_error"]:
-                lines.append("At A = %.3g the full shifting's starts are from an older build (%s): seed %d gave %+.2f%% "
-                             "there and %+.2f%% rerun with this session's (reports/data/jeffery/disorder/), so at "
-                             "this A the same-start column compares ensembles, not one trajectory with another." % (
-                                 A, twin[0].get("revision", "?"), seed(o), 100 * twin[0]["results"]["period_error"],
-                                 100 * o["results"]["period_error"]))
-                lines.append("")
+    lines += _older_build_caveat(full, set(near_none) | set(away_none))
     sn = _period_slope_in_A(near_none)
     sf = _period_slope_in_A({A: v for A, v in full.items() if sn and A in sn[2]}) if sn else None
     if sn and sf:
@@ -2517,6 +2531,7 @@ def _jeffery_imex_tangential():
                 (_mean_sd(moves, "%+.2f") + " (%d)" % len(moves)) if mode == "tangential" and moves else "-",
                 sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
     lines.append("")
+    lines += _older_build_caveat(full, set(tang))
     st = _period_slope_in_A(tang)
     sf = _period_slope_in_A({A: v for A, v in full.items() if st and A in st[2]}) if st else None
     mean_sd = lambda g: sum(_spread(pe(v))[1] for v in g) / len(g)
