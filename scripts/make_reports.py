@@ -2379,7 +2379,9 @@ def _spin_disorder():
     mode = lambda p: ("next to the body only" if p.get("shifting_away_from_bodies") == "none" else
                       "away from the body only" if p.get("shifting_near_bodies") == "none" else
                       "tangential next to the body" if p.get("shifting_near_bodies") == "tangential" else "everywhere")
-    scheme = _operators
+    def scheme(p):
+        hr, re_p = float(p.get("h_over_dx", 1)), float(p.get("Re", 1))
+        return _operators(p) + (", h = %g dx" % hr if hr != 1 else "") + (", Re_p = %g" % re_p if re_p != 1 else "")
     groups = {}
     for sm in runs:
         p = sm["parameters"]
@@ -2388,8 +2390,9 @@ def _spin_disorder():
         groups.setdefault(k, []).append(sm["results"])
     default = "stabilised 1"
     lines = ["", "## The disk's spin against the fluid's disorder", "",
-             "A torque-free disk (2D) or sphere (3D) in a Lees-Edwards cell of 4 diameters, Re_p = 1, h = dx, "
-             "started with the spin -rate/2 from lattices jittered by 1% of dx (`studies/spin.lua`, "
+             "A torque-free disk (2D) or sphere (3D) in a Lees-Edwards cell of 4 diameters, Re_p = rate (d/2)^2 / nu "
+             "= 1 and h = dx unless the operators column says otherwise, started with the spin -rate/2 from "
+             "lattices jittered by 1% of dx (`studies/spin.lua`, "
              "`scripts/regenerate_reports.sh spin_disorder`). The issue's target is -rate/2 within 1% at 10 or more "
              "particles across. Early: the mean of omega_z / (-rate/2) over strain 0.3-1.2; late: over the second "
              "half of the run; oscillation: the standard deviation of the late signal (fluid rows passing the body), "
@@ -2425,8 +2428,8 @@ def _spin_disorder():
         se = np.sqrt(np.diag(cov))
         p_exp, sp = coef[1], se[1]
         k0 = math.exp(coef[0])
-        lines.append("One fit of all %d disk starts with the default operators and the shifting everywhere or off "
-                     "(A = %.3g to %.3g, %s across): 1 - spin = k D^p with D the late disorder%s: p = %.2f +- %.2f, "
+        lines.append("One fit of all %d disk starts at Re_p = 1 and h = dx with the default operators and the "
+                     "shifting everywhere or off (A = %.3g to %.3g, %s across): 1 - spin = k D^p with D the late disorder%s: p = %.2f +- %.2f, "
                      "k = %.3g at %d across%s; the residual scatter is %.0f%% of the deficit%s." % (
                          len(pts), A_lo, A_hi, " and ".join("%d" % n for n in ns),
                          ", and a factor per resolution" if len(ns) > 1 else "", p_exp, sp, k0, ns[0],
@@ -2439,18 +2442,40 @@ def _spin_disorder():
         same = [abs(coef[2 + j]) < 2 * se[2 + j] for j in range(len(ns) - 1)]
         if len(ns) > 1:
             lines.append("%s" % (
-                "At one disorder the deficit is the same at both resolutions within the fit's errors: the spin is "
-                "set by how disordered the fluid is, not by how many particles cross the disk, and refining at a "
-                "fixed shifting does not remove it." if all(same) else
+                "At one disorder the deficit is the same at both resolutions within the fit's errors." if all(same) else
                 "At one disorder the deficit differs between the resolutions, so the disorder alone does not set it."))
             lines.append("")
+        # Fluid inertia: a free cylinder's spin falls with Re_p (Mikulencak & Morris 2004), so at Re_p = 1 the
+        # physical spin is below -rate/2 and part of the deficit is no error.
+        late = lambda v: sum(r["spin_late"] for r in v) / len(v)
+        pairs = []
+        for k, v in groups.items():
+            if k[0] == 2 and ", Re_p = 0.1" in k[5]:
+                twin = groups.get(k[:5] + (k[5].replace(", Re_p = 0.1", ""),))
+                if twin:
+                    pairs.append((k, v, twin))
+        for k, v, twin in sorted(pairs):
+            lines.append("%s, %d across, A = %.3g: late spin %s at Re_p = 1 and %s at Re_p = 0.1 (disorder %.4f and "
+                         "%.4f)." % (k[5].replace(", Re_p = 0.1", "").replace("stabilised 1", "stabilised"), k[1], k[2],
+                                     _mean_sd([r["spin_late"] for r in twin], "%.4f"),
+                                     _mean_sd([r["spin_late"] for r in v], "%.4f"),
+                                     sum(r["fluid_disorder_late"] for r in twin) / len(twin),
+                                     sum(r["fluid_disorder_late"] for r in v) / len(v)))
+        if pairs:
+            lines.append("")
+            lines.append("A freely rotating cylinder in shear spins slower as Re_p grows (Mikulencak & Morris 2004, "
+                         "J. Fluid Mech. 520, whose Re = rate a^2 / nu is this Re_p): -rate/2 is the Stokes limit. "
+                         "So part of every Re_p = 1 deficit above is fluid inertia, not error, and the law above "
+                         "describes these runs, disorder and inertia together; the target is judged at Re_p = 0.1.")
+            lines.append("")
         variants = sorted(((k, v) for k, v in groups.items() if k[0] == 2 and k[3] == "everywhere"
-                           and k[5] != default), key=lambda kv: -sum(r["spin_late"] for r in kv[1]) / len(kv[1]))
+                           and k[5] != default and ", Re_p" not in k[5]),
+                          key=lambda kv: -sum(r["spin_late"] for r in kv[1]) / len(kv[1]))
         if variants:
             late = lambda v: sum(r["spin_late"] for r in v) / len(v)
             dis = lambda v: sum(r["fluid_disorder_late"] for r in v) / len(v)
             ref = groups.get(variants[0][0][:5] + (default,))
-            lines.append("Other operators at %s: %s. %s" % (
+            lines.append("Other operators at Re_p = 1, %s: %s. %s" % (
                 ", ".join(sorted({"%d across, A = %.3g" % (k[1], k[2]) for k, _ in variants})),
                 "; ".join("%s %.4f late at disorder %.4f (deficit / disorder %.2f)" % (
                     k[5].replace("stabilised 1", "stabilised"), late(v), dis(v), (1 - late(v)) / dis(v))
@@ -2475,14 +2500,19 @@ def _spin_disorder():
                              "; ".join("%.4f" % (1 - k0 * dis(v) ** p_exp) for _, v in split)))
             lines.append("")
         need = (0.01 / k0) ** (1 / p_exp) if p_exp > 0 else float("nan")
-        best = max(((k, sum(r["spin_late"] for r in v) / len(v)) for k, v in groups.items() if k[0] == 2),
-                   key=lambda kv: kv[1])
-        lines.append("Against the target: the best disk ensemble spins at %.4f of -rate/2 late (%d across, A = %.3g, "
-                     "%s, shifted %s), %s. By the fit a deficit under 1%% needs a disorder below about %.4f, against "
-                     "%.4f in the least disordered run here." % (
-                         best[1], best[0][1], best[0][2], best[0][5], best[0][3],
-                         "within the 1%" if abs(best[1] - 1) < 0.01 else "the 1% target is missed",
-                         need, min(r["fluid_disorder_late"] for k, v in groups.items() if k[0] == 2 for r in v)))
+        stokes = [(k, v) for k, v in groups.items() if k[0] == 2 and k[1] >= 10 and ", Re_p = 0.1" in k[5]] or \
+            [(k, v) for k, v in groups.items() if k[0] == 2]
+        best = min(((k, sum(r["spin_late"] for r in v) / len(v)) for k, v in stokes), key=lambda kv: abs(kv[1] - 1))
+        within = [(k, v) for k, v in stokes if all(abs(r["spin_late"] - 1) < 0.01 for r in v)]
+        lines.append("Against the target (-rate/2 within 1%% at 10 or more across), judged %s: the ensemble closest "
+                     "to it spins at %.4f late (%d across, A = %.3g, %s, shifted %s), %s%s" % (
+                         "at Re_p = 0.1" if any(", Re_p = 0.1" in k[5] for k, _ in stokes) else "at Re_p = 1",
+                         best[1], best[0][1], best[0][2], best[0][5].replace("stabilised 1", "stabilised"), best[0][3],
+                         "within 1%" if abs(best[1] - 1) < 0.01 else "so the target is missed",
+                         "; every start within 1%%: %s." % "; ".join(
+                             "%d across, A = %.3g, %s (%s)" % (k[1], k[2], k[5].replace("stabilised 1", "stabilised"),
+                                                               " ".join("%.4f" % r["spin_late"] for r in v))
+                             for k, v in sorted(within)) if within else "; no ensemble has every start within 1%."))
         lines.append("")
         fig, ax = plt().subplots(figsize=(6, 4.2))
         for j, n in enumerate(ns):

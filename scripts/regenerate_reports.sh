@@ -1049,7 +1049,10 @@ batchelor_stabilisation() {
 # (default: the disk 10 and 20 across at A = 0, 0.5, 1, 2, 4, seeds 1-3; at
 # 10 across and A = 0.5 the fluid next to the body only and away from it
 # only, the stress_tensor and central operators, the stabilised one's
-# damping at 0.25 and 2, and the renormalised pressure gradient; the sphere
+# damping at 0.25 and 2, the renormalised pressure gradient, and h = 1.5 dx
+# at A = 0.5 and 2; at Re_p = 0.1 (nearer Stokes flow: a free cylinder's
+# spin falls with Re_p, Mikulencak & Morris 2004) A = 0, 0.5, 2 at h = dx and
+# A = 0.5, 2 at h = 1.5 dx, and 20 across at h = 1.5 dx (seeds 1-2); the sphere
 # 8 across at A = 0.5 and 2 to strain 4); data in
 # reports/data/jeffery/spin/; ~10 s (10 across), ~80 s (20 across), ~3 min
 # (sphere) a run on one core.
@@ -1066,7 +1069,11 @@ spin_disorder() {
     runs="$runs 2:10:0.5:$seed:viscosity_model=stress_tensor 2:10:0.5:$seed:viscosity_model=central"
     runs="$runs 2:10:0.5:$seed:stabilisation=0.25 2:10:0.5:$seed:stabilisation=2"
     runs="$runs 2:10:0.5:$seed:pressure_gradient=renormalised"
+    runs="$runs 2:10:0.5:$seed:h_over_dx=1.5 2:10:2:$seed:h_over_dx=1.5"
+    for A in 0 0.5 2; do runs="$runs 2:10:$A:$seed:Re=0.1"; done
+    runs="$runs 2:10:0.5:$seed:Re=0.1,h_over_dx=1.5 2:10:2:$seed:Re=0.1,h_over_dx=1.5"
   done
+  runs="$runs 2:20:0.5:1:Re=0.1,h_over_dx=1.5 2:20:0.5:2:Re=0.1,h_over_dx=1.5"
   runs="$runs 3:8:0.5:1:strain=4 3:8:2:1:strain=4"
   for spec in ${SPIN_RUNS:-$runs}; do
     extra=

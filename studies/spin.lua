@@ -8,7 +8,8 @@
 -- Writes spin.csv (strain, spin_ratio, fluid_disorder) and the early (strain
 -- 0.3 .. 1.2) and late (second half) means as results.
 local dim      = param("dim", 2, "dimension (2: disk; 3: sphere)", { choices = { 2, 3 } })
-local n        = param("n", 10, "particles across the body's diameter (dx = d / n, h = dx)", { min = 2 })
+local n        = param("n", 10, "particles across the body's diameter (dx = d / n)", { min = 2 })
+local h_over_dx = param("h_over_dx", 1.0, "smoothing length over the lattice spacing", { min = 0.5, max = 3 })
 local d        = param("d", 1e-3, "body diameter [m]", { above = 0 })
 local cell     = param("box", 4.0, "cell edge in diameters (rounded to whole spacings)", { above = 1 })
 local rate     = param("rate", 10.0, "shear rate [1/s]", { above = 0 })
@@ -35,7 +36,7 @@ local dx = d / n
 local L = math.max(math.floor(cell * n + 0.5), n + 2) * dx
 local eta = rate * (d / 2)^2 * rho / Re_p
 local sim = slurry.scene{
-  dim = dim, box = dim == 3 and { L, L, L } or { L, L }, dx = dx, h = dx,
+  dim = dim, box = dim == 3 and { L, L, L } or { L, L }, dx = dx, h = h_over_dx * dx,
   fluid = { viscosity = eta, density = rho }, shear_rate = rate, shifting = shifting, viscosity_model = model,
   stabilisation = model == "stabilised" and stabilisation or nil, pressure_gradient = pressure_gradient,
   shifting_near_bodies = shifting_near_bodies, shifting_away_from_bodies = shifting_away,

@@ -185,8 +185,8 @@ struct FluidConfig {
   // fluid around a spinning disk slows it 10-20%); with it the jittered cell
   // re-orders (eta -0.31% after 20 strain units) and the disk keeps 0.97 of its spin
   // over strain 1.5-3 (tests/unit/test_fluid.cpp, test_bodies.cpp, docs/bodies.md),
-  // 0.91 over strain 5-10: the deficit follows the fluid's disorder, which
-  // the shifting lowers but does not remove (fluid_disorder; reports/jeffery.md).
+  // 0.91 over strain 5-10 at Re_p = 1, partly fluid inertia and partly the
+  // fluid's disorder (fluid_disorder; reports/jeffery.md, 'The disk's spin').
   double shifting = 0.5;
   // Which part of the shift a fluid particle within a body member's support
   // takes: full; or tangential, its component along the local body surface
