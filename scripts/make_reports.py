@@ -2469,7 +2469,7 @@ def _spin_disorder():
                          "describes these runs, disorder and inertia together; the target is judged at Re_p = 0.1.")
             lines.append("")
         variants = sorted(((k, v) for k, v in groups.items() if k[0] == 2 and k[3] == "everywhere"
-                           and k[5] != default and ", Re_p" not in k[5]),
+                           and k[5] != default and ", Re_p" not in k[5] and ", h = " not in k[5]),
                           key=lambda kv: -sum(r["spin_late"] for r in kv[1]) / len(kv[1]))
         if variants:
             late = lambda v: sum(r["spin_late"] for r in v) / len(v)
