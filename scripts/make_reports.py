@@ -2382,6 +2382,8 @@ def _spin_disorder():
     def scheme(p):
         hr, re_p = float(p.get("h_over_dx", 1)), float(p.get("Re", 1))
         return _operators(p) + (", h = %g dx" % hr if hr != 1 else "") + (", Re_p = %g" % re_p if re_p != 1 else "")
+    late = lambda v: sum(r["spin_late"] for r in v) / len(v)  # an ensemble's means
+    dis = lambda v: sum(r["fluid_disorder_late"] for r in v) / len(v)
     groups = {}
     for sm in runs:
         p = sm["parameters"]
@@ -2447,7 +2449,6 @@ def _spin_disorder():
             lines.append("")
         # Fluid inertia: a free cylinder's spin falls with Re_p (Mikulencak & Morris 2004), so at Re_p = 1 the
         # physical spin is below -rate/2 and part of the deficit is no error.
-        late = lambda v: sum(r["spin_late"] for r in v) / len(v)
         pairs = []
         for k, v in groups.items():
             if k[0] == 2 and ", Re_p = 0.1" in k[5]:
@@ -2459,8 +2460,7 @@ def _spin_disorder():
                          "%.4f)." % (k[5].replace(", Re_p = 0.1", "").replace("stabilised 1", "stabilised"), k[1], k[2],
                                      _mean_sd([r["spin_late"] for r in twin], "%.4f"),
                                      _mean_sd([r["spin_late"] for r in v], "%.4f"),
-                                     sum(r["fluid_disorder_late"] for r in twin) / len(twin),
-                                     sum(r["fluid_disorder_late"] for r in v) / len(v)))
+                                     dis(twin), dis(v)))
         if pairs:
             lines.append("")
             lines.append("A freely rotating cylinder in shear spins slower as Re_p grows (Mikulencak & Morris 2004, "
@@ -2470,10 +2470,8 @@ def _spin_disorder():
             lines.append("")
         variants = sorted(((k, v) for k, v in groups.items() if k[0] == 2 and k[3] == "everywhere"
                            and k[5] != default and ", Re_p" not in k[5] and ", h = " not in k[5]),
-                          key=lambda kv: -sum(r["spin_late"] for r in kv[1]) / len(kv[1]))
+                          key=lambda kv: -late(kv[1]))
         if variants:
-            late = lambda v: sum(r["spin_late"] for r in v) / len(v)
-            dis = lambda v: sum(r["fluid_disorder_late"] for r in v) / len(v)
             ref = groups.get(variants[0][0][:5] + (default,))
             lines.append("Other operators at Re_p = 1, %s: %s. %s" % (
                 ", ".join(sorted({"%d across, A = %.3g" % (k[1], k[2]) for k, _ in variants})),
@@ -2491,8 +2489,6 @@ def _spin_disorder():
         split = [(k, v) for k, v in groups.items() if k[0] == 2 and k[5] == default
                  and k[3] in ("away from the body only", "next to the body only")]
         if split:
-            late = lambda v: sum(r["spin_late"] for r in v) / len(v)
-            dis = lambda v: sum(r["fluid_disorder_late"] for r in v) / len(v)
             lines.append("The shifting split at a member's support (%s): %s; by the fit's law at these disorders "
                          "%s." % (
                              ", ".join(sorted({"%d across, A = %.3g" % (k[1], k[2]) for k, _ in split})),
@@ -2502,7 +2498,7 @@ def _spin_disorder():
         need = (0.01 / k0) ** (1 / p_exp) if p_exp > 0 else float("nan")
         stokes = [(k, v) for k, v in groups.items() if k[0] == 2 and k[1] >= 10 and ", Re_p = 0.1" in k[5]] or \
             [(k, v) for k, v in groups.items() if k[0] == 2]
-        best = min(((k, sum(r["spin_late"] for r in v) / len(v)) for k, v in stokes), key=lambda kv: abs(kv[1] - 1))
+        best = min(((k, late(v)) for k, v in stokes), key=lambda kv: abs(kv[1] - 1))
         within = [(k, v) for k, v in stokes if all(abs(r["spin_late"] - 1) < 0.01 for r in v)]
         lines.append("Against the target (-rate/2 within 1%% at 10 or more across), judged %s: the ensemble closest "
                      "to it spins at %.4f late (%d across, A = %.3g, %s, shifted %s), %s%s" % (

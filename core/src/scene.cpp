@@ -1110,12 +1110,12 @@ SLURRY_ISA_CLONES void Scene<D>::shift_particles(double dt) {
         s += vol[j] * (1.0 + 0.2 * q * q * q * q) * nl.f[k] * nl.d[k];
         if (classify && body_of_[j] >= 0 && nl.w[k] > 0) {  // within the support, not only the skin
           near = true;
-          normal += vol[j] * nl.f[k] * nl.d[k];
+          if (tangential) normal += vol[j] * nl.f[k] * nl.d[k];
         }
       }
       if (near ? near_none : away_none) continue;  // FluidConfig::shifting_near/away_from_bodies: no shift
-      const double nn = normal.squaredNorm();
-      if (tangential && nn > 0) s -= (s.dot(normal) / nn) * normal;  // FluidConfig::shifting_near_bodies
+      const double nn = normal.squaredNorm();  // zero unless tangential
+      if (nn > 0) s -= (s.dot(normal) / nn) * normal;  // FluidConfig::shifting_near_bodies
       shift[i] = shift_of(s);
     }
   }
