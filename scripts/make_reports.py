@@ -804,6 +804,7 @@ def jeffery():
     lines += _jeffery_shifting_regions()
     lines += _jeffery_disorder()
     lines += _spin_disorder()
+    lines += _jeffery_wide_kernel()
     lines += _jeffery_imex_dt()
     lines += _jeffery_orbit_fits()
     lines += _jeffery_stabilisation()
@@ -2363,6 +2364,218 @@ def _jeffery_disorder():
     return lines
 
 
+def _jeffery_wide_kernel():
+    """The orbit at h = 1.5 dx (reports/data/jeffery/wide_kernel/): against the shifting strength, dx and the
+    cell, beside the h = dx runs of the disorder set from the same starts."""
+    import numpy as np
+    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "wide_kernel"))]
+    if not runs:
+        return []
+    par = lambda sm, k: float(sm["parameters"][k])
+    groups, mach, kernels = {}, {}, {}
+    for sm in runs:
+        k = (par(sm, "dx"), par(sm, "box"), par(sm, "shifting"))
+        if abs(par(sm, "h") / par(sm, "dx") - 1.5) > 1e-9:  # another h / dx, from the same starts
+            kernels.setdefault(k, []).append(sm)
+        elif par(sm, "sound_speed") > 0:  # c0 set: the cell's Mach number changed alone
+            mach.setdefault(k, []).append(sm)
+        else:
+            groups.setdefault(k, []).append(sm)
+    pe = _period_errors
+    lines = ["", "## The orbit at h = 1.5 dx", "",
+             "At h = 1.5 dx the disk's fluid keeps the same disorder whatever the shifting strength, and the disk meets "
+             "the spin target ('The disk's spin' above). Does the ellipse's orbit, too? Jittered one-period runs (imex factor "
+             "30, imposed limit, Re 0.1 by density scaling, cubic spline, stabilised operator; "
+             "`scripts/regenerate_reports.sh jeffery_wide_kernel`). Mean +- standard deviation over the starts:", "",
+             "| dx [mm] | h [mm] | cell [mm] | A | S = A L / 2h | Mach | starts | fluid disorder | period error | "
+             "half-period error | max angle error [deg] | fitted aspect | orbit fit: rate, aspect | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for k, v in sorted(list(groups.items()) + list(mach.items()) + list(kernels.items()),
+                       key=lambda kv: (-kv[0][0], par(kv[1][0], "h") / kv[0][0], kv[0][1], kv[0][2],
+                                       kv[1][0]["results"]["Mach"])):
+        r0 = v[0]["results"]
+        lines.append("| %.3g | %.3g | %.3g | %.3g | %.3g | %.3f | %d | %s | %s | %s | %s | %s | %.2f, %.4f | %.0f |" % (
+            1e3 * k[0], 1e3 * par(v[0], "h"), 1e3 * k[1], k[2], r0["shifting_per_strain"], r0["Mach"], len(v),
+            _mean_sd([sm["results"]["fluid_disorder"] for sm in v], "%.4f"), _mean_sd(pe(v), "%+.2f%%"),
+            _mean_sd([100 * sm["results"]["t180_error"] for sm in v], "%+.2f%%"),
+            _mean_sd([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"),
+            _mean_sd([sm["results"]["fitted_aspect"] for sm in v], "%.4f"),
+            sum(sm["results"]["orbit_fit_rate"] for sm in v) / len(v),
+            sum(sm["results"]["orbit_fit_aspect"] for sm in v) / len(v),
+            sum(sm["results"]["wall_time_s"] for sm in v) / len(v)))
+    lines.append("")
+    # The shifting: same-start pairs at one dx and cell, against h = dx (the disorder set's runs at h = dx).
+    narrow = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "disorder"))
+              if _operators(sm["parameters"]) == "stabilised 1" and par(sm, "dx") == par(sm, "h")]
+    for (dx, L, A), v in sorted(groups.items()):
+        for (dx2, L2, A2), w in sorted(groups.items()):
+            if dx2 != dx or L2 != L or A2 <= A:
+                continue
+            pairs = [(a, b) for a in v for b in w if _seed(a) == _seed(b)]
+            if not pairs:
+                continue
+            d = [100 * (b["results"]["period_error"] - a["results"]["period_error"]) for a, b in pairs]
+            per = sum(d) / len(d) / math.log2(A2 / A)
+            ref = [sm for sm in narrow if par(sm, "dx") == dx and par(sm, "box") == L and par(sm, "shifting") > 0 and
+                   any(_seed(sm) == _seed(a) for a, _ in pairs)]
+            S = [sm["results"]["shifting_per_strain"] for sm in ref]
+            slope = None
+            if len(set(S)) >= 2:
+                x = np.log2(S)
+                slope = float(np.polyfit(x, pe(ref), 1)[0])
+            lines.append("At dx = %.3g mm in the %.3g mm cell, A = %.3g against %.3g (S %.3g against %.3g), same start%s: "
+                         "period %s against %s, %+.2f points per doubling of S; fluid disorder %s against %s.%s" % (
+                             1e3 * dx, 1e3 * L, A2, A, pairs[0][1]["results"]["shifting_per_strain"],
+                             pairs[0][0]["results"]["shifting_per_strain"], "s" if len(pairs) > 1 else "",
+                             " ".join("%+.2f%%" % (100 * b["results"]["period_error"]) for _, b in pairs),
+                             " ".join("%+.2f%%" % (100 * a["results"]["period_error"]) for a, _ in pairs), per,
+                             " ".join("%.4f" % b["results"]["fluid_disorder"] for _, b in pairs),
+                             " ".join("%.4f" % a["results"]["fluid_disorder"] for a, _ in pairs),
+                             " At h = dx the same start%s in the same cell give %s at S = %s (fluid disorder %s): %+.2f "
+                             "points per doubling of S (least squares), so at h = 1.5 dx the orbit has %s its dependence "
+                             "on the shifting." % (
+                                 "s" if len({_seed(sm) for sm in ref}) > 1 else "",
+                                 " / ".join("%+.2f%%" % e for e in pe(sorted(ref, key=lambda sm: sm["results"]["shifting_per_strain"]))),
+                                 " / ".join("%.3g" % x for x in sorted(S)),
+                                 " / ".join("%.4f" % sm["results"]["fluid_disorder"] for sm in
+                                            sorted(ref, key=lambda sm: sm["results"]["shifting_per_strain"])),
+                                 slope, "lost" if abs(per) < 0.25 * abs(slope) else "kept much of")
+                             if slope is not None else ""))
+            lines.append("")
+    # Resolution: the 5 mm cell, each dx at the largest S run there (the orbit follows S while it is small).
+    A0 = 0.5
+    res = []
+    for dx in sorted({k[0] for k in groups if k[1] == 5e-3}, reverse=True):
+        A = max(k[2] for k in groups if k[0] == dx and k[1] == 5e-3)
+        res.append((dx, groups[(dx, 5e-3, A)]))
+    if len(res) >= 2:
+        means = [(dx, _spread(pe(v))[0], len(v)) for dx, v in res]
+        lines.append("Against dx at h = 1.5 dx (5 mm cell), each dx at the largest S run: %s." % "; ".join(
+            "dx = %.3g mm: %+.2f%% (S %.3g, %d start%s)" % (1e3 * dx, m, v[0]["results"]["shifting_per_strain"], n,
+                                                           "" if n == 1 else "s") for (dx, m, n), (_, v) in zip(means, res)))
+        if len(means) >= 3:
+            e1, e2, e3 = (m for _, m, _ in means[:3])
+            if (e1 - e2) * (e2 - e3) > 0 and abs(e2 - e3) > 0:
+                order = math.log2((e1 - e2) / (e2 - e3))
+                lines.append("The changes %+.2f and %+.2f points halve at an observed order %.2f; Richardson's value at "
+                             "dx -> 0: %+.2f%%." % (e2 - e1, e3 - e2, order, e3 + (e3 - e2) / (2 ** order - 1)))
+            else:
+                lines.append("The changes, %+.2f then %+.2f points, do not shrink in one direction: no observed order; "
+                             "the error does not fall with dx over this range." % (e2 - e1, e3 - e2))
+        lines.append("")
+    # The cell at dx = 0.05 mm.
+    cells = sorted(((L, v) for (dx, L, A), v in groups.items() if dx == 5e-5 and A == A0))
+    if len(cells) >= 2:
+        a = 1.3e-3
+        x = np.array([(a / L) ** 2 for L, _ in cells])
+        y = np.array([_spread(pe(v))[0] for _, v in cells])
+        lines.append("Against the cell at dx = 0.05 mm, h = 1.5 dx, A = %.3g (the cells of 100, 150 and 200 spacings put "
+                     "the ellipse at the same lattice registry; at h = 1.5 dx the orbit does not follow S, so holding A "
+                     "holds the shifting's effect too): %s." % (A0, "; ".join(
+                         "%.3g mm: %+.2f%% (%d start%s)" % (1e3 * L, m, len(v), "" if len(v) == 1 else "s")
+                         for (L, v), m in zip(cells, y))))
+        if len(cells) >= 3:
+            c, e0 = np.polyfit(x, y, 1)
+            resid = float(np.sqrt(np.mean((y - (e0 + c * x)) ** 2)))
+            lines.append("Period error against (a/L)^2: %+.2f%% in an infinite cell, slope %+.1f points per unit "
+                         "(a/L)^2, residual %.2f points rms. Against the issue's target (under 0.5%% once the box "
+                         "effect is extrapolated away): %s." % (e0, c, resid, "met" if abs(e0) < 0.5 else "missed"))
+        lines.append("")
+    for k, v in sorted(mach.items()):
+        twin = {_seed(sm): sm for sm in groups.get(k, [])}
+        small = {_seed(sm): sm for sm in groups.get((k[0], 5e-3, k[2]), [])}
+        for sm in v:
+            t, f = twin.get(_seed(sm)), small.get(_seed(sm))
+            if not (t and f):
+                continue
+            r, rt, rf = sm["results"], t["results"], f["results"]
+            moved = 100 * (rt["period_error"] - r["period_error"])
+            lines.append("The %.3g mm cell at the 5 mm cell's Mach number (c0 = %.3g m/s, Mach %.3f against %.3f; same "
+                         "start): period %+.2f%% against %+.2f%% at the automatic c0 and %+.2f%% in the 5 mm cell: of the "
+                         "larger cell's %+.2f points, %+.2f go with the Mach number and %+.2f stay with the cell." % (
+                             1e3 * k[1], par(sm, "sound_speed"), r["Mach"], rt["Mach"], 100 * r["period_error"],
+                             100 * rt["period_error"], 100 * rf["period_error"],
+                             100 * (rt["period_error"] - rf["period_error"]), moved,
+                             100 * (r["period_error"] - rf["period_error"])))
+            lines.append("")
+    for k, v in sorted(kernels.items()):
+        twin = {_seed(sm): sm for sm in groups.get(k, [])}
+        for sm in v:
+            t = twin.get(_seed(sm))
+            if t:
+                lines.append("At h = %g dx (dx = %.3g mm, %.3g mm cell, A = %.3g, S %.3g; same start): period %+.2f%% "
+                             "against %+.2f%% at h = 1.5 dx, max angle error %.2f against %.2f deg, fluid disorder "
+                             "%.4f against %.4f." % (
+                                 par(sm, "h") / k[0], 1e3 * k[0], 1e3 * k[1], k[2], sm["results"]["shifting_per_strain"],
+                                 100 * sm["results"]["period_error"], 100 * t["results"]["period_error"],
+                                 sm["results"]["max_angle_error_deg"], t["results"]["max_angle_error_deg"],
+                                 sm["results"]["fluid_disorder"], t["results"]["fluid_disorder"]))
+                lines.append("")
+    # The disk at the same h / dx: its spin before the fluid disorders (early) and late, and the same start at a
+    # lower Re_p and in a wider cell.
+    import glob
+    disk = {}
+    for path in glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_2d_*.json")):
+        with open(path) as f:
+            sm = json.load(f)
+        p = sm["parameters"]
+        if float(p.get("h_over_dx", 1)) > 1 and _operators(p) == "stabilised 1" and \
+                p.get("shifting_near_bodies", "full") == "full" and p.get("shifting_away_from_bodies", "full") == "full":
+            disk.setdefault((int(p["n"]), float(p.get("Re", 1)), float(p.get("box", 4)), float(p["h_over_dx"]),
+                             float(p.get("sound_speed", 0))), []).append(sm)
+    base = {n: v for (n, re_p, cell, hr, c0), v in disk.items() if (re_p, cell, hr, c0) == (0.1, 4, 1.5, 0)}
+    if base:
+        col = lambda v, k: [sm["results"][k] for sm in v]
+        lines.append("The disk at h = 1.5 dx, Re_p = 0.1, cell 4 d ('The disk's spin'; early: strain 0.3-1.2, late: "
+                     "5-10): %s." % "; ".join(
+            "%d across, %d starts: %s early, %s late" % (
+                n, len(v), _mean_sd(col(v, "spin_early"), "%.4f"), _mean_sd(col(v, "spin_late"), "%.4f"))
+            for n, v in sorted(base.items())))
+        ref = {(_seed(sm), float(sm["parameters"]["shifting"])): sm for sm in base.get(10, [])
+               if sm["parameters"].get("integrator") == "imex"}
+        probes, twins = [], set()
+        for (n, re_p, cell, hr, c0), v in sorted(disk.items(), key=lambda kv: (kv[0][3], kv[0][1], kv[0][2], kv[0][4])):
+            if n != 10 or (re_p, cell, hr, c0) == (0.1, 4, 1.5, 0) or re_p > 0.1:
+                continue
+            for sm in v:
+                twin = ref.get((_seed(sm), float(sm["parameters"]["shifting"])))
+                if twin and sm["parameters"].get("integrator") == "imex":
+                    twins.add((_seed(sm), float(sm["parameters"]["shifting"])))
+                    what = ", ".join(w for w in ("Re_p = %g" % re_p if re_p != 0.1 else "",
+                                                 "a cell of %g d" % cell if cell != 4 else "",
+                                                 "h = %g dx" % hr if hr != 1.5 else "") if w)
+                    probes.append("%s: %.4f late at disorder %.4f, Mach %.3f" % (
+                        ", ".join(w for w in (what, "c0 = %g m/s" % c0 if c0 else "") if w),
+                        sm["results"]["spin_late"], sm["results"]["fluid_disorder_late"], sm["results"]["Mach"]))
+        if probes and len(twins) == 1:
+            key = next(iter(twins))
+            twin = ref[key]
+            wide = [twin] + [sm for (n, re_p, cell, hr, c0), v in disk.items() if n == 10 and (re_p, cell, c0) == (0.1, 4, 0)
+                             and hr > 1.5 for sm in v if (_seed(sm), float(sm["parameters"]["shifting"])) == key]
+            if len(wide) > 1:
+                sp = [sm["results"]["spin_late"] for sm in wide]
+                ds = [sm["results"]["fluid_disorder_late"] for sm in wide]
+                probes.append("at h = %s dx the late spin is %.4f to %.4f while the disorder goes from %.4f to %.4f, "
+                              "so the deficit left at h >= 1.5 dx %s" % (
+                                  ", ".join("%g" % float(sm["parameters"]["h_over_dx"]) for sm in wide), min(sp), max(sp),
+                                  max(ds), min(ds), "is not the fluid's disorder" if max(sp) - min(sp) < 0.005 and
+                                  max(ds) > 1.5 * min(ds) else "may follow the disorder"))
+            lines.append("From one start (10 across, A = 0.5, imex; at Re_p = 0.1, cell 4 d, h = 1.5 dx it spins at "
+                         "%.4f late at disorder %.4f, Mach %.3f): %s." % (
+                             twin["results"]["spin_late"], twin["results"]["fluid_disorder_late"], twin["results"]["Mach"],
+                             "; ".join(probes)))
+        if 10 in base and 20 in base and len(res) >= 2:
+            d10, d20 = (1 - _spread(col(base[n], "spin_late"))[0] for n in (10, 20))
+            e = [_spread(pe(v))[0] for _, v in res]
+            lines.append("The disk's late deficit is %.2f%% at 10 across and %.2f%% at 20; the orbit's period error at "
+                         "h = 1.5 dx and the largest S is %s from dx = %.3g to %.3g mm: %s." % (
+                             100 * d10, 100 * d20, " / ".join("%+.2f%%" % x for x in e), 1e3 * res[0][0], 1e3 * res[-1][0],
+                             "neither falls with the resolution" if max(e) - min(e) < 0.3 and abs(d10 - d20) < 0.005
+                             else "they do not behave alike"))
+        lines.append("")
+    return lines
+
+
 def _spin_disorder():
     """studies/spin.lua's runs (reports/data/jeffery/spin/): the torque-free disk's and sphere's late spin
     against the fluid's disorder, by resolution, shifting strength and where the shifting acts."""
@@ -2381,7 +2594,10 @@ def _spin_disorder():
                       "tangential next to the body" if p.get("shifting_near_bodies") == "tangential" else "everywhere")
     def scheme(p):
         hr, re_p = float(p.get("h_over_dx", 1)), float(p.get("Re", 1))
-        return _operators(p) + (", h = %g dx" % hr if hr != 1 else "") + (", Re_p = %g" % re_p if re_p != 1 else "")
+        cell = float(p.get("box", 4))
+        return _operators(p) + (", h = %g dx" % hr if hr != 1 else "") + (", Re_p = %g" % re_p if re_p != 1 else "") + \
+            (", imex" if p.get("integrator", "explicit") == "imex" else "") + (", cell %g d" % cell if cell != 4 else "") + \
+            (", c0 = %g m/s" % float(p["sound_speed"]) if float(p.get("sound_speed", 0)) > 0 else "")
     late = lambda v: sum(r["spin_late"] for r in v) / len(v)  # an ensemble's means
     dis = lambda v: sum(r["fluid_disorder_late"] for r in v) / len(v)
     groups = {}
@@ -2393,7 +2609,7 @@ def _spin_disorder():
     default = "stabilised 1"
     lines = ["", "## The disk's spin against the fluid's disorder", "",
              "A torque-free disk (2D) or sphere (3D) in a Lees-Edwards cell of 4 diameters, Re_p = rate (d/2)^2 / nu "
-             "= 1 and h = dx unless the operators column says otherwise, started with the spin -rate/2 from "
+             "= 1, h = dx and the explicit integrator unless the operators column says otherwise, started with the spin -rate/2 from "
              "lattices jittered by 1% of dx (`studies/spin.lua`, "
              "`scripts/regenerate_reports.sh spin_disorder`). The issue's target is -rate/2 within 1% at 10 or more "
              "particles across. Early: the mean of omega_z / (-rate/2) over strain 0.3-1.2; late: over the second "
@@ -2496,11 +2712,13 @@ def _spin_disorder():
                              "; ".join("%.4f" % (1 - k0 * dis(v) ** p_exp) for _, v in split)))
             lines.append("")
         need = (0.01 / k0) ** (1 / p_exp) if p_exp > 0 else float("nan")
-        stokes = [(k, v) for k, v in groups.items() if k[0] == 2 and k[1] >= 10 and ", Re_p = 0.1" in k[5]] or \
+        stokes = [(k, v) for k, v in groups.items() if k[0] == 2 and k[1] >= 10 and ", Re_p = 0.1" in k[5]
+                  and len(v) >= 2] or \
             [(k, v) for k, v in groups.items() if k[0] == 2]
         best = min(((k, late(v)) for k, v in stokes), key=lambda kv: abs(kv[1] - 1))
         within = [(k, v) for k, v in stokes if all(abs(r["spin_late"] - 1) < 0.01 for r in v)]
-        lines.append("Against the target (-rate/2 within 1%% at 10 or more across), judged %s: the ensemble closest "
+        lines.append("Against the target (-rate/2 within 1%% at 10 or more across), judged %s over the ensembles of "
+                     "two or more starts: the ensemble closest "
                      "to it spins at %.4f late (%d across, A = %.3g, %s, shifted %s), %s%s" % (
                          "at Re_p = 0.1" if any(", Re_p = 0.1" in k[5] for k, _ in stokes) else "at Re_p = 1",
                          best[1], best[0][1], best[0][2], best[0][5].replace("stabilised 1", "stabilised"), best[0][3],
@@ -2510,6 +2728,15 @@ def _spin_disorder():
                                                                " ".join("%.4f" % r["spin_late"] for r in v))
                              for k, v in sorted(within)) if within else "; no ensemble has every start within 1%."))
         lines.append("")
+        spheres = sorted((k, v) for k, v in groups.items() if k[0] == 3)
+        if spheres:
+            lines.append("The sphere: %s. Against the target at 10 or more across and Re_p = 0.1: %s." % (
+                "; ".join("%d across, A = %.3g, %s, strain %.3g: %s late (%s)" % (
+                    k[1], k[2], k[5].replace("stabilised 1", "stabilised"), k[4], _mean_sd([r["spin_late"] for r in v], "%.4f"),
+                    "%d start%s" % (len(v), "" if len(v) == 1 else "s")) for k, v in spheres),
+                "; ".join("%d across: %.4f, %s" % (k[1], late(v), "within 1%" if abs(late(v) - 1) < 0.01 else "missed")
+                          for k, v in spheres if k[1] >= 10 and ", Re_p = 0.1" in k[5]) or "not run"))
+            lines.append("")
         fig, ax = plt().subplots(figsize=(6, 4.2))
         for j, n in enumerate(ns):
             g = [p for p in pts if p[0] == n]

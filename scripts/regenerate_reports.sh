@@ -464,6 +464,35 @@ jeffery_imex_shifting_regions() {
   jeffery_cells_by_A imex_away_none "${JEFFERY_IMEX_AWAY_NONE:-0.5}" \
     "${JEFFERY_IMEX_AWAY_NONE_SEEDS:-5e-3:1 5e-3:2}" shifting_away_from_bodies=none
 }
+# The orbit at h = 1.5 dx: the disk's spin at h = 1.5 dx keeps the fluid's
+# disorder near 0.0105 whatever the shifting strength (A = 0.5 and 2) and
+# meets the spin target, where at h = dx the disorder and the spin follow A.
+# Does the orbit, too, lose its dependence on the shifting at h = 1.5 dx, and
+# does it then converge in dx and the cell? Jittered one-period runs (imex
+# factor 30, imposed limit, as jeffery_disorder). JEFFERY_WIDE lists
+# dx:cell:A:seed[:k=v,...] (h = 1.5 dx; the default: dx = 0.1, 0.05 and
+# 0.025 mm in the 5 mm cell, A = 0.125 to 2, and the 7.5 and 10 mm cells at
+# dx = 0.05 mm, the 7.5 mm one also at c0 x 1.5, the 5 mm cell's Mach
+# number; and h = 2 dx at dx = 0.05 mm, A = 0.5 and 2, with h=0.1e-3 in the
+# extras); data in
+# reports/data/jeffery/wide_kernel/; ~4 min a run at dx = 0.05 mm in the
+# 5 mm cell on one core, ~20 min in the 10 mm cell or at dx = 0.025 mm.
+jeffery_wide_kernel() {
+  local dir=reports/data/jeffery/wide_kernel spec dx L A seed extra tag h
+  mkdir -p "$dir"
+  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3}; do
+    extra=
+    IFS=: read -r dx L A seed extra <<< "$spec"
+    h=$(awk -v dx="$dx" 'BEGIN { printf "%.6g", 1.5 * dx }')
+    tag=dx${dx}_L${L}_A${A}_seed$seed${extra:+_${extra//[=,]/_}}
+    [[ ",$extra" == *,h=* ]] && h= || h="h=$h"  # an h in the spec's extras replaces 1.5 dx
+    wait_for_slot "${JEFFERY_JOBS:-2}"
+    # shellcheck disable=SC2086
+    jeffery_jittered_period "out/report_jeffery_wide_kernel/$tag" "$dir" "$tag" imposed "$seed" dx="$dx" $h box="$L" \
+      shifting="$A" ${extra//,/ } &
+  done
+  wait
+}
 # Is the orbit set by how disordered the fluid is? Jittered one-period runs
 # (imex factor 30, imposed limit) that report the fluid's disorder, RMS of
 # h |grad C| over the run's second half (summary fluid_disorder), at several
@@ -1053,9 +1082,16 @@ batchelor_stabilisation() {
 # at A = 0.5 and 2; at Re_p = 0.1 (nearer Stokes flow: a free cylinder's
 # spin falls with Re_p, Mikulencak & Morris 2004) A = 0, 0.5, 2 at h = dx and
 # A = 0.5, 2 at h = 1.5 dx, and 20 across at h = 1.5 dx (seeds 1-2); the sphere
-# 8 across at A = 0.5 and 2 to strain 4); data in
-# reports/data/jeffery/spin/; ~10 s (10 across), ~80 s (20 across), ~3 min
-# (sphere) a run on one core.
+# 8 across at A = 0.5 and 2 to strain 4; the study's defaults, Re_p = 0.1,
+# h = 1.5 dx and imex, for the disk 10 across at A = 0.5 and 2, at Re_p =
+# 0.01, in a cell of 8 d (at the automatic c0, Mach 0.08, and at c0 = 1 m/s,
+# the 4 d cell's Mach 0.04), in the 4 d cell at c0 = 0.25 m/s (Mach 0.08)
+# and at h = 1.25, 2 and 2.5 dx (A = 0.5, seed 1; the damping at 0.25 and 2,
+# seeds 1-2; the renormalised pressure gradient, explicit, seed 1:
+# what the ~1% deficit left at h = 1.5 dx is not), and the sphere 10 across
+# at A = 0.5); data in reports/data/jeffery/spin/; ~10 s (10
+# across), ~80 s (20 across), ~3 min (sphere 8 across), ~45 min (sphere 10
+# across, imex) a run on one core.
 spin_disorder() {
   local dir=reports/data/jeffery/spin spec dimn n A seed extra tag runs=
   mkdir -p "$dir"
@@ -1075,11 +1111,27 @@ spin_disorder() {
   done
   runs="$runs 2:20:0.5:1:Re=0.1,h_over_dx=1.5 2:20:0.5:2:Re=0.1,h_over_dx=1.5"
   runs="$runs 3:8:0.5:1:strain=4 3:8:2:1:strain=4"
+  for seed in 1 2 3; do
+    runs="$runs 2:10:0.5:$seed:Re=0.1,h_over_dx=1.5,integrator=imex 2:10:2:$seed:Re=0.1,h_over_dx=1.5,integrator=imex"
+  done
+  runs="$runs 2:10:0.5:1:Re=0.01,h_over_dx=1.5,integrator=imex 2:10:0.5:1:box=8,Re=0.1,h_over_dx=1.5,integrator=imex"
+  for hr in 1.25 2 2.5; do runs="$runs 2:10:0.5:1:Re=0.1,h_over_dx=$hr,integrator=imex"; done
+  runs="$runs 2:10:0.5:1:box=8,sound_speed=1,Re=0.1,h_over_dx=1.5,integrator=imex"
+  runs="$runs 2:10:0.5:1:sound_speed=0.25,Re=0.1,h_over_dx=1.5,integrator=imex"
+  for st in 0.25 2; do
+    for seed in 1 2; do runs="$runs 2:10:0.5:$seed:stabilisation=$st,Re=0.1,h_over_dx=1.5,integrator=imex"; done
+  done
+  runs="$runs 2:10:0.5:1:pressure_gradient=renormalised,Re=0.1,h_over_dx=1.5"
+  runs="$runs 3:10:0.5:1:Re=0.1,h_over_dx=1.5,integrator=imex"
   for spec in ${SPIN_RUNS:-$runs}; do
     extra=
     IFS=: read -r dimn n A seed extra <<< "$spec"
     tag=${dimn}d_n${n}_A${A}_seed$seed${extra:+_${extra//[=,]/_}}
-    [[ ",$extra" == *,strain=* ]] || extra=${extra:+$extra,}strain=10
+    # The runs' tags name what differs from Re_p = 1, h = dx, explicit,
+    # strain 10 (the study's defaults when they were made).
+    for kv in strain=10 Re=1 h_over_dx=1 integrator=explicit; do
+      [[ ",$extra" == *,${kv%%=*}=* ]] || extra=${extra:+$extra,}$kv
+    done
     wait_for_slot "${JEFFERY_JOBS:-2}"
     (
       out=out/report_spin/$tag
@@ -1269,6 +1321,7 @@ for r in "$@"; do
     jeffery_imex_tangential) jeffery_imex_tangential; report=jeffery ;;
     jeffery_imex_shifting_regions) jeffery_imex_shifting_regions; report=jeffery ;;
     jeffery_disorder) jeffery_disorder; report=jeffery ;;
+    jeffery_wide_kernel) jeffery_wide_kernel; report=jeffery ;;
     spin_disorder) spin_disorder; report=jeffery ;;
     jeffery_imex_box_shifting) jeffery_imex_box_shifting; report=jeffery ;;
     batchelor_shifting) batchelor_shifting; report=batchelor ;;

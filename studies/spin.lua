@@ -3,19 +3,24 @@
 -- imposed u = rate (y - Ly/2) e_x has vorticity -rate, so the body spins at
 -- omega_z = -rate/2 in Stokes flow; the study reports omega_z / (-rate/2)
 -- against strain beside the fluid's disorder, RMS of h |grad C| (what the
--- particle shifting acts on; Scene::fluid_disorder), because the late spin
--- deficit follows the disorder (reports/jeffery.md, 'The disk's spin').
+-- particle shifting acts on; Scene::fluid_disorder), because at h = dx the
+-- late spin deficit follows the disorder (reports/jeffery.md, 'The disk's
+-- spin'). The defaults are the configuration that meets the target: Re_p =
+-- 0.1 (at Re_p = 1 fluid inertia slows a free cylinder by several %,
+-- Mikulencak & Morris 2004), h = 1.5 dx (the fluid stays ordered whatever
+-- the shifting strength), imex (dt free of the viscous limit, which at
+-- Re_p = 0.1 is 27x shorter than the imex step).
 -- Writes spin.csv (strain, spin_ratio, fluid_disorder) and the early (strain
 -- 0.3 .. 1.2) and late (second half) means as results.
 local dim      = param("dim", 2, "dimension (2: disk; 3: sphere)", { choices = { 2, 3 } })
 local n        = param("n", 10, "particles across the body's diameter (dx = d / n)", { min = 2 })
-local h_over_dx = param("h_over_dx", 1.0, "smoothing length over the lattice spacing", { min = 0.5, max = 3 })
+local h_over_dx = param("h_over_dx", 1.5, "smoothing length over the lattice spacing", { min = 0.5, max = 3 })
 local d        = param("d", 1e-3, "body diameter [m]", { above = 0 })
 local cell     = param("box", 4.0, "cell edge in diameters (rounded to whole spacings)", { above = 1 })
 local rate     = param("rate", 10.0, "shear rate [1/s]", { above = 0 })
 local rho      = param("density", 1000.0, "fluid and body density [kg/m^3]", { above = 0 })
-local Re_p     = param("Re", 1.0, "particle Reynolds number rate (d/2)^2 rho / eta (sets the viscosity)", { above = 0 })
-local strain   = param("strain", 6.0, "simulated strain, rate t", { above = 0 })
+local Re_p     = param("Re", 0.1, "particle Reynolds number rate (d/2)^2 rho / eta (sets the viscosity)", { above = 0 })
+local strain   = param("strain", 10.0, "simulated strain, rate t", { above = 0 })
 local samples  = param("samples", 50, "samples per unit strain", { min = 1 })
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
 local shifting_near_bodies = param("shifting_near_bodies", "full",
@@ -23,12 +28,23 @@ local shifting_near_bodies = param("shifting_near_bodies", "full",
 local shifting_away = param("shifting_away_from_bodies", "full",
   "the shift of the fluid away from the body (no member within a particle's support): full or none",
   { choices = { "full", "none" } })
+local kernel   = param("kernel", "cubic_spline", "kernel", { choices = { "cubic_spline", "wendland_c2" } })
+local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
+                          { min = 0 })
 local model    = param("viscosity_model", "stabilised", "viscous operator",
                        { choices = { "stabilised", "stress_tensor", "central" } })
 local stabilisation = param("stabilisation", 1.0,
   "stabilised model: strength of the damping of the part of v_ij the velocity gradient does not explain", { min = 0, max = 10 })
 local pressure_gradient = param("pressure_gradient", "symmetric", "pressure term of eq. (1): symmetric or renormalised",
                                 { choices = { "symmetric", "renormalised" } })
+local integrator = param("integrator", "imex", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
+                         { choices = { "explicit", "imex" } })
+local acoustic_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
+local advective_speed = param("implicit_advective_speed", "imposed",
+  "imex: the speed of the advective limit 0.25 h / v (imposed: v_ref = rate L / 2; peculiar: the motion relative to the shear)",
+  { choices = { "imposed", "peculiar" } })
+local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; "
+  .. "0: none); resume with --resume OUT/checkpoint.slcp and the same parameters", { min = 0 })
 local jitter   = param("jitter", 0.0, "random displacement of the initial lattice, fraction of dx", { min = 0, max = 0.3 })
 local seed     = param("seed", 1, "seed of the jitter", { min = 0 })
 
@@ -37,10 +53,13 @@ local L = math.max(math.floor(cell * n + 0.5), n + 2) * dx
 local eta = rate * (d / 2)^2 * rho / Re_p
 local sim = slurry.scene{
   dim = dim, box = dim == 3 and { L, L, L } or { L, L }, dx = dx, h = h_over_dx * dx,
-  fluid = { viscosity = eta, density = rho }, shear_rate = rate, shifting = shifting, viscosity_model = model,
+  fluid = { viscosity = eta, density = rho, sound_speed = sound_speed > 0 and sound_speed or nil }, shear_rate = rate,
+  kernel = kernel, shifting = shifting, viscosity_model = model,
   stabilisation = model == "stabilised" and stabilisation or nil, pressure_gradient = pressure_gradient,
   shifting_near_bodies = shifting_near_bodies, shifting_away_from_bodies = shifting_away,
-  jitter = jitter, seed = seed,
+  jitter = jitter, seed = seed, integrator = integrator,
+  implicit_acoustic_factor = integrator == "imex" and acoustic_factor or nil,
+  implicit_advective_speed = integrator == "imex" and advective_speed or nil,
 }
 -- The body starts with the rigid motion closest to the imposed shear (spin -rate/2).
 local centre = dim == 3 and { L / 2, L / 2, L / 2 } or { L / 2, L / 2 }
@@ -53,7 +72,9 @@ end
 
 local csv = slurry.csv("spin.csv", { "strain", "spin_ratio", "fluid_disorder" })
 local early, late, late2, dis = { 0, 0 }, { 0, 0 }, 0, { 0, 0 }
-local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples), on_sample = function(s)
+local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples),
+                       checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
+                       on_sample = function(s)
   local g, w, D = s:time() * rate, spin_z(), s:info().fluid_disorder
   csv:row(g, w, D)
   if g >= 0.3 and g <= 1.2 then early[1], early[2] = early[1] + w, early[2] + 1 end

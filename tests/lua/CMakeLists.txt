@@ -87,10 +87,11 @@ slurry_lua_test(jeffery_coarse_imex ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
 slurry_lua_test(jeffery_low_stiffness ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   ARGS h=0.2e-3 Re=0.0042 sound_speed=1.95 integrator=imex implicit_acoustic_factor=2 periods=0.55
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_low_k.lua)
-# The torque-free disk's spin study (issue 5) to strain 1.2 (~1 s): the early spin
-# and the fluid's disorder against reports/jeffery.md.
-slurry_lua_test(spin_disk_early ${CMAKE_SOURCE_DIR}/studies/spin.lua
-  ARGS strain=1.2
+# The torque-free disk's spin study (issue 5) at its defaults (Re_p = 0.1, h = 1.5 dx,
+# imex) to strain 10 (~12 s): the early and late spin and the fluid's disorder against
+# reports/jeffery.md.
+slurry_lua_test(spin_disk ${CMAKE_SOURCE_DIR}/studies/spin.lua
+  ARGS strain=10
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_spin.lua)
 # A tiny Reynolds number without density scaling, which the explicit step refuses (~8 s).
 slurry_lua_test(tiny_reynolds_imex ${CMAKE_SOURCE_DIR}/studies/tiny_reynolds.lua
