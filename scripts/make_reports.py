@@ -2514,11 +2514,14 @@ def _jeffery_wide_kernel():
     # The disk at the same h / dx: its spin before the fluid disorders (early) and late, and the same start at a
     # lower Re_p and in a wider cell.
     import glob
-    disk = {}
-    for path in glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_2d_*.json")):
+    disk, diagnosed = {}, []
+    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_2d_*.json"))):
         with open(path) as f:
             sm = json.load(f)
         p = sm["parameters"]
+        if p.get("torque_diagnosis"):
+            diagnosed.append(sm)
+            continue
         if float(p.get("h_over_dx", 1)) > 1 and _operators(p) == "stabilised 1" and \
                 p.get("shifting_near_bodies", "full") == "full" and p.get("shifting_away_from_bodies", "full") == "full":
             disk.setdefault((int(p["n"]), float(p.get("Re", 1)), float(p.get("box", 4)), float(p["h_over_dx"]),
@@ -2564,6 +2567,22 @@ def _jeffery_wide_kernel():
                          "%.4f late at disorder %.4f, Mach %.3f): %s." % (
                              twin["results"]["spin_late"], twin["results"]["fluid_disorder_late"], twin["results"]["Mach"],
                              "; ".join(probes)))
+        if diagnosed:
+            lines.append("Two spurious torques, sampled over strain 5-10 (`torque_diagnosis=true`, one start, 10 across; "
+                         "each over the disk's rotational resistance 4 pi eta a^2 rate / 2, so that a steady one would "
+                         "move the spin by about itself): %s. %s" % (
+                             "; ".join("%s, %s: the members' pairs with each other %+.5f, the fluid's antisymmetric "
+                                       "stress %+.6f (spin %.4f)" % (
+                                           "h = %g dx" % float(sm["parameters"].get("h_over_dx", 1)),
+                                           "Re_p = %g" % float(sm["parameters"].get("Re", 1)),
+                                           sm["results"]["intra_body_torque_late"],
+                                           sm["results"]["stress_antisymmetry_late"], sm["results"]["spin_late"])
+                                       for sm in diagnosed),
+                             "Both are far below the deficits, so neither the non-central pair forces inside the body "
+                             "nor an angular-momentum error of the fluid's operator sets them." if all(
+                                 abs(sm["results"]["intra_body_torque_late"]) + abs(sm["results"]["stress_antisymmetry_late"])
+                                 < 0.1 * (1 - sm["results"]["spin_late"]) for sm in diagnosed) else
+                             "At least one is comparable with its run's deficit."))
         if 10 in base and 20 in base and len(res) >= 2:
             d10, d20 = (1 - _spread(col(base[n], "spin_late"))[0] for n in (10, 20))
             e = [_spread(pe(v))[0] for _, v in res]
@@ -2585,8 +2604,8 @@ def _spin_disorder():
     for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_*.json"))):
         with open(path) as f:
             sm = json.load(f)
-        if sm["results"].get("spin_late") is not None:
-            runs.append(sm)
+        if sm["results"].get("spin_late") is not None and not sm["parameters"].get("torque_diagnosis"):
+            runs.append(sm)  # (the torque diagnosis's runs: 'The orbit at h = 1.5 dx')
     if not runs:
         return []
     mode = lambda p: ("next to the body only" if p.get("shifting_away_from_bodies") == "none" else

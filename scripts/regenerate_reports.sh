@@ -1087,7 +1087,8 @@ batchelor_stabilisation() {
 # 0.01, in a cell of 8 d (at the automatic c0, Mach 0.08, and at c0 = 1 m/s,
 # the 4 d cell's Mach 0.04), in the 4 d cell at c0 = 0.25 m/s (Mach 0.08)
 # and at h = 1.25, 2 and 2.5 dx (A = 0.5, seed 1; the damping at 0.25 and 2,
-# seeds 1-2; the renormalised pressure gradient, explicit, seed 1:
+# seeds 1-2; the renormalised pressure gradient, explicit, seed 1; the
+# spurious-torque diagnosis at h = 1.5 dx and at the old defaults, seed 1:
 # what the ~1% deficit left at h = 1.5 dx is not), and the sphere 10 across
 # at A = 0.5); data in reports/data/jeffery/spin/; ~10 s (10
 # across), ~80 s (20 across), ~3 min (sphere 8 across), ~45 min (sphere 10
@@ -1122,6 +1123,7 @@ spin_disorder() {
     for seed in 1 2; do runs="$runs 2:10:0.5:$seed:stabilisation=$st,Re=0.1,h_over_dx=1.5,integrator=imex"; done
   done
   runs="$runs 2:10:0.5:1:pressure_gradient=renormalised,Re=0.1,h_over_dx=1.5"
+  runs="$runs 2:10:0.5:1:torque_diagnosis=true,Re=0.1,h_over_dx=1.5,integrator=imex 2:10:0.5:1:torque_diagnosis=true"
   runs="$runs 3:10:0.5:1:Re=0.1,h_over_dx=1.5,integrator=imex"
   for spec in ${SPIN_RUNS:-$runs}; do
     extra=

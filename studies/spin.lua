@@ -45,6 +45,11 @@ local advective_speed = param("implicit_advective_speed", "imposed",
   { choices = { "imposed", "peculiar" } })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; "
   .. "0: none); resume with --resume OUT/checkpoint.slcp and the same parameters", { min = 0 })
+local diagnose = param("torque_diagnosis", false,
+  "also sample two spurious torques (a force evaluation per sample): the members' pairs with each other "
+  .. "and the antisymmetric part of the fluid's stress, each over the rotational resistance 4 pi eta a^2 rate / 2 (2D); "
+  .. "explicit: the run is unchanged bit for bit; imex: the evaluation moves the next solve's start, which changes the "
+  .. "late spin in its 6th digit")
 local jitter   = param("jitter", 0.0, "random displacement of the initial lattice, fraction of dx", { min = 0, max = 0.3 })
 local seed     = param("seed", 1, "seed of the jitter", { min = 0 })
 
@@ -72,6 +77,14 @@ end
 
 local csv = slurry.csv("spin.csv", { "strain", "spin_ratio", "fluid_disorder" })
 local early, late, late2, dis = { 0, 0 }, { 0, 0 }, 0, { 0, 0 }
+-- Spurious torques, each a fraction of the disk's rotational resistance zeta = 4 pi eta a^2 (rate / 2) per unit
+-- depth, so that a steady torque t of either kind would move the spin by about -t (omega_z is negative):
+-- the members' pairs with each other, sum r_ij x f_ij = V (sigma_xy - sigma_yx) of the intra-body virial
+-- (zero for central pair forces; the stabilised and stress_tensor operators' are not central), and a uniform
+-- antisymmetric fluid stress s, which turns a disk by s / eta relative to the fluid (the viscous and pressure
+-- virials over all pairs: (sigma_xy - sigma_yx) / (eta rate)).
+local intra, antisym = { 0, 0 }, { 0, 0 }
+local zeta = 4 * math.pi * eta * (d / 2)^2 * rate / 2
 local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples),
                        checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
                        on_sample = function(s)
@@ -81,6 +94,12 @@ local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples
   if g >= strain / 2 then
     late[1], late[2], late2 = late[1] + w, late[2] + 1, late2 + w * w
     dis[1], dis[2] = dis[1] + D, dis[2] + 1
+    if diagnose and dim == 2 then
+      local p = s:stress_parts()
+      intra[1], intra[2] = intra[1] + L * L * (p.intra_body.xy - p.intra_body.yx) / zeta, intra[2] + 1
+      local a_s = (p.viscous.xy - p.viscous.yx) + (p.pressure.xy - p.pressure.yx)
+      antisym[1], antisym[2] = antisym[1] + a_s / (eta * rate), antisym[2] + 1
+    end
   end
 end }
 csv:close()
@@ -91,6 +110,7 @@ local results = {
   spin_early = mean(early), spin_late = late_mean,
   spin_late_sd = late_mean and math.sqrt(math.max(late2 / late[2] - late_mean^2, 0)) or nil,
   fluid_disorder_late = mean(dis),
+  intra_body_torque_late = mean(intra), stress_antisymmetry_late = mean(antisym),
   particles = sim:particle_count(), body_particles = body:particle_count(), dx = dx, box = L, viscosity = eta,
   steps = stats.steps, wall_time_s = stats.wall_time_s, Mach = stats.Mach, shifting = shifting,
 }
