@@ -2514,13 +2514,16 @@ def _jeffery_wide_kernel():
     # The disk at the same h / dx: its spin before the fluid disorders (early) and late, and the same start at a
     # lower Re_p and in a wider cell.
     import glob
-    disk, diagnosed = {}, []
+    disk, diagnosed, heavy = {}, [], {}
     for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_2d_*.json"))):
         with open(path) as f:
             sm = json.load(f)
         p = sm["parameters"]
         if p.get("torque_diagnosis"):
             diagnosed.append(sm)
+            continue
+        if float(p.get("body_density_ratio", 1)) != 1:
+            heavy.setdefault((int(p["n"]), float(p.get("h_over_dx", 1))), []).append(sm)
             continue
         if float(p.get("h_over_dx", 1)) > 1 and _operators(p) == "stabilised 1" and \
                 p.get("shifting_near_bodies", "full") == "full" and p.get("shifting_away_from_bodies", "full") == "full":
@@ -2583,6 +2586,33 @@ def _jeffery_wide_kernel():
                                  abs(sm["results"]["intra_body_torque_late"]) + abs(sm["results"]["stress_antisymmetry_late"])
                                  < 0.1 * (1 - sm["results"]["spin_late"]) for sm in diagnosed) else
                              "At least one is comparable with its run's deficit."))
+        if heavy:
+            free = {}
+            for (n, re_p, cell, hr, c0), v in disk.items():
+                if (re_p, cell, c0) == (0.1, 4, 0):
+                    free.setdefault((n, hr), []).extend(v)
+            lines.append("A disk %g times denser than the fluid keeps its start spin -rate/2 (to within its late spin, "
+                         "below), so its torque is the fluid's on a disk turning with half the vorticity, zero in Stokes "
+                         "flow; over the rotational resistance 4 pi eta a^2 rate / 2 (positive: against the spin), over "
+                         "strain 5-10: %s.%s" % (
+                             float(next(iter(heavy.values()))[0]["parameters"]["body_density_ratio"]),
+                             "; ".join("%d across, h = %g dx: %s (%d start%s; its spin %s)%s" % (
+                                 n, hr, _mean_sd([sm["results"]["torque_late"] for sm in v], "%+.4f"), len(v),
+                                 "" if len(v) == 1 else "s", _mean_sd([sm["results"]["spin_late"] for sm in v], "%.4f"),
+                                 ", the free disk's deficit %.4f" % (1 - _spread([sm["results"]["spin_late"] for sm in
+                                                                                 free[(n, hr)]])[0])
+                                 if (n, hr) in free else "")
+                                 for (n, hr), v in sorted(heavy.items())),
+                             (" Where both were run the free disk's deficit is within half of itself of the held disk's "
+                              "torque (%s): the deficit is the fluid's torque on a disk turning at -rate/2, not the "
+                              "body's dynamics." if all(
+                                  abs(_spread([sm["results"]["torque_late"] for sm in heavy[k]])[0]
+                                      - (1 - _spread([sm["results"]["spin_late"] for sm in free[k]])[0]))
+                                  < 0.5 * (1 - _spread([sm["results"]["spin_late"] for sm in free[k]])[0])
+                                  for k in heavy if k in free) else
+                              " The free disk's deficit and the held disk's torque differ by more than half the deficit "
+                              "somewhere (%s).") % ", ".join(
+                                  "%d across, h = %g dx" % k for k in sorted(heavy) if k in free)))
         if 10 in base and 20 in base and len(res) >= 2:
             d10, d20 = (1 - _spread(col(base[n], "spin_late"))[0] for n in (10, 20))
             e = [_spread(pe(v))[0] for _, v in res]
@@ -2604,8 +2634,9 @@ def _spin_disorder():
     for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_*.json"))):
         with open(path) as f:
             sm = json.load(f)
-        if sm["results"].get("spin_late") is not None and not sm["parameters"].get("torque_diagnosis"):
-            runs.append(sm)  # (the torque diagnosis's runs: 'The orbit at h = 1.5 dx')
+        if sm["results"].get("spin_late") is not None and not sm["parameters"].get("torque_diagnosis") and \
+                float(sm["parameters"].get("body_density_ratio", 1)) == 1:
+            runs.append(sm)  # (the torque diagnosis's and the heavy disks' runs: 'The orbit at h = 1.5 dx')
     if not runs:
         return []
     mode = lambda p: ("next to the body only" if p.get("shifting_away_from_bodies") == "none" else

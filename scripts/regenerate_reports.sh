@@ -1088,7 +1088,10 @@ batchelor_stabilisation() {
 # the 4 d cell's Mach 0.04), in the 4 d cell at c0 = 0.25 m/s (Mach 0.08)
 # and at h = 1.25, 2 and 2.5 dx (A = 0.5, seed 1; the damping at 0.25 and 2,
 # seeds 1-2; the renormalised pressure gradient, explicit, seed 1; the
-# spurious-torque diagnosis at h = 1.5 dx and at the old defaults, seed 1:
+# spurious-torque diagnosis at h = 1.5 dx and at the old defaults, seed 1;
+# a disk 10^4 times denser than the fluid, which keeps its start spin, so
+# its torque is the fluid's on a disk turning at -rate/2 (h = 1.5 dx 10
+# across, seeds 1-3, and 20 across, h = 2 dx and h = dx, seed 1):
 # what the ~1% deficit left at h = 1.5 dx is not), and the sphere 10 across
 # at A = 0.5); data in reports/data/jeffery/spin/; ~10 s (10
 # across), ~80 s (20 across), ~3 min (sphere 8 across), ~45 min (sphere 10
@@ -1124,6 +1127,10 @@ spin_disorder() {
   done
   runs="$runs 2:10:0.5:1:pressure_gradient=renormalised,Re=0.1,h_over_dx=1.5"
   runs="$runs 2:10:0.5:1:torque_diagnosis=true,Re=0.1,h_over_dx=1.5,integrator=imex 2:10:0.5:1:torque_diagnosis=true"
+  local heavy=body_density_ratio=10000,Re=0.1
+  for seed in 1 2 3; do runs="$runs 2:10:0.5:$seed:$heavy,h_over_dx=1.5,integrator=imex"; done
+  runs="$runs 2:20:0.5:1:$heavy,h_over_dx=1.5,integrator=imex 2:10:0.5:1:$heavy,h_over_dx=2,integrator=imex"
+  runs="$runs 2:10:0.5:1:$heavy,integrator=imex"
   runs="$runs 3:10:0.5:1:Re=0.1,h_over_dx=1.5,integrator=imex"
   for spec in ${SPIN_RUNS:-$runs}; do
     extra=

@@ -19,6 +19,9 @@ local d        = param("d", 1e-3, "body diameter [m]", { above = 0 })
 local cell     = param("box", 4.0, "cell edge in diameters (rounded to whole spacings)", { above = 1 })
 local rate     = param("rate", 10.0, "shear rate [1/s]", { above = 0 })
 local rho      = param("density", 1000.0, "fluid and body density [kg/m^3]", { above = 0 })
+local heavy    = param("body_density_ratio", 1.0, "the body's density over the fluid's (a heavy body, say 1000, keeps "
+  .. "its start spin -rate/2, so torque_late measures the fluid's torque on a body turning with half the vorticity, "
+  .. "zero in Stokes flow)", { above = 0 })
 local Re_p     = param("Re", 0.1, "particle Reynolds number rate (d/2)^2 rho / eta (sets the viscosity)", { above = 0 })
 local strain   = param("strain", 10.0, "simulated strain, rate t", { above = 0 })
 local samples  = param("samples", 50, "samples per unit strain", { min = 1 })
@@ -69,7 +72,7 @@ local sim = slurry.scene{
 -- The body starts with the rigid motion closest to the imposed shear (spin -rate/2).
 local centre = dim == 3 and { L / 2, L / 2, L / 2 } or { L / 2, L / 2 }
 local body = sim:add_body(dim == 3 and slurry.shape.sphere{ d = d, center = centre }
-                          or slurry.shape.disk{ d = d, center = centre })
+                          or slurry.shape.disk{ d = d, center = centre }, { density = heavy * rho })
 local function spin_z()
   local w = body:angular_velocity()
   return (dim == 3 and w.z or w) / (-rate / 2)
@@ -83,8 +86,10 @@ local early, late, late2, dis = { 0, 0 }, { 0, 0 }, 0, { 0, 0 }
 -- (zero for central pair forces; the stabilised and stress_tensor operators' are not central), and a uniform
 -- antisymmetric fluid stress s, which turns a disk by s / eta relative to the fluid (the viscous and pressure
 -- virials over all pairs: (sigma_xy - sigma_yx) / (eta rate)).
-local intra, antisym = { 0, 0 }, { 0, 0 }
-local zeta = 4 * math.pi * eta * (d / 2)^2 * rate / 2
+local intra, antisym, torque = { 0, 0 }, { 0, 0 }, { 0, 0 }
+-- The rotational resistance at the spin -rate/2 relative to the fluid's rotation: per unit depth 4 pi eta a^2
+-- (2D), 8 pi eta a^3 (3D), times rate / 2; the body's torque over it is positive where it slows the spin.
+local zeta = (dim == 3 and 8 * math.pi * eta * (d / 2)^3 or 4 * math.pi * eta * (d / 2)^2) * rate / 2
 local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples),
                        checkpoint = checkpoint_every > 0 and { every_steps = checkpoint_every } or nil,
                        on_sample = function(s)
@@ -94,6 +99,8 @@ local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples
   if g >= strain / 2 then
     late[1], late[2], late2 = late[1] + w, late[2] + 1, late2 + w * w
     dis[1], dis[2] = dis[1] + D, dis[2] + 1
+    local tz = body:torque()
+    torque[1], torque[2] = torque[1] + (dim == 3 and tz.z or tz) / zeta, torque[2] + 1
     if diagnose and dim == 2 then
       local p = s:stress_parts()
       intra[1], intra[2] = intra[1] + L * L * (p.intra_body.xy - p.intra_body.yx) / zeta, intra[2] + 1
@@ -110,7 +117,7 @@ local results = {
   spin_early = mean(early), spin_late = late_mean,
   spin_late_sd = late_mean and math.sqrt(math.max(late2 / late[2] - late_mean^2, 0)) or nil,
   fluid_disorder_late = mean(dis),
-  intra_body_torque_late = mean(intra), stress_antisymmetry_late = mean(antisym),
+  intra_body_torque_late = mean(intra), stress_antisymmetry_late = mean(antisym), torque_late = mean(torque),
   particles = sim:particle_count(), body_particles = body:particle_count(), dx = dx, box = L, viscosity = eta,
   steps = stats.steps, wall_time_s = stats.wall_time_s, Mach = stats.Mach, shifting = shifting,
 }
