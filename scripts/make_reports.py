@@ -2372,10 +2372,12 @@ def _jeffery_wide_kernel():
     if not runs:
         return []
     par = lambda sm, k: float(sm["parameters"][k])
-    groups, mach, kernels = {}, {}, {}
+    groups, mach, kernels, explicit = {}, {}, {}, []
     for sm in runs:
         k = (par(sm, "dx"), par(sm, "box"), par(sm, "shifting"))
-        if abs(par(sm, "h") / par(sm, "dx") - 1.5) > 1e-9:  # another h / dx, from the same starts
+        if sm["parameters"]["integrator"] == "explicit":  # the pressure term's screen
+            explicit.append(sm)
+        elif abs(par(sm, "h") / par(sm, "dx") - 1.5) > 1e-9:  # another h / dx, from the same starts
             kernels.setdefault(k, []).append(sm)
         elif par(sm, "sound_speed") > 0:  # c0 set: the cell's Mach number changed alone
             mach.setdefault(k, []).append(sm)
@@ -2390,7 +2392,8 @@ def _jeffery_wide_kernel():
              "| dx [mm] | h [mm] | cell [mm] | A | S = A L / 2h | Mach | starts | fluid disorder | period error | "
              "half-period error | max angle error [deg] | fitted aspect | orbit fit: rate, aspect | wall time [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for k, v in sorted(list(groups.items()) + list(mach.items()) + list(kernels.items()),
+    for k, v in sorted(list(groups.items()) + list(mach.items()) + list(kernels.items()) +
+                       [((par(sm, "dx"), par(sm, "box"), par(sm, "shifting")), [sm]) for sm in explicit],
                        key=lambda kv: (-kv[0][0], par(kv[1][0], "h") / kv[0][0], kv[0][1], kv[0][2],
                                        kv[1][0]["results"]["Mach"])):
         r0 = v[0]["results"]
@@ -2498,6 +2501,20 @@ def _jeffery_wide_kernel():
                              100 * (rt["period_error"] - rf["period_error"]), moved,
                              100 * (r["period_error"] - rf["period_error"])))
             lines.append("")
+    if explicit:
+        by_p = {sm["parameters"].get("pressure_gradient", "symmetric"): sm for sm in explicit}
+        sym, ren = by_p.get("symmetric"), by_p.get("renormalised")
+        if sym and ren:
+            k = (par(sym, "dx"), par(sym, "box"), par(sym, "shifting"))
+            im = {_seed(sm): sm for sm in groups.get(k, [])}.get(_seed(sym))
+            lines.append("The pressure term (dx = %.3g mm, %.3g mm cell, A = %.3g, explicit step, same start): period "
+                         "%+.2f%% with the symmetric pressure gradient and %+.2f%% with the renormalised one (max angle "
+                         "error %.2f and %.2f deg)%s." % (
+                             1e3 * k[0], 1e3 * k[1], k[2], 100 * sym["results"]["period_error"],
+                             100 * ren["results"]["period_error"], sym["results"]["max_angle_error_deg"],
+                             ren["results"]["max_angle_error_deg"],
+                             "; imex, symmetric: %+.2f%%" % (100 * im["results"]["period_error"]) if im else ""))
+            lines.append("")
     for k, v in sorted(kernels.items()):
         twin = {_seed(sm): sm for sm in groups.get(k, [])}
         for sm in v:
@@ -2523,7 +2540,14 @@ def _jeffery_wide_kernel():
             diagnosed.append(sm)
             continue
         if float(p.get("body_density_ratio", 1)) != 1:
-            heavy.setdefault((int(p["n"]), float(p.get("h_over_dx", 1))), []).append(sm)
+            what = ", ".join(w for w in (
+                "A = %g" % float(p["shifting"]) if float(p["shifting"]) != 0.5 else "",
+                "the fluid next to it %s" % {"none": "unshifted", "tangential": "shifted along it only"}[
+                    p["shifting_near_bodies"]] if p.get("shifting_near_bodies", "full") != "full" else "",
+                _operators(p).replace("stabilised 1, ", "") if _operators(p) != "stabilised 1" else "",
+                "explicit" if p.get("integrator", "explicit") == "explicit" and float(p.get("h_over_dx", 1)) != 1 else "",
+                "strain %g" % float(p["strain"]) if float(p["strain"]) != 10 else "") if w)
+            heavy.setdefault((int(p["n"]), float(p.get("h_over_dx", 1)), what), []).append(sm)
             continue
         if float(p.get("h_over_dx", 1)) > 1 and _operators(p) == "stabilised 1" and \
                 p.get("shifting_near_bodies", "full") == "full" and p.get("shifting_away_from_bodies", "full") == "full":
@@ -2596,23 +2620,25 @@ def _jeffery_wide_kernel():
                          "flow; over the rotational resistance 4 pi eta a^2 rate / 2 (positive: against the spin), over "
                          "strain 5-10: %s.%s" % (
                              float(next(iter(heavy.values()))[0]["parameters"]["body_density_ratio"]),
-                             "; ".join("%d across, h = %g dx: %s (%d start%s; its spin %s)%s" % (
-                                 n, hr, _mean_sd([sm["results"]["torque_late"] for sm in v], "%+.4f"), len(v),
+                             "; ".join("%d across, h = %g dx%s: %s (%d start%s; its spin %s, disorder %s)%s" % (
+                                 n, hr, ", " + what if what else "",
+                                 _mean_sd([sm["results"]["torque_late"] for sm in v], "%+.4f"), len(v),
                                  "" if len(v) == 1 else "s", _mean_sd([sm["results"]["spin_late"] for sm in v], "%.4f"),
+                                 _mean_sd([sm["results"]["fluid_disorder_late"] for sm in v], "%.4f"),
                                  ", the free disk's deficit %.4f" % (1 - _spread([sm["results"]["spin_late"] for sm in
                                                                                  free[(n, hr)]])[0])
-                                 if (n, hr) in free else "")
-                                 for (n, hr), v in sorted(heavy.items())),
+                                 if (n, hr) in free and not what else "")
+                                 for (n, hr, what), v in sorted(heavy.items())),
                              (" Where both were run the free disk's deficit is within half of itself of the held disk's "
                               "torque (%s): the deficit is the fluid's torque on a disk turning at -rate/2, not the "
                               "body's dynamics." if all(
-                                  abs(_spread([sm["results"]["torque_late"] for sm in heavy[k]])[0]
+                                  abs(_spread([sm["results"]["torque_late"] for sm in heavy[k + ("",)]])[0]
                                       - (1 - _spread([sm["results"]["spin_late"] for sm in free[k]])[0]))
                                   < 0.5 * (1 - _spread([sm["results"]["spin_late"] for sm in free[k]])[0])
-                                  for k in heavy if k in free) else
+                                  for k in free if k + ("",) in heavy) else
                               " The free disk's deficit and the held disk's torque differ by more than half the deficit "
                               "somewhere (%s).") % ", ".join(
-                                  "%d across, h = %g dx" % k for k in sorted(heavy) if k in free)))
+                                  "%d across, h = %g dx" % k for k in sorted(free) if k + ("",) in heavy)))
         if 10 in base and 20 in base and len(res) >= 2:
             d10, d20 = (1 - _spread(col(base[n], "spin_late"))[0] for n in (10, 20))
             e = [_spread(pe(v))[0] for _, v in res]

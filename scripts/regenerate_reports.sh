@@ -473,23 +473,30 @@ jeffery_imex_shifting_regions() {
 # dx:cell:A:seed[:k=v,...] (h = 1.5 dx; the default: dx = 0.1, 0.05 and
 # 0.025 mm in the 5 mm cell, A = 0.125 to 2, and the 7.5 and 10 mm cells at
 # dx = 0.05 mm, the 7.5 mm one also at c0 x 1.5, the 5 mm cell's Mach
-# number; and h = 2 dx at dx = 0.05 mm, A = 0.5 and 2, with h=0.1e-3 in the
-# extras); data in
+# number; h = 2 dx at dx = 0.05 mm, A = 0.5 and 2, with h=0.1e-3 in the
+# extras; at dx = 0.1 mm, A = 2 the explicit step with the symmetric and the
+# renormalised pressure gradient, which halves a held disk's torque); data in
 # reports/data/jeffery/wide_kernel/; ~4 min a run at dx = 0.05 mm in the
 # 5 mm cell on one core, ~20 min in the 10 mm cell or at dx = 0.025 mm.
 jeffery_wide_kernel() {
   local dir=reports/data/jeffery/wide_kernel spec dx L A seed extra tag h
   mkdir -p "$dir"
-  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3}; do
+  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3 0.1e-3:5e-3:2:1:integrator=explicit 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised}; do
     extra=
     IFS=: read -r dx L A seed extra <<< "$spec"
     h=$(awk -v dx="$dx" 'BEGIN { printf "%.6g", 1.5 * dx }')
     tag=dx${dx}_L${L}_A${A}_seed$seed${extra:+_${extra//[=,]/_}}
     [[ ",$extra" == *,h=* ]] && h= || h="h=$h"  # an h in the spec's extras replaces 1.5 dx
     wait_for_slot "${JEFFERY_JOBS:-2}"
-    # shellcheck disable=SC2086
-    jeffery_jittered_period "out/report_jeffery_wide_kernel/$tag" "$dir" "$tag" imposed "$seed" dx="$dx" $h box="$L" \
-      shifting="$A" ${extra//,/ } &
+    if [[ ",$extra" == *,integrator=explicit* ]]; then  # (the renormalised pressure gradient needs it)
+      # shellcheck disable=SC2086
+      jeffery_run "out/report_jeffery_wide_kernel/$tag" "$dir" "$tag" dx="$dx" $h box="$L" shifting="$A" \
+        ${extra//,/ } periods=1 jitter=0.01 seed="$seed" &
+    else
+      # shellcheck disable=SC2086
+      jeffery_jittered_period "out/report_jeffery_wide_kernel/$tag" "$dir" "$tag" imposed "$seed" dx="$dx" $h box="$L" \
+        shifting="$A" ${extra//,/ } &
+    fi
   done
   wait
 }
@@ -1091,7 +1098,10 @@ batchelor_stabilisation() {
 # spurious-torque diagnosis at h = 1.5 dx and at the old defaults, seed 1;
 # a disk 10^4 times denser than the fluid, which keeps its start spin, so
 # its torque is the fluid's on a disk turning at -rate/2 (h = 1.5 dx 10
-# across, seeds 1-3, and 20 across, h = 2 dx and h = dx, seed 1):
+# across, seeds 1-3, and 20 across, h = 2 dx and h = dx, seed 1; at h = 1.5
+# dx, seed 1, the fluid next to it unshifted or shifted along it only, the
+# damping at 0.25, A = 2, A = 0 to strain 4, the renormalised pressure
+# gradient, explicit):
 # what the ~1% deficit left at h = 1.5 dx is not), and the sphere 10 across
 # at A = 0.5); data in reports/data/jeffery/spin/; ~10 s (10
 # across), ~80 s (20 across), ~3 min (sphere 8 across), ~45 min (sphere 10
@@ -1131,6 +1141,11 @@ spin_disorder() {
   for seed in 1 2 3; do runs="$runs 2:10:0.5:$seed:$heavy,h_over_dx=1.5,integrator=imex"; done
   runs="$runs 2:20:0.5:1:$heavy,h_over_dx=1.5,integrator=imex 2:10:0.5:1:$heavy,h_over_dx=2,integrator=imex"
   runs="$runs 2:10:0.5:1:$heavy,integrator=imex"
+  for v in shifting_near_bodies=none shifting_near_bodies=tangential stabilisation=0.25; do
+    runs="$runs 2:10:0.5:1:$heavy,h_over_dx=1.5,integrator=imex,$v"
+  done
+  runs="$runs 2:10:2:1:$heavy,h_over_dx=1.5,integrator=imex 2:10:0:1:$heavy,h_over_dx=1.5,integrator=imex,strain=4"
+  runs="$runs 2:10:0.5:1:$heavy,h_over_dx=1.5,pressure_gradient=renormalised"
   runs="$runs 3:10:0.5:1:Re=0.1,h_over_dx=1.5,integrator=imex"
   for spec in ${SPIN_RUNS:-$runs}; do
     extra=
