@@ -11,7 +11,11 @@
 -- the shifting strength), imex (dt free of the viscous limit, which at
 -- Re_p = 0.1 is 27x shorter than the imex step).
 -- Writes spin.csv (strain, spin_ratio, fluid_disorder) and the early (strain
--- 0.3 .. 1.2) and late (second half) means as results.
+-- 0.3 .. 1.2) and late (second half) means as results, with torque_late, the
+-- body's torque over its rotational resistance: about zero for the free body;
+-- with body_density_ratio = 10000 the body keeps its start spin and
+-- torque_late is the fluid's torque on a body turning at -rate/2, which Stokes
+-- flow makes zero (reports/jeffery.md, 'The orbit at h = 1.5 dx').
 local dim      = param("dim", 2, "dimension (2: disk; 3: sphere)", { choices = { 2, 3 } })
 local n        = param("n", 10, "particles across the body's diameter (dx = d / n)", { min = 2 })
 local h_over_dx = param("h_over_dx", 1.5, "smoothing length over the lattice spacing", { min = 0.5, max = 3 })
