@@ -1034,6 +1034,19 @@ int body_torque(lua_State* L) {
   });
   return 1;
 }
+int body_pressure_torque(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    constexpr int D = std::remove_reference_t<decltype(s)>::dimension;
+    if (!s.body_pressure_torque_available()) {
+      luaL_error(L, "body:pressure_torque() needs integrator = \"imex\" (the explicit step does not split the "
+                    "torque into its pressure and viscous parts)");
+    }
+    s.prepare_bodies();
+    push_angular<D>(L, s.body_pressure_torque(b));
+    return 0;
+  });
+  return 1;
+}
 int body_particle_count(lua_State* L) {
   lua_pushinteger(L, static_cast<lua_Integer>(visit_body(L, [](auto& s, size_t b) { return s.body(b).size(); })));
   return 1;
@@ -1092,6 +1105,7 @@ void open_scene_api(lua_State* L) {
                     {"quaternion", protect<body_quaternion>},
                     {"force", protect<body_force>},
                     {"torque", protect<body_torque>},
+                    {"pressure_torque", protect<body_pressure_torque>},
                     {"particle_count", protect<body_particle_count>},
                     {"mass", protect<body_mass>},
                     {"stresslet", protect<body_stresslet>}});

@@ -2620,9 +2620,13 @@ def _jeffery_wide_kernel():
                          "flow; over the rotational resistance 4 pi eta a^2 rate / 2 (positive: against the spin), over "
                          "strain 5-10: %s.%s" % (
                              float(next(iter(heavy.values()))[0]["parameters"]["body_density_ratio"]),
-                             "; ".join("%d across, h = %g dx%s: %s (%d start%s; its spin %s, disorder %s)%s" % (
+                             "; ".join("%d across, h = %g dx%s: %s%s (%d start%s; its spin %s, disorder %s)%s" % (
                                  n, hr, ", " + what if what else "",
-                                 _mean_sd([sm["results"]["torque_late"] for sm in v], "%+.4f"), len(v),
+                                 _mean_sd([sm["results"]["torque_late"] for sm in v], "%+.4f"),
+                                 ", of which the pressure term %s" % _mean_sd(
+                                     [sm["results"]["pressure_torque_late"] for sm in v], "%+.4f")
+                                 if all(sm["results"].get("pressure_torque_late") is not None for sm in v) else "",
+                                 len(v),
                                  "" if len(v) == 1 else "s", _mean_sd([sm["results"]["spin_late"] for sm in v], "%.4f"),
                                  _mean_sd([sm["results"]["fluid_disorder_late"] for sm in v], "%.4f"),
                                  ", the free disk's deficit %.4f" % (1 - _spread([sm["results"]["spin_late"] for sm in

@@ -15,7 +15,8 @@
 -- body's torque over its rotational resistance: about zero for the free body;
 -- with body_density_ratio = 10000 the body keeps its start spin and
 -- torque_late is the fluid's torque on a body turning at -rate/2, which Stokes
--- flow makes zero (reports/jeffery.md, 'The orbit at h = 1.5 dx').
+-- flow makes zero (reports/jeffery.md, 'The orbit at h = 1.5 dx'); with imex
+-- also pressure_torque_late, the part of it from the pressure term.
 local dim      = param("dim", 2, "dimension (2: disk; 3: sphere)", { choices = { 2, 3 } })
 local n        = param("n", 10, "particles across the body's diameter (dx = d / n)", { min = 2 })
 local h_over_dx = param("h_over_dx", 1.5, "smoothing length over the lattice spacing", { min = 0.5, max = 3 })
@@ -90,7 +91,7 @@ local early, late, late2, dis = { 0, 0 }, { 0, 0 }, 0, { 0, 0 }
 -- (zero for central pair forces; the stabilised and stress_tensor operators' are not central), and a uniform
 -- antisymmetric fluid stress s, which turns a disk by s / eta relative to the fluid (the viscous and pressure
 -- virials over all pairs: (sigma_xy - sigma_yx) / (eta rate)).
-local intra, antisym, torque = { 0, 0 }, { 0, 0 }, { 0, 0 }
+local intra, antisym, torque, ptorque = { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 }
 -- The rotational resistance at the spin -rate/2 relative to the fluid's rotation: per unit depth 4 pi eta a^2
 -- (2D), 8 pi eta a^3 (3D), times rate / 2; the body's torque over it is positive where it slows the spin.
 local zeta = (dim == 3 and 8 * math.pi * eta * (d / 2)^3 or 4 * math.pi * eta * (d / 2)^2) * rate / 2
@@ -105,6 +106,10 @@ local stats = sim:run{ t_end = strain / rate, sample_every = 1 / (rate * samples
     dis[1], dis[2] = dis[1] + D, dis[2] + 1
     local tz = body:torque()
     torque[1], torque[2] = torque[1] + (dim == 3 and tz.z or tz) / zeta, torque[2] + 1
+    if integrator == "imex" then  -- its pressure part (the rest is viscous)
+      local pz = body:pressure_torque()
+      ptorque[1], ptorque[2] = ptorque[1] + (dim == 3 and pz.z or pz) / zeta, ptorque[2] + 1
+    end
     if diagnose and dim == 2 then
       local p = s:stress_parts()
       intra[1], intra[2] = intra[1] + L * L * (p.intra_body.xy - p.intra_body.yx) / zeta, intra[2] + 1
@@ -122,6 +127,7 @@ local results = {
   spin_late_sd = late_mean and math.sqrt(math.max(late2 / late[2] - late_mean^2, 0)) or nil,
   fluid_disorder_late = mean(dis),
   intra_body_torque_late = mean(intra), stress_antisymmetry_late = mean(antisym), torque_late = mean(torque),
+  pressure_torque_late = mean(ptorque),
   particles = sim:particle_count(), body_particles = body:particle_count(), dx = dx, box = L, viscosity = eta,
   steps = stats.steps, wall_time_s = stats.wall_time_s, Mach = stats.Mach, shifting = shifting,
 }

@@ -31,6 +31,18 @@ near(d:angular_velocity(), -5, 0.1, "disk spin from the shear")
 local q = e:quaternion()
 near(q.w, 1, 1e-15, "initial quaternion")
 assert(#e:force() == 2 and type(e:torque()) == "number")
+-- The pressure part of the torque is split by imex only; elsewhere asking is an error.
+local ok, msg = pcall(function() return e:pressure_torque() end)
+assert(not ok and tostring(msg):find("imex"), "pressure_torque under the explicit step: " .. tostring(msg))
+do
+  local si = slurry.scene{ dim = 2, box = { 2e-3, 2e-3 }, dx = 1e-4, fluid = { viscosity = 0.01, density = 1000 },
+                           shear_rate = 10, integrator = "imex" }
+  local ei = si:add_body(slurry.shape.ellipse{ axes = { 0.9e-3, 0.5e-3 }, center = { 1e-3, 1e-3 }, axis = { 1, 1 } })
+  si:run{ t_end = 2e-4 }
+  local tp, t = ei:pressure_torque(), ei:torque()
+  assert(type(tp) == "number" and tp == tp and math.abs(tp) <= 10 * math.abs(t) + 1e-30,
+         "imex pressure torque " .. tostring(tp) .. " against the total " .. tostring(t))
+end
 sim:run{ t_end = 2e-4 }
 local phi = e:orientation_angle()
 assert(phi > 0, "the ellipse turns from +y towards +x in u = rate y e_x, phi = " .. phi)

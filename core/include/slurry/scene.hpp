@@ -510,6 +510,10 @@ class Scene {
   // the contact repulsion's force (SceneConfig::contact_range).
   const Vec<D>& body_force(size_t b) const { return bodies_.at(b).F; }
   const Angular<D>& body_torque(size_t b) const { return bodies_.at(b).tau; }
+  // imex: the pressure part of that torque (the pressure term of eq. (1) on the
+  // members; the rest is viscous). The explicit step does not split it: false.
+  bool body_pressure_torque_available() const { return config_.integrator == Integrator::imex; }
+  const Angular<D>& body_pressure_torque(size_t b) const { return bodies_.at(b).taup; }
   // Per-particle constraint force f_i^c = m_i a_i^rigid - m_i a_i^SPH [N]
   // (zero for fluid particles; empty in a scene without bodies).
   const std::vector<Vec<D>>& constraint_forces() const { return fc_; }
