@@ -2372,11 +2372,13 @@ def _jeffery_wide_kernel():
     if not runs:
         return []
     par = lambda sm, k: float(sm["parameters"][k])
-    groups, mach, kernels, explicit = {}, {}, {}, []
+    groups, mach, kernels, explicit, reynolds = {}, {}, {}, [], {}
     for sm in runs:
         k = (par(sm, "dx"), par(sm, "box"), par(sm, "shifting"))
         if sm["parameters"]["integrator"] == "explicit":  # the pressure term's screen
             explicit.append(sm)
+        elif par(sm, "Re") != 0.1:  # fluid inertia's screen
+            reynolds.setdefault(k, []).append(sm)
         elif abs(par(sm, "h") / par(sm, "dx") - 1.5) > 1e-9:  # another h / dx, from the same starts
             kernels.setdefault(k, []).append(sm)
         elif par(sm, "sound_speed") > 0:  # c0 set: the cell's Mach number changed alone
@@ -2393,6 +2395,7 @@ def _jeffery_wide_kernel():
              "half-period error | max angle error [deg] | fitted aspect | orbit fit: rate, aspect | wall time [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for k, v in sorted(list(groups.items()) + list(mach.items()) + list(kernels.items()) +
+                       [(k, [sm]) for k, v in reynolds.items() for sm in v] +
                        [((par(sm, "dx"), par(sm, "box"), par(sm, "shifting")), [sm]) for sm in explicit],
                        key=lambda kv: (-kv[0][0], par(kv[1][0], "h") / kv[0][0], kv[0][1], kv[0][2],
                                        kv[1][0]["results"]["Mach"])):
@@ -2515,6 +2518,22 @@ def _jeffery_wide_kernel():
                              ren["results"]["max_angle_error_deg"],
                              "; imex, symmetric: %+.2f%%" % (100 * im["results"]["period_error"]) if im else ""))
             lines.append("")
+    for k, v in sorted(reynolds.items()):
+        twin = {_seed(sm): sm for sm in groups.get(k, [])}
+        for seed in sorted({_seed(sm) for sm in v}):
+            if seed not in twin:
+                continue
+            ladder = sorted([sm for sm in v if _seed(sm) == seed] + [twin[seed]], key=lambda sm: par(sm, "Re"))
+            pes = [100 * sm["results"]["period_error"] for sm in ladder]
+            lines.append("Fluid inertia (dx = %.3g mm, %.3g mm cell, A = %.3g, same start; the density sets Re, and the "
+                         "automatic c0 the Mach number with it): period %s at Re = %s (Mach %s): %s." % (
+                             1e3 * k[0], 1e3 * k[1], k[2], " / ".join("%+.2f%%" % e for e in pes),
+                             " / ".join("%g" % par(sm, "Re") for sm in ladder),
+                             " / ".join("%.3f" % sm["results"]["Mach"] for sm in ladder),
+                             "the period does not follow Re (spread %.2f points), so inertia is not what lengthens it" %
+                             (max(pes) - min(pes)) if max(pes) - min(pes) < 0.3 else
+                             "it moves by %.2f points over this range" % (pes[-1] - pes[0])))
+            lines.append("")
     for k, v in sorted(kernels.items()):
         twin = {_seed(sm): sm for sm in groups.get(k, [])}
         for sm in v:
@@ -2546,7 +2565,10 @@ def _jeffery_wide_kernel():
                     p["shifting_near_bodies"]] if p.get("shifting_near_bodies", "full") != "full" else "",
                 _operators(p).replace("stabilised 1, ", "") if _operators(p) != "stabilised 1" else "",
                 "explicit" if p.get("integrator", "explicit") == "explicit" and float(p.get("h_over_dx", 1)) != 1 else "",
-                "strain %g" % float(p["strain"]) if float(p["strain"]) != 10 else "") if w)
+                "strain %g" % float(p["strain"]) if float(p["strain"]) != 10 else "",
+                "a cell of %g d" % float(p["box"]) if float(p.get("box", 4)) != 4 else "",
+                "c0 = %g m/s" % float(p["sound_speed"]) if float(p.get("sound_speed", 0)) > 0 else "",
+                "Re_p = %g" % float(p["Re"]) if float(p.get("Re", 1)) != 0.1 else "") if w)
             heavy.setdefault((int(p["n"]), float(p.get("h_over_dx", 1)), what), []).append(sm)
             continue
         if float(p.get("h_over_dx", 1)) > 1 and _operators(p) == "stabilised 1" and \

@@ -475,13 +475,15 @@ jeffery_imex_shifting_regions() {
 # dx = 0.05 mm, the 7.5 mm one also at c0 x 1.5, the 5 mm cell's Mach
 # number; h = 2 dx at dx = 0.05 mm, A = 0.5 and 2, with h=0.1e-3 in the
 # extras; at dx = 0.1 mm, A = 2 the explicit step with the symmetric and the
-# renormalised pressure gradient, which halves a held disk's torque); data in
+# renormalised pressure gradient, which halves a held disk's torque; Re =
+# 0.03 and 0.01 for the study's 0.1 at dx = 0.1 mm, A = 2 and dx = 0.05 mm,
+# A = 0.5: fluid inertia, which lengthens the period); data in
 # reports/data/jeffery/wide_kernel/; ~4 min a run at dx = 0.05 mm in the
 # 5 mm cell on one core, ~20 min in the 10 mm cell or at dx = 0.025 mm.
 jeffery_wide_kernel() {
   local dir=reports/data/jeffery/wide_kernel spec dx L A seed extra tag h
   mkdir -p "$dir"
-  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3 0.1e-3:5e-3:2:1:integrator=explicit 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised}; do
+  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3 0.1e-3:5e-3:2:1:integrator=explicit 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised 0.1e-3:5e-3:2:1:Re=0.01 0.1e-3:5e-3:2:1:Re=0.03 0.05e-3:5e-3:0.5:1:Re=0.01}; do
     extra=
     IFS=: read -r dx L A seed extra <<< "$spec"
     h=$(awk -v dx="$dx" 'BEGIN { printf "%.6g", 1.5 * dx }')
@@ -1101,7 +1103,7 @@ batchelor_stabilisation() {
 # across, seeds 1-3, and 20 across, h = 2 dx and h = dx, seed 1; at h = 1.5
 # dx, seed 1, the fluid next to it unshifted or shifted along it only, the
 # damping at 0.25, A = 2, A = 0 to strain 4, the renormalised pressure
-# gradient, explicit):
+# gradient, explicit, the 8 d cell at two c0 and Re_p = 0.01):
 # what the ~1% deficit left at h = 1.5 dx is not), and the sphere 10 across
 # at A = 0.5); data in reports/data/jeffery/spin/; ~10 s (10
 # across), ~80 s (20 across), ~3 min (sphere 8 across), ~45 min (sphere 10
@@ -1146,6 +1148,8 @@ spin_disorder() {
   done
   runs="$runs 2:10:2:1:$heavy,h_over_dx=1.5,integrator=imex 2:10:0:1:$heavy,h_over_dx=1.5,integrator=imex,strain=4"
   runs="$runs 2:10:0.5:1:$heavy,h_over_dx=1.5,pressure_gradient=renormalised"
+  runs="$runs 2:10:0.5:1:$heavy,h_over_dx=1.5,integrator=imex,box=8 2:10:0.5:1:$heavy,h_over_dx=1.5,integrator=imex,box=8,sound_speed=1"
+  runs="$runs 2:10:0.5:1:body_density_ratio=10000,Re=0.01,h_over_dx=1.5,integrator=imex"
   runs="$runs 3:10:0.5:1:Re=0.1,h_over_dx=1.5,integrator=imex"
   for spec in ${SPIN_RUNS:-$runs}; do
     extra=
