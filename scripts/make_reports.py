@@ -2364,6 +2364,16 @@ def _jeffery_disorder():
     return lines
 
 
+def _spin_summaries():
+    """studies/spin.lua's summaries in reports/data/jeffery/spin/, in file order."""
+    import glob
+    out = []
+    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_*.json"))):
+        with open(path) as f:
+            out.append(json.load(f))
+    return out
+
+
 def _jeffery_wide_kernel():
     """The orbit at h = 1.5 dx (reports/data/jeffery/wide_kernel/): against the shifting strength, dx and the
     cell, beside the h = dx runs of the disorder set from the same starts."""
@@ -2549,12 +2559,11 @@ def _jeffery_wide_kernel():
                 lines.append("")
     # The disk at the same h / dx: its spin before the fluid disorders (early) and late, and the same start at a
     # lower Re_p and in a wider cell.
-    import glob
     disk, diagnosed, heavy = {}, [], {}
-    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_2d_*.json"))):
-        with open(path) as f:
-            sm = json.load(f)
+    for sm in _spin_summaries():
         p = sm["parameters"]
+        if int(p["dim"]) != 2:
+            continue
         if p.get("torque_diagnosis"):
             diagnosed.append(sm)
             continue
@@ -2680,15 +2689,11 @@ def _jeffery_wide_kernel():
 def _spin_disorder():
     """studies/spin.lua's runs (reports/data/jeffery/spin/): the torque-free disk's and sphere's late spin
     against the fluid's disorder, by resolution, shifting strength and where the shifting acts."""
-    import glob
     import numpy as np
-    runs = []
-    for path in sorted(glob.glob(os.path.join(DATA, "jeffery", "spin", "summary_*.json"))):
-        with open(path) as f:
-            sm = json.load(f)
-        if sm["results"].get("spin_late") is not None and not sm["parameters"].get("torque_diagnosis") and \
-                float(sm["parameters"].get("body_density_ratio", 1)) == 1:
-            runs.append(sm)  # (the torque diagnosis's and the heavy disks' runs: 'The orbit at h = 1.5 dx')
+    runs = [sm for sm in _spin_summaries() if sm["results"].get("spin_late") is not None
+            and not sm["parameters"].get("torque_diagnosis")
+            and float(sm["parameters"].get("body_density_ratio", 1)) == 1]
+    # (the torque diagnosis's and the heavy disks' runs: 'The orbit at h = 1.5 dx')
     if not runs:
         return []
     mode = lambda p: ("next to the body only" if p.get("shifting_away_from_bodies") == "none" else
