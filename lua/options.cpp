@@ -119,7 +119,7 @@ const OptionTable& scene_options() {
           choice("pressure_gradient", "symmetric", {"symmetric", "renormalised"},
                  "pressure term of eq. (1): symmetric, the paper's; renormalised: p M^-1 like the viscous stress, "
                  "so the particles' arrangement turns no pressure into shear stress (needs viscosity_model "
-                 "stabilised or stress_tensor and the explicit integrator; core/include/slurry/scene.hpp)"),
+                 "stabilised or stress_tensor; either integrator; core/include/slurry/scene.hpp)"),
           number("stabilisation", "", "1", 1.0, 0, 10,
                  "stabilised model only: strength of the damping of the part of v_ij the gradient does not explain; "
                  "it sets the short-wave dissipation (a shear wave's is exact at 2.0 along a lattice axis, "

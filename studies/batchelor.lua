@@ -44,8 +44,9 @@ local integrator = param("integrator", "explicit", "time integrator (imex: impli
                          { choices = { "explicit", "imex" } })
 local explicit = integrator == "explicit"
 -- Defaults: what reports/batchelor.md found to work, where the scene allows
--- it (the contact repulsion and the renormalised pressure gradient are
--- explicit only): with nothing but the SPH forces between them the spheres
+-- it (the contact repulsion is explicit only, the renormalised pressure
+-- gradient needs the stabilised or stress_tensor operator): with nothing but
+-- the SPH forces between them the spheres
 -- interpenetrate once the shear brings them together, and the symmetric
 -- pressure gradient turns the disordering fluid's pressure into shear stress.
 local contact_range = param("contact_range", explicit and d / 16 or 0.0,
@@ -58,8 +59,8 @@ local stabilisation = param("stabilisation", 1.0,
 local dt_safety = param("dt_safety", 0.9, "time step = dt_safety * the smallest stability limit", { above = 0, max = 1 })
 local shifting = param("shifting", 0.5, "fluid particle shifting strength A (0: off)", { min = 0 })
 local pressure_gradient = param("pressure_gradient",
-  (explicit and (model == "stabilised" or model == "stress_tensor")) and "renormalised" or "symmetric",
-  "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit, stabilised or stress_tensor only; "
+  (model == "stabilised" or model == "stress_tensor") and "renormalised" or "symmetric",
+  "pressure term of eq. (1): symmetric (the paper's) or renormalised (stabilised or stress_tensor only; "
   .. "the default where it applies; docs/options.md)", { choices = { "symmetric", "renormalised" } })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })

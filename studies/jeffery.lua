@@ -34,7 +34,7 @@ local shifting_away = param("shifting_away_from_bodies", "full",
   "the shift of the fluid away from the body (no member within a particle's support): full or none",
   { choices = { "full", "none" } })
 local pressure_gradient = param("pressure_gradient", "symmetric",
-  "pressure term of eq. (1): symmetric (the paper's) or renormalised (explicit only; docs/options.md)",
+  "pressure term of eq. (1): symmetric (the paper's) or renormalised (stabilised or stress_tensor; docs/options.md)",
   { choices = { "symmetric", "renormalised" } })
 local integrator = param("integrator", "explicit", "time integrator (imex: implicit viscosity, dt free of the viscous limit)",
                          { choices = { "explicit", "imex" } })

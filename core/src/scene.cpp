@@ -85,10 +85,6 @@ Scene<D>::Scene(SceneConfig<D> config)
           "pressure_gradient = \"renormalised\" needs viscosity_model \"stabilised\" or \"stress_tensor\" "
           "(they compute the renormalisation matrix it uses)");
     }
-    if (config_.integrator == Integrator::imex) {
-      throw std::invalid_argument("pressure_gradient = \"renormalised\" is not available with integrator = \"imex\" "
-                                  "(its linearised pressure solve uses the symmetric form)");
-    }
   }
   if (!(config_.contact_range >= 0) || !std::isfinite(config_.contact_range)) {
     throw std::invalid_argument("contact_range must be >= 0 and finite");
@@ -506,7 +502,10 @@ SLURRY_ISA_CLONES void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, do
   // drho_dt u (pressure_correction, fused: one pass over the pairs less).
   const bool density_change = drho_dt > 0;
   if (density_change) dp_.resize(x_.size());
-  const bool renormalised_p = !minv && config_.fluid.pressure_gradient == PressureGradient::renormalised;
+  // The renormalised pressure gradient's P_ (PressureGradient): of p_ for
+  // the full forces, of the pressure change dp_ for the imex solve's.
+  const bool renormalised_p =
+      (!minv || density_change) && config_.fluid.pressure_gradient == PressureGradient::renormalised;
   if (renormalised_p) P_.resize(x_.size());
   const int* const order = neighbours_.order().data();  // the lists' storage order
   const double* const vol = particle_volumes();
@@ -530,11 +529,11 @@ SLURRY_ISA_CLONES void Scene<D>::viscous_stress(const std::vector<Vec<D>>& u, do
     const Mat<D> G = A * Minv;
     const Mat<D> T = eta * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
     S_[i] = T * Minv.transpose() / (rho_[i] * rho_[i]);
-    if (renormalised_p) P_[i] = (p_[i] / (rho_[i] * rho_[i])) * Minv.transpose();
     if (keep_gradient) G_[i] = G;
     if (density_change) {
       dp_[i] = -pressure_slope(rho_[i]) * drho_dt * mdiv;
     }
+    if (renormalised_p) P_[i] = ((density_change ? dp_[i] : p_[i]) / (rho_[i] * rho_[i])) * Minv.transpose();
   }
 }
 
@@ -576,10 +575,12 @@ SLURRY_ISA_CLONES double Scene<D>::forces(const std::vector<Vec<D>>& u, double j
   const std::vector<double>& press = Part == ForcePart::implicit ? dp_ : p_;
   const int n = static_cast<int>(x_.size());
   const bool keep_pressure = Part == ForcePart::all && !a_p_.empty();
-  // The renormalised pressure gradient (PressureGradient): P_ from viscous_stress.
-  const bool renormalised_p = Part == ForcePart::all && (Model == ViscosityModel::stabilised ||
-                                                         Model == ViscosityModel::stress_tensor) &&
-                              config_.fluid.pressure_gradient == PressureGradient::renormalised;
+  // The renormalised pressure gradient (PressureGradient): P_ of press, from
+  // viscous_stress (the stress models' full and implicit passes) or from
+  // renormalised_pressure (imex: the pressure passes, whatever Model).
+  const bool renormalised_p = pressure && config_.fluid.pressure_gradient == PressureGradient::renormalised &&
+                              (Part == ForcePart::pressure || Model == ViscosityModel::stabilised ||
+                               Model == ViscosityModel::stress_tensor);
   const double eta2 = 2.0 * config_.fluid.viscosity;  // eta_i + eta_j
   const double eps2 = 0.01 * config_.h * config_.h;
   const double alpha = config_.fluid.stabilisation;
@@ -602,7 +603,7 @@ SLURRY_ISA_CLONES double Scene<D>::forces(const std::vector<Vec<D>>& u, double j
   // the renormalised pressure and the viscous stress enter as one matrix
   // per particle, S - P: one matrix-vector product per pair less (the
   // stabilised pass had three).
-  const bool fuse_p = renormalised_p && !Virial && !keep_pressure;
+  const bool fuse_p = renormalised_p && viscous && !Virial && !keep_pressure;
   const bool symmetric_p = pressure && !renormalised_p;  // p_i / rho_i^2 + p_j / rho_j^2
   if (symmetric_p) pressure_rho2_.resize(x_.size());
   const double* const pr2 = pressure_rho2_.data();
@@ -935,7 +936,25 @@ void Scene<D>::evaluate_pressure() {
   const double w0 = std::visit([&](const auto& kernel) { return kernel.W(0.0); }, kernel_);
   density_summation(w0);
   equation_of_state();
+  // The renormalisation matrices at these positions: the solve's operator
+  // uses them (imex_solve), and the renormalised pressure gradient here.
+  std::vector<Mat<D>>& minv = imex_minv_;
+  minv.clear();
+  if (config_.fluid.viscosity_model == ViscosityModel::stabilised ||
+      config_.fluid.viscosity_model == ViscosityModel::stress_tensor) {
+    renormalisation(minv);
+  }
+  if (config_.fluid.pressure_gradient == PressureGradient::renormalised) renormalised_pressure(p_, minv);
   forces<ViscosityModel::morris, false, ForcePart::pressure>(v_est_, cell_.velocity_jump(), a_p_);
+}
+
+// P_i = p_i M_i^-T / rho_i^2 for a pressure pass (PressureGradient::renormalised).
+template <int D>
+void Scene<D>::renormalised_pressure(const std::vector<double>& p, const std::vector<Mat<D>>& minv) {
+  const int n = static_cast<int>(x_.size());
+  P_.resize(x_.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) P_[i] = (p[i] / (rho_[i] * rho_[i])) * minv[i].transpose();
 }
 
 template <int D>
@@ -957,6 +976,7 @@ void Scene<D>::pressure_correction(const std::vector<Vec<D>>& w, double dt, std:
     }
     dp_[i] = pressure_slope(rho_[i]) * dt * drho;
   }
+  if (config_.fluid.pressure_gradient == PressureGradient::renormalised) renormalised_pressure(dp_, imex_minv_);
   // The pressure forces of d p (the pressure pass on the swapped array).
   std::swap(p_, dp_);
   forces<ViscosityModel::morris, false, ForcePart::pressure>(w, 0.0, out);

@@ -111,12 +111,13 @@ class StabilisedIncrement {
  public:
   void build(const NeighbourList<D>& nl, const std::vector<double>& m, const std::vector<double>& rho,
              const std::vector<Mat<D>>& minv, const std::vector<double>& slope, double eta, double alpha, double h,
-             double dt) {
+             double dt, bool renormalised_pressure) {
     const int n = static_cast<int>(m.size());
     const size_t np = nl.index.size();
     nl_ = &nl;
     minv_ = &minv;
     eta_ = eta;
+    renormalised_pressure_ = renormalised_pressure;
     for (int k = 0; k < D; ++k) r_[k].resize(np);
     mf_.resize(np);
     vf_.resize(np);
@@ -208,7 +209,12 @@ class StabilisedIncrement {
       const Mat<D> G = A * Minv;
       const Mat<D> T = eta_ * (G + G.transpose() - (2.0 / D) * G.trace() * Mat<D>::Identity());
       State& st = state_[i];
-      st.S = T * Minv.transpose() / rho2_[i] - (dp_coef_[i] * mdiv) * Mat<D>::Identity();
+      st.S = T * Minv.transpose() / rho2_[i];
+      if (renormalised_pressure_) {  // PressureGradient::renormalised: dp M^-T / rho^2
+        st.S.noalias() -= (dp_coef_[i] * mdiv) * Minv.transpose();
+      } else {
+        st.S.diagonal().array() -= dp_coef_[i] * mdiv;
+      }
       st.h = symmetric_part_packed(G);
       st.u = ui;
     }
@@ -310,6 +316,7 @@ class StabilisedIncrement {
   const NeighbourList<D>* nl_ = nullptr;
   const std::vector<Mat<D>>* minv_ = nullptr;
   double eta_ = 0;
+  bool renormalised_pressure_ = false;  // the pressure change enters as dp M^-T, not dp I
   // Per pair, in the neighbour list's order: r_ij by component, m_j F,
   // V_j F and the stabilisation's coefficient times F, each in its own
   // array so that two neighbours' values load as one vector.
@@ -685,7 +692,6 @@ template <int D>
 struct ImexWorkspace {
   StabilisedIncrement<D> increment;
   NearestLaplacian<D> nearest;
-  std::vector<Mat<D>> minv;
   std::vector<Vec<D>> u, w, ac;
   std::vector<double> slope, mass, precond, speed;
   std::vector<int> unknown, group;
@@ -925,12 +931,7 @@ void Scene<D>::imex_solve(double dt) {
   std::vector<Vec<D>>& w = ws.w;
   u.assign(static_cast<size_t>(n), Vec<D>::Zero());
   w.assign(static_cast<size_t>(n), Vec<D>::Zero());
-  std::vector<Mat<D>>& minv = ws.minv;
-  minv.clear();
-  if (config_.fluid.viscosity_model == ViscosityModel::stabilised ||
-      config_.fluid.viscosity_model == ViscosityModel::stress_tensor) {
-    renormalisation(minv);
-  }
+  const std::vector<Mat<D>>& minv = imex_minv_;  // at these positions: evaluate_pressure's
   const bool stabilised = config_.fluid.viscosity_model == ViscosityModel::stabilised;
   StabilisedIncrement<D>& increment = ws.increment;
   if (stabilised) {
@@ -938,7 +939,7 @@ void Scene<D>::imex_solve(double dt) {
     slope.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) slope[i] = pressure_slope(rho_[i]);
     increment.build(neighbours_, m_, rho_, minv, slope, config_.fluid.viscosity, config_.fluid.stabilisation, config_.h,
-                    dt);
+                    dt, config_.fluid.pressure_gradient == PressureGradient::renormalised);
   }
   int applications = 0;
   // Member velocities from a body's (V, omega); `absolute`: the members'

@@ -106,6 +106,12 @@ slurry_lua_test(batchelor_small ${CMAKE_SOURCE_DIR}/studies/batchelor.lua
 slurry_lua_test(batchelor_renormalised_pressure ${CMAKE_SOURCE_DIR}/studies/batchelor.lua
   ARGS phi=0.075 h=8e-5 box=1.28e-3 strain=3 transient=2 pressure_gradient=renormalised
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_batchelor_pressure.lua)
+# The same with the imex step, whose solve renormalises the pressure change too
+# (the study's default there now; ~15 s). Measured +0.0003 of eta_s rate, against
+# +0.0325 with pressure_gradient=symmetric and +0.0002 explicit.
+slurry_lua_test(batchelor_renormalised_pressure_imex ${CMAKE_SOURCE_DIR}/studies/batchelor.lua
+  ARGS phi=0.075 h=8e-5 box=1.28e-3 strain=3 transient=2 integrator=imex
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_batchelor_pressure.lua)
 # The contact repulsion holds two colliding spheres apart in shear (~25 s).
 slurry_lua_test(contact_collision ${D}/contact_collision.lua)
 slurry_lua_test(lua_contact_shape ${D}/contact_shape_error.lua

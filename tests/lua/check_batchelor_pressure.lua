@@ -10,6 +10,8 @@ local reader = dofile(here .. "summary_reader.lua")
 local summary = reader.open(param("summary", "", "path to summary.json"))
 local number = summary.number
 assert(number("bodies") == 9, "expected 9 spheres")
+assert(summary.block("parameters"):match('"pressure_gradient": "renormalised"'),
+       "expected pressure_gradient = renormalised (given, or the study's default)")
 local p = number("fluid_pressure_part")
 if not (math.abs(p) < 0.005) then
   error(string.format("fluid_pressure_part = %.5f: |.| >= 0.005 of eta_s rate", p))

@@ -233,20 +233,27 @@ BOOST_AUTO_TEST_CASE(renormalised_pressure_gradient) {
   // symmetric form's pressure xy is p_b times the lattice's pair anisotropy,
   // the renormalised one's round-off. Measured: symmetric -8.7e-3 of p_b,
   // renormalised 4e-19.
-  for (auto gradient : {PressureGradient::symmetric, PressureGradient::renormalised}) {
-    auto c = shear_config<2>(20, ViscosityModel::stabilised);
-    c.fluid.background_pressure = 10 * kEta * kRate;
-    c.fluid.pressure_gradient = gradient;
-    Scene<2> s(c);
-    s.run(0.25 / kRate, std::nullopt, 0, nullptr);
-    const double xy = s.stress().pressure(0, 1) / c.fluid.background_pressure;
-    const double mean = -s.stress().pressure.trace() / 2 / c.fluid.background_pressure;
-    BOOST_TEST_MESSAGE((gradient == PressureGradient::symmetric ? "symmetric" : "renormalised")
-                       << ": pressure xy / p_b on the lattice at strain 0.25 " << xy << ", -tr/2 / p_b " << mean);
-    if (gradient == PressureGradient::symmetric) {
-      BOOST_TEST(std::fabs(xy) > 1e-4);  // guards the test: the lattice is anisotropic there
-    } else {
-      BOOST_TEST(std::fabs(xy) < 1e-12);
+  // The same with the imex step, whose solve carries the pressure change in
+  // the renormalised form too (measured: symmetric -8.7e-3, renormalised
+  // 2e-18).
+  for (auto integrator : {Integrator::explicit_kdk, Integrator::imex}) {
+    for (auto gradient : {PressureGradient::symmetric, PressureGradient::renormalised}) {
+      auto c = shear_config<2>(20, ViscosityModel::stabilised);
+      c.fluid.background_pressure = 10 * kEta * kRate;
+      c.fluid.pressure_gradient = gradient;
+      c.integrator = integrator;
+      Scene<2> s(c);
+      s.run(0.25 / kRate, std::nullopt, 0, nullptr);
+      const double xy = s.stress().pressure(0, 1) / c.fluid.background_pressure;
+      const double mean = -s.stress().pressure.trace() / 2 / c.fluid.background_pressure;
+      BOOST_TEST_MESSAGE((integrator == Integrator::imex ? "imex, " : "explicit, ")
+                         << (gradient == PressureGradient::symmetric ? "symmetric" : "renormalised")
+                         << ": pressure xy / p_b on the lattice at strain 0.25 " << xy << ", -tr/2 / p_b " << mean);
+      if (gradient == PressureGradient::symmetric) {
+        BOOST_TEST(std::fabs(xy) > 1e-4);  // guards the test: the lattice is anisotropic there
+      } else {
+        BOOST_TEST(std::fabs(xy) < 1e-12);
+      }
     }
   }
   // Momentum conserved to round-off (each pair's force is antisymmetric) and
@@ -257,14 +264,15 @@ BOOST_AUTO_TEST_CASE(renormalised_pressure_gradient) {
                                                                      << tg.momentum_drift);
   BOOST_TEST(std::fabs(tg.rate_error) < 0.02);
   BOOST_TEST(tg.momentum_drift < 1e-12);
-  // Refused where M^-1 is not computed, or with the imex solve.
-  auto bad = shear_config<2>(20, ViscosityModel::morris);
-  bad.fluid.pressure_gradient = PressureGradient::renormalised;
-  BOOST_CHECK_THROW(Scene<2>{bad}, std::invalid_argument);
-  bad = shear_config<2>(20, ViscosityModel::stabilised);
-  bad.fluid.pressure_gradient = PressureGradient::renormalised;
-  bad.integrator = Integrator::imex;
-  BOOST_CHECK_THROW(Scene<2>{bad}, std::invalid_argument);
+  // Refused where M^-1 is not computed.
+  for (auto model : {ViscosityModel::morris, ViscosityModel::central}) {
+    for (auto integrator : {Integrator::explicit_kdk, Integrator::imex}) {
+      auto bad = shear_config<2>(20, model);
+      bad.fluid.pressure_gradient = PressureGradient::renormalised;
+      bad.integrator = integrator;
+      BOOST_CHECK_THROW(Scene<2>{bad}, std::invalid_argument);
+    }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(renormalised_pressure_keeps_a_disordering_cell_viscous) {

@@ -77,9 +77,11 @@ struct Spin {
   double fc_force;         // |sum f^c| / sum |f^c|
 };
 
-Spin disk_spin(double re_p, double strain, Integrator integrator, double d = 1e-3) {
+Spin disk_spin(double re_p, double strain, Integrator integrator, double d = 1e-3,
+               PressureGradient gradient = PressureGradient::symmetric) {
   auto c = testing::body_shear_cell<2>(d, 10, 4.0, kRate, kRho, re_p);
   c.integrator = integrator;
+  c.fluid.pressure_gradient = gradient;
   Scene<2> s(c);
   s.add_body(make_ellipsoid<2>(0.5 * s.cell().L, Vec<2>::Constant(d), Vec<2>(0, 1)));
   s.set_body_velocity(0, Vec<2>::Zero(), 0.0);
@@ -275,6 +277,13 @@ BOOST_AUTO_TEST_CASE(imex_agrees_with_explicit_at_moderate_reynolds) {
   BOOST_TEST_MESSAGE("Re_p 1: explicit " << a.omega_ratio << " (" << a.steps << " steps), imex " << b.omega_ratio << " ("
                                          << b.steps << " steps)");
   BOOST_TEST(std::fabs(b.omega_ratio / a.omega_ratio - 1.0) < 0.01);
+  // The same with the renormalised pressure gradient, whose pressure change
+  // the imex solve carries in the same form (measured: 0.9698 and 0.9686).
+  const Spin ar = disk_spin(1.0, 0.8, Integrator::explicit_kdk, 1e-3, PressureGradient::renormalised),
+             br = disk_spin(1.0, 0.8, Integrator::imex, 1e-3, PressureGradient::renormalised);
+  BOOST_TEST_MESSAGE("Re_p 1, renormalised p: explicit " << ar.omega_ratio << " (" << ar.steps << " steps), imex "
+                                                         << br.omega_ratio << " (" << br.steps << " steps)");
+  BOOST_TEST(std::fabs(br.omega_ratio / ar.omega_ratio - 1.0) < 0.01);
 }
 
 BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
@@ -284,22 +293,27 @@ BOOST_AUTO_TEST_CASE(momentum_is_conserved_with_a_body) {
   // here; measured drift 4.8e-11 of M U over 16 steps with the incomplete
   // Laplacian factor, 7.6e-16 with the exact one it replaced in 2D, 5.7e-11
   // with the diagonal preconditioner).
-  SceneConfig<2> c = periodic_imex_cell<2>(16);  // no shifting: it moves particles with the local gradient,
-                                                 // which conserves no momentum
-  c.start = SceneConfig<2>::Start::function;
-  c.initial_velocity = [](const Vec<2>& x) {
-    return Vec<2>(0.01 * std::sin(2 * std::numbers::pi * x[1] / kL), 0.0);
-  };
-  Scene<2> s(c);
-  s.add_body(make_ellipsoid<2>(Vec<2>(0.5 * kL, 0.5 * kL), Vec<2>(0.5 * kL, 0.3 * kL), Vec<2>(1, 1)));
-  s.set_body_velocity(0, Vec<2>(0.005, -0.003), 20.0);
-  s.prepare_bodies();
-  const Vec<2> p0 = s.total_momentum();
-  const double scale = s.particle_mass() * static_cast<double>(s.size()) * 0.01;
-  s.run(2e-3, std::nullopt, 0, nullptr);
-  const double drift = (s.total_momentum() - p0).norm() / scale;
-  BOOST_TEST_MESSAGE("momentum drift / (M U) = " << drift << " over " << s.steps() << " steps");
-  BOOST_TEST(drift < 1e-8);
+  // The renormalised pressure gradient's pair forces are antisymmetric too.
+  for (auto gradient : {PressureGradient::symmetric, PressureGradient::renormalised}) {
+    SceneConfig<2> c = periodic_imex_cell<2>(16);  // no shifting: it moves particles with the local gradient,
+                                                   // which conserves no momentum
+    c.fluid.pressure_gradient = gradient;
+    c.start = SceneConfig<2>::Start::function;
+    c.initial_velocity = [](const Vec<2>& x) {
+      return Vec<2>(0.01 * std::sin(2 * std::numbers::pi * x[1] / kL), 0.0);
+    };
+    Scene<2> s(c);
+    s.add_body(make_ellipsoid<2>(Vec<2>(0.5 * kL, 0.5 * kL), Vec<2>(0.5 * kL, 0.3 * kL), Vec<2>(1, 1)));
+    s.set_body_velocity(0, Vec<2>(0.005, -0.003), 20.0);
+    s.prepare_bodies();
+    const Vec<2> p0 = s.total_momentum();
+    const double scale = s.particle_mass() * static_cast<double>(s.size()) * 0.01;
+    s.run(2e-3, std::nullopt, 0, nullptr);
+    const double drift = (s.total_momentum() - p0).norm() / scale;
+    BOOST_TEST_MESSAGE((gradient == PressureGradient::symmetric ? "symmetric" : "renormalised")
+                       << ": momentum drift / (M U) = " << drift << " over " << s.steps() << " steps");
+    BOOST_TEST(drift < 1e-8);
+  }
 }
 
 namespace {
@@ -314,14 +328,19 @@ namespace {
 // of the difference, not of the solve's tolerance.
 struct ImplicitEquation {
   double residual, goal, dt_over_viscous;
+  int applications;  // the last step's operator applications
 };
 
 template <int D>
-ImplicitEquation implicit_equation_residual(int n, double eta, double tolerance, double acoustic_factor) {
+ImplicitEquation implicit_equation_residual(int n, double eta, double tolerance, double acoustic_factor,
+                                            PressureGradient gradient = PressureGradient::symmetric,
+                                            ViscosityModel model = ViscosityModel::stabilised) {
   constexpr double U = 0.01;
   SceneConfig<D> c = periodic_imex_cell<D>(n);  // no shifting: it moves v by G dr before the solve, so v' - v
                                                  // would not be the step's
   c.fluid.viscosity = eta;
+  c.fluid.pressure_gradient = gradient;
+  c.fluid.viscosity_model = model;
   c.implicit_tolerance = tolerance;
   c.implicit_acoustic_factor = acoustic_factor;
   c.start = SceneConfig<D>::Start::function;
@@ -357,7 +376,7 @@ ImplicitEquation implicit_equation_residual(int n, double eta, double tolerance,
     if (s.body_of()[i] >= 0) continue;
     worst = std::max(worst, (s.velocities()[i] - v0[i] - dt * s.accelerations()[i]).norm() / U);
   }
-  return {worst, tolerance * s.reference_speed() / U, dt / s.limits().viscous};
+  return {worst, tolerance * s.reference_speed() / U, dt / s.limits().viscous, s.last_operator_applications()};
 }
 }  // namespace
 
@@ -372,12 +391,43 @@ BOOST_AUTO_TEST_CASE(imex_step_satisfies_its_implicit_equation) {
   const auto stiff = implicit_equation_residual<2>(16, 1e5, 1e-8, 1000.0);
   for (const auto& [name, e, d] : {std::tuple{"2D", e2, 2}, std::tuple{"3D", e3, 3}, std::tuple{"2D stiff", stiff, 2}}) {
     BOOST_TEST_MESSAGE(name << ": implicit equation residual / U " << e.residual << ", goal / U " << e.goal << ", dt "
-                            << e.dt_over_viscous << " x the viscous limit");
+                            << e.dt_over_viscous << " x the viscous limit, " << e.applications << " applications");
     BOOST_TEST(e.residual <= 1.01 * std::sqrt(double(d)) * e.goal);
   }
   BOOST_TEST(e2.dt_over_viscous > 10);
   BOOST_TEST(e3.dt_over_viscous > 10);
   BOOST_TEST(stiff.dt_over_viscous > 1e4);
+}
+
+BOOST_AUTO_TEST_CASE(imex_step_satisfies_its_implicit_equation_with_the_renormalised_pressure) {
+  // pressure_gradient = renormalised: the pressure change of the solve enters
+  // as dp M^-T like the pressure itself, in the stabilised model's own
+  // operator (StabilisedIncrement) and in the stress_tensor model's fused
+  // pass, so the step satisfies v' = v + dt (a_p + L v' + C (v' - v)) with
+  // the scene's renormalised passes to the solve's goal, in as many
+  // applications as the symmetric form takes. The residual alone would not
+  // show an operator that differs from the passes: the solve restarts from
+  // the true residual (max_refinements) until it meets the goal. The count
+  // does: with the symmetric form left in the operator (tried), 85 against
+  // 50 applications (stabilised, 2D), 79 against 47 (3D), and 179 against 96
+  // (stress_tensor, 2D); consistent, the same as the symmetric form's.
+  for (auto model : {ViscosityModel::stabilised, ViscosityModel::stress_tensor}) {
+    for (int d : {2, 3}) {
+      if (d == 3 && model == ViscosityModel::stress_tensor) continue;
+      ImplicitEquation e[2];
+      for (int k = 0; k < 2; ++k) {
+        const auto gradient = k == 0 ? PressureGradient::symmetric : PressureGradient::renormalised;
+        e[k] = d == 2 ? implicit_equation_residual<2>(16, 1.0, 1e-10, 10.0, gradient, model)
+                      : implicit_equation_residual<3>(8, 1.0, 1e-10, 10.0, gradient, model);
+      }
+      BOOST_TEST_MESSAGE(d << "D " << to_string(model) << ", renormalised: implicit equation residual / U "
+                           << e[1].residual << ", goal / U " << e[1].goal << ", dt " << e[1].dt_over_viscous
+                           << " x the viscous limit, " << e[1].applications << " applications (symmetric "
+                           << e[0].applications << ")");
+      BOOST_TEST(e[1].residual <= 1.01 * std::sqrt(double(d)) * e[1].goal);
+      BOOST_TEST(e[1].applications <= 1.2 * e[0].applications);
+    }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(imex_step_satisfies_its_implicit_equation_at_a_tiny_reynolds_number) {

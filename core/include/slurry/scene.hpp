@@ -102,8 +102,10 @@ enum class ViscosityModel { stabilised, stress_tensor, morris, central };
 //   shear stress: around rigid spheres at phi 0.075 (4 across) the fluid's
 //   pressure part of the shear stress is +5% of eta rate over strain 3-6
 //   that way, +0.05% renormalised (reports/batchelor.md).
-//   Needs viscosity_model stabilised or stress_tensor (they compute M_i^-1)
-//   and the explicit integrator.
+//   Needs viscosity_model stabilised or stress_tensor (they compute M_i^-1).
+//   With imex the solve's pressure change dp enters as dp M_i^-T too (M_i at
+//   the predicted positions), so the linearised pressure is the same operator
+//   as the pressure it corrects (tests/unit/test_imex.cpp).
 enum class PressureGradient { symmetric, renormalised };
 
 // Time integrators.
@@ -616,6 +618,7 @@ class Scene {
   std::vector<double> viscous_pressure_;  // central model: (1 + 2/d) eta div v
   std::vector<Mat<D>> S_;                 // stress models: T M^-T / rho^2
   std::vector<Mat<D>> P_;                 // renormalised pressure gradient: p M^-T / rho^2 (scratch)
+  std::vector<Mat<D>> imex_minv_;         // imex, stress models: M^-1 at the predicted positions (evaluate_pressure)
   std::vector<Mat<D>> G_;                 // stabilised model: velocity gradient
   // Per particle, scratch, so that the pair loops divide once per pair at
   // most (the divider bounded them): p / rho^2 (forces, the symmetric
@@ -649,6 +652,7 @@ class Scene {
   void viscous_stress(const std::vector<Vec<D>>& u, double jump, const std::vector<Mat<D>>* minv = nullptr,
                       double drho_dt = 0);
   void renormalisation(std::vector<Mat<D>>& minv) const;
+  void renormalised_pressure(const std::vector<double>& p, const std::vector<Mat<D>>& minv);
   bool fused_increment_accelerations(const std::vector<Vec<D>>& u, const std::vector<Mat<D>>& minv, double dt,
                                      std::vector<Vec<D>>& out);
   template <ViscosityModel M, bool Virial, ForcePart Part>
