@@ -2545,6 +2545,24 @@ def _spin_stiffness():
                      "about 2.3e-4 rho0 c0^2, 0.23 eta rate at K = 1000): %s. A uniform pressure on the disordered "
                      "fluid %s." % ("; ".join(parts), "does not make the torque" if all(
                          torque(k) <= 1.2 * torque(base) for k in pb if torque(k) is not None) else "moves the torque"))
+    # The pressure term: the renormalised gradient against the symmetric one (same start, same step and c0).
+    ren = [sm for sm in _spin_summaries() if _spin_wide_disk(sm["parameters"]) and
+           _operators(sm["parameters"]) == "stabilised 1, renormalised p" and
+           float(sm["parameters"].get("strain", 10)) == 10 and float(sm["parameters"].get("Re", 1)) == 0.1]
+    parts = []
+    for sm in sorted(ren, key=lambda sm: (key(sm)[4], key(sm)[2] != "explicit",
+                                          float(sm["parameters"].get("body_density_ratio", 1)) == 1)):
+        held = float(sm["parameters"].get("body_density_ratio", 1)) != 1
+        k, q = key(sm), "torque_late" if held else "spin_late"
+        tw = {_seed(t): t for t in rows.get(k, ([], []))[0 if held else 1]}.get(_seed(sm))
+        fmt = "%+.4f" if held else "%.4f"
+        parts.append("K = %.0f (c0 h / nu %.2f), %s, %s: %s %s against %s" % (
+            k[4], acoustic_re(sm), k[2], "held" if held else "free", "torque" if held else "spin",
+            fmt % sm["results"][q], fmt % tw["results"][q] if tw else "-"))
+    if parts:
+        lines.append("")
+        lines.append("The renormalised pressure gradient against the symmetric one (Re_p = 0.1, same start, one each): "
+                     "%s." % "; ".join(parts))
     lines.append("")
     return lines
 
@@ -2562,8 +2580,9 @@ def _jeffery_wide_kernel():
         k = (par(sm, "dx"), par(sm, "box"), par(sm, "shifting"))
         if sm["parameters"]["integrator"] == "explicit":  # the pressure term's screen
             explicit.append(sm)
-        elif _operators(sm["parameters"]) != "stabilised 1" or sm["parameters"]["kernel"] != "cubic_spline":
-            variants.append(sm)  # another operator or kernel, beside the default from the same start
+        elif (_operators(sm["parameters"]) != "stabilised 1" or sm["parameters"]["kernel"] != "cubic_spline" or
+              par(sm, "dt_safety") != 0.9):
+            variants.append(sm)  # another operator, kernel or step, beside the default from the same start
         elif par(sm, "sound_speed") > 0 and (par(sm, "box") == 5e-3 or par(sm, "Re") != 0.1):  # the stiffness's screen
             stiff.append(sm)
         elif par(sm, "Re") != 0.1:  # fluid inertia's screen
@@ -2693,20 +2712,33 @@ def _jeffery_wide_kernel():
                              100 * (rt["period_error"] - rf["period_error"]), moved,
                              100 * (r["period_error"] - rf["period_error"])))
             lines.append("")
-    if explicit:
-        by_p = {sm["parameters"].get("pressure_gradient", "symmetric"): sm for sm in explicit}
+    # The pressure term with the explicit step, at each (dx, cell, A, Re, c0), beside the imex runs from the same start.
+    same_setting = lambda a, b: _seed(a) == _seed(b) and all(
+        par(a, q) == par(b, q) for q in ("dx", "h", "box", "shifting", "Re", "sound_speed"))
+    imex_runs = stiff + [x for v in groups.values() for x in v] + variants
+    for key in sorted({(par(sm, "dx"), par(sm, "box"), par(sm, "shifting"), par(sm, "Re"), par(sm, "sound_speed"))
+                       for sm in explicit}):
+        at = [sm for sm in explicit if (par(sm, "dx"), par(sm, "box"), par(sm, "shifting"), par(sm, "Re"),
+                                        par(sm, "sound_speed")) == key]
+        by_p = {sm["parameters"].get("pressure_gradient", "symmetric"): sm for sm in at}
         sym, ren = by_p.get("symmetric"), by_p.get("renormalised")
-        if sym and ren:
-            k = (par(sym, "dx"), par(sym, "box"), par(sym, "shifting"))
-            im = {_seed(sm): sm for sm in groups.get(k, [])}.get(_seed(sym))
-            lines.append("The pressure term (dx = %.3g mm, %.3g mm cell, A = %.3g, explicit step, same start): period "
-                         "%+.2f%% with the symmetric pressure gradient and %+.2f%% with the renormalised one (max angle "
-                         "error %.2f and %.2f deg)%s." % (
-                             1e3 * k[0], 1e3 * k[1], k[2], 100 * sym["results"]["period_error"],
-                             100 * ren["results"]["period_error"], sym["results"]["max_angle_error_deg"],
-                             ren["results"]["max_angle_error_deg"],
-                             "; imex, symmetric: %+.2f%%" % (100 * im["results"]["period_error"]) if im else ""))
-            lines.append("")
+        if not (sym and ren):
+            continue
+        im = {sm["parameters"].get("pressure_gradient", "symmetric"): sm for sm in imex_runs
+              if same_setting(sm, sym) and _operators(sm["parameters"]).startswith("stabilised 1") and
+              sm["parameters"]["kernel"] == "cubic_spline" and par(sm, "dt_safety") == 0.9}
+        lines.append("The pressure term (dx = %.3g mm, %.3g mm cell, A = %.3g, Re = %g, K = %.0f, c0 h / nu %.2f, explicit "
+                     "step, same start): period %+.2f%% with the symmetric pressure gradient and %+.2f%% with the "
+                     "renormalised one (max angle error %.2f and %.2f deg, fitted aspect %.4f and %.4f)%s." % (
+                         1e3 * key[0], 1e3 * key[1], key[2], key[3], sym["results"]["stiffness_K"],
+                         sym["results"]["sound_speed"] * par(sym, "h") * sym["results"]["density"] /
+                         par(sym, "viscosity"), 100 * sym["results"]["period_error"],
+                         100 * ren["results"]["period_error"], sym["results"]["max_angle_error_deg"],
+                         ren["results"]["max_angle_error_deg"], sym["results"]["fitted_aspect"],
+                         ren["results"]["fitted_aspect"],
+                         "; imex, %s" % ", ".join("%s: %+.2f%%" % (g, 100 * im[g]["results"]["period_error"])
+                                                  for g in ("symmetric", "renormalised") if g in im) if im else ""))
+        lines.append("")
     for k, v in sorted(reynolds.items()):
         twin = {_seed(sm): sm for sm in groups.get(k, [])}
         for seed in sorted({_seed(sm) for sm in v}):
@@ -2793,19 +2825,25 @@ def _jeffery_wide_kernel():
                                      "points per unit, residual %.2f points rms); against the box-free target: %s." % (
                                          e0, c, resid, "met" if abs(e0) < 0.5 else "missed"))
             lines.append("")
-    for sm in sorted(variants, key=lambda sm: (_operators(sm["parameters"]), sm["parameters"]["kernel"])):
+    for sm in sorted(variants, key=lambda sm: (_operators(sm["parameters"]), sm["parameters"]["kernel"],
+                                               -par(sm, "dt_safety"))):
         p = sm["parameters"]
-        twin = next((t for t in stiff + [x for v in groups.values() for x in v] if _seed(t) == _seed(sm) and
-                     all(par(t, q) == par(sm, q) for q in ("dx", "h", "box", "shifting", "Re", "sound_speed"))), None)
+        twin = next((t for t in stiff + [x for v in groups.values() for x in v] if same_setting(t, sm)), None)
         if twin is None:
             continue
         lines.append("%s (dx = %.3g mm, %.3g mm cell, A = %.3g, Re = %g, %s, same start): period %+.2f%% against "
-                     "%+.2f%% with the stabilised operator and the cubic spline; fitted aspect %.4f against %.4f, orbit "
+                     "%+.2f%% with the stabilised operator, the cubic spline and the study's step; fitted aspect %.4f "
+                     "against %.4f, orbit "
                      "fit %.2f, %.4f against %.2f, %.4f, max angle error %.2f against %.2f deg, fluid disorder %.4f "
                      "against %.4f." % (
                          (lambda t: t[:1].upper() + t[1:])(", ".join(w for w in (
-                             "the %s operator" % _operators(p) if _operators(p) != "stabilised 1" else "",
-                             "the %s kernel" % p["kernel"] if p["kernel"] != "cubic_spline" else "") if w)),
+                             "the %s operator" % _operators(p).split(", ")[0]
+                             if _operators(p).split(", ")[0] != "stabilised 1" else "",
+                             "the renormalised pressure gradient" if p.get("pressure_gradient") == "renormalised" else "",
+                             "the %s kernel" % p["kernel"] if p["kernel"] != "cubic_spline" else "",
+                             "the step at %.3g of the study's (dt_safety %g)" % (par(sm, "dt_safety") / 0.9,
+                                                                             par(sm, "dt_safety"))
+                             if par(sm, "dt_safety") != 0.9 else "") if w)),
                          1e3 * par(sm, "dx"), 1e3 * par(sm, "box"), par(sm, "shifting"), par(sm, "Re"),
                          "K = %.0f" % sm["results"]["stiffness_K"], 100 * sm["results"]["period_error"],
                          100 * twin["results"]["period_error"], sm["results"]["fitted_aspect"],

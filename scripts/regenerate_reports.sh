@@ -485,14 +485,15 @@ jeffery_imex_shifting_regions() {
 # cells (seeds 1-2), these also at the 5 mm cell's Mach number (c0 = 2.925
 # and 3.9 m/s, seed 1):
 # the box extrapolation where the sound is damped at the kernel's length,
-# c0 h / nu < 1; there the stress_tensor operator and the Wendland kernel,
-# seed 1); data in
+# c0 h / nu < 1; there the stress_tensor operator, the Wendland kernel, the
+# renormalised pressure gradient (imex; also at dx = 0.1 mm, A = 2, with the
+# explicit step beside the symmetric form), seed 1); data in
 # reports/data/jeffery/wide_kernel/; ~4 min a run at dx = 0.05 mm in the
 # 5 mm cell on one core, ~20 min in the 10 mm cell or at dx = 0.025 mm.
 jeffery_wide_kernel() {
   local dir=reports/data/jeffery/wide_kernel spec dx L A seed extra tag h
   mkdir -p "$dir"
-  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3 0.1e-3:5e-3:2:1:integrator=explicit 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised 0.1e-3:5e-3:2:1:Re=0.01 0.1e-3:5e-3:2:1:Re=0.03 0.05e-3:5e-3:0.5:1:Re=0.01 0.1e-3:5e-3:2:2 0.1e-3:5e-3:2:1:sound_speed=0.975 0.1e-3:5e-3:2:2:sound_speed=0.975 0.1e-3:5e-3:2:1:sound_speed=3.9 0.1e-3:5e-3:2:1:sound_speed=6.17 0.1e-3:5e-3:2:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:3:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=2.925 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=3.9 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,viscosity_model=stress_tensor 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,kernel=wendland_c2 0.05e-3:7.5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:2:Re=0.01,sound_speed=1.95}; do
+  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3 0.1e-3:5e-3:2:1:integrator=explicit 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised 0.1e-3:5e-3:2:1:Re=0.01 0.1e-3:5e-3:2:1:Re=0.03 0.05e-3:5e-3:0.5:1:Re=0.01 0.1e-3:5e-3:2:2 0.1e-3:5e-3:2:1:sound_speed=0.975 0.1e-3:5e-3:2:2:sound_speed=0.975 0.1e-3:5e-3:2:1:sound_speed=3.9 0.1e-3:5e-3:2:1:sound_speed=6.17 0.1e-3:5e-3:2:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:3:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=2.925 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=3.9 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,viscosity_model=stress_tensor 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,kernel=wendland_c2 0.05e-3:7.5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:2:Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:integrator=explicit,Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised,Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:Re=0.01,sound_speed=1.95,pressure_gradient=renormalised 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,pressure_gradient=renormalised}; do
     extra=
     IFS=: read -r dx L A seed extra <<< "$spec"
     h=$(awk -v dx="$dx" 'BEGIN { printf "%.6g", 1.5 * dx }')
@@ -1158,6 +1159,11 @@ spin_disorder() {
   done
   runs="$runs 2:10:2:1:$heavy,h_over_dx=1.5,integrator=imex 2:10:0:1:$heavy,h_over_dx=1.5,integrator=imex,strain=4"
   runs="$runs 2:10:0.5:1:$heavy,h_over_dx=1.5,pressure_gradient=renormalised"
+  # (the renormalised gradient with imex, held and free, at K = 1000 and 1e4; make_reports _spin_stiffness)
+  for hv in "$heavy," Re=0.1,; do
+    runs="$runs 2:10:0.5:1:${hv}h_over_dx=1.5,integrator=imex,pressure_gradient=renormalised"
+    runs="$runs 2:10:0.5:1:${hv}sound_speed=1.5811,h_over_dx=1.5,integrator=imex,pressure_gradient=renormalised"
+  done
   runs="$runs 2:10:0.5:1:$heavy,h_over_dx=1.5,integrator=imex,box=8 2:10:0.5:1:$heavy,h_over_dx=1.5,integrator=imex,box=8,sound_speed=1"
   runs="$runs 2:10:0.5:1:body_density_ratio=10000,Re=0.01,h_over_dx=1.5,integrator=imex"
   runs="$runs 3:10:0.5:1:Re=0.1,h_over_dx=1.5,integrator=imex"
