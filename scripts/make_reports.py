@@ -2825,6 +2825,47 @@ def _jeffery_wide_kernel():
                                      "points per unit, residual %.2f points rms); against the box-free target: %s." % (
                                          e0, c, resid, "met" if abs(e0) < 0.5 else "missed"))
             lines.append("")
+        # At each (A, Re, K) set by hand, the 5 mm cell against dx (h = 1.5 dx): convergence at that stiffness.
+        for (A, re_, K) in sorted({(k[1], k[2], k[3]) for k in by}):
+            series = sorted(((k[0], by[k]) for k in by if k[1:] == (A, re_, K, 5e-3) and
+                             any(sm["parameters"]["sound_speed"] > 0 for sm in by[k])), reverse=True)
+            if len(series) < 2:
+                continue
+            m = [_spread(pe(v))[0] for _, v in series]
+            text = "; ".join("dx = %.3g mm: %s (%d start%s, fitted aspect %s, max angle error %s deg, %.0f s)" % (
+                1e3 * dx, _mean_sd(pe(v), "%+.2f%%"), len(v), "" if len(v) == 1 else "s",
+                _mean_sd([sm["results"]["fitted_aspect"] for sm in v], "%.4f"),
+                _mean_sd([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"),
+                sum(sm["results"]["wall_time_s"] for sm in v) / len(v)) for dx, v in series)
+            tail = ""
+            if len(m) >= 3 and all(series[i][0] == 2 * series[i + 1][0] for i in range(len(series) - 1)):
+                e1, e2, e3 = m[-3:]
+                if (e1 - e2) * (e2 - e3) > 0 and abs(e1 - e2) > abs(e2 - e3) > 0:
+                    order = math.log2((e1 - e2) / (e2 - e3))
+                    rich = e3 + (e3 - e2) / (2 ** order - 1)
+                    tail = (" The changes %+.2f and %+.2f points shrink at an observed order %.2f; Richardson's value "
+                            "at dx -> 0 in this cell: %+.2f%%." % (e2 - e1, e3 - e2, order, rich))
+                    # With the cell series at one of these dx: the two corrections added, as if independent.
+                    for dx0, v0 in series:
+                        cells = sorted((k[4], by[k]) for k in by if k[:4] == (dx0, A, re_, K))
+                        if len(cells) < 3:
+                            continue
+                        x = np.array([(1.3e-3 / L) ** 2 for L, _ in cells])
+                        y = np.array([_spread(pe(v))[0] for _, v in cells])
+                        c, e0 = np.polyfit(x, y, 1)
+                        both = e0 + rich - _spread(pe(v0))[0]
+                        tail += (" Adding the 5 mm cell's correction to dx -> 0 (%+.2f points from dx = %.3g mm) to "
+                                 "the box-free value at dx = %.3g mm (%+.2f%%), as if the cell's and the resolution's "
+                                 "errors added independently (not checked: no larger cell at the finer dx): %+.2f%% in "
+                                 "an infinite cell at dx -> 0; against the issue's box-free target (under 0.5%%): %s." % (
+                                     rich - _spread(pe(v0))[0], 1e3 * dx0, 1e3 * dx0, e0, both,
+                                     "met" if abs(both) < 0.5 else "missed"))
+                else:
+                    tail = (" The changes, %+.2f then %+.2f points, do not shrink steadily: no observed order over "
+                            "this range." % (e2 - e1, e3 - e2))
+            lines.append("At Re = %g, K = %.0f (c0 %.3g m/s), A = %.3g in the 5 mm cell against dx (h = 1.5 dx): %s.%s" % (
+                re_, K, series[0][1][0]["results"]["sound_speed"], A, text, tail))
+            lines.append("")
     for sm in sorted(variants, key=lambda sm: (_operators(sm["parameters"]), sm["parameters"]["kernel"],
                                                -par(sm, "dt_safety"))):
         p = sm["parameters"]
@@ -2841,8 +2882,7 @@ def _jeffery_wide_kernel():
                              if _operators(p).split(", ")[0] != "stabilised 1" else "",
                              "the renormalised pressure gradient" if p.get("pressure_gradient") == "renormalised" else "",
                              "the %s kernel" % p["kernel"] if p["kernel"] != "cubic_spline" else "",
-                             "the step at %.3g of the study's (dt_safety %g)" % (par(sm, "dt_safety") / 0.9,
-                                                                             par(sm, "dt_safety"))
+                             "the step times %.3g (dt_safety %g)" % (par(sm, "dt_safety") / 0.9, par(sm, "dt_safety"))
                              if par(sm, "dt_safety") != 0.9 else "") if w)),
                          1e3 * par(sm, "dx"), 1e3 * par(sm, "box"), par(sm, "shifting"), par(sm, "Re"),
                          "K = %.0f" % sm["results"]["stiffness_K"], 100 * sm["results"]["period_error"],

@@ -482,18 +482,20 @@ jeffery_imex_shifting_regions() {
 # 6.17 m/s, K = 250, 4000 and 10000 against the automatic 1000 (seeds 1-2 at
 # 250 and 1000); Re = 0.01 at c0 = 1.95 m/s, K = 100, at dx = 0.1 mm and at
 # dx = 0.05 mm, A = 0.5 in the 5 mm cell (seeds 1-3) and the 7.5 and 10 mm
-# cells (seeds 1-2), these also at the 5 mm cell's Mach number (c0 = 2.925
-# and 3.9 m/s, seed 1):
+# cells (seeds 1-3 in the 7.5 mm one, 1-2 in the 10 mm one), these also at
+# the 5 mm cell's Mach number (c0 = 2.925 and 3.9 m/s, seed 1):
 # the box extrapolation where the sound is damped at the kernel's length,
-# c0 h / nu < 1; there the stress_tensor operator, the Wendland kernel, the
+# c0 h / nu < 1; there dx = 0.1 mm, A = 0.5 (seeds 1-3) for the convergence
+# in dx, and the stress_tensor operator, the Wendland kernel, the
 # renormalised pressure gradient (imex; also at dx = 0.1 mm, A = 2, with the
-# explicit step beside the symmetric form), seed 1); data in
+# explicit step beside the symmetric form) and half the step (dt_safety
+# 0.45: the imposed limit halves dt in the 10 mm cell), seed 1); data in
 # reports/data/jeffery/wide_kernel/; ~4 min a run at dx = 0.05 mm in the
 # 5 mm cell on one core, ~20 min in the 10 mm cell or at dx = 0.025 mm.
 jeffery_wide_kernel() {
   local dir=reports/data/jeffery/wide_kernel spec dx L A seed extra tag h
   mkdir -p "$dir"
-  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3 0.1e-3:5e-3:2:1:integrator=explicit 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised 0.1e-3:5e-3:2:1:Re=0.01 0.1e-3:5e-3:2:1:Re=0.03 0.05e-3:5e-3:0.5:1:Re=0.01 0.1e-3:5e-3:2:2 0.1e-3:5e-3:2:1:sound_speed=0.975 0.1e-3:5e-3:2:2:sound_speed=0.975 0.1e-3:5e-3:2:1:sound_speed=3.9 0.1e-3:5e-3:2:1:sound_speed=6.17 0.1e-3:5e-3:2:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:3:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=2.925 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=3.9 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,viscosity_model=stress_tensor 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,kernel=wendland_c2 0.05e-3:7.5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:2:Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:integrator=explicit,Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised,Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:Re=0.01,sound_speed=1.95,pressure_gradient=renormalised 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,pressure_gradient=renormalised}; do
+  for spec in ${JEFFERY_WIDE:-0.05e-3:5e-3:0.5:1 0.05e-3:5e-3:2:1 0.1e-3:5e-3:0.5:1 0.1e-3:5e-3:0.5:2 0.1e-3:5e-3:0.5:3 0.05e-3:5e-3:0.5:2 0.05e-3:5e-3:0.5:3 0.05e-3:7.5e-3:0.5:1 0.05e-3:10e-3:0.5:1 0.025e-3:5e-3:0.5:1 0.1e-3:5e-3:2:1 0.1e-3:5e-3:0.125:1 0.05e-3:7.5e-3:0.5:1:sound_speed=2.925 0.05e-3:5e-3:0.5:1:h=0.1e-3 0.05e-3:5e-3:2:1:h=0.1e-3 0.1e-3:5e-3:2:1:integrator=explicit 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised 0.1e-3:5e-3:2:1:Re=0.01 0.1e-3:5e-3:2:1:Re=0.03 0.05e-3:5e-3:0.5:1:Re=0.01 0.1e-3:5e-3:2:2 0.1e-3:5e-3:2:1:sound_speed=0.975 0.1e-3:5e-3:2:2:sound_speed=0.975 0.1e-3:5e-3:2:1:sound_speed=3.9 0.1e-3:5e-3:2:1:sound_speed=6.17 0.1e-3:5e-3:2:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:5e-3:0.5:3:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=1.95 0.05e-3:7.5e-3:0.5:1:Re=0.01,sound_speed=2.925 0.05e-3:10e-3:0.5:1:Re=0.01,sound_speed=3.9 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,viscosity_model=stress_tensor 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,kernel=wendland_c2 0.05e-3:7.5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.05e-3:10e-3:0.5:2:Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:integrator=explicit,Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:integrator=explicit,pressure_gradient=renormalised,Re=0.01,sound_speed=1.95 0.1e-3:5e-3:2:1:Re=0.01,sound_speed=1.95,pressure_gradient=renormalised 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,pressure_gradient=renormalised 0.05e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95,dt_safety=0.45 0.05e-3:7.5e-3:0.5:3:Re=0.01,sound_speed=1.95 0.1e-3:5e-3:0.5:1:Re=0.01,sound_speed=1.95 0.1e-3:5e-3:0.5:2:Re=0.01,sound_speed=1.95 0.1e-3:5e-3:0.5:3:Re=0.01,sound_speed=1.95}; do
     extra=
     IFS=: read -r dx L A seed extra <<< "$spec"
     h=$(awk -v dx="$dx" 'BEGIN { printf "%.6g", 1.5 * dx }')
