@@ -2393,7 +2393,7 @@ def _spin_wide_disk(p):
 
 def _spin_stiffness_set(p):
     """Whether a studies/spin.lua run belongs to the stiffness set ('The disk against the fluid's stiffness'):
-    10 across, h = 1.5 dx, A = 0.5, the 4 d cell, at a c0 of 0.5, 1.5811 or 5 m/s set by hand, at Re_p = 0.03, with
+    10 across, h = 1.5 dx, A = 0.5, the 4 d cell, at a c0 of 0.25, 0.5, 1.5811 or 5 m/s set by hand, at Re_p = 0.03, with
     a background pressure, at another step (imex factor, or explicit at a c0 set by hand), or one of the Re_p = 0.01
     starts after the first (the first is the older sections' Re_p = 0.01 probe)."""
     if not _spin_wide_disk(p):
@@ -2401,7 +2401,7 @@ def _spin_stiffness_set(p):
     g = lambda k, d: float(p.get(k, d))
     c0, re_p = g("sound_speed", 0), g("Re", 1)
     imex = p.get("integrator", "explicit") == "imex"
-    return (c0 in (0.5, 1.5811, 5) or re_p == 0.03 or g("background_pressure", 0) > 0 or
+    return (c0 in (0.25, 0.5, 1.5811, 5) or re_p == 0.03 or g("background_pressure", 0) > 0 or
             (imex and g("implicit_acoustic_factor", 10) != 10) or (not imex and c0 > 0) or
             (re_p == 0.01 and int(p["seed"]) != 1))
 
@@ -2501,10 +2501,30 @@ def _spin_stiffness():
                          " / ".join("%+.4f" % torque(k) for _, k in sk),
                          " / ".join("%.4f" % deficit(k) if deficit(k) is not None else "-" for _, k in sk),
                          " / ".join("%.2f" % x for x, _ in sk),
-                         "; below 2 the torque stays at %+.4f to %+.4f whatever Re_p and K%s, above it grows with "
-                         "c0 h / nu" % (min(low), max(low), " (free deficit %.4f to %.4f)" % (min(lowf), max(lowf))
-                                        if lowf else "") if len(low) >= 2 and all(
+                         "; below 2 the torque stays at %+.4f to %+.4f%s, above it grows with c0 h / nu" % (
+                             min(low), max(low), " (free deficit %.4f to %.4f)" % (min(lowf), max(lowf))
+                             if lowf else "") if len(low) >= 2 and all(
                              torque(k) > max(low) for x, k in sk if x >= 2) else ""))
+        # Below 2, by Re_p: what c0 h / nu does not order.
+        by_re = {}
+        for x, k in sk:
+            if x < 2:
+                by_re.setdefault(k[0], []).append(k)
+        if len(by_re) >= 2:
+            lines.append("")
+            lines.append("Below c0 h / nu = 2 by Re_p: %s. %s" % ("; ".join(
+                "Re_p = %g: held torque %s, free deficit %s (K = %s)" % (
+                    re_, " / ".join(_mean_sd(col(rows[k][0], "torque_late"), "%+.4f") for k in ks),
+                    " / ".join("%.4f" % deficit(k) if deficit(k) is not None else "-" for k in ks),
+                    " / ".join("%.0f" % k[4] for k in ks))
+                for re_, ks in sorted(by_re.items())),
+                "The Re_p = 0.1 disk at c0 h / nu %.2f is held back by more than the smaller Re_p ones at any K: a part "
+                "that grows with Re_p and that c0 h / nu does not order, as fluid inertia could (the torque is odd in "
+                "the rate, so inertia enters beyond first order: for a sphere the spin's leading change is of order "
+                "Re_p^(3/2), Lin, Peery & Schowalter 1970)." % min(
+                    acoustic_re((rows[k][0] or rows[k][1])[0]) for k in by_re[max(by_re)])
+                if max(by_re) == 0.1 and min(torque(k) for k in by_re[0.1]) > max(
+                    torque(k) for re_, ks in by_re.items() if re_ < 0.1 for k in ks) else ""))
     steps = {}
     for k in rows:
         if k[3] == 0 and k[0] == 0.1 and torque(k) is not None:
@@ -2515,7 +2535,8 @@ def _spin_stiffness():
         ks.sort(key=lambda k: (k[2] != "explicit", float(k[2].split()[-1]) if k[2] != "explicit" else 0))
         t = [torque(k) for k in ks]
         ref = next((k for k in ks if k[2] == "imex, factor 10"), None)
-        ladder_k = found[0][0] if found else []
+        # The ladder's change from the automatic c0 (K = 1000) to the next stiffer K, against the step's spread.
+        ladder_k = [k for k in (found[0][0] if found else []) if k[4] >= 1000 - 1][:2]
         dK = torque(ladder_k[1]) - torque(ladder_k[0]) if len(ladder_k) >= 2 else None
         sd = _spread(col(rows[ref][0], "torque_late"))[1] if ref and len(rows[ref][0]) > 1 else None
         lines.append("")

@@ -1170,7 +1170,7 @@ spin_disorder() {
   runs="$runs 2:10:0.5:1:body_density_ratio=10000,Re=0.01,h_over_dx=1.5,integrator=imex"
   runs="$runs 3:10:0.5:1:Re=0.1,h_over_dx=1.5,integrator=imex"
   # The stiffness set (make_reports _spin_stiffness): c0 = 1.5811 m/s (Mach
-  # 0.013) at Re_p = 0.1 and 0.03, the automatic c0 at Re_p = 0.03 and 0.01,
+  # 0.013) at Re_p = 0.1 and 0.03, c0 = 0.25 m/s (K = 250) at Re_p = 0.1, the automatic c0 at Re_p = 0.03 and 0.01,
   # c0 = 0.5 m/s at Re_p = 0.01 (K = 100) and 5 m/s at Re_p = 0.1 (K = 1e5),
   # held and free; the step (imex factors and explicit) and a background
   # pressure, held, one start.
@@ -1182,6 +1182,12 @@ spin_disorder() {
       [[ $seed != 1 ]] && runs="$runs 2:10:0.5:$seed:${hv}Re=0.01,$wide"
       [[ $seed != 3 ]] && runs="$runs 2:10:0.5:$seed:${hv}Re=0.1,sound_speed=5,$wide"
     done
+  done
+  # c0 = 0.25 m/s at Re_p = 0.1 (K = 250, c0 h / nu 1.5): held, seeds 1-3, and free, seeds 2-3 (seed 1
+  # is the older sections' sound_speed=0.25 probe)
+  for seed in 1 2 3; do
+    runs="$runs 2:10:0.5:$seed:body_density_ratio=10000,Re=0.1,sound_speed=0.25,$wide"
+    [[ $seed != 1 ]] && runs="$runs 2:10:0.5:$seed:Re=0.1,sound_speed=0.25,$wide"
   done
   runs="$runs 2:10:0.5:1:$heavy,sound_speed=1.5811,h_over_dx=1.5,integrator=explicit"
   runs="$runs 2:10:0.5:1:$heavy,sound_speed=0.5,h_over_dx=1.5,integrator=explicit"
