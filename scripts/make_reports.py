@@ -2812,16 +2812,27 @@ def _jeffery_wide_kernel():
                 y = np.array([_spread(pe(v))[0] for _, v in cells])
                 c, e0 = np.polyfit(x, y, 1)
                 resid = float(np.sqrt(np.mean((y - (e0 + c * x)) ** 2)))
+                # The intercept's standard error from the cells' standard errors of the mean (the fit is linear
+                # in y: e0 = sum w_i y_i), where every cell has two starts or more.
+                se, se_v = "", None
+                if all(len(v) >= 2 for _, v in cells):
+                    w = 1 / len(x) - x.mean() * (x - x.mean()) / ((x - x.mean()) ** 2).sum()
+                    sem = np.array([_spread(pe(v))[1] / math.sqrt(len(v)) for _, v in cells])
+                    se_v = float(np.sqrt((w ** 2 * sem ** 2).sum()))
+                    se = " +- %.2f" % se_v
                 lines.append("At Re = %g, K = %.0f (c0 %.3g m/s held, so Mach grows with the cell) against the cell: %s; "
-                             "against (a/L)^2 %+.2f%% in an infinite cell (slope %+.1f points per unit, residual %.2f "
-                             "points rms). Against the issue's box-free target (under 0.5%%): %s." % (
+                             "against (a/L)^2 %+.2f%%%s in an infinite cell (slope %+.1f points per unit, residual %.2f "
+                             "points rms%s). Against the issue's box-free target (under 0.5%%): %s." % (
                                  re_, K, cells[0][1][0]["results"]["sound_speed"], "; ".join(
                                      "%.3g mm: %s (%d start%s, Mach %.3f, fitted aspect %s, max angle error %s deg)" % (
                                          1e3 * L, _mean_sd(pe(v), "%+.2f%%"), len(v), "" if len(v) == 1 else "s",
                                          v[0]["results"]["Mach"],
                                          _mean_sd([sm["results"]["fitted_aspect"] for sm in v], "%.4f"),
                                          _mean_sd([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"))
-                                     for L, v in cells), e0, c, resid, "met" if abs(e0) < 0.5 else "missed"))
+                                     for L, v in cells), e0, se, c, resid,
+                                 "; +- the standard error from the starts' scatter" if se else "",
+                                 "met" if abs(e0) < 0.5 else "missed" + (
+                                     ", by less than its standard error" if se_v and abs(e0) - 0.5 < se_v else "")))
                 # The same cells at the 5 mm cell's Mach number (c0 raised with the cell, so K grows with it).
                 m5 = cells[0][1][0]["results"]["Mach"]
                 held = [(k[4], by[k]) for k in by if k[:3] == (dx, A, re_) and k[3] != K and k[4] != 5e-3
