@@ -2833,6 +2833,15 @@ def _jeffery_wide_kernel():
                                  "; +- the standard error from the starts' scatter" if se else "",
                                  "met" if abs(e0) < 0.5 else "missed" + (
                                      ", by less than its standard error" if se_v and abs(e0) - 0.5 < se_v else "")))
+                # The angle targets the same way (a line in (a/L)^2 through the cells' means).
+                ang = np.polyfit(x, [_spread([sm["results"]["max_angle_error_deg"] for sm in v])[0] for _, v in cells], 1)[1]
+                asp = np.polyfit(x, [_spread([sm["results"]["fitted_aspect"] for sm in v])[0] for _, v in cells], 1)[1]
+                geo = cells[0][1][0]["results"]["aspect"]
+                lines.append("The same line through the max angle error and the fitted aspect: %.2f deg and %.4f (%+.1f%% "
+                             "of the geometric %.4f) in an infinite cell, against the targets under 2 deg (%s) and "
+                             "within 2%% (%s)." % (ang, asp, 100 * (asp / geo - 1), geo,
+                                                    "met" if ang < 2 else "missed",
+                                                    "met" if abs(asp / geo - 1) < 0.02 else "missed"))
                 # The same cells at the 5 mm cell's Mach number (c0 raised with the cell, so K grows with it).
                 m5 = cells[0][1][0]["results"]["Mach"]
                 held = [(k[4], by[k]) for k in by if k[:3] == (dx, A, re_) and k[3] != K and k[4] != 5e-3
