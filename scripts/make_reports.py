@@ -2866,6 +2866,23 @@ def _jeffery_wide_kernel():
                                      "points per unit, residual %.2f points rms); against the box-free target: %s." % (
                                          e0, c, resid, "met" if abs(e0) < 0.5 else "missed"))
             lines.append("")
+        # Fluid inertia at one K set by hand: the same start at other Re (the density), c0 moved to hold K.
+        for (dx, A, K, L) in sorted({(k[0], k[1], k[3], k[4]) for k in by}):
+            res = sorted((k[2], by[k]) for k in by if (k[0], k[1], k[3], k[4]) == (dx, A, K, L) and
+                         any(sm["parameters"]["sound_speed"] > 0 for sm in by[k]))
+            if len(res) < 2:
+                continue
+            for seed in sorted({_seed(sm) for _, v in res for sm in v}):
+                ladder = [(re_, sm) for re_, v in res for sm in v if _seed(sm) == seed]
+                if len(ladder) < 2:
+                    continue
+                pes = [100 * sm["results"]["period_error"] for _, sm in ladder]
+                lines.append("Fluid inertia at K = %.0f (dx = %.3g mm, %.3g mm cell, A = %.3g, same start; c0 moved with "
+                             "the density to hold K): period %s at Re = %s (Mach %s)." % (
+                                 K, 1e3 * dx, 1e3 * L, A, " / ".join("%+.2f%%" % e for e in pes),
+                                 " / ".join("%g" % re_ for re_, _ in ladder),
+                                 " / ".join("%.3f" % sm["results"]["Mach"] for _, sm in ladder)))
+                lines.append("")
         # At each (A, Re, K) set by hand, the 5 mm cell against dx (h = 1.5 dx): convergence at that stiffness.
         for (A, re_, K) in sorted({(k[1], k[2], k[3]) for k in by}):
             series = sorted(((k[0], by[k]) for k in by if k[1:] == (A, re_, K, 5e-3) and
