@@ -2921,8 +2921,8 @@ def _jeffery_wide_kernel():
                 else:
                     tail = (" The changes, %+.2f then %+.2f points, do not shrink steadily: no observed order over "
                             "this range%s." % (e2 - e1, e3 - e2,
-                                               "; the error levels off below dx = %.3g mm (%+.2f%% and %+.2f%%), so what "
-                                               "is left in this cell is not a resolution error" % (
+                                               "; the error stops falling below dx = %.3g mm (%+.2f%% then %+.2f%%), so "
+                                               "what is left in this cell is not a resolution error" % (
                                                    1e3 * series[-2][0], e2, e3)
                                                if abs(e3 - e2) < 0.5 * abs(e2 - e1) else ""))
             lines.append("At Re = %g, K = %.0f (c0 %.3g m/s), A = %.3g in the 5 mm cell against dx (h = 1.5 dx): %s.%s" % (
