@@ -2409,11 +2409,15 @@ def _spin_stiffness_set(p):
 def _spin_stiffness():
     """The disk at h = 1.5 dx against the fluid's stiffness K = rho0 c0^2 / (eta rate), Re_p, the step and a
     background pressure: the held disk's torque and the free disk's spin (reports/data/jeffery/spin/)."""
-    runs = []
+    runs, ren = [], []  # ren: the renormalised pressure gradient's runs, beside the symmetric ones (below)
     for sm in _spin_summaries():
         p = sm["parameters"]
         g = lambda k, d: float(p.get(k, d))
-        if not _spin_wide_disk(p) or g("Re", 1) > 0.1 or g("strain", 10) != 10 or p.get("torque_diagnosis") or \
+        if not _spin_wide_disk(p) or g("strain", 10) != 10:
+            continue
+        if _operators(p) == "stabilised 1, renormalised p" and g("Re", 1) == 0.1:
+            ren.append(sm)
+        if g("Re", 1) > 0.1 or p.get("torque_diagnosis") or \
                 _operators(p) != "stabilised 1" or p.get("shifting_near_bodies", "full") != "full" or \
                 p.get("shifting_away_from_bodies", "full") != "full" or g("body_density_ratio", 1) not in (1, 10000):
             continue
@@ -2567,9 +2571,6 @@ def _spin_stiffness():
                      "fluid %s." % ("; ".join(parts), "does not make the torque" if all(
                          torque(k) <= 1.2 * torque(base) for k in pb if torque(k) is not None) else "moves the torque"))
     # The pressure term: the renormalised gradient against the symmetric one (same start, same step and c0).
-    ren = [sm for sm in _spin_summaries() if _spin_wide_disk(sm["parameters"]) and
-           _operators(sm["parameters"]) == "stabilised 1, renormalised p" and
-           float(sm["parameters"].get("strain", 10)) == 10 and float(sm["parameters"].get("Re", 1)) == 0.1]
     parts = []
     for sm in sorted(ren, key=lambda sm: (key(sm)[4], key(sm)[2] != "explicit",
                                           float(sm["parameters"].get("body_density_ratio", 1)) == 1)):
@@ -2903,21 +2904,6 @@ def _jeffery_wide_kernel():
                     rich = e3 + (e3 - e2) / (2 ** order - 1)
                     tail = (" The changes %+.2f and %+.2f points shrink at an observed order %.2f; Richardson's value "
                             "at dx -> 0 in this cell: %+.2f%%." % (e2 - e1, e3 - e2, order, rich))
-                    # With the cell series at one of these dx: the two corrections added, as if independent.
-                    for dx0, v0 in series:
-                        cells = sorted((k[4], by[k]) for k in by if k[:4] == (dx0, A, re_, K))
-                        if len(cells) < 3:
-                            continue
-                        x = np.array([(1.3e-3 / L) ** 2 for L, _ in cells])
-                        y = np.array([_spread(pe(v))[0] for _, v in cells])
-                        c, e0 = np.polyfit(x, y, 1)
-                        both = e0 + rich - _spread(pe(v0))[0]
-                        tail += (" Adding the 5 mm cell's correction to dx -> 0 (%+.2f points from dx = %.3g mm) to "
-                                 "the box-free value at dx = %.3g mm (%+.2f%%), as if the cell's and the resolution's "
-                                 "errors added independently (not checked: no larger cell at the finer dx): %+.2f%% in "
-                                 "an infinite cell at dx -> 0; against the issue's box-free target (under 0.5%%): %s." % (
-                                     rich - _spread(pe(v0))[0], 1e3 * dx0, 1e3 * dx0, e0, both,
-                                     "met" if abs(both) < 0.5 else "missed"))
                 else:
                     tail = (" The changes, %+.2f then %+.2f points, do not shrink steadily: no observed order over "
                             "this range%s." % (e2 - e1, e3 - e2,
