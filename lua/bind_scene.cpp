@@ -1059,6 +1059,23 @@ int body_stresslet(lua_State* L) {
   });
   return 1;
 }
+// The members' mass-weighted second moments about the centre, sum m_k r_k r_k^T / M (world frame, now):
+// what the lattice's cut of the shape is, against the shape's own (an ellipse of full axes a, b has
+// a^2 / 16 and b^2 / 16; the members, points, leave out each one's own dx^2 / 12).
+int body_member_moments(lua_State* L) {
+  visit_body(L, [&](auto& s, size_t b) {
+    constexpr int D = std::decay_t<decltype(s)>::dimension;
+    const auto& body = s.body(b);
+    Mat<D> J = Mat<D>::Zero();
+    for (size_t k = 0; k < body.size(); ++k) {
+      const Vec<D> r = body.offset(k);
+      J += body.member_mass(k) * r * r.transpose();
+    }
+    push_tensor(L, Mat<D>(J / body.mass()));
+    return 0;
+  });
+  return 1;
+}
 int body_mass(lua_State* L) {
   lua_pushnumber(L, visit_body(L, [](auto& s, size_t b) { return s.body(b).mass(); }));
   return 1;
@@ -1108,6 +1125,7 @@ void open_scene_api(lua_State* L) {
                     {"pressure_torque", protect<body_pressure_torque>},
                     {"particle_count", protect<body_particle_count>},
                     {"mass", protect<body_mass>},
+                    {"member_moments", protect<body_member_moments>},
                     {"stresslet", protect<body_stresslet>}});
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);

@@ -55,6 +55,9 @@ local implicit_tolerance = param("implicit_tolerance", 1e-8, "imex: viscous solv
 local jitter   = param("jitter", 0.0, "random displacement of the initial lattice, fraction of dx (0: none; with seed, an ensemble of starts)",
                        { min = 0, max = 0.3 })
 local seed     = param("seed", 1, "seed of the jitter", { min = 0 })
+local offset_x = param("offset_x", 0.0, "the body's centre off the cell's centre along x, fraction of dx: another "
+  .. "registry on the lattice, so another member set cut from the same shape", { min = -0.5, max = 0.5 })
+local offset_y = param("offset_y", 0.0, "the same along y (the major axis's start direction)", { min = -0.5, max = 0.5 })
 
 local r = a / b
 local rho = Re * eta / (rate * (a / 2)^2)
@@ -92,14 +95,29 @@ local sim = slurry.scene{
 -- whatever c is (Jeffery 1922), the ellipse's rate: a long c tells whether the
 -- 3D code turns a nearly 2D body as the 2D code does.
 local c3 = c > 0 and c or b
+local cx, cy = L / 2 + offset_x * dx, L / 2 + offset_y * dx
 local body = dim == 3
-  and sim:add_body(slurry.shape.ellipsoid{ axes = { a, b, c3 }, center = { L / 2, L / 2, Lz / 2 }, axis = { 0, 1, 0 },
+  and sim:add_body(slurry.shape.ellipsoid{ axes = { a, b, c3 }, center = { cx, cy, Lz / 2 }, axis = { 0, 1, 0 },
                                            second_axis = { 1, 0, 0 } })
-  or sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { L / 2, L / 2 }, axis = { 0, 1 } })
+  or sim:add_body(slurry.shape.ellipse{ axes = { a, b }, center = { cx, cy }, axis = { 0, 1 } })
+-- The lattice's cut of the shape: the aspect of the member set from its second moments (each member a
+-- dx-square or -cube, so dx^2 / 12 added to each), before the first step, when the major axis is along y.
+-- The orbit follows it nearly point for point (reports/jeffery.md, 'The body's registry on the lattice'),
+-- so it tells how much of a run's error is this cut of the body rather than the flow.
+local J = body:member_moments()
+local member_aspect = math.sqrt((J.yy + dx * dx / 12) / (J.xx + dx * dx / 12))
+-- A cut without the ellipse's mirror symmetries (the centre off the lattice's symmetry points) has its
+-- principal axis tilted from the shape's: phi of that axis at the start [deg], the orbit's true first angle.
+-- orientation.csv and the angle errors stay those of the shape's axis (phi_sim starts at 0); the period,
+-- a whole turn, does not see the tilt.
+local member_tilt_deg = math.deg(0.5 * math.atan(2 * J.xy, J.yy - J.xx))
 local info = sim:info()
 -- K = rho0 c0^2 / (eta rate): bulk modulus over the viscous stress scale. The orbit's error
 -- grows with it (reports/jeffery.md, "The orbit against the artificial sound speed").
 local stiffness_K = rho * info.sound_speed^2 / (eta * rate)
+slurry.log(string.format("jeffery: the member set's aspect %.4f (%+.2f%% of a / b), principal axis at %+.3f deg, "
+                         .. "at the centre moved by (%g, %g) dx",
+                         member_aspect, 100 * (member_aspect / r - 1), member_tilt_deg, offset_x, offset_y))
 slurry.log(string.format("jeffery: %d particles (%d in the body), r = %.3f, rho = %.4g kg/m^3, c0 = %.3g m/s (K = rho c0^2 / (eta rate) = %.3g), dt = %.3g s, T_ref = %.4g s",
                          sim:particle_count(), body:particle_count(), r, rho, info.sound_speed,
                          stiffness_K, info.dt, T_ref))
@@ -147,6 +165,7 @@ local results = {
   t180 = t180, t180_ref = T_ref / 2, t180_error = rel(t180, T_ref / 2),
   max_angle_error_deg = max_err, rms_angle_error_deg = math.sqrt(sum2 / math.max(n, 1)),
   particles = sim:particle_count(), body_particles = body:particle_count(),
+  member_aspect = member_aspect, member_aspect_error = member_aspect / r - 1, member_tilt_deg = member_tilt_deg,
   steps = stats.steps, wall_time_s = stats.wall_time_s, Re = Re, Re_cell = stats.Re, Mach = stats.Mach,
   density = rho, aspect = r, c = dim == 3 and c3 or nil, shifting = shifting,
   -- The shifting per unit strain in smoothing lengths, S = A v_ref / (rate h)

@@ -77,6 +77,12 @@ slurry_lua_test(lua_fuzz_options ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_options.lua)
 # The coarse Jeffery orbit (h = 0.2 mm, ~20 s on one thread), judged against the report's numbers.
 slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_coarse.lua)
+# The body's registry on the lattice: the centre moved by (0.5, 0.25) dx cuts another member set, whose
+# count and second-moment aspect the check recomputes from the lattice (~1 s; the orbit follows that
+# aspect nearly point for point, reports/jeffery.md).
+slurry_lua_test(jeffery_registry ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
+  ARGS h=0.1e-3 offset_x=0.5 offset_y=0.25 periods=0.002
+  CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_registry.lua)
 # The imex integrator (issue 7 part 3) on the Jeffery scene at a real density (~30 s),
 # against the explicit step's committed t90 error.
 slurry_lua_test(jeffery_coarse_imex ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
