@@ -42,6 +42,8 @@ local dt_safety = param("dt_safety", 0.9, "dt = dt_safety * the smallest stable 
 local acoustic_factor = param("implicit_acoustic_factor", 10.0, "imex: dt up to this multiple of the acoustic limit", { min = 1e-3 })
 local sound_speed = param("sound_speed", 0.0, "artificial sound speed c0 [m/s] (0: automatic, max(10 v_ref, sqrt(1e3 eta rate / rho)))",
                           { min = 0 })
+local stiffness = param("stiffness", 0.0, "the fluid's stiffness K = rho0 c0^2 / (eta rate) to set c0 from (0: not "
+  .. "used); K = 100 at Re = 0.01 is the soft setting of reports/jeffery.md, 'The orbit at h = 1.5 dx'", { min = 0 })
 local preconditioner = param("implicit_preconditioner", "auto", "imex: preconditioner of the solve (auto: laplacian)",
   { choices = { "auto", "diagonal", "laplacian" } })
 local checkpoint_every = param("checkpoint_every", 0, "steps between checkpoints (checkpoint.slcp in the output folder; "
@@ -61,6 +63,11 @@ local offset_y = param("offset_y", 0.0, "the same along y (the major axis's star
 
 local r = a / b
 local rho = Re * eta / (rate * (a / 2)^2)
+if stiffness > 0 and sound_speed > 0 then
+  error(string.format("give sound_speed (%g m/s) or stiffness (K = %g), not both: stiffness sets c0 = sqrt(K eta rate / rho)",
+                      sound_speed, stiffness))
+end
+if stiffness > 0 then sound_speed = math.sqrt(stiffness * eta * rate / rho) end
 local T_ref = 2 * math.pi * (r + 1 / r) / rate
 
 local reference = slurry.reference

@@ -83,6 +83,8 @@ slurry_lua_test(jeffery_coarse ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
 slurry_lua_test(jeffery_registry ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
   ARGS h=0.1e-3 offset_x=0.5 offset_y=0.25 periods=0.002
   CHECK_SUMMARY ${CMAKE_CURRENT_SOURCE_DIR}/check_jeffery_registry.lua)
+slurry_lua_test(jeffery_stiffness_and_sound_speed ${CMAKE_SOURCE_DIR}/studies/jeffery.lua ARGS stiffness=100 sound_speed=2
+  EXPECT_ERROR "jeffery.lua:[0-9]+: give sound_speed \\(2 m/s\\) or stiffness \\(K = 100\\), not both")
 # The imex integrator (issue 7 part 3) on the Jeffery scene at a real density (~30 s),
 # against the explicit step's committed t90 error.
 slurry_lua_test(jeffery_coarse_imex ${CMAKE_SOURCE_DIR}/studies/jeffery.lua
