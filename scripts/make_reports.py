@@ -569,6 +569,8 @@ def jeffery():
         "Jeffery's closed form, phi(t) = atan(r tan(rate t / (r + 1/r))), is the reference; the paper fitted",
         "29.51 1/s for the nominal 30 at h = 0.05 mm (period 1.66% long).",
         "",
+    ] + _jeffery_standing() + [
+        "## The paper's set-up", "",
         "![orientation against time and error against run time](figures/jeffery.png)",
         "",
         "| h [mm] | particles across b | particles | body particles | period error | half-period error | t90 error | fitted rate [1/s] | fitted aspect | max angle error [deg] | RMS angle error [deg] | steps | wall time [s] |",
@@ -2247,6 +2249,246 @@ def _jeffery_shifting_regions():
     return lines
 
 
+def _registry(sm):
+    """Where a Jeffery run's body centre sits off the cell's centre, in dx (offset_x, offset_y)."""
+    p = sm["parameters"]
+    return (float(p.get("offset_x", 0)), float(p.get("offset_y", 0)))
+
+
+def _lattice_cut(sm, registry):
+    """The second moments (xx, yy, xy, each member a dx-square) of the lattice's cut of a 2D Jeffery run's
+    ellipse: the lattice points (i + 1/2) dx strictly inside the ellipse centred at L/2 + registry dx, major
+    axis along y, as the study builds it before its jitter. For the runs from before the study reported its
+    cut (summary member_aspect_error and member_tilt_deg, which see the jitter)."""
+    import numpy as np
+    p = sm["parameters"]
+    dx, L, a, b = (float(p[q]) for q in ("dx", "box", "a", "b"))
+    n = int(round(L / dx))
+    X, Y = np.meshgrid((np.arange(n) + 0.5) * dx - L / 2 - registry[0] * dx,
+                       (np.arange(n) + 0.5) * dx - L / 2 - registry[1] * dx)
+    m = (X / (b / 2)) ** 2 + (Y / (a / 2)) ** 2 < 1
+    x, y = X[m] - X[m].mean(), Y[m] - Y[m].mean()
+    return (x * x).mean() + dx * dx / 12, (y * y).mean() + dx * dx / 12, (x * y).mean()
+
+
+def _member_aspect_error(sm, registry):
+    """The aspect of the lattice's cut from its second moments, relative to the geometric a / b."""
+    jxx, jyy, _ = _lattice_cut(sm, registry)
+    return math.sqrt(jyy / jxx) / (float(sm["parameters"]["a"]) / float(sm["parameters"]["b"])) - 1
+
+
+def _jeffery_standing():
+    """The top of the Jeffery report: each setting whose orbit is known over placements of the body (the
+    registry midpoints) and over cells (the centred runs), against the issue's targets for the best
+    configuration (reports/data/jeffery/wide_kernel/)."""
+    runs = []
+    for _, sm, rows in _summary_runs(os.path.join("jeffery", "wide_kernel")):
+        sm["_rows"] = rows
+        if (float(sm["parameters"]["a"]), float(sm["parameters"]["b"])) == (1.3e-3, 0.9e-3):
+            runs.append(sm)
+    rows = []
+    _jeffery_registry(runs, rows)
+    if not rows:
+        return []
+    out = ["## Where it stands", "",
+           "The orbit over placements of the body, which the lattice cuts into member sets of different aspect "
+           "('The body's registry on the lattice' below): the mean over the 4 midpoints of the quarter cell the "
+           "ellipse's symmetry leaves, in the cell named, and with that cell's images taken off by the centred "
+           "runs' line in (a/L)^2 over the cells listed. One fluid start (jittered by 1% of dx); +- the standard "
+           "error over the 4 placements (the images' line adds its own). The issue's targets for the best "
+           "configuration: period under 0.5% once the box effect is extrapolated away, max angle error under "
+           "2 deg, fitted aspect within 2%.", "",
+           "| dx [mm] | h / dx | Re | K | operator | placements' period, %s mm cell | images | period, infinite cell | "
+           "max angle error, infinite cell [deg] | orbit-fit aspect error | centred: period, max angle error |"
+           % "/".join(sorted({"%.3g" % (1e3 * r["L"]) for r in rows})),
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append("| %.3g | %.3g | %g | %.0f | %s | %+.2f +- %.2f%% | %+.2f (cells %s mm) | **%+.2f +- %.2f%%** | "
+                   "**%.2f +- %.2f** | %+.2f +- %.2f%% | %+.2f%%, %.2f deg |" % (
+                       1e3 * r["dx"], r["h"], r["Re"], r["K"], r["operator"], r["mean"], r["sem"], r["images"],
+                       r["cells"], r["free"], r["sem"], r["free_ang"], r["ang_sem"], r["aspect"], r["aspect_sem"],
+                       r["centred"][0], r["centred"][1]))
+    out.append("")
+    for r in rows:
+        out.append("- The %s operator: period %s; max angle error %s; fitted aspect %s." % (
+            r["operator"],
+            "met" if abs(r["free"]) + r["sem"] < 0.5 else
+            "met by the mean, not beyond its standard error" if abs(r["free"]) < 0.5 else "missed",
+            "met" if r["free_ang"] + r["ang_sem"] < 2 else
+            "met by the mean, not beyond its standard error" if r["free_ang"] < 2 else "missed",
+            "met" if abs(r["aspect"]) + r["aspect_sem"] < 2 else "missed"))
+    out += ["", "The strength 2 of the stabilised damping was chosen among 1, 1.5 and 2 by this orbit; it is "
+            "not derived (a resolved shear wave's dissipation is exact at 1.45-1.57 at h = 1.5 dx, 2.03 along a "
+            "lattice axis at h = dx; test_operators).", ""]
+    return out
+
+
+def _principal_axis_max_error(sm, tilt_deg):
+    """A Jeffery run's largest angle error for the member set's principal axis, which starts at tilt_deg
+    (summary member_tilt_deg): phi_sim + tilt against Jeffery's orbit started at tilt (the closed form
+    phi = atan(r tan(rate t / (r + 1/r))) shifted in time to pass tilt at t = 0), over orientation.csv's
+    samples. At tilt 0 the study's own max_angle_error_deg."""
+    r, rate = sm["results"]["aspect"], float(sm["parameters"]["rate"])
+    w = rate / (r + 1 / r)
+    t0 = math.atan(math.tan(math.radians(tilt_deg)) / r) / w
+    err = 0.0
+    for row in sm["_rows"]:
+        s = w * (float(row["t"]) + t0)
+        k = math.floor(s / math.pi + 0.5)
+        ref = math.degrees(math.atan(r * math.tan(s - k * math.pi)) + k * math.pi)
+        err = max(err, abs(float(row["phi_sim"]) + tilt_deg - ref))
+    return err
+
+
+def _member_tilt(sm, registry):
+    """The member set's principal-axis angle at the start [deg], from y towards x (summary member_tilt_deg,
+    or recomputed from the unjittered lattice)."""
+    if "member_tilt_deg" in sm["results"]:
+        return sm["results"]["member_tilt_deg"]
+    jxx, jyy, jxy = _lattice_cut(sm, registry)
+    return math.degrees(0.5 * math.atan2(2 * jxy, jyy - jxx))
+
+
+def _jeffery_registry(runs, rows=None):
+    """The body's registry on the lattice: at one setting (dx, h, cell, A, Re, c0, operator, kernel, step,
+    seed), runs with the ellipse's centre moved by a fraction of dx cut other member sets from the same shape.
+    Their orbits against the member set's own aspect (second moments); the mean over the midpoints of a 2 x 2
+    grid over the quarter cell the ellipse's symmetry leaves (a stratified sample of where a body may sit), and
+    that mean with the cell's images taken off as the centred runs' (a/L)^2 line gives them."""
+    import numpy as np
+    par = lambda sm, k: float(sm["parameters"][k])
+    key = lambda sm: (par(sm, "dx"), par(sm, "h"), par(sm, "box"), par(sm, "shifting"), par(sm, "Re"),
+                      par(sm, "sound_speed"), _operators(sm["parameters"]), sm["parameters"]["kernel"],
+                      par(sm, "dt_safety"), sm["parameters"].get("shifting_near_bodies", "full"), _seed(sm),
+                      par(sm, "a"), par(sm, "b"))
+    sets = {}
+    for sm in runs:
+        if sm["parameters"]["integrator"] == "imex" and int(sm["parameters"].get("dim", 2)) == 2:
+            sets.setdefault(key(sm), {})[_registry(sm)] = sm
+    out, means = [], {}
+    if any(len(by) >= 3 for by in sets.values()):
+        paper = {"parameters": {"box": 5e-3, "a": 1.3e-3, "b": 0.9e-3}}
+        cut = []
+        for dx in (0.2e-3, 0.1e-3, 0.05e-3, 0.025e-3):
+            paper["parameters"]["dx"] = dx
+            cut.append("%+.2f%% at dx = %.3g mm" % (100 * _member_aspect_error(paper, (0, 0)), 1e3 * dx))
+        out += ["How the lattice cuts the ellipse: the member set is the lattice points inside the shape, and its "
+                "aspect from second moments (each member a dx-square) is, centred in the 5 mm cell, %s. The paper's "
+                "three resolutions (h = dx = 0.2, 0.1, 0.05 mm) turn bodies of different shapes, not only of "
+                "different resolutions. Moving the centre by a fraction of dx (the study's offset_x, offset_y) cuts "
+                "another set from the same ellipse:" % ", ".join(cut), ""]
+    for k, by in sorted(sets.items(), key=lambda kv: (-kv[0][0], kv[0][2], kv[0][6])):
+        if len(by) < 3 or (0.0, 0.0) not in by:
+            continue
+        regs = sorted(by)
+        m = np.array([100 * by[r]["results"].get("member_aspect_error", _member_aspect_error(by[r], r)) for r in regs])
+        geo = by[regs[0]]["results"]["aspect"]
+        ofa = np.array([100 * (by[r]["results"]["orbit_fit_aspect"] / geo - 1) for r in regs])
+        pe = np.array([100 * by[r]["results"]["period_error"] for r in regs])
+        rate = np.array([by[r]["results"]["orbit_fit_rate"] for r in regs])
+        tilt = np.array([_member_tilt(by[r], r) for r in regs])
+        ang = np.array([_principal_axis_max_error(by[r], t) for r, t in zip(regs, tilt)])
+        (sa, ia), (sp, ip) = (np.polyfit(m, y, 1) for y in (ofa, pe))
+        resid = float(np.sqrt(np.mean((pe - (ip + sp * m)) ** 2)))
+        out.append("The body's registry on the lattice (%sdx = %.3g mm, h = %.3g dx, %.3g mm cell, A = %.3g, Re = %g, K = "
+                   "%.0f, the %s operator, same fluid start): the centre moved by %s dx cuts member sets whose second "
+                   "moments give an aspect %s off the geometric, their principal axis at %s deg (a cut without the "
+                   "ellipse's mirror symmetries starts tilted); the orbits: period %s, orbit-fit aspect %s off the "
+                   "geometric, orbit-fit rate %s (both fitted from the shape's axis, so a tilted start biases them), "
+                   "max angle error of the principal axis against Jeffery's orbit from its tilt %s deg. Against the "
+                   "member set's aspect error the orbit-fit aspect moves %.2f points per point and the period %.3f "
+                   "(residual %.2f points rms): the lattice's cut of the body, not the fluid, sets most of the orbit's "
+                   "spread between registries." % (
+                       "" if (k[11], k[12]) == (1.3e-3, 0.9e-3) else "the ellipse %.3g x %.3g mm, aspect %.3f; " % (
+                           1e3 * k[11], 1e3 * k[12], k[11] / k[12]),
+                       1e3 * k[0], k[1] / k[0], 1e3 * k[2], k[3], k[4], by[regs[0]]["results"]["stiffness_K"], k[6],
+                       " / ".join("(%g, %g)" % r for r in regs), " / ".join("%+.2f%%" % x for x in m),
+                       " / ".join("%+.2f" % x for x in tilt),
+                       " / ".join("%+.2f%%" % x for x in pe), " / ".join("%+.2f%%" % x for x in ofa),
+                       " / ".join("%.2f" % x for x in rate), " / ".join("%.2f" % x for x in ang), sa, sp, resid))
+        mid = [r for r in regs if all(abs(q - 0.125) < 1e-9 or abs(q - 0.375) < 1e-9 for q in r)]
+        if len(mid) == 4:
+            sel = [regs.index(r) for r in mid]
+            sem = lambda v: float(np.std(v, ddof=1) / math.sqrt(len(v)))
+            pm, am, gm = pe[sel], ofa[sel], ang[sel]
+            means.setdefault((round(k[1] / k[0], 9),) + k[2:], []).append(
+                (k[0], pm.mean(), sem(pm), am.mean(), sem(am)))
+            text = ("Over the 4 midpoints of the quarter cell (member sets' aspect %+.2f%% on average): period %+.2f "
+                    "+- %.2f%%, orbit-fit aspect %+.2f +- %.2f%% off the geometric, max angle error %.2f +- %.2f deg "
+                    "(the mean +- its standard error over the registries), against %+.2f%%, %+.2f%% and %.2f deg "
+                    "centred." % (m[sel].mean(), pm.mean(), sem(pm), am.mean(), sem(am), gm.mean(), sem(gm),
+                                  pe[regs.index((0.0, 0.0))], ofa[regs.index((0.0, 0.0))], ang[regs.index((0.0, 0.0))]))
+            # The images: the centred runs of the same setting in other cells (every start: the images belong
+            # to the cell, the starts only scatter them), a line in (a/L)^2 through the cells' means.
+            # A start whose jitter moved a point across the shape's edge cuts another body: left out where the
+            # summary says so (member_aspect_error, reported since the registry runs).
+            per_cell, other_cut = {}, []
+            cut0 = by[(0.0, 0.0)]["results"].get("member_aspect_error",
+                                                  _member_aspect_error(by[(0.0, 0.0)], (0.0, 0.0)))
+            for sm in runs:
+                kk = key(sm)
+                if kk[:2] == k[:2] and kk[3:10] == k[3:10] and kk[11:] == k[11:] and _registry(sm) == (0, 0) and \
+                        sm["parameters"]["integrator"] == "imex":
+                    cut = sm["results"].get("member_aspect_error")
+                    if cut is not None and cut0 is not None and abs(cut - cut0) > 1e-3:
+                        other_cut.append("the %.3g mm cell's start %d (cut %+.2f%% against %+.2f%%)" % (
+                            1e3 * par(sm, "box"), _seed(sm), 100 * cut, 100 * cut0))
+                        continue
+                    per_cell.setdefault(par(sm, "box"), []).append(
+                        (100 * sm["results"]["period_error"], sm["results"]["max_angle_error_deg"]))
+            cells = {L: tuple(float(np.mean([v[q] for v in vs])) for q in (0, 1)) for L, vs in per_cell.items()}
+            starts = {L: len(vs) for L, vs in per_cell.items()}
+            if len(cells) >= 3 and k[2] in cells:
+                Ls = sorted(cells)
+                x = np.array([(by[regs[0]]["parameters"]["a"] / L) ** 2 for L in Ls])
+                (c, e0), (ca, _) = (np.polyfit(x, [cells[L][q] for L in Ls], 1) for q in (0, 1))
+                images, images_ang = (q * (by[regs[0]]["parameters"]["a"] / k[2]) ** 2 for q in (c, ca))
+                free, free_ang = pm.mean() - images, gm.mean() - images_ang
+                if other_cut:
+                    text += " Left out of the cells' means, for its jitter's cut: %s." % "; ".join(other_cut)
+                text += (" The centred runs in the cells of %s mm (%s) put the %.3g mm cell's images at "
+                         "%+.2f points of period and %+.2f deg of max angle error ((a/L)^2 lines, slopes %+.1f and "
+                         "%+.1f); taken off the registries' means, in an infinite cell the period is %+.2f +- %.2f%% "
+                         "(the registries' standard error; the images' line adds its own) and the max angle error "
+                         "%.2f +- %.2f deg: against the issue's targets, under 0.5%%: %s; under 2 deg: %s." % (
+                             " / ".join("%.3g" % (1e3 * L) for L in Ls),
+                             " / ".join("%+.2f%%, %.2f deg, %d start%s" % (cells[L] + (starts[L], "" if starts[L] == 1
+                                                                                      else "s")) for L in Ls),
+                             1e3 * k[2], images, images_ang,
+                             c, ca, free, sem(pm), free_ang, sem(gm),
+                             "met" if abs(free) + sem(pm) < 0.5 else
+                             "met by the mean, not beyond its standard error" if abs(free) < 0.5 else "missed",
+                             "met" if free_ang + sem(gm) < 2 else
+                             "met by the mean, not beyond its standard error" if free_ang < 2 else "missed"))
+                if rows is not None:
+                    rows.append(dict(dx=k[0], h=k[1] / k[0], L=k[2], A=k[3], Re=k[4],
+                                     K=by[regs[0]]["results"]["stiffness_K"], operator=k[6], mean=pm.mean(),
+                                     sem=sem(pm), images=images, free=free, ang=gm.mean(), ang_sem=sem(gm),
+                                     free_ang=free_ang, aspect=am.mean(), aspect_sem=sem(am),
+                                     cells=" / ".join("%.3g" % (1e3 * L) for L in Ls),
+                                     centred=(pe[regs.index((0.0, 0.0))], ang[regs.index((0.0, 0.0))])))
+            out.append(text)
+        out.append("")
+    # Over placements against dx: the same setting (h / dx, cell, operator, start) at each dx.
+    for k, v in sorted(means.items(), key=lambda kv: (kv[0][1], kv[0][5])):
+        if len(v) < 2:
+            continue
+        v = sorted(v, reverse=True)
+        (d1, e1, s1, a1, _), (d2, e2, s2, a2, _) = v[0], v[1]
+        out.append("Over placements against dx (h = %.3g dx, %.3g mm cell, the %s operator, same fluid start): %s. From "
+                   "dx = %.3g to %.3g mm the period's error falls by a factor %.2f (+- %.2f from the placements' "
+                   "standard errors), an observed order %.2f of the whole error, the cell's images included (they do "
+                   "not fall with dx, so what does falls faster); the centred cuts' series is no measure of this "
+                   "(their aspects differ by more than the resolution changes)." % (
+                       k[0], 1e3 * k[1], k[5], "; ".join(
+                           "dx = %.3g mm: period %+.2f +- %.2f%%, orbit-fit aspect %+.2f +- %.2f%%" % (
+                               1e3 * d, e, se, a, sa) for d, e, se, a, sa in v),
+                       1e3 * d1, 1e3 * d2, e1 / e2, (e1 / e2) * math.hypot(s1 / e1, s2 / e2),
+                       math.log(e1 / e2) / math.log(d1 / d2)))
+        out.append("")
+    return out
+
+
 def _operators(p):
     """A run's viscous operator (with the stabilised one's damping strength) and pressure term, from its
     parameters: 'stabilised 1' is the default."""
@@ -2593,18 +2835,26 @@ def _jeffery_wide_kernel():
     """The orbit at h = 1.5 dx (reports/data/jeffery/wide_kernel/): against the shifting strength, dx and the
     cell, beside the h = dx runs of the disorder set from the same starts."""
     import numpy as np
-    runs = [sm for _, sm, _ in _summary_runs(os.path.join("jeffery", "wide_kernel"))]
+    runs = []
+    for _, sm, rows in _summary_runs(os.path.join("jeffery", "wide_kernel")):
+        sm["_rows"] = rows  # orientation.csv, for the registry's principal-axis angle errors
+        runs.append(sm)
     if not runs:
         return []
     par = lambda sm, k: float(sm["parameters"][k])
-    groups, mach, kernels, explicit, reynolds, stiff, variants = {}, {}, {}, [], {}, [], []
+    groups, mach, kernels, explicit, reynolds, stiff, variants, shapes = {}, {}, {}, [], {}, [], [], []
     for sm in runs:
         k = (par(sm, "dx"), par(sm, "box"), par(sm, "shifting"))
-        if sm["parameters"]["integrator"] == "explicit":  # the pressure term's screen
+        if (par(sm, "a"), par(sm, "b")) != (1.3e-3, 0.9e-3):  # another ellipse: its own lines below
+            shapes.append(sm)
+        elif sm["parameters"]["integrator"] == "explicit":  # the pressure term's screen
             explicit.append(sm)
         elif (_operators(sm["parameters"]) != "stabilised 1" or sm["parameters"]["kernel"] != "cubic_spline" or
-              par(sm, "dt_safety") != 0.9):
-            variants.append(sm)  # another operator, kernel or step, beside the default from the same start
+              par(sm, "dt_safety") != 0.9 or _registry(sm) != (0, 0) or
+              sm["parameters"].get("shifting_near_bodies", "full") != "full" or
+              (par(sm, "sound_speed") > 0 and abs(par(sm, "h") / par(sm, "dx") - 1.5) > 1e-9)):
+            variants.append(sm)  # another operator, kernel, step, h / dx, near-body shift or lattice registry,
+            # beside the default from the same start
         elif par(sm, "sound_speed") > 0 and (par(sm, "box") == 5e-3 or par(sm, "Re") != 0.1):  # the stiffness's screen
             stiff.append(sm)
         elif par(sm, "Re") != 0.1:  # fluid inertia's screen
@@ -2737,6 +2987,9 @@ def _jeffery_wide_kernel():
     # The pressure term with the explicit step, at each (dx, cell, A, Re, c0), beside the imex runs from the same start.
     same_setting = lambda a, b: _seed(a) == _seed(b) and all(
         par(a, q) == par(b, q) for q in ("dx", "h", "box", "shifting", "Re", "sound_speed"))
+    # A variant's twin: the default setting from the same start (h = 1.5 dx where the variant's is another).
+    twin_of = lambda t, sm: _seed(t) == _seed(sm) and abs(par(t, "h") / par(t, "dx") - 1.5) < 1e-9 and all(
+        par(t, q) == par(sm, q) for q in ("dx", "box", "shifting", "Re", "sound_speed"))
     imex_runs = stiff + [x for v in groups.values() for x in v] + variants
     for key in sorted({(par(sm, "dx"), par(sm, "box"), par(sm, "shifting"), par(sm, "Re"), par(sm, "sound_speed"))
                        for sm in explicit}):
@@ -2843,6 +3096,25 @@ def _jeffery_wide_kernel():
                              "within 2%% (%s)." % (ang, asp, 100 * (asp / geo - 1), geo,
                                                     "met" if ang < 2 else "missed",
                                                     "met" if abs(asp / geo - 1) < 0.02 else "missed"))
+                # The orbit fit's rate and aspect (fitted together) the same way: which of the two the box-free
+                # period error is, a body that turns slow or one that turns like a longer (rounder) ellipse.
+                if all("orbit_fit_rate" in sm["results"] for _, v in cells for sm in v):
+                    ofr, ofa = (np.polyfit(x, [_spread([sm["results"][q] for sm in v])[0] for _, v in cells], 1)[1]
+                                for q in ("orbit_fit_rate", "orbit_fit_aspect"))
+                    rate = float(cells[0][1][0]["parameters"]["rate"])
+                    from_rate, from_shape = rate / ofr - 1, (ofa + 1 / ofa) / (geo + 1 / geo) - 1
+                    lines.append("The orbit fit's rate and aspect (fitted together; per cell %s) the same way: %.3f "
+                                 "(%+.2f%% of the nominal %g) and %.4f (%+.2f%% of the geometric) in an infinite cell. "
+                                 "Jeffery's period 2 pi (r + 1/r) / rate at these is %+.2f%% long: %+.2f points from "
+                                 "the rate, %+.2f from the aspect, so beyond the box the body turns %s." % (
+                                     "; ".join("%.3g mm: %.3f, %.4f" % (
+                                         1e3 * L, _spread([sm["results"]["orbit_fit_rate"] for sm in v])[0],
+                                         _spread([sm["results"]["orbit_fit_aspect"] for sm in v])[0]) for L, v in cells),
+                                     ofr, 100 * (ofr / rate - 1), rate, ofa, 100 * (ofa / geo - 1),
+                                     100 * ((1 + from_rate) * (1 + from_shape) - 1), 100 * from_rate, 100 * from_shape,
+                                     ("like a %s ellipse more than it turns slow" % ("longer" if ofa > geo else "rounder"))
+                                     if abs(from_shape) > abs(from_rate) else
+                                     "slow more than it turns like another shape"))
                 # The same cells at the 5 mm cell's Mach number (c0 raised with the cell, so K grows with it).
                 m5 = cells[0][1][0]["results"]["Mach"]
                 held = [(k[4], by[k]) for k in by if k[:3] == (dx, A, re_) and k[3] != K and k[4] != 5e-3
@@ -2891,9 +3163,12 @@ def _jeffery_wide_kernel():
             if len(series) < 2:
                 continue
             m = [_spread(pe(v))[0] for _, v in series]
-            text = "; ".join("dx = %.3g mm: %s (%d start%s, fitted aspect %s, max angle error %s deg, %.0f s)" % (
+            text = "; ".join("dx = %.3g mm: %s (%d start%s, fitted aspect %s, orbit fit %s, max angle error %s deg, "
+                             "%.0f s)" % (
                 1e3 * dx, _mean_sd(pe(v), "%+.2f%%"), len(v), "" if len(v) == 1 else "s",
                 _mean_sd([sm["results"]["fitted_aspect"] for sm in v], "%.4f"),
+                "%.3f, %.4f" % tuple(_spread([sm["results"][q] for sm in v])[0]
+                                     for q in ("orbit_fit_rate", "orbit_fit_aspect")),
                 _mean_sd([sm["results"]["max_angle_error_deg"] for sm in v], "%.2f"),
                 sum(sm["results"]["wall_time_s"] for sm in v) / len(v)) for dx, v in series)
             tail = ""
@@ -2914,14 +3189,34 @@ def _jeffery_wide_kernel():
             lines.append("At Re = %g, K = %.0f (c0 %.3g m/s), A = %.3g in the 5 mm cell against dx (h = 1.5 dx): %s.%s" % (
                 re_, K, series[0][1][0]["results"]["sound_speed"], A, text, tail))
             lines.append("")
+    lines += _jeffery_registry(stiff + [x for v in groups.values() for x in v] + variants + shapes)
+    # Another ellipse: does what was found for a / b = 1.44 (the stabilised damping's strength) carry over?
+    for ab in sorted({(par(sm, "a"), par(sm, "b")) for sm in shapes}):
+        v = sorted((sm for sm in shapes if (par(sm, "a"), par(sm, "b")) == ab and _registry(sm) == (0, 0)),
+                   key=lambda sm: (par(sm, "dx"), par(sm, "box"), _operators(sm["parameters"])))
+        lines.append("Another ellipse, a = %.3g mm, b = %.3g mm (aspect %.3f; same start, centred): %s." % (
+            1e3 * ab[0], 1e3 * ab[1], ab[0] / ab[1], "; ".join(
+                "the %s operator at dx = %.3g mm, h = %.3g dx, %.3g mm cell, Re = %g, K = %.0f: period %+.2f%%, orbit "
+                "fit %.2f, %.4f (%+.2f%% of the geometric; the cut's own %+.2f%%), max angle error %.2f deg" % (
+                    _operators(sm["parameters"]), 1e3 * par(sm, "dx"), par(sm, "h") / par(sm, "dx"),
+                    1e3 * par(sm, "box"), par(sm, "Re"), sm["results"]["stiffness_K"],
+                    100 * sm["results"]["period_error"], sm["results"]["orbit_fit_rate"],
+                    sm["results"]["orbit_fit_aspect"], 100 * (sm["results"]["orbit_fit_aspect"] / (ab[0] / ab[1]) - 1),
+                    100 * sm["results"].get("member_aspect_error", float("nan")), sm["results"]["max_angle_error_deg"])
+                for sm in v)))
+        lines.append("")
     for sm in sorted(variants, key=lambda sm: (_operators(sm["parameters"]), sm["parameters"]["kernel"],
                                                -par(sm, "dt_safety"))):
         p = sm["parameters"]
-        twin = next((t for t in stiff + [x for v in groups.values() for x in v] if same_setting(t, sm)), None)
+        if _registry(sm) != (0, 0):
+            continue  # in the registry lines above
+        twin = next((t for t in stiff + [x for v in groups.values() for x in v] if twin_of(t, sm)), None)
         if twin is None:
             continue
+        reg = _registry(sm)
         lines.append("%s (dx = %.3g mm, %.3g mm cell, A = %.3g, Re = %g, %s, same start): period %+.2f%% against "
-                     "%+.2f%% with the stabilised operator, the cubic spline and the study's step; fitted aspect %.4f "
+                     "%+.2f%% with the stabilised operator, the cubic spline, h = 1.5 dx, the full shift, the centre at "
+                     "the cell's centre and the study's step; fitted aspect %.4f "
                      "against %.4f, orbit "
                      "fit %.2f, %.4f against %.2f, %.4f, max angle error %.2f against %.2f deg, fluid disorder %.4f "
                      "against %.4f." % (
@@ -2931,7 +3226,16 @@ def _jeffery_wide_kernel():
                              "the renormalised pressure gradient" if p.get("pressure_gradient") == "renormalised" else "",
                              "the %s kernel" % p["kernel"] if p["kernel"] != "cubic_spline" else "",
                              "the step times %.3g (dt_safety %g)" % (par(sm, "dt_safety") / 0.9, par(sm, "dt_safety"))
-                             if par(sm, "dt_safety") != 0.9 else "") if w)),
+                             if par(sm, "dt_safety") != 0.9 else "",
+                             "h = %.3g dx" % (par(sm, "h") / par(sm, "dx"))
+                             if abs(par(sm, "h") / par(sm, "dx") - 1.5) > 1e-9 else "",
+                             "the %s shift next to the body" % p["shifting_near_bodies"]
+                             if p.get("shifting_near_bodies", "full") != "full" else "",
+                             "the centre moved by (%g, %g) dx (%d members against %d; the member set's second moments "
+                             "give an aspect %+.2f%% off the geometric, the centred one's %+.2f%%)" % (
+                                 reg[0], reg[1], sm["results"]["body_particles"], twin["results"]["body_particles"],
+                                 100 * _member_aspect_error(sm, reg), 100 * _member_aspect_error(sm, (0, 0)))
+                             if reg != (0, 0) else "") if w)),
                          1e3 * par(sm, "dx"), 1e3 * par(sm, "box"), par(sm, "shifting"), par(sm, "Re"),
                          "K = %.0f" % sm["results"]["stiffness_K"], 100 * sm["results"]["period_error"],
                          100 * twin["results"]["period_error"], sm["results"]["fitted_aspect"],
