@@ -2277,15 +2277,32 @@ def _member_aspect_error(sm, registry):
     return math.sqrt(jyy / jxx) / (float(sm["parameters"]["a"]) / float(sm["parameters"]["b"])) - 1
 
 
+_WIDE_KERNEL_RUNS = []
+
+
+def _wide_kernel_runs():
+    """reports/data/jeffery/wide_kernel/'s summaries, each with its orientation.csv rows as "_rows" (the
+    registry's principal-axis angle errors read them); read once for the report's two uses."""
+    if not _WIDE_KERNEL_RUNS:
+        for _, sm, rows in _summary_runs(os.path.join("jeffery", "wide_kernel")):
+            sm["_rows"] = rows
+            _WIDE_KERNEL_RUNS.append(sm)
+    return _WIDE_KERNEL_RUNS
+
+
+def _target_verdict(value, sem, bound):
+    """Against a target |value| < bound: met beyond the standard error sem, met by the mean only, or missed."""
+    if abs(value) + sem < bound:
+        return "met"
+    return "met by the mean, not beyond its standard error" if abs(value) < bound else "missed"
+
+
 def _jeffery_standing():
     """The top of the Jeffery report: each setting whose orbit is known over placements of the body (the
     registry midpoints) and over cells (the centred runs), against the issue's targets for the best
     configuration (reports/data/jeffery/wide_kernel/)."""
-    runs = []
-    for _, sm, rows in _summary_runs(os.path.join("jeffery", "wide_kernel")):
-        sm["_rows"] = rows
-        if (float(sm["parameters"]["a"]), float(sm["parameters"]["b"])) == (1.3e-3, 0.9e-3):
-            runs.append(sm)
+    runs = [sm for sm in _wide_kernel_runs()
+            if (float(sm["parameters"]["a"]), float(sm["parameters"]["b"])) == (1.3e-3, 0.9e-3)]
     rows = []
     _jeffery_registry(runs, rows)
     if not rows:
@@ -2311,11 +2328,7 @@ def _jeffery_standing():
     out.append("")
     for r in rows:
         out.append("- The %s operator: period %s; max angle error %s; fitted aspect %s." % (
-            r["operator"],
-            "met" if abs(r["free"]) + r["sem"] < 0.5 else
-            "met by the mean, not beyond its standard error" if abs(r["free"]) < 0.5 else "missed",
-            "met" if r["free_ang"] + r["ang_sem"] < 2 else
-            "met by the mean, not beyond its standard error" if r["free_ang"] < 2 else "missed",
+            r["operator"], _target_verdict(r["free"], r["sem"], 0.5), _target_verdict(r["free_ang"], r["ang_sem"], 2),
             "met" if abs(r["aspect"]) + r["aspect_sem"] < 2 else "missed"))
     out += ["", "The strength 2 of the stabilised damping was chosen among 1, 1.5 and 2 by this orbit; it is "
             "not derived (a resolved shear wave's dissipation is exact at 1.45-1.57 at h = 1.5 dx, 2.03 along a "
@@ -2456,10 +2469,7 @@ def _jeffery_registry(runs, rows=None):
                                                                                       else "s")) for L in Ls),
                              1e3 * k[2], images, images_ang,
                              c, ca, free, sem(pm), free_ang, sem(gm),
-                             "met" if abs(free) + sem(pm) < 0.5 else
-                             "met by the mean, not beyond its standard error" if abs(free) < 0.5 else "missed",
-                             "met" if free_ang + sem(gm) < 2 else
-                             "met by the mean, not beyond its standard error" if free_ang < 2 else "missed"))
+                             _target_verdict(free, sem(pm), 0.5), _target_verdict(free_ang, sem(gm), 2)))
                 if rows is not None:
                     rows.append(dict(dx=k[0], h=k[1] / k[0], L=k[2], A=k[3], Re=k[4],
                                      K=by[regs[0]]["results"]["stiffness_K"], operator=k[6], mean=pm.mean(),
@@ -2835,10 +2845,7 @@ def _jeffery_wide_kernel():
     """The orbit at h = 1.5 dx (reports/data/jeffery/wide_kernel/): against the shifting strength, dx and the
     cell, beside the h = dx runs of the disorder set from the same starts."""
     import numpy as np
-    runs = []
-    for _, sm, rows in _summary_runs(os.path.join("jeffery", "wide_kernel")):
-        sm["_rows"] = rows  # orientation.csv, for the registry's principal-axis angle errors
-        runs.append(sm)
+    runs = _wide_kernel_runs()
     if not runs:
         return []
     par = lambda sm, k: float(sm["parameters"][k])
